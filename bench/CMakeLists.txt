@@ -1,0 +1,9 @@
+# Google Benchmark programs: every bench/*_bench.cpp is one executable, with its peers (KDL) in
+# the same run. Built with -DARM_BUILD_BENCH=ON (scripts/bench does that).
+file(GLOB ARM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
+foreach(src ${ARM_BENCHES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE arm armcli benchmark::benchmark ${orocos_kdl_LIBRARIES})
+  target_include_directories(${name} PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${CMAKE_SOURCE_DIR}/lib/src)
+endforeach()

@@ -1,0 +1,36 @@
+# Every dependency comes from a Debian package. A missing one stops the configure step with one
+# line naming the package to install (scripts/setup installs them all).
+
+macro(arm_require found_var what package)
+  if(NOT ${found_var})
+    message(FATAL_ERROR "armkit needs ${what}: install the Debian package '${package}' "
+                        "(apt-get install ${package}, or run scripts/setup)")
+  endif()
+endmacro()
+
+find_package(Eigen3 3.4 QUIET NO_MODULE)
+arm_require(Eigen3_FOUND "Eigen 3.4" libeigen3-dev)
+find_package(CLI11 QUIET CONFIG)
+arm_require(CLI11_FOUND "CLI11" libcli11-dev)
+find_package(fmt QUIET CONFIG)
+arm_require(fmt_FOUND "fmt" libfmt-dev)
+find_package(tomlplusplus 3 QUIET CONFIG)
+arm_require(tomlplusplus_FOUND "toml++ 3" libtomlplusplus-dev)
+find_package(PkgConfig QUIET)
+arm_require(PKG_CONFIG_FOUND "pkg-config" pkg-config)
+pkg_check_modules(LIBSERIALPORT QUIET IMPORTED_TARGET libserialport)
+arm_require(LIBSERIALPORT_FOUND "libserialport" libserialport-dev)
+find_package(Threads REQUIRED)
+
+if(ARM_BUILD_TESTS OR ARM_BUILD_BENCH)
+  find_package(orocos_kdl QUIET)
+  arm_require(orocos_kdl_FOUND "KDL (the peer the kinematics is checked against)" liborocos-kdl-dev)
+endif()
+if(ARM_BUILD_TESTS)
+  find_package(GTest QUIET)
+  arm_require(GTest_FOUND "GoogleTest" libgtest-dev)
+endif()
+if(ARM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  arm_require(benchmark_FOUND "Google Benchmark" libbenchmark-dev)
+endif()

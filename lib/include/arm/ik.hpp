@@ -1,0 +1,54 @@
+// Closed-form inverse kinematics of the 5-DOF chain (thesis section 3.4, corrected: see
+// docs/kinematics.md and ../shared/spec/thesis-notes.md items 1-7).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <array>
+#include <optional>
+#include <string>
+
+#include "arm/kinematics.hpp"
+#include "arm/model.hpp"
+
+namespace arm {
+
+enum class IkStatus {
+    ok,
+    out_of_reach,    //!< no configuration reaches the target at all
+    outside_limits,  //!< reachable, but only with a joint outside the model's limits
+};
+
+struct IkResult {
+    IkStatus status = IkStatus::ok;
+    JointVector q = JointVector::Zero();  //!< the answer [rad] (valid when status == ok)
+    bool singular = false;         //!< a singular configuration: a documented rule chose q
+    double approach_error = 0;     //!< approach records: angle between wanted and reached [rad]
+    double swivel = 0;             //!< elbow swivel angle of the answer [rad] (docs/kinematics.md)
+    std::string message;           //!< why it failed, for the user (no "line N:" prefix)
+};
+
+//! All exact solutions of a full pose (up to four), ignoring joint limits. Singular branches
+//! take the seed's value for the free joint. Returns the number of solutions written.
+int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed,
+                std::array<JointVector, 4>& solutions);
+
+//! The solution of a pose nearest the seed within the joint limits.
+IkResult ik_pose(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed);
+
+struct PositionIkOptions {
+    std::optional<double> swivel;  //!< pin the elbow swivel angle [rad]
+    std::optional<double> roll;    //!< θ5 [rad]; default keeps the seed's θ5
+};
+
+//! Position target [mm]: of the one-parameter family (θ5 free, the elbow's swivel), the member
+//! nearest the seed in joint space, within limits, found over the whole family.
+IkResult ik_position(const Model& model, const Eigen::Vector3d& target, const JointVector& seed,
+                     const PositionIkOptions& options = {});
+
+//! Position plus approach direction (z axis of the tool frame, need not be unit): the member
+//! of the family whose approach is nearest the one given; reports the angle left between them.
+IkResult ik_approach(const Model& model, const Eigen::Vector3d& target,
+                     const Eigen::Vector3d& approach, const JointVector& seed,
+                     const PositionIkOptions& options = {});
+
+}  // namespace arm

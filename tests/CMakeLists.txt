@@ -1,0 +1,27 @@
+include(GoogleTest)
+
+# One GoogleTest binary for the library: every tests/unit/*_test.cpp (ninja's x_test.cc style).
+file(GLOB ARM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*_test.cpp)
+add_executable(arm_unit_tests ${ARM_UNIT_TESTS})
+target_link_libraries(arm_unit_tests PRIVATE arm armcli GTest::gtest GTest::gtest_main
+                                             ${orocos_kdl_LIBRARIES})
+target_include_directories(arm_unit_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS}
+                                                  ${CMAKE_SOURCE_DIR}/lib/src)
+target_compile_definitions(arm_unit_tests PRIVATE ARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+gtest_discover_tests(arm_unit_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES ENVIRONMENT "ARM_SRC=${CMAKE_SOURCE_DIR}")
+
+# CLI tests run the real binaries: every tests/cli/*_test.sh is one CTest test.
+file(GLOB ARM_CLI_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_test.sh)
+foreach(script ${ARM_CLI_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME cli.${name} COMMAND bash ${script})
+  set_tests_properties(cli.${name} PROPERTIES
+    ENVIRONMENT "ARM_BIN=${CMAKE_BINARY_DIR}/bin;ARM_SRC=${CMAKE_SOURCE_DIR}"
+    TIMEOUT 300)
+endforeach()
+
+# Fuzz corpus replay: tests/fuzz/CMakeLists.txt builds the fuzz targets' replay drivers.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
+  add_subdirectory(fuzz)
+endif()

@@ -1,0 +1,105 @@
+#include "cli.hpp"
+
+#include <unistd.h>
+
+#include <cmath>
+
+namespace armcli {
+
+std::string version_string(std::string_view tool) {
+    return fmt::format("{} (armkit) {}", tool, ARMKIT_VERSION);
+}
+
+void configure_app(CLI::App& app, std::string_view tool) {
+    app.set_version_flag("--version", version_string(tool), "Print the version and exit");
+    app.footer(fmt::format("Exit status: 0 all records done, 1 a record rejected, 2 usage or "
+                           "model error, 3 I/O or device error, 4 no reply, 5 device error "
+                           "status.\nSee {}(1): man {}",
+                           tool, tool));
+    app.get_formatter()->column_width(30);
+}
+
+int parse(CLI::App& app, int argc, char** argv) {
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+        fmt::print(stderr, "{}: {} (run '{} --help')\n", app.get_name(), e.what(), app.get_name());
+        return kExitUsage;
+    }
+    return -1;
+}
+
+void add_model_options(CLI::App& app, ModelOptions& opts) {
+    app.add_option("-m,--model", opts.model,
+                   "Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or a TOML model file")
+        ->capture_default_str()
+        ->type_name("NAME|FILE");
+    app.add_flag("--list-models", opts.list_models, "Print the built-in model names and exit");
+}
+
+void print_model_list(std::FILE* out) {
+    for (auto& name : arm::builtin_model_names()) {
+        auto m = arm::builtin_model(name);
+        fmt::print(out, "{:<12} {}\n", name, m->description);
+    }
+}
+
+std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path) {
+    try {
+        return arm::resolve_model(name_or_path);
+    } catch (const arm::ModelError& e) {
+        fmt::print(stderr, "{}: {}\n", tool, e.what());
+        return std::nullopt;
+    }
+}
+
+void add_format_options(CLI::App& app, FormatOptions& opts, bool with_rad) {
+    app.add_flag("--json", opts.json, "Write JSON Lines, one object per record");
+    if (with_rad) app.add_flag("--rad", opts.rad, "Angles in radians, in and out (default degrees)");
+    app.add_option("--precision", opts.precision, "Decimals printed for mm and angles")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 17));
+}
+
+void Reporter::bad_record(long line, std::string_view message) {
+    ++rejected_;
+    fmt::print(stderr, "{}: line {}: {}\n", tool_, line, message);
+}
+
+void Reporter::error(std::string_view message) const { fmt::print(stderr, "{}: {}\n", tool_, message); }
+
+bool Output::flush() {
+    if (buf_.size() == 0) return true;
+    size_t wrote = std::fwrite(buf_.data(), 1, buf_.size(), out_);
+    bool ok = wrote == buf_.size() && std::fflush(out_) == 0;
+    buf_.clear();
+    return ok;
+}
+
+void append_number(fmt::memory_buffer& buf, double value, int precision) {
+    // Values that round to zero print as 0, not -0.
+    double scale = std::pow(10.0, precision);
+    if (std::abs(value) * scale < 0.5) value = 0.0;
+    fmt::format_to(std::back_inserter(buf), "{:.{}f}", value, precision);
+}
+
+void append_json_string(fmt::memory_buffer& buf, std::string_view s) {
+    buf.push_back('"');
+    for (char c : s) {
+        switch (c) {
+            case '"': fmt::format_to(std::back_inserter(buf), "\\\""); break;
+            case '\\': fmt::format_to(std::back_inserter(buf), "\\\\"); break;
+            case '\n': fmt::format_to(std::back_inserter(buf), "\\n"); break;
+            case '\t': fmt::format_to(std::back_inserter(buf), "\\t"); break;
+            default:
+                if (static_cast<unsigned char>(c) < 0x20)
+                    fmt::format_to(std::back_inserter(buf), "\\u{:04x}", c);
+                else
+                    buf.push_back(c);
+        }
+    }
+    buf.push_back('"');
+}
+
+}  // namespace armcli

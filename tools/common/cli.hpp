@@ -1,0 +1,89 @@
+// What every armkit tool shares: the common options of cli.md, option-parse errors as exit 2,
+// the model lookup, the "TOOL: line N: ..." messages, and buffered output.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <string>
+#include <string_view>
+
+#include "arm/model.hpp"
+#include "exit_codes.hpp"
+
+namespace armcli {
+
+//! "armkit 0.1.0": what --version prints after the tool's name.
+std::string version_string(std::string_view tool);
+
+//! A CLI11 app with armkit's conventions: --version, the description, the footer pointing at
+//! the man page, and positional negative numbers accepted as record values.
+void configure_app(CLI::App& app, std::string_view tool);
+
+//! Parses argv; on --help/--version prints and returns 0, on a bad option prints
+//! "TOOL: what (run 'TOOL --help')" and returns 2; returns -1 when the tool should go on.
+int parse(CLI::App& app, int argc, char** argv);
+
+//! Options every model-aware tool takes (cli.md "Common options").
+struct ModelOptions {
+    std::string model = "ai-arm";
+    bool list_models = false;
+};
+void add_model_options(CLI::App& app, ModelOptions& opts);
+
+//! Prints the built-in model names, one a line (what --list-models shows).
+void print_model_list(std::FILE* out);
+
+//! Resolves --model; on failure prints "TOOL: message" and returns nullopt (the tool exits 2).
+std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path);
+
+//! Output format options shared by the computing tools.
+struct FormatOptions {
+    bool json = false;
+    bool rad = false;
+    int precision = 3;
+};
+void add_format_options(CLI::App& app, FormatOptions& opts, bool with_rad = true);
+
+//! Counts and prints rejected records as "TOOL: line N: message".
+class Reporter {
+public:
+    explicit Reporter(std::string tool) : tool_(std::move(tool)) {}
+    void bad_record(long line, std::string_view message);
+    //! A message not tied to a record: "TOOL: message".
+    void error(std::string_view message) const;
+    long rejected() const { return rejected_; }
+    const std::string& tool() const { return tool_; }
+
+private:
+    std::string tool_;
+    long rejected_ = 0;
+};
+
+//! Buffered standard output: records are formatted into memory and written in large blocks.
+class Output {
+public:
+    explicit Output(std::FILE* out = stdout) : out_(out) {}
+    ~Output() { flush(); }
+    fmt::memory_buffer& buf() { return buf_; }
+    //! Writes the buffer when it is large (or always, when `interactive`). False on write error.
+    bool maybe_flush() { return buf_.size() < (1 << 16) ? true : flush(); }
+    bool flush();
+    //! Flush after every record so a person (or a pipeline partner) sees answers at once.
+    void set_line_buffered(bool on) { line_buffered_ = on; }
+    bool end_record() { return line_buffered_ ? flush() : maybe_flush(); }
+
+private:
+    std::FILE* out_;
+    fmt::memory_buffer buf_;
+    bool line_buffered_ = false;
+};
+
+//! Appends a number with `precision` decimals, never "-0.000".
+void append_number(fmt::memory_buffer& buf, double value, int precision);
+
+//! Appends a JSON string literal.
+void append_json_string(fmt::memory_buffer& buf, std::string_view s);
+
+}  // namespace armcli
