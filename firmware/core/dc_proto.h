@@ -1,0 +1,67 @@
+/* DC-Robot Arm protocol v1 (docs/firmware.md, dc-protocol.md): a byte-at-a-time frame finder
+ * for both packet kinds, with resynchronisation, and the status-reply encoder.
+ * Portable C99: no chip header, no globals; every state lives in a dc_parser the caller owns. */
+#ifndef ARMKIT_DC_PROTO_H
+#define ARMKIT_DC_PROTO_H
+
+#include <stdint.h>
+
+#define DC_START_JOINT 0xFFu   /* two of these start a joint packet or a status reply */
+#define DC_START_ARM 0x05u     /* ENQ starts an arm packet */
+#define DC_ID_BROADCAST 0xFEu
+#define DC_INSTR_WRITE 0x00u
+#define DC_INSTR_READ 0x01u
+#define DC_POS_MAX 720u        /* 0.5 deg units; 360 = joint zero */
+#define DC_SPEED_MAX 127u
+#define DC_ARM_MAX_JOINTS 6u
+/* Largest joint LEN the finder accepts: WRITE needs 6; a little more lets the controller answer
+ * over-long requests with the length bit instead of silently dropping them. */
+#define DC_JOINT_LEN_MAX 12u
+#define DC_FRAME_MAX 40u       /* an arm packet with 6 entries: 4 + 6 * 6 bytes */
+
+#define DC_ERR_POSITION 0x01u
+#define DC_ERR_SPEED 0x02u
+#define DC_ERR_INSTRUCTION 0x04u
+#define DC_ERR_CHECKSUM 0x08u
+#define DC_ERR_LENGTH 0x10u
+#define DC_ERR_DISABLED 0x20u
+#define DC_ERR_FOLLOWING 0x40u
+
+/** Kind of a complete frame the finder returns. */
+enum dc_frame_kind {
+    DC_FRAME_NONE = 0,   /* nothing complete yet */
+    DC_FRAME_JOINT = 1,  /* FF FF ID LEN INSTR/ERR P.. CKS; checksum_ok says whether CKS holds */
+    DC_FRAME_ARM = 2     /* 05 ARM N {6 bytes} x N CKS, checksum and structure verified */
+};
+
+/** A complete frame; `bytes` points into the parser's buffer and is valid until the next push. */
+typedef struct {
+    uint8_t kind;        /* enum dc_frame_kind */
+    uint8_t checksum_ok; /* joint frames: 1 if CKS holds; arm frames are only returned when it does */
+    uint8_t length;      /* bytes in the frame, start code(s) and CKS included */
+    const uint8_t *bytes;
+} dc_frame;
+
+/** Frame finder state. Keeps the bytes of the candidate so it can rescan them one byte later
+ * when the candidate fails (the resync the stream decoder of the host library also does). */
+typedef struct {
+    uint8_t buf[DC_FRAME_MAX];
+    uint8_t n;        /* bytes held */
+    uint8_t pending;  /* length of the frame returned by the last push (consumed by the next), or 0 */
+    uint8_t junk;     /* bytes skipped since the last frame (diagnostic, saturates at 255) */
+} dc_parser;
+
+/** ~(sum of bytes) & 0xFF over `n` bytes. */
+uint8_t dc_checksum(const uint8_t *bytes, uint8_t n);
+
+void dc_parser_init(dc_parser *p);
+
+/** Feed one received byte. Returns 1 and fills *out when a frame completed with this byte, else 0.
+ * A byte can complete at most one frame; bytes that start no valid candidate are dropped. */
+uint8_t dc_parser_push(dc_parser *p, uint8_t byte, dc_frame *out);
+
+/** Encode a status reply `FF FF id LEN err [pos_l pos_h] CKS` into out (room for 8 bytes).
+ * with_pos selects LEN 4 (READ reply) over LEN 2. Returns the byte count. */
+uint8_t dc_encode_status(uint8_t *out, uint8_t id, uint8_t err, uint8_t with_pos, uint16_t pos);
+
+#endif

@@ -1,0 +1,12 @@
+/* The controller's main loop over hal.h: the same code on the chip and in the fake-HAL host tests. */
+#ifndef ARMKIT_FW_APP_H
+#define ARMKIT_FW_APP_H
+
+#include "fw_joint.h"
+
+/** hal_init, then fw_init with this board's Table 2.3 constants; returns fw_init's result. */
+uint8_t fw_app_init(fw_joint *j);
+/** One pass of the main loop: drain RX into the core, send one pending byte, run a due tick. */
+void fw_app_poll(fw_joint *j);
+
+#endif

@@ -1,0 +1,483 @@
+/* One DC joint controller; see fw_joint.h. Integer arithmetic only (the PIC18 has no FPU). */
+#include "fw_joint.h"
+
+/* Setpoint approach: inside the braking distance the setpoint velocity is dist/16 per tick, an
+ * exponential approach with a 16 ms time constant; the acceleration limit is full speed in 16 ms.
+ * Both are near the mechanical time constants of the Faulhaber motors (about 5-15 ms). */
+#define FW_APPROACH_SHIFT 4
+#define FW_ACCEL_SHIFT 4
+/* Proportional gain: an error of (full speed x FW_KP_TICKS ticks) of counts gives full duty. */
+#define FW_KP_TICKS 10
+/* Integral: adds the proportional term / 64 each tick (time constant 64 ms). */
+#define FW_KI_SHIFT 6
+#define FW_E_CLAMP 32767L
+
+void fw_config_default(fw_config *c, uint8_t id, uint16_t gear_ratio, uint16_t encoder_cpr, uint16_t motor_rpm)
+{
+    c->id = id;
+    c->gear_ratio = gear_ratio;
+    c->encoder_cpr = encoder_cpr;
+    c->motor_rpm = motor_rpm;
+    c->zero_pos = 360;
+    c->pos_min = 0;
+    c->pos_max = DC_POS_MAX;
+    c->following_limit = 20;
+    c->slot_ticks = 2;
+}
+
+/* a / b rounded to nearest, halves away from zero; b > 0. */
+static int32_t fw_div_round(int32_t a, int32_t b)
+{
+    if (a >= 0) {
+        return (a + b / 2) / b;
+    }
+    return -((-a + b / 2) / b);
+}
+
+int32_t fw_units_to_counts(const fw_joint *j, uint16_t pos)
+{
+    /* (pos - zero) * counts_per_rev fits in 32 bits: 720 * 849,920 < 2^31. */
+    int32_t du = (int32_t)pos - (int32_t)j->cfg.zero_pos;
+    return fw_div_round(du * (int32_t)j->counts_per_rev, 720L);
+}
+
+uint16_t fw_counts_to_units(const fw_joint *j, int32_t counts)
+{
+    int32_t lim = (int32_t)j->counts_per_rev * 2L; /* beyond two turns the result clamps anyway */
+    int32_t u;
+    if (counts > lim) {
+        counts = lim;
+    } else if (counts < -lim) {
+        counts = -lim;
+    }
+    u = (int32_t)j->cfg.zero_pos + fw_div_round(counts * 720L / 4L, (int32_t)j->counts_per_rev / 4L);
+    if (u < 0) {
+        return 0;
+    }
+    if (u > (int32_t)DC_POS_MAX) {
+        return DC_POS_MAX;
+    }
+    return (uint16_t)u;
+}
+
+uint8_t fw_init(fw_joint *j, const fw_config *c, uint16_t cw_count, uint16_t ccw_count)
+{
+    int32_t full_cpm; /* counts per minute at full speed / 1000 ticks... see below */
+    if (c->id < 1u || c->id > 12u || c->gear_ratio == 0u || c->encoder_cpr == 0u || c->motor_rpm == 0u ||
+        c->pos_min > c->pos_max || c->pos_max > DC_POS_MAX || c->zero_pos > DC_POS_MAX || c->slot_ticks == 0u) {
+        return 0;
+    }
+    /* Field by field: SDCC's pic16 port turns a struct assignment into an undeclared __memcpy. */
+    j->cfg.id = c->id;
+    j->cfg.gear_ratio = c->gear_ratio;
+    j->cfg.encoder_cpr = c->encoder_cpr;
+    j->cfg.motor_rpm = c->motor_rpm;
+    j->cfg.zero_pos = c->zero_pos;
+    j->cfg.pos_min = c->pos_min;
+    j->cfg.pos_max = c->pos_max;
+    j->cfg.following_limit = c->following_limit;
+    j->cfg.slot_ticks = c->slot_ticks;
+    j->counts_per_rev = (uint32_t)c->gear_ratio * (uint32_t)c->encoder_cpr * 4UL;
+    if (j->counts_per_rev > 2900000UL || j->counts_per_rev % 4UL != 0UL) {
+        return 0; /* keeps counts * 720 inside 32 bits in fw_counts_to_units */
+    }
+    /* counts per tick at full speed, Q8: rpm * cpr * 4 / 60 s / 1000 ticks * 256 */
+    full_cpm = (int32_t)c->motor_rpm * (int32_t)c->encoder_cpr; /* <= 65535 * 65535 / ... */
+    j->full_q8 = (int32_t)(((uint32_t)full_cpm * 4UL * 256UL) / 60000UL);
+    if (j->full_q8 < 256) {
+        return 0; /* slower than one count per tick at full speed: the loop would not resolve it */
+    }
+    {
+        /* kp = 1023 duty / (full counts per tick * FW_KP_TICKS), Q16; clamped so e * kp fits. */
+        int32_t denom = (j->full_q8 * FW_KP_TICKS) >> 8;
+        int32_t kp = (int32_t)((1023UL * 65536UL) / (uint32_t)(denom > 0 ? denom : 1));
+        j->kp_q16 = kp > 65535L ? 65535L : kp;
+    }
+    j->deadband = (int32_t)(j->counts_per_rev / 1440UL);
+    if (j->deadband < 1) {
+        j->deadband = 1;
+    }
+    j->follow_counts = (int32_t)((j->counts_per_rev * (uint32_t)c->following_limit) / 720UL);
+    j->last_cw = cw_count;
+    j->last_ccw = ccw_count;
+    j->counts = 0;
+    j->cw_wraps = 0;
+    j->ccw_wraps = 0;
+    j->enabled = 0;
+    j->following = 0;
+    j->at_goal = 0;
+    j->goal = 0;
+    j->sp_q8 = 0;
+    j->v_q8 = 0;
+    j->vmax_q8 = 0;
+    j->i_q16 = 0;
+    j->out = 0;
+    j->duty = 0;
+    j->bridge = FW_BRIDGE_STOP;
+    j->now = 0;
+    dc_parser_init(&j->parser);
+    fw_ring_init(&j->tx);
+    j->arm.active = 0;
+    j->rx_frames = 0;
+    return 1;
+}
+
+uint8_t fw_uart_tx_pending(const fw_joint *j)
+{
+    return fw_ring_count(&j->tx);
+}
+
+uint8_t fw_uart_tx_pop(fw_joint *j)
+{
+    return fw_ring_pop(&j->tx);
+}
+
+uint16_t fw_duty(const fw_joint *j)
+{
+    return j->duty;
+}
+
+uint8_t fw_bridge(const fw_joint *j)
+{
+    return j->bridge;
+}
+
+int32_t fw_counts(const fw_joint *j)
+{
+    return j->counts;
+}
+
+uint16_t fw_position(const fw_joint *j)
+{
+    return fw_counts_to_units(j, j->counts);
+}
+
+uint8_t fw_state_bits(const fw_joint *j)
+{
+    uint8_t e = 0;
+    if (!j->enabled) {
+        e |= DC_ERR_DISABLED;
+    }
+    if (j->following) {
+        e |= DC_ERR_FOLLOWING;
+    }
+    return e;
+}
+
+static void fw_motor_off(fw_joint *j)
+{
+    j->enabled = 0;
+    j->duty = 0;
+    j->out = 0;
+    j->bridge = FW_BRIDGE_STOP;
+    j->v_q8 = 0;
+    j->i_q16 = 0;
+}
+
+static void fw_send_status(fw_joint *j, uint8_t err, uint8_t with_pos)
+{
+    uint8_t b[8];
+    uint8_t n;
+    uint8_t k;
+    n = dc_encode_status(b, j->cfg.id, (uint8_t)(err | fw_state_bits(j)), with_pos, fw_position(j));
+    for (k = 0; k < n; ++k) {
+        (void)fw_ring_push(&j->tx, b[k]);
+    }
+}
+
+/* Range checks of a WRITE's parameters; returns the error bits (0 = executable). */
+static uint8_t fw_check_write(const fw_joint *j, uint8_t en, uint8_t speed, uint16_t pos)
+{
+    uint8_t err = 0;
+    /* EN has no bit of its own in the ERR byte; a value other than 0/1 is reported as a range error. */
+    if (en > 1u || pos > DC_POS_MAX || pos < j->cfg.pos_min || pos > j->cfg.pos_max) {
+        err |= DC_ERR_POSITION;
+    }
+    if (speed > DC_SPEED_MAX) {
+        err |= DC_ERR_SPEED;
+    }
+    return err;
+}
+
+static void fw_exec_write(fw_joint *j, uint8_t en, uint8_t speed, uint16_t pos)
+{
+    if (en == 0u) {
+        fw_motor_off(j);
+        return;
+    }
+    if (!j->enabled) {
+        /* Bumpless start: the setpoint starts where the joint is. */
+        j->sp_q8 = j->counts * 256L;
+        j->v_q8 = 0;
+        j->i_q16 = 0;
+    }
+    j->enabled = 1;
+    j->following = 0;
+    j->at_goal = 0;
+    if (speed == 0u) {
+        /* SPEED 0 = hold: stop the setpoint where it is. */
+        j->goal = j->sp_q8 >> 8;
+        j->sp_q8 = j->goal * 256L;
+        j->v_q8 = 0;
+        j->vmax_q8 = 0;
+    } else {
+        j->goal = fw_units_to_counts(j, pos);
+        j->vmax_q8 = (j->full_q8 * (int32_t)speed) / (int32_t)DC_SPEED_MAX;
+    }
+}
+
+static void fw_handle_joint(fw_joint *j, const uint8_t *b, uint8_t checksum_ok)
+{
+    uint8_t id = b[2];
+    uint8_t len = b[3];
+    uint8_t instr = b[4];
+    uint8_t err = 0;
+    uint8_t broadcast = id == DC_ID_BROADCAST;
+
+    if (j->arm.active && id == j->arm.order[j->arm.cur] && id != j->cfg.id) {
+        /* The reply of the controller whose slot it is: the next one may speak now. */
+        if (checksum_ok) {
+            j->arm.cur = (uint8_t)(j->arm.cur + 1u);
+            j->arm.begun = 0;
+            j->arm.deadline = (uint16_t)(j->now + j->cfg.slot_ticks + 1u);
+        }
+        return;
+    }
+    if (id != j->cfg.id && !broadcast) {
+        return; /* another controller's request or reply */
+    }
+    j->arm.active = 0; /* a new request ends any pending arm-packet reply */
+    if (!checksum_ok) {
+        if (!broadcast) {
+            fw_send_status(j, DC_ERR_CHECKSUM, 0);
+        }
+        return;
+    }
+    if (instr == DC_INSTR_WRITE) {
+        if (len != 6u) {
+            err = DC_ERR_LENGTH;
+        } else {
+            err = fw_check_write(j, b[5], b[6], (uint16_t)(b[7] | ((uint16_t)b[8] << 8)));
+            if (err == 0u) {
+                fw_exec_write(j, b[5], b[6], (uint16_t)(b[7] | ((uint16_t)b[8] << 8)));
+                j->rx_frames++;
+            }
+        }
+        if (!broadcast) {
+            fw_send_status(j, err, 0);
+        }
+    } else if (instr == DC_INSTR_READ) {
+        if (len != 2u) {
+            err = DC_ERR_LENGTH;
+        } else {
+            j->rx_frames++;
+        }
+        if (!broadcast) {
+            fw_send_status(j, err, (uint8_t)(err == 0u));
+        }
+    } else if (!broadcast) {
+        fw_send_status(j, DC_ERR_INSTRUCTION, 0);
+    }
+}
+
+static void fw_arm_maybe_send(fw_joint *j)
+{
+    if (j->arm.active && j->arm.cur == j->arm.mine) {
+        fw_send_status(j, j->arm.err, 1);
+        j->arm.active = 0;
+    }
+}
+
+static void fw_handle_arm(fw_joint *j, const uint8_t *b)
+{
+    uint8_t n = b[2];
+    uint8_t k;
+    j->arm.active = 0;
+    for (k = 0; k < n; ++k) {
+        const uint8_t *e = b + 3 + 6u * k;
+        j->arm.order[k] = e[0];
+        if (e[0] == j->cfg.id) {
+            uint8_t err = 0;
+            if (e[1] == DC_INSTR_WRITE) {
+                uint16_t pos = (uint16_t)(e[4] | ((uint16_t)e[5] << 8));
+                err = fw_check_write(j, e[2], e[3], pos);
+                if (err == 0u) {
+                    fw_exec_write(j, e[2], e[3], pos);
+                }
+            } else if (e[1] != DC_INSTR_READ) {
+                err = DC_ERR_INSTRUCTION;
+            }
+            j->rx_frames++;
+            j->arm.active = 1;
+            j->arm.mine = k;
+            j->arm.err = err;
+        }
+    }
+    if (j->arm.active) {
+        j->arm.count = n;
+        j->arm.cur = 0;
+        j->arm.begun = 0;
+        j->arm.deadline = (uint16_t)(j->now + j->cfg.slot_ticks + 1u);
+        fw_arm_maybe_send(j); /* the first named controller replies at once */
+    }
+}
+
+void fw_uart_rx_byte(fw_joint *j, uint8_t byte)
+{
+    dc_frame f;
+    if (j->arm.active && !j->arm.begun) {
+        /* Some reply has begun in the current slot: wait for it to finish instead of timing out. */
+        j->arm.begun = 1;
+    }
+    if (j->arm.active) {
+        j->arm.deadline = (uint16_t)(j->now + j->cfg.slot_ticks + 1u);
+    }
+    if (!dc_parser_push(&j->parser, byte, &f)) {
+        return;
+    }
+    if (f.kind == DC_FRAME_ARM) {
+        /* ARM 1 = IDs 1-6, ARM 2 = IDs 7-12: the finder already checked the JIDs against ARM. */
+        fw_handle_arm(j, f.bytes);
+    } else {
+        fw_handle_joint(j, f.bytes, f.checksum_ok);
+    }
+    fw_arm_maybe_send(j);
+}
+
+static void fw_count(fw_joint *j, uint16_t cw, uint16_t ccw)
+{
+    /* Differences of 16-bit counters are right modulo 2^16 as long as fewer than 65536 pulses
+     * arrive between two ticks (223 per ms at the fastest motor). */
+    uint16_t dcw = (uint16_t)(cw - j->last_cw);
+    uint16_t dccw = (uint16_t)(ccw - j->last_ccw);
+    if (cw < j->last_cw) {
+        j->cw_wraps++;
+    }
+    if (ccw < j->last_ccw) {
+        j->ccw_wraps++;
+    }
+    j->last_cw = cw;
+    j->last_ccw = ccw;
+    j->counts += (int32_t)dcw - (int32_t)dccw;
+}
+
+static void fw_slots(fw_joint *j)
+{
+    if (!j->arm.active || j->arm.cur == j->arm.mine) {
+        return;
+    }
+    if ((int16_t)(j->now - j->arm.deadline) >= 0) {
+        /* The expected controller did not finish (or begin) in its slot: skip it. */
+        j->arm.cur = (uint8_t)(j->arm.cur + 1u);
+        j->arm.begun = 0;
+        j->arm.deadline = (uint16_t)(j->now + j->cfg.slot_ticks);
+        fw_arm_maybe_send(j);
+    }
+}
+
+static int32_t fw_abs32(int32_t v)
+{
+    return v < 0 ? -v : v;
+}
+
+static void fw_control(fw_joint *j)
+{
+    int32_t dist_q8;
+    int32_t vdes;
+    int32_t acc;
+    int32_t e;
+    int32_t u;
+    int32_t p;
+    uint16_t pos;
+    uint8_t want;
+
+    if (!j->enabled) {
+        fw_motor_off(j);
+        return;
+    }
+    /* Trajectory: move the setpoint toward the goal no faster than the commanded speed. */
+    dist_q8 = j->goal * 256L - j->sp_q8;
+    vdes = fw_abs32(dist_q8) >> FW_APPROACH_SHIFT;
+    if (vdes < 256) {
+        vdes = 256; /* at least one count per tick, so the setpoint lands on the goal */
+    }
+    if (vdes > j->vmax_q8) {
+        vdes = j->vmax_q8;
+    }
+    if (dist_q8 < 0) {
+        vdes = -vdes;
+    }
+    acc = j->full_q8 >> FW_ACCEL_SHIFT;
+    if (vdes > j->v_q8 + acc) {
+        vdes = j->v_q8 + acc;
+    } else if (vdes < j->v_q8 - acc) {
+        vdes = j->v_q8 - acc;
+    }
+    j->v_q8 = vdes;
+    if (fw_abs32(dist_q8) <= fw_abs32(vdes) || j->vmax_q8 == 0) {
+        j->sp_q8 = j->goal * 256L;
+        j->v_q8 = 0;
+    } else {
+        j->sp_q8 += vdes;
+    }
+
+    /* Protection: following error, and a joint that left its limits. */
+    e = (j->sp_q8 >> 8) - j->counts;
+    pos = fw_position(j);
+    if (fw_abs32(e) > j->follow_counts ||
+        (int32_t)pos < (int32_t)j->cfg.pos_min - (int32_t)j->cfg.following_limit ||
+        (int32_t)pos > (int32_t)j->cfg.pos_max + (int32_t)j->cfg.following_limit) {
+        fw_motor_off(j);
+        j->following = 1;
+        return;
+    }
+
+    /* At the goal and inside the deadband: bridge in its stop state. */
+    if (j->sp_q8 == j->goal * 256L && fw_abs32(e) <= j->deadband) {
+        j->at_goal = 1;
+        j->duty = 0;
+        j->out = 0;
+        j->bridge = FW_BRIDGE_STOP;
+        return;
+    }
+    j->at_goal = 0;
+
+    /* Velocity feed-forward + PI on the position error; duty in 1/1024 of full voltage. */
+    if (e > FW_E_CLAMP) {
+        e = FW_E_CLAMP;
+    } else if (e < -FW_E_CLAMP) {
+        e = -FW_E_CLAMP;
+    }
+    p = e * j->kp_q16; /* |p| <= 32767 * 65535 < 2^31 */
+    u = (j->v_q8 * 1023L) / j->full_q8 + (p >> 16) + (j->i_q16 >> 16);
+    if (u > 1023L) {
+        u = 1023L;
+    } else if (u < -1023L) {
+        u = -1023L;
+    } else {
+        /* Integrate only while the output is not saturated (anti-windup). */
+        j->i_q16 += p >> FW_KI_SHIFT;
+        if (j->i_q16 > (512L << 16)) {
+            j->i_q16 = 512L << 16;
+        } else if (j->i_q16 < -(512L << 16)) {
+            j->i_q16 = -(512L << 16);
+        }
+    }
+    want = u > 0 ? FW_BRIDGE_CW : (u < 0 ? FW_BRIDGE_CCW : FW_BRIDGE_STOP);
+    if ((want == FW_BRIDGE_CW && j->bridge == FW_BRIDGE_CCW) || (want == FW_BRIDGE_CCW && j->bridge == FW_BRIDGE_CW)) {
+        /* Reversal: one tick in the stop state so the two bridge halves never conduct together. */
+        want = FW_BRIDGE_STOP;
+        u = 0;
+    }
+    j->bridge = want;
+    j->out = (int16_t)u;
+    j->duty = (uint16_t)(u < 0 ? -u : u);
+}
+
+void fw_control_tick(fw_joint *j, uint16_t cw_count, uint16_t ccw_count)
+{
+    j->now = (uint16_t)(j->now + 1u);
+    fw_count(j, cw_count, ccw_count);
+    fw_slots(j);
+    fw_control(j);
+}

@@ -1,0 +1,26 @@
+/* Byte ring buffer for UART traffic: one producer, one consumer. Portable C99, no globals.
+ * On the chip the RX ring is filled by the EUSART ISR and drained by the main loop; the indices
+ * are single bytes, so each is written by one side only and read atomically by the other. */
+#ifndef ARMKIT_FW_RING_H
+#define ARMKIT_FW_RING_H
+
+#include <stdint.h>
+
+#define FW_RING_SIZE 64u /* power of two; 64 bytes = 5.6 ms of traffic at 115200 baud */
+
+typedef struct {
+    uint8_t data[FW_RING_SIZE];
+    volatile uint8_t head; /* next slot to write (producer only) */
+    volatile uint8_t tail; /* next slot to read (consumer only) */
+    uint8_t overflows;     /* bytes dropped because the ring was full (saturates at 255) */
+} fw_ring;
+
+void fw_ring_init(fw_ring *r);
+/** Append a byte; returns 0 (and counts an overflow) when the ring is full. */
+uint8_t fw_ring_push(fw_ring *r, uint8_t b);
+/** Bytes waiting. */
+uint8_t fw_ring_count(const fw_ring *r);
+/** Remove and return the oldest byte; only call when fw_ring_count() > 0. */
+uint8_t fw_ring_pop(fw_ring *r);
+
+#endif
