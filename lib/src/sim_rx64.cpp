@@ -1,0 +1,262 @@
+// The simulated RX-64 servo (sim.hpp, Rx64Servo). Semantics from the ROBOTIS e-manual (RX-64,
+// Protocol 1.0): addresses and defaults come from the control table data (control_table.hpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "arm/dxl.hpp"
+#include "arm/sim.hpp"
+
+namespace arm::sim {
+namespace {
+
+// Register addresses the servo's own behaviour uses (control_table.hpp has the full table).
+constexpr std::uint8_t kId = 3, kBaud = 4, kReturnDelay = 5, kCwLimit = 6, kCcwLimit = 8,
+                       kMaxTorque = 14, kStatusReturn = 16, kTorqueEnable = 24, kGoal = 30,
+                       kMovingSpeed = 32, kTorqueLimit = 34, kPresentPosition = 36, kPresentSpeed = 38,
+                       kPresentVoltage = 42, kPresentTemperature = 43, kRegistered = 44, kMoving = 46,
+                       kLock = 47;
+constexpr std::uint8_t kEepromEnd = 24;  // addresses 0..23 are EEPROM
+
+// RX-64 at 18 V: 0.157 s per 60° no-load (thesis Table 2.1) = 63.7 rpm.
+constexpr double kMaxRpm = 60.0 / 0.157 / 6.0;
+constexpr double kRpmPerSpeedUnit = 0.111;
+constexpr double kUnitsPerDeg = 1023.0 / 300.0;
+
+// A partly received packet older than this is noise (a corrupted reply of another servo whose
+// LEN byte grew): the parser starts over so that the next request is not swallowed.
+constexpr Nanos kRxGapReset = 5'000'000;
+
+}  // namespace
+
+double Rx64Servo::max_speed_units_per_s() { return kMaxRpm * 6.0 * kUnitsPerDeg; }
+
+Rx64Servo::Rx64Servo(std::uint8_t id, int position, int baud, bool honor_return_delay)
+    : honor_return_delay_(honor_return_delay) {
+    memory_ = dxl::rx64_default_memory(id);
+    if (baud > 0) {
+        const long v = std::lround(2'000'000.0 / baud) - 1;
+        if (v >= 0 && v <= 254) memory_[kBaud] = static_cast<std::uint8_t>(v);
+    }
+    position_ = std::clamp(position, 0, 1023);
+    set_reg(kGoal, static_cast<int>(position_));
+    memory_[kPresentVoltage] = 180;      // 18.0 V supply (thesis Table 2.1)
+    memory_[kPresentTemperature] = 32;   // °C, a servo at rest
+    update_motion_registers();
+}
+
+std::string Rx64Servo::label() const { return fmt::format("RX-64 id {}", memory_[kId]); }
+
+int Rx64Servo::reg(std::uint8_t a) const {
+    const dxl::Register* r = dxl::register_at(a);
+    if (r && r->size == 2) return memory_[a] | (memory_[a + 1] << 8);
+    return memory_[a];
+}
+
+void Rx64Servo::set_reg(std::uint8_t a, int value) {
+    memory_[a] = static_cast<std::uint8_t>(value & 0xFF);
+    const dxl::Register* r = dxl::register_at(a);
+    if (r && r->size == 2) memory_[a + 1] = static_cast<std::uint8_t>((value >> 8) & 0xFF);
+}
+
+double Rx64Servo::speed_units_per_s() const {
+    const int s = reg(kMovingSpeed) & 0x3FF;
+    // 0 = no speed control: the motor's full speed at the supply voltage.
+    const double rpm = s == 0 ? kMaxRpm : std::min(s * kRpmPerSpeedUnit, kMaxRpm);
+    return rpm * 6.0 * kUnitsPerDeg;
+}
+
+void Rx64Servo::update_motion_registers() {
+    const bool wheel = reg(kCwLimit) == 0 && reg(kCcwLimit) == 0;
+    const bool torque = memory_[kTorqueEnable] != 0;
+    const int goal = reg(kGoal);
+    const bool moving = torque && (wheel ? (reg(kMovingSpeed) & 0x3FF) != 0 : position_ != goal);
+    set_reg(kPresentPosition, std::clamp(static_cast<int>(std::lround(position_)), 0, 1023));
+    memory_[kMoving] = moving ? 1 : 0;
+    int speed = 0;
+    if (moving) {
+        const int units = static_cast<int>(std::lround(speed_units_per_s() / (6.0 * kUnitsPerDeg) / kRpmPerSpeedUnit));
+        // Bit 10 set = turning CW, i.e. towards smaller positions.
+        const bool cw = wheel ? (reg(kMovingSpeed) & 0x400) != 0 : goal < position_;
+        speed = std::min(units, 1023) | (cw ? 0x400 : 0);
+    }
+    set_reg(kPresentSpeed, speed);
+}
+
+void Rx64Servo::advance_to(Nanos t) {
+    if (t <= time_) return;
+    const double dt = static_cast<double>(t - time_) * 1e-9;
+    time_ = t;
+    if (memory_[kTorqueEnable]) {
+        const bool wheel = reg(kCwLimit) == 0 && reg(kCcwLimit) == 0;
+        const double step = speed_units_per_s() * dt;
+        if (wheel) {
+            // Endless turn: the position wraps over the 1024 units of a turn (its 300° plus the
+            // 60° dead band the potentiometer does not read).
+            const int s = reg(kMovingSpeed);
+            if (s & 0x3FF) {
+                position_ += (s & 0x400) ? -step : step;
+                position_ = std::fmod(std::fmod(position_, 1024.0) + 1024.0, 1024.0);
+            }
+        } else {
+            const double goal = reg(kGoal);
+            const double diff = goal - position_;
+            position_ = std::abs(diff) <= step ? goal : position_ + std::copysign(step, diff);
+        }
+    }
+    update_motion_registers();
+}
+
+void Rx64Servo::factory_reset() {
+    // RESET restores the factory table, ID 1 and baud rate included (e-manual); the shaft stays.
+    memory_ = dxl::rx64_default_memory(1, memory_[2]);
+    set_reg(kGoal, static_cast<int>(std::lround(position_)));
+    memory_[kPresentVoltage] = 180;
+    memory_[kPresentTemperature] = 32;
+    has_registered_ = false;
+    update_motion_registers();
+}
+
+std::uint8_t Rx64Servo::apply_write(std::uint8_t address, std::span<const std::uint8_t> data) {
+    if (address + data.size() > dxl::kRx64TableSize || dxl::check_write(address, data))
+        return dxl::kErrRange;  // outside the table, read-only, part of a register, or out of range
+    if (memory_[kLock] && address < kEepromEnd) return dxl::kErrRange;  // EEPROM locked
+    std::array<std::uint8_t, dxl::kRx64TableSize> next = memory_;
+    std::copy(data.begin(), data.end(), next.begin() + address);
+    const auto covers = [&](std::uint8_t a) { return a >= address && a < address + data.size(); };
+    std::uint8_t error = 0;
+    if (covers(kGoal)) {
+        const int goal = next[kGoal] | (next[kGoal + 1] << 8);
+        const int cw = next[kCwLimit] | (next[kCwLimit + 1] << 8);
+        const int ccw = next[kCcwLimit] | (next[kCcwLimit + 1] << 8);
+        const bool wheel = cw == 0 && ccw == 0;
+        if (!wheel && (goal < cw || goal > ccw)) {
+            // Angle limit error: the goal is not taken; the rest of the write is.
+            error |= dxl::kErrAngleLimit;
+            next[kGoal] = memory_[kGoal];
+            next[kGoal + 1] = memory_[kGoal + 1];
+        } else {
+            next[kTorqueEnable] = 1;  // writing a goal position switches the torque on
+        }
+    }
+    if (covers(kMaxTorque) && !covers(kTorqueLimit)) {
+        // Max torque is copied to the torque limit (at power-on, and when written).
+        next[kTorqueLimit] = next[kMaxTorque];
+        next[kTorqueLimit + 1] = next[kMaxTorque + 1];
+    }
+    memory_ = next;
+    update_motion_registers();
+    return error;
+}
+
+std::vector<std::uint8_t> Rx64Servo::execute(std::span<const std::uint8_t> bytes, Nanos t) {
+    const dxl::ParseResult frame = dxl::parse_frame(bytes);
+    const std::uint8_t my_id = memory_[kId];
+    const dxl::PacketView& p = frame.packet;
+    if (frame.status == dxl::ParseStatus::bad_checksum) {
+        // Not executed; answered with the checksum bit when addressed to this servo.
+        if (p.id != my_id || memory_[kStatusReturn] == 0) return {};
+        return dxl::status(my_id, dxl::kErrChecksum);
+    }
+    if (frame.status != dxl::ParseStatus::ok) return {};
+    const bool broadcast = p.id == dxl::kBroadcastId;
+    if (p.id != my_id && !broadcast) return {};
+
+    const auto instr = dxl::instruction_from_byte(p.code);
+    std::uint8_t error = 0;
+    std::vector<std::uint8_t> params;
+    bool reset_after = false;
+    if (!instr || !dxl::rx64_supports(*instr) || dxl::check_instruction(p) != dxl::ParseStatus::ok) {
+        error |= dxl::kErrInstruction;
+    } else {
+        switch (*instr) {
+            case dxl::Instruction::ping: break;
+            case dxl::Instruction::read: {
+                const unsigned a = p.params[0], n = p.params[1];
+                if (n == 0 || a + n > dxl::kRx64TableSize) {
+                    error |= dxl::kErrRange;
+                } else {
+                    update_motion_registers();
+                    params.assign(memory_.begin() + a, memory_.begin() + a + n);
+                }
+                break;
+            }
+            case dxl::Instruction::write:
+                error |= apply_write(p.params[0], p.params.subspan(1));
+                break;
+            case dxl::Instruction::reg_write: {
+                const std::uint8_t a = p.params[0];
+                auto data = p.params.subspan(1);
+                if (a + data.size() > dxl::kRx64TableSize || dxl::check_write(a, data)) {
+                    error |= dxl::kErrRange;
+                } else {
+                    has_registered_ = true;
+                    registered_address_ = a;
+                    registered_data_.assign(data.begin(), data.end());
+                    memory_[kRegistered] = 1;
+                }
+                break;
+            }
+            case dxl::Instruction::action:
+                if (!has_registered_) {
+                    error |= dxl::kErrInstruction;  // ACTION without REG_WRITE
+                } else {
+                    has_registered_ = false;
+                    memory_[kRegistered] = 0;
+                    error |= apply_write(registered_address_, registered_data_);
+                }
+                break;
+            case dxl::Instruction::reset: reset_after = true; break;
+            case dxl::Instruction::sync_write: {
+                const dxl::SyncWriteView v = dxl::sync_write_view(p);
+                for (size_t i = 0; i < v.count; ++i)
+                    if (v.id(i) == my_id) apply_write(v.address, v.data(i));
+                break;
+            }
+            case dxl::Instruction::bulk_read: error |= dxl::kErrInstruction; break;
+        }
+    }
+    // Status return level: 0 answers PING only, 1 also READ, 2 everything; broadcast never.
+    const int level = memory_[kStatusReturn];
+    const bool answer = !broadcast && (instr == dxl::Instruction::ping ||
+                                       (instr == dxl::Instruction::read && level >= 1) || level >= 2);
+    std::vector<std::uint8_t> reply;
+    if (answer) reply = dxl::status(my_id, error, params);
+    if (reset_after) factory_reset();
+    (void)t;
+    return reply;
+}
+
+void Rx64Servo::on_byte(std::uint8_t byte, Nanos t) {
+    if (!rx_.empty() && t - last_byte_ > kRxGapReset) rx_.clear();
+    last_byte_ = t;
+    rx_.push_back(byte);
+    for (;;) {
+        if (rx_.empty()) return;
+        const dxl::ParseResult r = dxl::parse_frame(rx_);
+        if (r.status == dxl::ParseStatus::need_more) return;
+        if (r.status == dxl::ParseStatus::ok || r.status == dxl::ParseStatus::bad_checksum) {
+            const size_t n = r.packet.bytes.size();
+            std::vector<std::uint8_t> reply = execute(std::span(rx_).first(n), t);
+            rx_.erase(rx_.begin(), rx_.begin() + static_cast<long>(n));
+            if (!reply.empty()) {
+                reply_ = std::move(reply);
+                // Return delay time: 2 µs per unit after the request's last byte.
+                reply_at_ = t + (honor_return_delay_ ? Nanos(memory_[kReturnDelay]) * 2000 : 0);
+            }
+            continue;
+        }
+        rx_.erase(rx_.begin());  // not a packet start: resynchronise one byte on
+    }
+}
+
+std::vector<std::uint8_t> Rx64Servo::take_tx(Nanos t) {
+    if (reply_.empty() || t < reply_at_) return {};
+    reply_at_ = kNever;
+    std::vector<std::uint8_t> out;
+    out.swap(reply_);
+    return out;
+}
+
+}  // namespace arm::sim

@@ -1,0 +1,99 @@
+// termios backend: pseudo terminals (and the symlinks socat and arm-bus-sim make to them),
+// which libserialport cannot open. Raw 8N1, no flow control, exclusive (TIOCEXCL).
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "transport/fd_io.hpp"
+
+namespace arm {
+namespace {
+
+speed_t termios_speed(int baud) {
+    switch (baud) {
+        case 9600: return B9600;
+        case 19200: return B19200;
+        case 38400: return B38400;
+        case 57600: return B57600;
+        case 115200: return B115200;
+        case 230400: return B230400;
+        case 460800: return B460800;
+        case 500000: return B500000;
+        case 576000: return B576000;
+        case 921600: return B921600;
+        case 1000000: return B1000000;
+        case 2000000: return B2000000;
+        case 3000000: return B3000000;
+        default: return B0;  // a pty carries no baud rate; keep what it has
+    }
+}
+
+class TermiosTransport final : public Transport {
+public:
+    TermiosTransport(int fd, std::string name, int baud) : fd_(fd), name_(std::move(name)), baud_(baud) {}
+    ~TermiosTransport() override { ::close(fd_); }
+    IoResult write(std::span<const std::uint8_t> bytes) override {
+        return detail::fd_write(fd_, bytes, name_);
+    }
+    IoResult read(std::span<std::uint8_t> buf, Nanos timeout_ns) override {
+        return detail::fd_read(fd_, buf, timeout_ns, name_);
+    }
+    IoResult discard_input() override {
+        if (tcflush(fd_, TCIFLUSH) != 0) return detail::errno_result(errno, name_, "tcflush");
+        return {};
+    }
+    Nanos now() const override { return detail::steady_now(); }
+    void pause(Nanos ns) override { detail::steady_pause(ns); }
+    const std::string& name() const override { return name_; }
+    int baud() const override { return baud_; }
+
+private:
+    int fd_;
+    std::string name_;
+    int baud_;
+};
+
+}  // namespace
+
+OpenResult open_termios(const std::string& path, int baud) {
+    OpenResult r;
+    int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+        r.error = fmt::format("{}: cannot open: {}", path, std::strerror(errno));
+        return r;
+    }
+    // Exclusive: a second arm-send on the same line would interleave transactions.
+    if (ioctl(fd, TIOCEXCL) != 0) {
+        r.error = fmt::format("{}: cannot get exclusive access: {}", path, std::strerror(errno));
+        ::close(fd);
+        return r;
+    }
+    termios t{};
+    if (tcgetattr(fd, &t) != 0) {
+        r.error = fmt::format("{}: not a terminal: {}", path, std::strerror(errno));
+        ::close(fd);
+        return r;
+    }
+    cfmakeraw(&t);  // no echo, no line editing, no CR/LF translation: packets are binary
+    t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | CRTSCTS | CSIZE);
+    t.c_cflag |= CS8 | CLOCAL | CREAD;
+    t.c_iflag &= ~static_cast<tcflag_t>(IXON | IXOFF | IXANY);
+    t.c_cc[VMIN] = 0;  // reads are non-blocking; waiting is poll's job
+    t.c_cc[VTIME] = 0;
+    if (speed_t s = termios_speed(baud); s != B0) cfsetspeed(&t, s);
+    if (tcsetattr(fd, TCSANOW, &t) != 0) {
+        r.error = fmt::format("{}: cannot set raw 8N1: {}", path, std::strerror(errno));
+        ::close(fd);
+        return r;
+    }
+    tcflush(fd, TCIOFLUSH);
+    r.transport = std::make_unique<TermiosTransport>(fd, path, baud);
+    return r;
+}
+
+}  // namespace arm
