@@ -1,0 +1,77 @@
+// The RX-64 control table (ROBOTIS e-manual, RX-64 "Control Table of EEPROM/RAM Area") as data:
+// the encoder looks names up and rejects out-of-range values or writes to read-only registers,
+// the decoder annotates values with units, and the bus simulator builds a servo's memory from it.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+namespace arm::dxl {
+
+enum class Access : uint8_t { read_only, read_write };
+enum class Area : uint8_t { eeprom, ram };  //!< EEPROM keeps values over power cycles
+
+//! How a raw value reads in physical units (for annotations).
+enum class Unit : uint8_t {
+    none,         //!< plain number or code
+    position,     //!< 300/1023 deg per unit (0..1023 over 300°)
+    speed_rpm,    //!< 0.111 rpm per unit; moving_speed 0 = no speed control (full speed)
+    signed_speed, //!< bits 0-9 magnitude ×0.111 rpm, bit 10 direction (1 = CW)
+    signed_load,  //!< bits 0-9 magnitude ×1/1023 of max torque, bit 10 direction (1 = CW)
+    torque,       //!< fraction of maximum torque, 1023 = 100 %
+    voltage,      //!< 0.1 V per unit
+    celsius,      //!< °C
+    delay_us,     //!< 2 µs per unit (return delay time)
+    baud,         //!< bit/s = 2,000,000 / (value + 1)
+};
+
+struct Register {
+    uint8_t address = 0;
+    uint8_t size = 1;  //!< bytes, little-endian
+    std::string_view name;  //!< snake_case, as in motion-command records: goal_position
+    Access access = Access::read_write;
+    Area area = Area::ram;
+    int min = 0;  //!< smallest value a write may set (read-only: smallest value read)
+    int max = 0;
+    Unit unit = Unit::none;
+    std::optional<int> default_value;  //!< factory value; nullopt where the e-manual says "-"
+    std::string_view description;
+};
+
+inline constexpr size_t kRx64TableSize = 50;  //!< addresses 0..49
+inline constexpr uint16_t kRx64ModelNumber = 64;
+
+//! Every register, in address order.
+std::span<const Register> rx64_control_table();
+//! By name (goal_position) or nullptr. Also accepts the e-manual's spelling with spaces or
+//! dashes in any case ("Goal Position", "goal-position").
+const Register* find_register(std::string_view name);
+//! The register starting at `address`, or nullptr (also for the high byte of a 2-byte one).
+const Register* register_at(uint8_t address);
+//! The register covering `address` (its first or second byte), or nullptr for reserved bytes.
+const Register* register_covering(uint8_t address);
+
+//! Register named by a name or a decimal / 0x-hex address that starts a register.
+const Register* resolve_register(std::string_view name_or_address);
+
+//! nullopt when `value` may be written to the register, else why not ("read-only", "outside
+//! 0..1023").
+std::optional<std::string> check_write_value(const Register& reg, long value);
+
+//! Checks a WRITE of `data` starting at `address` the way a servo sees it: every byte must be in
+//! the table, no read-only byte, whole registers only, each value in range. nullopt = fine.
+std::optional<std::string> check_write(uint8_t address, std::span<const uint8_t> data);
+
+//! The physical reading of a raw value ("150.1 deg", "11.1 rpm", "12.3 V"), "" for Unit::none.
+std::string format_unit(const Register& reg, int raw);
+
+//! The factory memory image of an RX-64 with `id` (model number 64, firmware version
+//! `firmware`, defaults for everything; goal position and present values 0 until the simulator
+//! sets them; torque limit = max torque).
+std::array<uint8_t, kRx64TableSize> rx64_default_memory(uint8_t id = 1, uint8_t firmware = 0x18);
+
+}  // namespace arm::dxl

@@ -1,0 +1,119 @@
+// Streaming framer for captured or live serial traffic: Dynamixel 1.0 and DC protocol packets
+// mixed with garbage. Feed chunks of any size; pull frames and junk spans, each with its offset
+// in the stream. The resynchronisation rule is dc-protocol.md's: at each offset look for FF FF
+// (or 05 when the DC protocol is enabled) and accept the candidate only when its length, field
+// ranges and checksum all hold; otherwise skip one byte, which becomes junk.
+//
+// Memory is constant (one carry buffer of the largest packet plus a junk preview); a packet
+// split across chunks is reassembled in the carry buffer. The framer never reads past the
+// chunk it was given, and its output does not depend on how the stream was cut into chunks.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "arm/dc_protocol.hpp"
+#include "arm/dxl.hpp"
+
+namespace arm::stream {
+
+//! Which protocols' packets are accepted.
+enum class Protocols : uint8_t { dynamixel = 1, dc = 2, both = 3 };
+
+//! Readings of an accepted frame that hold (a bit set). FF FF frames may hold several: e.g. a
+//! DC READ request `FF FF 03 02 01 F9` is also a Dynamixel PING, and any instruction whose code
+//! has bit 7 clear also reads as a status packet; the direction decides (packet_text.hpp).
+enum Reading : uint8_t {
+    kDxlInstruction = 0x01,
+    kDxlStatus = 0x02,
+    kDcRequest = 0x04,  //!< joint WRITE or READ
+    kDcStatus = 0x08,
+    kDcArm = 0x10,      //!< 05 ... arm packet
+};
+
+//! Why a candidate at a header byte was not accepted (the first one in a junk span is kept).
+enum class Reject : uint8_t {
+    none,
+    bad_checksum,  //!< framing held, checksum did not
+    bad_fields,    //!< framing and checksum held, but no protocol accepts the fields
+    truncated,     //!< the stream ended inside the candidate
+};
+std::string_view to_string(Reject r);
+
+inline constexpr size_t kJunkPreview = 16;  //!< junk bytes kept for display
+inline constexpr size_t kMaxFrame = dxl::kMaxPacketSize;
+
+struct Event {
+    enum class Type : uint8_t { frame, junk };
+    Type type = Type::frame;
+    uint64_t offset = 0;  //!< stream offset of the first byte
+    uint64_t size = 0;    //!< bytes in the frame / junk span
+    uint8_t readings = 0;  //!< frames: Reading bits
+    //! Frames: the whole packet. Junk: the first min(size, kJunkPreview) bytes. Valid until the
+    //! next call of next() or feed().
+    std::span<const uint8_t> bytes;
+    // Junk only: the first rejected candidate inside the span, if any.
+    Reject reject = Reject::none;
+    uint64_t reject_offset = 0;
+    uint8_t reject_checksum = 0;   //!< bad_checksum: the checksum byte received
+    uint8_t reject_expected = 0;   //!< bad_checksum: what the bytes add up to
+};
+
+//! Verdict on a candidate packet starting at bytes[0].
+struct Candidate {
+    enum class Verdict : uint8_t { accept, reject, need_more, not_a_header };
+    Verdict verdict = Verdict::not_a_header;
+    size_t size = 0;        //!< accept: packet size; reject with a known frame size: that size
+    uint8_t readings = 0;   //!< accept
+    Reject reason = Reject::none;  //!< reject
+    uint8_t checksum = 0, expected = 0;
+};
+//! The rule applied at one offset; `at_end` turns need_more into a truncated reject.
+Candidate evaluate(std::span<const uint8_t> bytes, Protocols protocols, bool at_end);
+
+class Framer {
+public:
+    explicit Framer(Protocols protocols = Protocols::both);
+    //! Gives the next chunk; it must stay valid until next() returns false. Call only after
+    //! next() returned false (all events of the previous chunk taken).
+    void feed(std::span<const uint8_t> chunk);
+    //! Marks the end of the stream: the remaining bytes are resolved (as frames or junk).
+    void finish();
+    //! The next event, or false when more input (or finish()) is needed.
+    bool next(Event& ev);
+    //! Bytes given so far.
+    uint64_t fed() const { return fed_; }
+    Protocols protocols() const { return protocols_; }
+
+private:
+    bool step(Event& ev);
+    void add_junk(const uint8_t* p, size_t n, uint64_t offset);
+    void note_reject(const Candidate& c, uint64_t offset);
+    bool take_junk(Event& ev);
+
+    Protocols protocols_;
+    std::array<bool, 256> header_byte_{};
+    // Unresolved bytes carried over from earlier chunks (a candidate cut by a chunk boundary).
+    std::array<uint8_t, kMaxFrame + 8> carry_{};
+    size_t carry_len_ = 0;
+    uint64_t carry_offset_ = 0;  //!< stream offset of carry_[0]
+    const uint8_t* chunk_ = nullptr;
+    size_t chunk_len_ = 0, pos_ = 0;
+    uint64_t chunk_offset_ = 0;  //!< stream offset of chunk_[0]
+    uint64_t fed_ = 0;
+    bool finished_ = false;
+    // The junk run not yet reported.
+    uint64_t junk_start_ = 0, junk_len_ = 0;
+    std::array<uint8_t, kJunkPreview> junk_preview_{};
+    Reject junk_reject_ = Reject::none;
+    uint64_t junk_reject_offset_ = 0;
+    uint8_t junk_reject_checksum_ = 0, junk_reject_expected_ = 0;
+    // A frame found after a junk run: reported right after the junk.
+    bool pending_frame_ = false;
+    Event pending_{};
+    std::array<uint8_t, kMaxFrame + 8> frame_copy_{};
+};
+
+}  // namespace arm::stream

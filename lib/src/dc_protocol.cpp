@@ -1,0 +1,366 @@
+#include "arm/dc_protocol.hpp"
+
+#include <stdexcept>
+
+namespace arm::dc {
+
+std::string_view to_string(Instr i) { return i == Instr::write ? "write" : "read"; }
+
+std::string_view error_bit_name(int bit) {
+    static constexpr std::string_view names[] = {
+        "position_range", "speed_range",    "unknown_instruction", "checksum",
+        "length",         "motor_disabled", "following_error"};
+    return bit >= 0 && bit < 7 ? names[bit] : std::string_view{};
+}
+
+std::string error_names(uint8_t err) {
+    if (err == 0) return "none";
+    std::string s;
+    for (int b = 0; b < 8; ++b) {
+        if (!(err & (1u << b))) continue;
+        if (!s.empty()) s += '|';
+        s += b < 7 ? std::string(error_bit_name(b)) : std::string("bit7");
+    }
+    return s;
+}
+
+uint8_t checksum(std::span<const uint8_t> covered) {
+    unsigned sum = 0;
+    for (uint8_t b : covered) sum += b;
+    return static_cast<uint8_t>(~sum & 0xFF);
+}
+
+int arm_of_id(int id) {
+    if (id >= 1 && id <= 6) return 1;
+    if (id >= 7 && id <= 12) return 2;
+    return 0;
+}
+
+std::string_view to_string(Error e) {
+    switch (e) {
+        case Error::ok: return "ok";
+        case Error::need_more: return "truncated";
+        case Error::bad_start: return "no start code";
+        case Error::bad_id: return "id outside 1..12";
+        case Error::bad_length: return "length does not fit the instruction";
+        case Error::bad_checksum: return "bad checksum";
+        case Error::bad_instruction: return "unknown instruction";
+        case Error::bad_enable: return "EN not 0 or 1";
+        case Error::position_range: return "position above 720";
+        case Error::speed_range: return "speed above 127";
+        case Error::bad_error_byte: return "status error byte with bit 7 set";
+        case Error::bad_arm: return "ARM not 1 or 2";
+        case Error::bad_count: return "N not 1..6";
+        case Error::bad_jid: return "JID outside the arm";
+        case Error::repeated_jid: return "JID repeated";
+    }
+    return "?";
+}
+
+namespace {
+
+// Appends the checksum over out[start..]: ID .. last parameter (joint) or ARM .. last (arm).
+void push_checksum(Bytes& out, size_t start) {
+    out.push_back(checksum(std::span<const uint8_t>(out).subspan(start)));
+}
+
+void check_fields(const JointCommand& c) {
+    if (c.instr != Instr::write) return;
+    if (c.enable > 1) throw std::invalid_argument("dc: EN must be 0 or 1");
+    if (c.speed > kSpeedMax) throw std::invalid_argument("dc: speed above 127");
+    if (c.position > kPositionMax) throw std::invalid_argument("dc: position above 720");
+}
+
+}  // namespace
+
+void append_joint_request(Bytes& out, const JointCommand& c) {
+    if (!(c.id >= kMinId && c.id <= kMaxId) && c.id != kBroadcastId)
+        throw std::invalid_argument("dc: joint id outside 1..12 and not broadcast");
+    check_fields(c);
+    const size_t start = out.size() + 2;
+    out.push_back(kHeader);
+    out.push_back(kHeader);
+    out.push_back(c.id);
+    if (c.instr == Instr::write) {
+        const uint8_t body[] = {6, 0x00, c.enable, c.speed, uint8_t(c.position & 0xFF),
+                                uint8_t(c.position >> 8)};
+        out.insert(out.end(), std::begin(body), std::end(body));
+    } else {
+        out.push_back(2);
+        out.push_back(0x01);
+    }
+    push_checksum(out, start);
+}
+
+Bytes joint_write(uint8_t id, uint8_t enable, uint8_t speed, uint16_t position) {
+    Bytes b;
+    append_joint_request(b, {id, Instr::write, enable, speed, position});
+    return b;
+}
+
+Bytes joint_read(uint8_t id) {
+    Bytes b;
+    append_joint_request(b, {id, Instr::read, 0, 0, 0});
+    return b;
+}
+
+void append_status(Bytes& out, const JointStatus& s) {
+    if (!(s.id >= kMinId && s.id <= kMaxId)) throw std::invalid_argument("dc: status id outside 1..12");
+    if (s.error & 0x80) throw std::invalid_argument("dc: status error bit 7");
+    if (s.position && *s.position > kPositionMax) throw std::invalid_argument("dc: position above 720");
+    const size_t start = out.size() + 2;
+    out.push_back(kHeader);
+    out.push_back(kHeader);
+    out.push_back(s.id);
+    out.push_back(s.position ? 4 : 2);
+    out.push_back(s.error);
+    if (s.position) {
+        out.push_back(uint8_t(*s.position & 0xFF));
+        out.push_back(uint8_t(*s.position >> 8));
+    }
+    push_checksum(out, start);
+}
+
+Bytes status(const JointStatus& s) {
+    Bytes b;
+    append_status(b, s);
+    return b;
+}
+
+void append_arm_packet(Bytes& out, const ArmPacket& p) {
+    if (p.arm != 1 && p.arm != 2) throw std::invalid_argument("dc: ARM must be 1 or 2");
+    if (p.count < 1 || p.count > kMaxJoints) throw std::invalid_argument("dc: N must be 1..6");
+    unsigned seen = 0;
+    for (const auto& c : p.entries()) {
+        if (arm_of_id(c.id) != p.arm) throw std::invalid_argument("dc: JID outside the arm");
+        if (seen & (1u << c.id)) throw std::invalid_argument("dc: JID repeated");
+        seen |= 1u << c.id;
+        check_fields(c);
+    }
+    const size_t start = out.size() + 1;
+    out.push_back(kStartCode);
+    out.push_back(p.arm);
+    out.push_back(p.count);
+    for (const auto& c : p.entries()) {
+        const bool w = c.instr == Instr::write;
+        const uint8_t e[] = {c.id, uint8_t(c.instr), uint8_t(w ? c.enable : 0),
+                             uint8_t(w ? c.speed : 0), uint8_t(w ? c.position & 0xFF : 0),
+                             uint8_t(w ? c.position >> 8 : 0)};
+        out.insert(out.end(), std::begin(e), std::end(e));
+    }
+    push_checksum(out, start);
+}
+
+Bytes arm_packet(const ArmPacket& p) {
+    Bytes b;
+    append_arm_packet(b, p);
+    return b;
+}
+
+namespace {
+
+// Framing of FF FF ID LEN ... CKS common to requests and status; fills size and checksum.
+template <class T>
+bool frame(std::span<const uint8_t> b, Decoded<T>& d) {
+    if (b.empty() || b[0] != kHeader || (b.size() >= 2 && b[1] != kHeader)) {
+        d.error = Error::bad_start;
+        return false;
+    }
+    if (b.size() < 4) {
+        d.error = Error::need_more;
+        return false;
+    }
+    const uint8_t len = b[3];
+    // The longest DC joint packet has LEN 6 (WRITE); anything longer cannot be one, and a short
+    // LEN below 2 leaves no room for INSTR/ERR.
+    if (len < 2 || len > 6) {
+        d.error = Error::bad_length;
+        return false;
+    }
+    const size_t total = size_t(len) + 4;
+    if (b.size() < total) {
+        d.error = Error::need_more;
+        return false;
+    }
+    d.size = total;
+    d.expected_checksum = checksum(b.subspan(2, total - 3));
+    if (d.expected_checksum != b[total - 1]) {
+        d.error = Error::bad_checksum;
+        return false;
+    }
+    return true;
+}
+
+uint16_t le16(const uint8_t* p) { return uint16_t(p[0] | (p[1] << 8)); }
+
+}  // namespace
+
+Decoded<JointCommand> decode_joint_request(std::span<const uint8_t> b) {
+    Decoded<JointCommand> d;
+    if (!frame(b, d)) return d;
+    const uint8_t id = b[2], len = b[3], ins = b[4];
+    d.value.id = id;
+    if (!((id >= kMinId && id <= kMaxId) || id == kBroadcastId)) {
+        d.error = Error::bad_id;
+        return d;
+    }
+    if (ins == 0x00) {
+        if (len != 6) {
+            d.error = Error::bad_length;
+            return d;
+        }
+        d.value.instr = Instr::write;
+        d.value.enable = b[5];
+        d.value.speed = b[6];
+        d.value.position = le16(&b[7]);
+        if (d.value.enable > 1)
+            d.error = Error::bad_enable;
+        else if (d.value.position > kPositionMax)
+            d.error = Error::position_range;
+        else if (d.value.speed > kSpeedMax)
+            d.error = Error::speed_range;
+        else
+            d.error = Error::ok;
+        return d;
+    }
+    if (ins == 0x01) {
+        d.value.instr = Instr::read;
+        d.value.enable = d.value.speed = 0;
+        d.value.position = 0;
+        d.error = len == 2 ? Error::ok : Error::bad_length;
+        return d;
+    }
+    d.error = Error::bad_instruction;
+    return d;
+}
+
+Decoded<JointStatus> decode_status(std::span<const uint8_t> b) {
+    Decoded<JointStatus> d;
+    if (!frame(b, d)) return d;
+    const uint8_t id = b[2], len = b[3];
+    d.value.id = id;
+    d.value.error = b[4];
+    if (!(id >= kMinId && id <= kMaxId)) {
+        d.error = Error::bad_id;
+        return d;
+    }
+    if (len != 2 && len != 4) {
+        d.error = Error::bad_length;
+        return d;
+    }
+    if (b[4] & 0x80) {
+        d.error = Error::bad_error_byte;
+        return d;
+    }
+    if (len == 4) {
+        d.value.position = le16(&b[5]);
+        if (*d.value.position > kPositionMax) {
+            d.error = Error::position_range;
+            return d;
+        }
+    }
+    d.error = Error::ok;
+    return d;
+}
+
+Decoded<ArmPacket> decode_arm_packet(std::span<const uint8_t> b) {
+    Decoded<ArmPacket> d;
+    if (b.empty() || b[0] != kStartCode) {
+        d.error = Error::bad_start;
+        return d;
+    }
+    if (b.size() < 2) {
+        d.error = Error::need_more;
+        return d;
+    }
+    const uint8_t arm = b[1];
+    if (arm != 1 && arm != 2) {
+        d.error = Error::bad_arm;
+        return d;
+    }
+    if (b.size() < 3) {
+        d.error = Error::need_more;
+        return d;
+    }
+    const uint8_t n = b[2];
+    if (n < 1 || n > kMaxJoints) {
+        d.error = Error::bad_count;
+        return d;
+    }
+    const size_t total = 4 + 6 * size_t(n);
+    if (b.size() < total) {
+        d.error = Error::need_more;
+        return d;
+    }
+    d.size = total;
+    d.expected_checksum = checksum(b.subspan(1, total - 2));
+    if (d.expected_checksum != b[total - 1]) {
+        d.error = Error::bad_checksum;
+        return d;
+    }
+    d.value.arm = arm;
+    d.value.count = n;
+    unsigned seen = 0;
+    for (int i = 0; i < n; ++i) {
+        const uint8_t* e = &b[3 + 6 * size_t(i)];
+        JointCommand& c = d.value.joints[i];
+        c.id = e[0];
+        if (arm_of_id(c.id) != arm) {
+            d.error = Error::bad_jid;
+            return d;
+        }
+        if (seen & (1u << c.id)) {
+            d.error = Error::repeated_jid;
+            return d;
+        }
+        seen |= 1u << c.id;
+        if (e[1] > 1) {
+            d.error = Error::bad_instruction;
+            return d;
+        }
+        c.instr = static_cast<Instr>(e[1]);
+        c.enable = e[2];
+        c.speed = e[3];
+        c.position = le16(&e[4]);
+        if (c.instr == Instr::write) {
+            if (c.enable > 1) {
+                d.error = Error::bad_enable;
+                return d;
+            }
+            if (c.position > kPositionMax) {
+                d.error = Error::position_range;
+                return d;
+            }
+            if (c.speed > kSpeedMax) {
+                d.error = Error::speed_range;
+                return d;
+            }
+        } else {
+            // READ: EN SPEED POS are ignored by the controllers (dc-protocol.md); decoded as 0 so
+            // that equal packets compare equal by meaning.
+            c.enable = c.speed = 0;
+            c.position = 0;
+        }
+    }
+    d.error = Error::ok;
+    return d;
+}
+
+uint8_t request_error_bits(std::span<const uint8_t> p) {
+    if (p.size() < 6 || p[0] != kHeader || p[1] != kHeader || p.size() != size_t(p[3]) + 4)
+        return 0;
+    const size_t total = p.size();
+    if (checksum(p.subspan(2, total - 3)) != p[total - 1]) return kErrChecksum;
+    const uint8_t len = p[3], ins = p[4];
+    if (ins == 0x00) {
+        if (len != 6) return kErrLength;
+        uint8_t e = 0;
+        if (le16(&p[7]) > kPositionMax) e |= kErrPosition;
+        if (p[6] > kSpeedMax) e |= kErrSpeed;
+        return e;
+    }
+    if (ins == 0x01) return len == 2 ? 0 : kErrLength;
+    return kErrInstruction;
+}
+
+}  // namespace arm::dc

@@ -1,0 +1,284 @@
+#include "arm/dxl.hpp"
+
+#include <stdexcept>
+
+namespace arm::dxl {
+
+std::string_view to_string(Instruction i) {
+    switch (i) {
+        case Instruction::ping: return "ping";
+        case Instruction::read: return "read";
+        case Instruction::write: return "write";
+        case Instruction::reg_write: return "reg_write";
+        case Instruction::action: return "action";
+        case Instruction::reset: return "reset";
+        case Instruction::sync_write: return "sync_write";
+        case Instruction::bulk_read: return "bulk_read";
+    }
+    return "?";
+}
+
+std::optional<Instruction> instruction_from_byte(uint8_t code) {
+    switch (code) {
+        case 0x01: case 0x02: case 0x03: case 0x04: case 0x05: case 0x06: case 0x83: case 0x92:
+            return static_cast<Instruction>(code);
+        default: return std::nullopt;
+    }
+}
+
+bool rx64_supports(Instruction i) { return i != Instruction::bulk_read; }
+
+std::string_view error_bit_name(int bit) {
+    static constexpr std::string_view names[] = {"input_voltage", "angle_limit", "overheating",
+                                                 "range",         "checksum",    "overload",
+                                                 "instruction"};
+    return bit >= 0 && bit < 7 ? names[bit] : std::string_view{};
+}
+
+std::string error_names(uint8_t error) {
+    if (error == 0) return "none";
+    std::string s;
+    for (int b = 0; b < 8; ++b) {
+        if (!(error & (1u << b))) continue;
+        if (!s.empty()) s += '|';
+        if (b < 7)
+            s += error_bit_name(b);
+        else
+            s += "bit7";
+    }
+    return s;
+}
+
+uint8_t checksum(std::span<const uint8_t> covered) {
+    unsigned sum = 0;
+    for (uint8_t b : covered) sum += b;
+    return static_cast<uint8_t>(~sum & 0xFF);
+}
+
+void append_packet(Bytes& out, uint8_t id, uint8_t code, std::span<const uint8_t> params) {
+    if (params.size() > kMaxParams)
+        throw std::invalid_argument("dxl packet: more than 244 parameter bytes");
+    if (id == 0xFF) throw std::invalid_argument("dxl packet: id 0xFF is not an id");
+    const auto len = static_cast<uint8_t>(params.size() + 2);
+    unsigned sum = id + len + code;
+    out.push_back(kHeader);
+    out.push_back(kHeader);
+    out.push_back(id);
+    out.push_back(len);
+    out.push_back(code);
+    for (uint8_t b : params) {
+        out.push_back(b);
+        sum += b;
+    }
+    out.push_back(static_cast<uint8_t>(~sum & 0xFF));
+}
+
+Bytes packet(uint8_t id, uint8_t code, std::span<const uint8_t> params) {
+    Bytes out;
+    out.reserve(params.size() + kMinPacketSize);
+    append_packet(out, id, code, params);
+    return out;
+}
+
+Bytes ping(uint8_t id) { return packet(id, uint8_t(Instruction::ping), {}); }
+
+Bytes read(uint8_t id, uint8_t address, uint8_t length) {
+    const uint8_t p[] = {address, length};
+    return packet(id, uint8_t(Instruction::read), p);
+}
+
+namespace {
+Bytes addressed(uint8_t id, Instruction ins, uint8_t address, std::span<const uint8_t> data) {
+    Bytes params;
+    params.reserve(data.size() + 1);
+    params.push_back(address);
+    params.insert(params.end(), data.begin(), data.end());
+    return packet(id, uint8_t(ins), params);
+}
+}  // namespace
+
+Bytes write(uint8_t id, uint8_t address, std::span<const uint8_t> data) {
+    return addressed(id, Instruction::write, address, data);
+}
+Bytes reg_write(uint8_t id, uint8_t address, std::span<const uint8_t> data) {
+    return addressed(id, Instruction::reg_write, address, data);
+}
+Bytes action(uint8_t id) { return packet(id, uint8_t(Instruction::action), {}); }
+Bytes reset(uint8_t id) { return packet(id, uint8_t(Instruction::reset), {}); }
+Bytes status(uint8_t id, uint8_t error, std::span<const uint8_t> params) {
+    return packet(id, error, params);
+}
+
+std::array<uint8_t, 2> le_bytes(uint16_t value) {
+    return {static_cast<uint8_t>(value & 0xFF), static_cast<uint8_t>(value >> 8)};
+}
+
+void append_sync_write(Bytes& out, uint8_t address, uint8_t data_length,
+                       std::span<const uint8_t> id_and_data) {
+    if (data_length == 0 || id_and_data.size() % (1u + data_length) != 0)
+        throw std::invalid_argument("sync_write: parameters are not whole {ID data} entries");
+    if (id_and_data.size() + 2 > kMaxParams)
+        throw std::invalid_argument("sync_write: packet longer than 250 bytes");
+    const auto len = static_cast<uint8_t>(id_and_data.size() + 4);
+    unsigned sum = kBroadcastId + len + uint8_t(Instruction::sync_write) + address + data_length;
+    const uint8_t head[] = {kHeader, kHeader, kBroadcastId, len, uint8_t(Instruction::sync_write),
+                            address, data_length};
+    out.insert(out.end(), std::begin(head), std::end(head));
+    for (uint8_t b : id_and_data) {
+        out.push_back(b);
+        sum += b;
+    }
+    out.push_back(static_cast<uint8_t>(~sum & 0xFF));
+}
+
+Bytes sync_write(uint8_t address, uint8_t data_length, std::span<const SyncWriteEntry> entries) {
+    Bytes flat;
+    for (const auto& e : entries) {
+        if (e.data.size() != data_length)
+            throw std::invalid_argument("sync_write: entry data length differs from data_length");
+        flat.push_back(e.id);
+        flat.insert(flat.end(), e.data.begin(), e.data.end());
+    }
+    Bytes out;
+    append_sync_write(out, address, data_length, flat);
+    return out;
+}
+
+Bytes bulk_read(std::span<const BulkReadEntry> entries) {
+    Bytes params{0x00};
+    for (const auto& e : entries) {
+        params.push_back(e.length);
+        params.push_back(e.id);
+        params.push_back(e.address);
+    }
+    return packet(kBroadcastId, uint8_t(Instruction::bulk_read), params);
+}
+
+std::string_view to_string(ParseStatus s) {
+    switch (s) {
+        case ParseStatus::ok: return "ok";
+        case ParseStatus::need_more: return "truncated";
+        case ParseStatus::bad_header: return "no FF FF header";
+        case ParseStatus::bad_id: return "id FF";
+        case ParseStatus::bad_length: return "length outside 2..246";
+        case ParseStatus::bad_checksum: return "bad checksum";
+        case ParseStatus::bad_instruction: return "undefined instruction";
+        case ParseStatus::bad_parameters: return "parameter count does not fit the instruction";
+        case ParseStatus::bad_error_byte: return "status error byte with bit 7 set or broadcast id";
+    }
+    return "?";
+}
+
+ParseResult parse_frame(std::span<const uint8_t> b) {
+    ParseResult r;
+    const size_t n = b.size();
+    if (n < 1 || b[0] != kHeader || (n >= 2 && b[1] != kHeader)) {
+        r.status = ParseStatus::bad_header;
+        return r;
+    }
+    if (n < 3) {
+        r.status = ParseStatus::need_more;
+        return r;
+    }
+    if (b[2] == 0xFF) {
+        r.status = ParseStatus::bad_id;
+        return r;
+    }
+    if (n < 4) {
+        r.status = ParseStatus::need_more;
+        return r;
+    }
+    const uint8_t len = b[3];
+    if (len < kMinLength || len > kMaxLength) {
+        r.status = ParseStatus::bad_length;
+        return r;
+    }
+    const size_t total = size_t(len) + 4;
+    if (n < total) {
+        r.status = ParseStatus::need_more;
+        return r;
+    }
+    PacketView& p = r.packet;
+    p.id = b[2];
+    p.length = len;
+    p.code = b[4];
+    p.params = b.subspan(5, len - 2);
+    p.checksum = b[total - 1];
+    p.bytes = b.first(total);
+    r.expected_checksum = checksum(b.subspan(2, total - 3));
+    r.status = r.expected_checksum == p.checksum ? ParseStatus::ok : ParseStatus::bad_checksum;
+    return r;
+}
+
+ParseStatus check_instruction(const PacketView& p) {
+    auto ins = instruction_from_byte(p.code);
+    if (!ins) return ParseStatus::bad_instruction;
+    const size_t n = p.params.size();
+    switch (*ins) {
+        case Instruction::ping:
+        case Instruction::action:
+        case Instruction::reset:
+            return n == 0 ? ParseStatus::ok : ParseStatus::bad_parameters;
+        case Instruction::read:
+            // READ of 0 bytes is meaningless; the RX-64 table is 50 bytes long.
+            return n == 2 && p.params[1] > 0 ? ParseStatus::ok : ParseStatus::bad_parameters;
+        case Instruction::write:
+        case Instruction::reg_write:
+            return n >= 2 ? ParseStatus::ok : ParseStatus::bad_parameters;
+        case Instruction::sync_write: {
+            if (p.id != kBroadcastId || n < 2) return ParseStatus::bad_parameters;
+            const size_t l = p.params[1];
+            const size_t rest = n - 2;
+            if (l == 0 || rest == 0 || rest % (l + 1) != 0) return ParseStatus::bad_parameters;
+            return ParseStatus::ok;
+        }
+        case Instruction::bulk_read: {
+            if (p.id != kBroadcastId || n < 4 || p.params[0] != 0x00 || (n - 1) % 3 != 0)
+                return ParseStatus::bad_parameters;
+            return ParseStatus::ok;
+        }
+    }
+    return ParseStatus::bad_instruction;
+}
+
+ParseStatus check_status(const PacketView& p) {
+    return (p.code & 0x80) || p.id == kBroadcastId ? ParseStatus::bad_error_byte
+                                                    : ParseStatus::ok;
+}
+
+ParseResult parse_instruction(std::span<const uint8_t> bytes) {
+    ParseResult r = parse_frame(bytes);
+    if (r.status == ParseStatus::ok) r.status = check_instruction(r.packet);
+    return r;
+}
+
+ParseResult parse_status(std::span<const uint8_t> bytes) {
+    ParseResult r = parse_frame(bytes);
+    if (r.status == ParseStatus::ok) r.status = check_status(r.packet);
+    return r;
+}
+
+SyncWriteView sync_write_view(const PacketView& p) {
+    SyncWriteView v;
+    if (p.params.size() < 2) return v;
+    v.address = p.params[0];
+    v.data_length = p.params[1];
+    v.entries = p.params.subspan(2);
+    v.count = v.data_length ? v.entries.size() / (1u + v.data_length) : 0;
+    return v;
+}
+
+BulkReadView bulk_read_view(const PacketView& p) {
+    BulkReadView v;
+    if (p.params.empty()) return v;
+    v.entries = p.params.subspan(1);
+    v.count = v.entries.size() / 3;
+    return v;
+}
+
+bool expects_reply(const PacketView& p) {
+    if (p.id == kBroadcastId) return p.code == uint8_t(Instruction::bulk_read);
+    return p.code != uint8_t(Instruction::action);
+}
+
+}  // namespace arm::dxl

@@ -1,0 +1,99 @@
+// The RX-64 control table against the ROBOTIS e-manual (emanual.robotis.com/docs/en/dxl/rx/rx-64):
+// addresses, sizes, access and initial values checked one by one from that page's two tables.
+#include <gtest/gtest.h>
+
+#include "arm/control_table.hpp"
+
+using namespace arm::dxl;
+
+TEST(ControlTable, EmanualRows) {
+    struct Row {
+        int address, size;
+        const char* name;
+        bool rw;
+        int initial;  // -1 = "-" in the e-manual
+    };
+    // Transcribed from the e-manual's "Control Table of EEPROM Area" and "... RAM Area".
+    const Row rows[] = {
+        {0, 2, "Model Number", false, 64},     {2, 1, "Firmware Version", false, -1},
+        {3, 1, "ID", true, 1},                 {4, 1, "Baud Rate", true, 34},
+        {5, 1, "Return Delay Time", true, 250}, {6, 2, "CW Angle Limit", true, 0},
+        {8, 2, "CCW Angle Limit", true, 1023}, {11, 1, "Temperature Limit", true, 80},
+        {12, 1, "Min Voltage Limit", true, 60}, {13, 1, "Max Voltage Limit", true, 190},
+        {14, 2, "Max Torque", true, 1023},     {16, 1, "Status Return Level", true, 2},
+        {17, 1, "Alarm LED", true, 36},        {18, 1, "Shutdown", true, 36},
+        {24, 1, "Torque Enable", true, 0},     {25, 1, "LED", true, 0},
+        {26, 1, "CW Compliance Margin", true, 1}, {27, 1, "CCW Compliance Margin", true, 1},
+        {28, 1, "CW Compliance Slope", true, 32}, {29, 1, "CCW Compliance Slope", true, 32},
+        {30, 2, "Goal Position", true, -1},    {32, 2, "Moving Speed", true, -1},
+        {34, 2, "Torque Limit", true, 1023},   {36, 2, "Present Position", false, -1},
+        {38, 2, "Present Speed", false, -1},   {40, 2, "Present Load", false, -1},
+        {42, 1, "Present Voltage", false, -1}, {43, 1, "Present Temperature", false, -1},
+        {44, 1, "Registered", false, 0},       {46, 1, "Moving", false, 0},
+        {47, 1, "Lock", true, 0},              {48, 2, "Punch", true, 32},
+    };
+    EXPECT_EQ(rx64_control_table().size(), std::size(rows));
+    for (const auto& row : rows) {
+        const Register* r = find_register(row.name);
+        ASSERT_NE(r, nullptr) << row.name;
+        EXPECT_EQ(r->address, row.address) << row.name;
+        EXPECT_EQ(r->size, row.size) << row.name;
+        EXPECT_EQ(r->access == Access::read_write, row.rw) << row.name;
+        EXPECT_EQ(r->area, row.address < 24 ? Area::eeprom : Area::ram) << row.name;
+        if (row.initial >= 0) {
+            ASSERT_TRUE(r->default_value.has_value()) << row.name;
+            EXPECT_EQ(*r->default_value, row.initial) << row.name;
+        } else {
+            EXPECT_FALSE(r->default_value.has_value()) << row.name;
+        }
+    }
+}
+
+TEST(ControlTable, Lookup) {
+    EXPECT_EQ(resolve_register("goal_position")->address, 30);
+    EXPECT_EQ(resolve_register("30")->name, "goal_position");
+    EXPECT_EQ(resolve_register("0x20")->name, "moving_speed");
+    EXPECT_EQ(resolve_register("31"), nullptr);  // high byte of goal_position
+    EXPECT_EQ(register_covering(31)->name, "goal_position");
+    EXPECT_EQ(register_covering(10), nullptr);   // reserved
+    EXPECT_EQ(resolve_register("bogus"), nullptr);
+}
+
+TEST(ControlTable, WriteChecks) {
+    const Register& goal = *find_register("goal_position");
+    EXPECT_FALSE(check_write_value(goal, 1023));
+    EXPECT_TRUE(check_write_value(goal, 1024));
+    EXPECT_TRUE(check_write_value(goal, -1));
+    EXPECT_TRUE(check_write_value(*find_register("present_position"), 0));
+    EXPECT_TRUE(check_write_value(*find_register("punch"), 31));
+    const uint8_t ok[] = {0x00, 0x02, 0x64, 0x00};  // goal 512, speed 100
+    EXPECT_FALSE(check_write(30, ok));
+    const uint8_t half[] = {0x00};
+    EXPECT_TRUE(check_write(30, half));  // ends inside goal_position
+    EXPECT_TRUE(check_write(31, half));  // starts inside it
+    const uint8_t big[] = {0x00, 0x04};
+    EXPECT_TRUE(check_write(30, big));   // 1024
+    const uint8_t ro[] = {0x00, 0x00};
+    EXPECT_TRUE(check_write(36, ro));    // present_position is read-only
+}
+
+TEST(ControlTable, Units) {
+    const Register& goal = *find_register("goal_position");
+    EXPECT_EQ(format_unit(goal, 512), "150.1 deg");  // 512 × 300/1023 = 150.15
+    EXPECT_EQ(format_unit(*find_register("moving_speed"), 100), "11.1 rpm");
+    EXPECT_EQ(format_unit(*find_register("moving_speed"), 0), "full speed");
+    EXPECT_EQ(format_unit(*find_register("present_voltage"), 148), "14.8 V");
+    EXPECT_EQ(format_unit(*find_register("baud_rate"), 1), "1000000 bit/s");
+    EXPECT_EQ(format_unit(*find_register("present_load"), 1024 + 512), "CW 50.0 %");
+}
+
+TEST(ControlTable, DefaultMemory) {
+    auto m = rx64_default_memory(7);
+    EXPECT_EQ(m[0] | (m[1] << 8), 64);
+    EXPECT_EQ(m[3], 7);
+    EXPECT_EQ(m[4], 34);
+    EXPECT_EQ(m[8] | (m[9] << 8), 1023);
+    EXPECT_EQ(m[34] | (m[35] << 8), m[14] | (m[15] << 8));  // torque limit = max torque
+    EXPECT_EQ(m[48], 32);
+    EXPECT_EQ(m[24], 0);
+}
