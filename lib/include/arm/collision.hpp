@@ -1,0 +1,71 @@
+// Collision checks of an arm against its platform: the links as line segments between the
+// frame origins (frame_origins), each with a clearance, against half-spaces and boxes given in
+// the arm's base frame. Pure functions over a constant model and obstacle list.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <limits>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "arm/kinematics.hpp"
+#include "arm/model.hpp"
+
+namespace arm {
+
+//! Everything on the side the normal points to is solid: {x : (x - point)·normal >= 0}.
+struct HalfSpace {
+    Eigen::Vector3d point = Eigen::Vector3d::Zero();        //!< a point on the boundary [mm]
+    Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();      //!< unit, pointing into the solid
+};
+
+//! An axis-aligned box in the base frame [mm] (min < max componentwise).
+struct Box {
+    Eigen::Vector3d min = Eigen::Vector3d::Zero();
+    Eigen::Vector3d max = Eigen::Vector3d::Zero();
+};
+
+struct Obstacle {
+    std::string name;                    //!< what messages call it, e.g. "platform"
+    std::variant<HalfSpace, Box> shape;
+};
+
+//! The obstacle reflected across the base frame's x = 0 plane (x -> -x), for mirror-built arms.
+Obstacle mirrored_x(const Obstacle& obstacle);
+
+//! Distance [mm] from the segment a-b to the obstacle; 0 when they touch or overlap. For a
+//! half-space, the signed distance: negative by the depth the segment reaches into the solid.
+double segment_distance(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Obstacle& obstacle);
+
+//! One link of the arm as a segment between two distinct frame origins.
+struct LinkSegment {
+    int from_frame = 0;  //!< index into frame_origins
+    int to_frame = 0;
+    Eigen::Vector3d a = Eigen::Vector3d::Zero();
+    Eigen::Vector3d b = Eigen::Vector3d::Zero();
+};
+
+//! The links of q: segments between successive distinct frame origins (for the thesis's
+//! structure, the upper arm frames 0→3 and the forearm frames 4→5).
+std::vector<LinkSegment> link_segments(const Model& model, const JointVector& q);
+
+//! A person's name for a link: "upper arm" (ends at frame 3), "forearm" (ends at frame 5),
+//! otherwise "link to frame N".
+std::string link_name(const LinkSegment& link);
+
+//! The nearest approach of the arm to the obstacles in one configuration.
+struct Clearance {
+    double distance = std::numeric_limits<double>::infinity();  //!< smallest distance [mm]
+    int link_to_frame = -1;  //!< which link (its to_frame), -1 when there are no obstacles
+    int obstacle = -1;       //!< index into the obstacle list
+    std::string link;        //!< link_name of that link
+};
+
+//! Smallest distance from any link of q to any obstacle.
+Clearance arm_clearance(const Model& model, const JointVector& q, const std::vector<Obstacle>& obstacles);
+
+//! Whether the clearance is short of the wanted margin [mm] (a collision).
+inline bool collides(const Clearance& c, double margin_mm) { return c.distance < margin_mm; }
+
+}  // namespace arm

@@ -1,0 +1,415 @@
+#include "arm/calibration.hpp"
+
+#include <fmt/format.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace arm {
+
+namespace {
+
+// ---- Built-in defaults ----------------------------------------------------------------------
+//
+// ASSUMPTIONS, documented in docs/grasping.md and in each printed file: the thesis gives no
+// camera-to-arm transform and no platform dimensions.
+//
+// Base frame of the right DC arm as armkit reads it: at q = 0 the arm hangs straight down
+// along +z (FK(0) = (0, 0, 740)), +y points forward (Table 5.2's destination lies 422 mm
+// ahead), +x to the robot's left. Camera (figure 4.9, Table 4.6: negative is right of and
+// below the origin): +x left, +y up, +z forward. So base x = camera x, base y = camera z,
+// base z = -camera y. The translation makes the thesis's bottle grasp point (76.35, 1.62,
+// 438.5) camera mm land on Table 5.2's destination (35.6, 421.8, -58.3) base mm.
+const Eigen::Vector3d kBottleCamera(76.35, 1.62, 438.5);
+const Eigen::Vector3d kBottleBase(35.6, 421.8, -58.3);
+
+// The tray's two grasp points (Table 4.6) are mirror images about the robot's middle plane,
+// which therefore lies at camera x = (281.1 + (-145.8)) / 2 = 67.65 mm.
+constexpr double kRobotMidplaneCameraX = (281.1 - 145.8) / 2.0;
+
+Eigen::Matrix3d default_rotation() {
+    Eigen::Matrix3d R;
+    R << 1, 0, 0,   // base x = camera x (left)
+        0, 0, 1,    // base y = camera z (forward)
+        0, -1, 0;   // base z = -camera y (down)
+    return R;
+}
+
+Calibration dc_arm_default() {
+    Calibration c;
+    c.name = "dc-arm-default";
+    c.model = "dc-arm";
+    c.note =
+        "ASSUMED, not measured: the thesis gives no camera-to-arm transform. Rotation from "
+        "figure 4.9's axes (camera x left, y up, z forward; base x left, y forward, z down); "
+        "translation chosen so the bottle grasp point (76.35, 1.62, 438.5) camera mm maps to "
+        "Table 5.2's destination (35.6, 421.8, -58.3) base mm. Platform sizes are guesses. "
+        "Calibrate a real robot with arm-calib.";
+    const Eigen::Matrix3d R = default_rotation();
+    c.camera_to_base.linear() = R;
+    c.camera_to_base.translation() = kBottleBase - R * kBottleCamera;
+    // The tray shelf (the robot's third layer) in front of the arm. Its top is 35 mm below the
+    // shoulder: the tray's rim (camera y = -62.2, base z = 5.5) stands 29.5 mm above it, the
+    // bottle's grasp point 93 mm. It starts 200 mm ahead of the shoulder (the hanging arm is
+    // clear of it) and is 100 mm thick.
+    c.obstacles.push_back({"platform", Box{{-360, 200, 35}, {420, 700, 135}}});
+    // The robot's body behind the shoulder plane.
+    c.obstacles.push_back({"body", HalfSpace{{0, -150, 0}, {0, -1, 0}}});
+    return c;
+}
+
+Calibration ai_arm_default() {
+    Calibration c = dc_arm_default();
+    c.name = "ai-arm-default";
+    c.model = "ai-arm";
+    c.note =
+        "ASSUMED, not measured: the AI-Robot Arm taken as mounted like the DC right arm "
+        "(same camera-to-base transform and platform as dc-arm-default; Table 5.1 is "
+        "inconsistent and not used). Calibrate a real robot with arm-calib.";
+    return c;
+}
+
+Calibration dc_arm_left_default() {
+    Calibration c = mirrored_calibration(dc_arm_default(), kRobotMidplaneCameraX,
+                                         "dc-arm-left-default", "dc-arm-left");
+    c.note =
+        "ASSUMED, not measured: the mirror image of dc-arm-default about the robot's middle "
+        "plane, camera x = 67.65 mm (midway between the tray's grasp points of Table 4.6), so "
+        "the tray's two grasp points are mirror images in the two arms' base frames. "
+        "Calibrate a real robot with arm-calib.";
+    return c;
+}
+
+// ---- TOML reading -------------------------------------------------------------------------
+
+class Reader {
+public:
+    explicit Reader(std::string origin) : origin_(std::move(origin)) {}
+
+    [[noreturn]] void fail(const toml::node* node, const std::string& field,
+                           const std::string& what) const {
+        int line = node ? static_cast<int>(node->source().begin.line) : 0;
+        std::string where = line > 0 ? fmt::format("{}:{}", origin_, line) : origin_;
+        throw CalibrationError(fmt::format("{}: {}: {}", where, field, what));
+    }
+
+    double number(const toml::node* n, const std::string& field) const {
+        if (auto v = n->value<double>()) {
+            if (!std::isfinite(*v)) fail(n, field, "must be a finite number");
+            return *v;
+        }
+        fail(n, field, "must be a number");
+    }
+
+    std::string string(const toml::node* n, const std::string& field) const {
+        if (auto v = n->value<std::string>()) return *v;
+        fail(n, field, "must be a string");
+    }
+
+    Eigen::Vector3d vec3(const toml::node* n, const std::string& field) const {
+        auto a = n->as_array();
+        if (!a || a->size() != 3) fail(n, field, "must be a list of three numbers [x, y, z]");
+        return {number(a->get(0), field + "[0]"), number(a->get(1), field + "[1]"),
+                number(a->get(2), field + "[2]")};
+    }
+
+    const toml::node* need(const toml::table& t, std::string_view key, const std::string& field,
+                           const toml::node* parent) const {
+        const toml::node* n = t.get(key);
+        if (!n) fail(parent, field, "missing");
+        return n;
+    }
+
+    void only_keys(const toml::table& t, std::initializer_list<std::string_view> keys,
+                   const std::string& path) const {
+        for (auto&& [k, v] : t) {
+            bool known = false;
+            for (auto key : keys) known = known || k.str() == key;
+            if (!known)
+                fail(&v, path.empty() ? std::string(k.str()) : path + "." + std::string(k.str()),
+                     "unknown field");
+        }
+    }
+
+    Calibration read(const toml::table& root) const {
+        only_keys(root, {"name", "model", "note", "camera_to_base", "obstacle"}, "");
+        Calibration c;
+        if (auto v = root.get("name")) c.name = string(v, "name");
+        if (auto v = root.get("model")) c.model = string(v, "model");
+        if (auto v = root.get("note")) c.note = string(v, "note");
+        const toml::node* tn = need(root, "camera_to_base", "camera_to_base", nullptr);
+        auto t = tn->as_table();
+        if (!t) fail(tn, "camera_to_base", "must be a table");
+        only_keys(*t, {"rotation", "translation_mm"}, "camera_to_base");
+        const toml::node* rn = need(*t, "rotation", "camera_to_base.rotation", tn);
+        auto rows = rn->as_array();
+        if (!rows || rows->size() != 3)
+            fail(rn, "camera_to_base.rotation", "must be three rows of three numbers");
+        Eigen::Matrix3d R;
+        for (int r = 0; r < 3; ++r) {
+            Eigen::Vector3d row = vec3(rows->get(r), fmt::format("camera_to_base.rotation[{}]", r));
+            R.row(r) = row.transpose();
+        }
+        // Printed rotations carry 12 decimals; a hand-typed one may be rounder. Beyond 1e-6 it
+        // is not a rotation and the user must fix it rather than have it silently repaired.
+        if ((R * R.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6)
+            fail(rn, "camera_to_base.rotation", "must be orthonormal (R Rᵀ = I within 1e-6)");
+        if (R.determinant() < 0)
+            fail(rn, "camera_to_base.rotation",
+                 "has determinant -1: a reflection, not a rotation (check the axis signs)");
+        Eigen::JacobiSVD<Eigen::Matrix3d> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        c.camera_to_base.linear() = svd.matrixU() * svd.matrixV().transpose();
+        c.camera_to_base.translation() =
+            vec3(need(*t, "translation_mm", "camera_to_base.translation_mm", tn),
+                 "camera_to_base.translation_mm");
+        if (auto on = root.get("obstacle")) {
+            auto arr = on->as_array();
+            if (!arr) fail(on, "obstacle", "must be [[obstacle]] tables");
+            for (size_t i = 0; i < arr->size(); ++i) {
+                std::string path = fmt::format("obstacle[{}]", i + 1);
+                const toml::node* node = arr->get(i);
+                auto ot = node->as_table();
+                if (!ot) fail(node, path, "must be a table");
+                only_keys(*ot, {"name", "box_min_mm", "box_max_mm", "plane_point_mm", "plane_normal"},
+                          path);
+                Obstacle o;
+                o.name = ot->get("name") ? string(ot->get("name"), path + ".name")
+                                         : fmt::format("obstacle {}", i + 1);
+                bool box = ot->get("box_min_mm") || ot->get("box_max_mm");
+                bool plane = ot->get("plane_point_mm") || ot->get("plane_normal");
+                if (box == plane)
+                    fail(node, path,
+                         "must be a box (box_min_mm, box_max_mm) or a plane (plane_point_mm, "
+                         "plane_normal), not both or neither");
+                if (box) {
+                    Box b{vec3(need(*ot, "box_min_mm", path + ".box_min_mm", node), path + ".box_min_mm"),
+                          vec3(need(*ot, "box_max_mm", path + ".box_max_mm", node), path + ".box_max_mm")};
+                    if (!(b.min.array() < b.max.array()).all())
+                        fail(ot->get("box_max_mm"), path + ".box_max_mm",
+                             "must be greater than box_min_mm in x, y and z");
+                    o.shape = b;
+                } else {
+                    HalfSpace h{vec3(need(*ot, "plane_point_mm", path + ".plane_point_mm", node),
+                                     path + ".plane_point_mm"),
+                                vec3(need(*ot, "plane_normal", path + ".plane_normal", node),
+                                     path + ".plane_normal")};
+                    double n = h.normal.norm();
+                    if (!(n > 1e-9)) fail(ot->get("plane_normal"), path + ".plane_normal", "must not be zero");
+                    h.normal /= n;
+                    o.shape = h;
+                }
+                c.obstacles.push_back(std::move(o));
+            }
+        }
+        return c;
+    }
+
+private:
+    std::string origin_;
+};
+
+std::string num(double v, int decimals) {
+    if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0;  // never "-0.000"
+    std::string s = fmt::format("{:.{}f}", v, decimals);
+    // Trim trailing zeros but keep one decimal so TOML reads a float.
+    while (s.size() > 2 && s.back() == '0' && s[s.size() - 2] != '.') s.pop_back();
+    return s;
+}
+
+std::string vec(const Eigen::Vector3d& v, int decimals) {
+    return fmt::format("[{}, {}, {}]", num(v.x(), decimals), num(v.y(), decimals), num(v.z(), decimals));
+}
+
+std::string quoted(const std::string& s) {
+    std::string out = "\"";
+    for (char ch : s) {
+        if (ch == '"' || ch == '\\') out += '\\';
+        if (ch == '\n') {
+            out += "\\n";
+            continue;
+        }
+        out += ch;
+    }
+    return out + "\"";
+}
+
+}  // namespace
+
+const std::vector<std::string>& builtin_calibration_names() {
+    static const std::vector<std::string> names = {"ai-arm", "dc-arm", "dc-arm-left"};
+    return names;
+}
+
+std::optional<Calibration> builtin_calibration(std::string_view model_name) {
+    if (model_name == "dc-arm") return dc_arm_default();
+    if (model_name == "dc-arm-left") return dc_arm_left_default();
+    if (model_name == "ai-arm") return ai_arm_default();
+    return std::nullopt;
+}
+
+Calibration parse_calibration_toml(std::string_view text, const std::string& origin) {
+    toml::table root;
+    try {
+        root = toml::parse(text, origin);
+    } catch (const toml::parse_error& e) {
+        throw CalibrationError(fmt::format("{}:{}: not valid TOML: {}", origin,
+                                           e.source().begin.line, e.description()));
+    }
+    return Reader(origin).read(root);
+}
+
+Calibration load_calibration_file(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw CalibrationError(fmt::format("{}: cannot open the calibration file", path));
+    std::ostringstream text;
+    text << in.rdbuf();
+    return parse_calibration_toml(text.str(), path);
+}
+
+std::string calibration_to_toml(const Calibration& c) {
+    std::ostringstream o;
+    o << "# armkit calibration: camera frame -> arm base frame, base = R * camera + t (mm).\n"
+         "# Camera frame (thesis figure 4.9): origin at the right camera, x to the left, y up,\n"
+         "# z forward along the view. Obstacles are in the arm's base frame: boxes are\n"
+         "# axis-aligned; a plane's solid side is the side its normal points to.\n";
+    o << fmt::format("name = {}\n", quoted(c.name));
+    o << fmt::format("model = {}\n", quoted(c.model));
+    if (!c.note.empty()) o << fmt::format("note = {}\n", quoted(c.note));
+    const Eigen::Matrix3d R = c.camera_to_base.linear();
+    o << "\n[camera_to_base]\nrotation = [\n";
+    for (int r = 0; r < 3; ++r)
+        o << fmt::format("  {},\n", vec(R.row(r).transpose(), 12));
+    o << "]\n";
+    o << fmt::format("translation_mm = {}\n", vec(c.camera_to_base.translation(), 6));
+    for (const Obstacle& ob : c.obstacles) {
+        o << fmt::format("\n[[obstacle]]\nname = {}\n", quoted(ob.name));
+        if (auto* b = std::get_if<Box>(&ob.shape)) {
+            o << fmt::format("box_min_mm = {}\nbox_max_mm = {}\n", vec(b->min, 6), vec(b->max, 6));
+        } else {
+            auto& h = std::get<HalfSpace>(ob.shape);
+            o << fmt::format("plane_point_mm = {}\nplane_normal = {}   # points into the solid\n",
+                             vec(h.point, 6), vec(h.normal, 12));
+        }
+    }
+    return o.str();
+}
+
+Calibration mirrored_calibration(const Calibration& c, double mirror_x_mm, std::string name,
+                                 std::string model) {
+    // The partner arm sees camera point p where this arm sees its camera mirror image
+    // S p + (2m, 0, 0), reflected by M across the base's x = 0 plane:
+    // base' = M (R (S p + 2m e_x) + t) = (M R S) p + M (2m R e_x + t). M R S is a rotation.
+    const Eigen::Matrix3d M = Eigen::Vector3d(-1, 1, 1).asDiagonal();
+    const Eigen::Matrix3d S = M;
+    const Eigen::Matrix3d R = c.camera_to_base.linear();
+    Calibration out;
+    out.name = std::move(name);
+    out.model = std::move(model);
+    out.note = c.note;
+    out.camera_to_base.linear() = M * R * S;
+    out.camera_to_base.translation() =
+        M * (2.0 * mirror_x_mm * R.col(0) + c.camera_to_base.translation());
+    for (const Obstacle& ob : c.obstacles) out.obstacles.push_back(mirrored_x(ob));
+    return out;
+}
+
+double line_spread(const std::vector<Eigen::Vector3d>& points) {
+    if (points.size() < 2) return 0;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (auto& p : points) mean += p;
+    mean /= static_cast<double>(points.size());
+    Eigen::Matrix3d scatter = Eigen::Matrix3d::Zero();
+    for (auto& p : points) scatter += (p - mean) * (p - mean).transpose();
+    // Eigenvalues ascending: the two smallest measure the spread off the principal line.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(scatter);
+    double off_line = std::max(0.0, eig.eigenvalues()[0]) + std::max(0.0, eig.eigenvalues()[1]);
+    return std::sqrt(off_line / static_cast<double>(points.size()));
+}
+
+RigidFit fit_rigid_transform(const std::vector<Eigen::Vector3d>& camera,
+                             const std::vector<Eigen::Vector3d>& base, double min_spread_mm) {
+    RigidFit fit;
+    if (camera.size() != base.size()) {
+        fit.status = FitStatus::mismatched;
+        fit.message = fmt::format("{} camera points but {} base points", camera.size(), base.size());
+        return fit;
+    }
+    const size_t n = camera.size();
+    if (n < 3) {
+        fit.status = FitStatus::too_few;
+        fit.message = fmt::format("{} point pair{}: at least 3 non-collinear pairs are needed", n,
+                                  n == 1 ? "" : "s");
+        return fit;
+    }
+    for (size_t i = 0; i < n; ++i)
+        if (!camera[i].allFinite() || !base[i].allFinite()) {
+            fit.status = FitStatus::mismatched;
+            fit.message = fmt::format("pair {} has a value that is not a finite number", i + 1);
+            return fit;
+        }
+    const double spread_c = line_spread(camera), spread_b = line_spread(base);
+    if (spread_c < min_spread_mm || spread_b < min_spread_mm) {
+        fit.status = FitStatus::degenerate;
+        fit.message = fmt::format(
+            "the {} points are collinear or coincide (RMS distance from their best line "
+            "{:.3g} mm < {:.3g} mm): the rotation about that line is undetermined; add points "
+            "off the line",
+            spread_c < min_spread_mm ? "camera" : "base", std::min(spread_c, spread_b), min_spread_mm);
+        return fit;
+    }
+    Eigen::Matrix3Xd src(3, n), dst(3, n);
+    for (size_t i = 0; i < n; ++i) {
+        src.col(static_cast<Eigen::Index>(i)) = camera[i];
+        dst.col(static_cast<Eigen::Index>(i)) = base[i];
+    }
+    Eigen::Matrix4d T = Eigen::umeyama(src, dst, false);
+    fit.transform.matrix() = T;
+    double sum = 0;
+    for (size_t i = 0; i < n; ++i) {
+        double r = (fit.transform * camera[i] - base[i]).norm();
+        fit.residuals.push_back(r);
+        sum += r * r;
+    }
+    fit.rms = std::sqrt(sum / static_cast<double>(n));
+    return fit;
+}
+
+JointOffsetFit fit_joint_offsets(const std::vector<JointVector>& commanded,
+                                 const std::vector<JointVector>& measured) {
+    JointOffsetFit fit;
+    if (commanded.size() != measured.size()) {
+        fit.message = fmt::format("{} commanded but {} measured records", commanded.size(),
+                                  measured.size());
+        return fit;
+    }
+    if (commanded.empty()) {
+        fit.message = "no samples: give pairs of commanded and measured joint records";
+        return fit;
+    }
+    const double n = static_cast<double>(commanded.size());
+    auto wrap = [](double a) { return std::remainder(a, 2 * kPi); };
+    // Mean of wrapped differences, taken relative to the first difference so that offsets
+    // near ±180° do not average to 0.
+    JointVector ref, sum = JointVector::Zero();
+    for (int j = 0; j < kJointCount; ++j) ref[j] = wrap(measured[0][j] - commanded[0][j]);
+    for (size_t i = 0; i < commanded.size(); ++i)
+        for (int j = 0; j < kJointCount; ++j)
+            sum[j] += wrap(measured[i][j] - commanded[i][j] - ref[j]);
+    for (int j = 0; j < kJointCount; ++j) fit.offset[j] = wrap(ref[j] + sum[j] / n);
+    JointVector sq = JointVector::Zero();
+    for (size_t i = 0; i < commanded.size(); ++i)
+        for (int j = 0; j < kJointCount; ++j) {
+            double r = wrap(measured[i][j] - commanded[i][j] - fit.offset[j]);
+            sq[j] += r * r;
+        }
+    for (int j = 0; j < kJointCount; ++j) fit.rms_residual[j] = std::sqrt(sq[j] / n);
+    fit.samples = static_cast<int>(commanded.size());
+    fit.ok = true;
+    return fit;
+}
+
+}  // namespace arm
