@@ -214,4 +214,39 @@ private:
     long sent_ = 0, received_ = 0;
 };
 
+// ---- serving a pty (arm-bus-sim) --------------------------------------------------------
+
+//! The device end of a pseudo terminal: posix_openpt, a raw 8N1 slave that any serial client
+//! opens by its path. The simulator keeps its own slave descriptor open so that clients may
+//! come and go without hanging the pty up.
+class PtyHost {
+public:
+    //! A new pty, or nullptr with `error` set.
+    static std::unique_ptr<PtyHost> open(std::string& error);
+    ~PtyHost();
+    PtyHost(const PtyHost&) = delete;
+    PtyHost& operator=(const PtyHost&) = delete;
+    //! The path clients open (/dev/pts/N).
+    const std::string& path() const { return path_; }
+    //! Makes `link` a symlink to path() (replacing an old symlink there); removed on close.
+    bool make_link(const std::string& link, std::string& error);
+    int master_fd() const { return master_; }
+
+private:
+    PtyHost() = default;
+    int master_ = -1, slave_ = -1;
+    std::string path_, link_;
+};
+
+struct ServeOptions {
+    SocatLog* log = nullptr;                      //!< traffic log, or none
+    const volatile int* stop = nullptr;           //!< set by a signal handler: stop serving
+};
+
+//! Serves `bus` on the pty on the wall clock until *stop is set: host bytes are read as they
+//! come (ppoll, no busy-wait) and devices' bytes are written when they arrive on the simulated
+//! line (immediately when the bus is untimed, at the nominal baud when timed). Returns "" or
+//! what failed.
+std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options);
+
 }  // namespace arm::sim

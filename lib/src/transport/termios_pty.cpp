@@ -2,7 +2,7 @@
 // which libserialport cannot open. Raw 8N1, no flow control, exclusive (TIOCEXCL).
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/ioctl.h>
+#include <sys/file.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -67,9 +67,11 @@ OpenResult open_termios(const std::string& path, int baud) {
         r.error = fmt::format("{}: cannot open: {}", path, std::strerror(errno));
         return r;
     }
-    // Exclusive: a second arm-send on the same line would interleave transactions.
-    if (ioctl(fd, TIOCEXCL) != 0) {
-        r.error = fmt::format("{}: cannot get exclusive access: {}", path, std::strerror(errno));
+    // Exclusive: a second arm-send on the same line would interleave transactions. An advisory
+    // lock rather than TIOCEXCL: the simulator holds the pty open across clients, so a TIOCEXCL
+    // left by a killed client would lock every later one out; the lock dies with its process.
+    if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+        r.error = fmt::format("{}: in use by another process: {}", path, std::strerror(errno));
         ::close(fd);
         return r;
     }

@@ -1,0 +1,108 @@
+// The bus master: half-duplex request/reply transactions over a Transport (transport.hpp).
+// Flushes stale input, writes a packet, collects the replies the packet calls for (none for
+// broadcast and SYNC_WRITE, none when the status return level says so, one per named joint of a
+// DC arm packet, in order), checks every reply's checksum, and retries on a timeout or a corrupt
+// reply. The timeout comes from the baud rate, the bytes on the wire, the devices' return delay
+// and a latency margin (USB serial adapters hold received bytes up to their latency timer,
+// 16 ms by default on FTDI chips).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "arm/model.hpp"
+#include "arm/transport.hpp"
+
+namespace arm {
+
+//! A reply the master waits for.
+struct ExpectedReply {
+    int id = 0;         //!< device id the reply must carry
+    size_t size = 0;    //!< expected packet size [bytes] (for the timeout)
+};
+
+//! What timing the line has.
+struct BusTiming {
+    int baud = 1000000;          //!< [bit/s], 8N1
+    double return_delay_us = 0;  //!< devices' delay before replying [µs]
+    double latency_ms = 20;      //!< margin for OS and adapter latency [ms]
+    //! DC arm packets: each controller's reply slot [µs] (dc-protocol.md: 2 ms at 115200
+    //! baud, scaled with the baud rate); 0 for Dynamixel.
+    double slot_us = 0;
+};
+
+//! Wire time of `bytes` bytes at `baud` (8N1: 10 bits a byte) [ns].
+Nanos wire_time_ns(size_t bytes, int baud);
+
+//! The reply timeout of a transaction [ns]: request and replies on the wire, one return delay
+//! (and, with slots, one slot) per reply, plus the latency margin.
+Nanos reply_timeout_ns(const BusTiming& timing, size_t request_bytes,
+                       std::span<const ExpectedReply> replies);
+
+enum class TransactionStatus {
+    ok,        //!< every expected reply arrived intact
+    no_reply,  //!< a reply was missing (or only corrupt) after every retry
+    gone,      //!< the port vanished (EIO): a USB adapter unplugged, the pty's other end closed
+    io_error,  //!< another write/read failure
+};
+
+//! One accepted reply.
+struct Reply {
+    int id = 0;
+    std::uint8_t error = 0;             //!< the status packet's error byte
+    std::vector<std::uint8_t> bytes;    //!< the whole packet
+};
+
+struct TransactionResult {
+    TransactionStatus status = TransactionStatus::ok;
+    std::vector<Reply> replies;   //!< accepted replies, in request order
+    int missing_id = -1;          //!< no_reply: the first id that never answered intact
+    int attempts = 0;             //!< writes made (1 + retries used)
+    int corrupt = 0;              //!< corrupt replies rejected (bad checksum or framing)
+    int echoes = 0;               //!< echoes of the request skipped
+    Nanos round_trip_ns = 0;      //!< last attempt: write to the last reply byte (or write end)
+    std::string message;          //!< failures: what happened, naming the port
+};
+
+struct BusMasterOptions {
+    BusTiming timing;
+    int retries = 2;     //!< extra attempts after a timeout or a corrupt reply
+    bool echo = false;   //!< the adapter echoes every byte sent: read and check it first
+    Protocol protocol = Protocol::dynamixel1;
+};
+
+//! Request/reply master over one transport. Remembers each Dynamixel servo's status return
+//! level from the WRITEs it sends (address 16), so that it waits only for replies that come.
+class BusMaster {
+public:
+    BusMaster(Transport& transport, BusMasterOptions options);
+
+    //! The replies a packet calls for, in order (empty for broadcast, SYNC_WRITE, ...). A packet
+    //! that does not decode calls for none.
+    std::vector<ExpectedReply> expected_replies(std::span<const std::uint8_t> packet) const;
+
+    //! One transaction: flush, write, collect `expected`, retry.
+    TransactionResult transact(std::span<const std::uint8_t> request,
+                               std::span<const ExpectedReply> expected);
+    //! transact(packet, expected_replies(packet)), then notes status-return-level changes.
+    TransactionResult send(std::span<const std::uint8_t> packet);
+
+    Transport& transport() { return transport_; }
+    const BusMasterOptions& options() const { return options_; }
+    //! Status return level the master assumes for a servo (2 unless a WRITE changed it).
+    int status_return_level(int id) const;
+
+private:
+    void note_sent(std::span<const std::uint8_t> packet);
+    Transport& transport_;
+    BusMasterOptions options_;
+    std::map<int, int> status_return_level_;
+};
+
+//! The bus timing a model implies: its baud (or `baud` > 0), its return delay, the DC slot.
+BusTiming model_timing(const Model& model, int baud, double latency_ms);
+
+}  // namespace arm

@@ -1,0 +1,250 @@
+// The bus master (bus.hpp).
+#include "arm/bus.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "arm/dc_protocol.hpp"
+#include "arm/dxl.hpp"
+
+namespace arm {
+
+Nanos wire_time_ns(size_t bytes, int baud) {
+    if (baud <= 0) return 0;
+    return static_cast<Nanos>(std::llround(static_cast<double>(bytes) * 10.0 * 1e9 / baud));
+}
+
+Nanos reply_timeout_ns(const BusTiming& t, size_t request_bytes, std::span<const ExpectedReply> replies) {
+    Nanos total = wire_time_ns(request_bytes, t.baud);
+    for (const ExpectedReply& r : replies)
+        total += wire_time_ns(r.size, t.baud) + static_cast<Nanos>((t.return_delay_us + t.slot_us) * 1e3);
+    return total + static_cast<Nanos>(t.latency_ms * 1e6);
+}
+
+BusTiming model_timing(const Model& model, int baud, double latency_ms) {
+    BusTiming t;
+    t.baud = baud > 0 ? baud : model.serial.baud;
+    t.return_delay_us = model.serial.return_delay_us;
+    t.latency_ms = latency_ms;
+    // dc-protocol.md: a 2 ms slot at 115200 baud (about 23 byte times), scaled with the baud.
+    t.slot_us = model.protocol == Protocol::dc ? 2000.0 * 115200.0 / t.baud : 0.0;
+    return t;
+}
+
+BusMaster::BusMaster(Transport& transport, BusMasterOptions options)
+    : transport_(transport), options_(std::move(options)) {}
+
+int BusMaster::status_return_level(int id) const {
+    if (auto it = status_return_level_.find(id); it != status_return_level_.end()) return it->second;
+    if (auto it = status_return_level_.find(dxl::kBroadcastId); it != status_return_level_.end())
+        return it->second;
+    return 2;  // RX-64 factory default: every instruction answered
+}
+
+std::vector<ExpectedReply> BusMaster::expected_replies(std::span<const std::uint8_t> packet) const {
+    std::vector<ExpectedReply> out;
+    if (options_.protocol == Protocol::dc) {
+        if (!packet.empty() && packet[0] == dc::kStartCode) {
+            auto d = dc::decode_arm_packet(packet);
+            if (d.ok())
+                for (const dc::JointCommand& c : d.value.entries()) out.push_back({c.id, dc::kStatusWithPositionSize});
+            return out;
+        }
+        auto d = dc::decode_joint_request(packet);
+        if (d.ok() && dc::expects_reply(d.value))
+            out.push_back({d.value.id, d.value.instr == dc::Instr::read ? dc::kStatusWithPositionSize : dc::kStatusSize});
+        return out;
+    }
+    const dxl::ParseResult r = dxl::parse_instruction(packet);
+    if (r.status != dxl::ParseStatus::ok || r.packet.id == dxl::kBroadcastId) return out;
+    const int id = r.packet.id;
+    const int level = status_return_level(id);
+    switch (static_cast<dxl::Instruction>(r.packet.code)) {
+        case dxl::Instruction::ping: out.push_back({id, dxl::kMinPacketSize}); break;
+        case dxl::Instruction::read:
+            if (level >= 1) out.push_back({id, dxl::kMinPacketSize + r.packet.params[1]});
+            break;
+        case dxl::Instruction::sync_write:
+        case dxl::Instruction::bulk_read: break;  // broadcast by definition
+        default:
+            // A unicast ACTION is answered too (DynamixelSDK does not wait for it, which leaves
+            // the status as stale input that a following READ of the same id could mistake for
+            // its own reply).
+            if (level >= 2) out.push_back({id, dxl::kMinPacketSize});
+            break;
+    }
+    return out;
+}
+
+void BusMaster::note_sent(std::span<const std::uint8_t> packet) {
+    if (options_.protocol != Protocol::dynamixel1) return;
+    const dxl::ParseResult r = dxl::parse_instruction(packet);
+    if (r.status != dxl::ParseStatus::ok) return;
+    constexpr unsigned kLevelAddress = 16;
+    const auto set = [&](int id, unsigned address, std::span<const std::uint8_t> data) {
+        if (address <= kLevelAddress && kLevelAddress < address + data.size()) {
+            if (id == dxl::kBroadcastId) status_return_level_.clear();
+            status_return_level_[id] = data[kLevelAddress - address];
+        }
+    };
+    switch (static_cast<dxl::Instruction>(r.packet.code)) {
+        case dxl::Instruction::write: set(r.packet.id, r.packet.params[0], r.packet.params.subspan(1)); break;
+        case dxl::Instruction::sync_write: {
+            const dxl::SyncWriteView v = dxl::sync_write_view(r.packet);
+            for (size_t i = 0; i < v.count; ++i) set(v.id(i), v.address, v.data(i));
+            break;
+        }
+        case dxl::Instruction::reset:
+            if (r.packet.id == dxl::kBroadcastId) status_return_level_.clear();
+            else status_return_level_.erase(r.packet.id);
+            break;
+        default: break;
+    }
+}
+
+TransactionResult BusMaster::send(std::span<const std::uint8_t> packet) {
+    const std::vector<ExpectedReply> expected = expected_replies(packet);
+    TransactionResult r = transact(packet, expected);
+    if (r.status == TransactionStatus::ok) note_sent(packet);
+    return r;
+}
+
+namespace {
+
+TransactionResult failure(TransactionStatus s, const IoResult& io, int attempts) {
+    TransactionResult r;
+    r.status = s;
+    r.message = io.message;
+    r.attempts = attempts;
+    return r;
+}
+
+TransactionStatus io_status(const IoResult& io) {
+    return io.status == IoStatus::gone ? TransactionStatus::gone : TransactionStatus::io_error;
+}
+
+}  // namespace
+
+TransactionResult BusMaster::transact(std::span<const std::uint8_t> request,
+                                      std::span<const ExpectedReply> expected) {
+    const BusTiming& timing = options_.timing;
+    Nanos timeout = reply_timeout_ns(timing, request.size(), expected);
+    if (options_.echo) timeout += wire_time_ns(request.size(), timing.baud);
+    TransactionResult res;
+    std::vector<std::uint8_t> rx;
+    std::uint8_t buf[512];
+    std::vector<Reply> got(expected.size());
+    std::vector<bool> have(expected.size());
+    int total_corrupt = 0, total_echoes = 0;
+
+    for (int attempt = 0; attempt <= std::max(options_.retries, 0); ++attempt) {
+        if (IoResult f = transport_.discard_input(); f.status != IoStatus::ok)
+            return failure(io_status(f), f, attempt + 1);
+        const Nanos t0 = transport_.now();
+        if (IoResult w = transport_.write(request); w.status != IoStatus::ok)
+            return failure(io_status(w), w, attempt + 1);
+        rx.clear();
+        std::fill(have.begin(), have.end(), false);
+        size_t received = 0;
+        size_t echo_left = options_.echo ? request.size() : 0;
+        size_t echo_pos = 0;
+        bool echo_bad = false;
+        bool corrupt_in_attempt = false;
+        Nanos last = transport_.now();
+        const Nanos deadline = t0 + timeout;
+        while (received < expected.size() || echo_left > 0) {
+            const Nanos left = deadline - transport_.now();
+            if (left <= 0) break;
+            IoResult rd = transport_.read(buf, left);
+            if (rd.status == IoStatus::timeout) break;
+            if (rd.status != IoStatus::ok) return failure(io_status(rd), rd, attempt + 1);
+            last = transport_.now();
+            rx.insert(rx.end(), buf, buf + rd.count);
+            // The adapter's echo of the request comes first: check it byte for byte.
+            size_t consumed = 0;
+            while (echo_left > 0 && consumed < rx.size()) {
+                if (rx[consumed] != request[echo_pos]) echo_bad = true;
+                ++consumed;
+                ++echo_pos;
+                --echo_left;
+            }
+            rx.erase(rx.begin(), rx.begin() + static_cast<long>(consumed));
+            if (echo_left == 0 && echo_pos > 0) {
+                if (echo_bad) corrupt_in_attempt = true;  // a collision or a garbled line
+                else ++total_echoes;
+                echo_pos = 0;
+            }
+            for (;;) {
+                if (rx.empty()) break;
+                const dxl::ParseResult pr = dxl::parse_frame(rx);
+                if (pr.status == dxl::ParseStatus::need_more) break;
+                if (pr.status == dxl::ParseStatus::ok) {
+                    const auto& p = pr.packet;
+                    const size_t n = p.bytes.size();
+                    const bool is_echo = n == request.size() && std::equal(p.bytes.begin(), p.bytes.end(), request.begin());
+                    const bool valid = options_.protocol == Protocol::dc
+                                           ? dc::decode_status(p.bytes).ok()
+                                           : dxl::check_status(p) == dxl::ParseStatus::ok;
+                    if (is_echo) {
+                        ++total_echoes;  // an echoing adapter the user did not declare
+                    } else if (valid) {
+                        for (size_t k = 0; k < expected.size(); ++k) {
+                            if (!have[k] && expected[k].id == p.id) {
+                                have[k] = true;
+                                got[k] = {p.id, p.code, std::vector<std::uint8_t>(p.bytes.begin(), p.bytes.end())};
+                                ++received;
+                                break;
+                            }
+                        }
+                    }
+                    rx.erase(rx.begin(), rx.begin() + static_cast<long>(n));
+                    continue;
+                }
+                if (pr.status == dxl::ParseStatus::bad_checksum) {
+                    // Never accepted. Skip one byte only: a flipped LEN byte makes the frame's
+                    // length wrong, and skipping by it could swallow the next reply's header.
+                    ++total_corrupt;
+                    corrupt_in_attempt = true;
+                }
+                rx.erase(rx.begin());
+            }
+            // One reply expected and it came corrupt: retry now rather than wait out the timeout.
+            if (corrupt_in_attempt && expected.size() == 1 && received == 0 && echo_left == 0) break;
+        }
+        res.attempts = attempt + 1;
+        res.round_trip_ns = last - t0;
+        if (received == expected.size() && !(options_.echo && echo_bad)) {
+            res.status = TransactionStatus::ok;
+            res.replies = std::move(got);
+            res.corrupt = total_corrupt;
+            res.echoes = total_echoes;
+            return res;
+        }
+        res.missing_id = -1;
+        for (size_t k = 0; k < expected.size(); ++k)
+            if (!have[k]) {
+                res.missing_id = expected[k].id;
+                break;
+            }
+        // Keep what the last attempt got (a DC arm packet with one dead joint: the others).
+        res.replies.clear();
+        for (size_t k = 0; k < expected.size(); ++k)
+            if (have[k]) res.replies.push_back(got[k]);
+    }
+    res.status = TransactionStatus::no_reply;
+    res.corrupt = total_corrupt;
+    res.echoes = total_echoes;
+    const std::string who = res.missing_id >= 0 ? fmt::format("id {}", res.missing_id) : std::string("the adapter");
+    res.message = fmt::format("{}: no {}reply from {} after {} attempt{} (timeout {:.3f} ms{})",
+                              transport_.name(), total_corrupt ? "intact " : "", who, res.attempts,
+                              res.attempts == 1 ? "" : "s", static_cast<double>(timeout) * 1e-6,
+                              total_corrupt ? fmt::format(", {} corrupt repl{} rejected", total_corrupt,
+                                                          total_corrupt == 1 ? "y" : "ies")
+                                            : std::string());
+    if (options_.echo && res.missing_id < 0) res.message += " (the echo of the request did not match)";
+    return res;
+}
+
+}  // namespace arm

@@ -1,0 +1,124 @@
+// arm-bus-sim: the simulated servos (or joint controllers) of a model behind a pseudo terminal.
+// Prints the pty's path on the first line of stdout, serves until SIGINT or SIGTERM.
+#include <signal.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "arm/sim.hpp"
+#include "cli.hpp"
+
+namespace {
+
+volatile int g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+struct Options {
+    armcli::ModelOptions model;
+    std::string link, log;
+    bool pace = false, echo = false, quiet = false;
+    int baud = 0;
+    double drop = 0, corrupt = 0, delay_ms = 0;
+    std::vector<int> dead;
+    std::uint32_t seed = 1;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "Simulated arm bus on a pseudo terminal: the model's RX-64 servos (ai-arm) or DC joint "
+        "controllers running the firmware core (dc-arm), answering any Dynamixel Protocol 1.0 "
+        "or DC-protocol client that opens the pty. Prints the pty's path on the first line of "
+        "standard output, then serves until SIGINT or SIGTERM.",
+        "arm-bus-sim"};
+    armcli::configure_app(app, "arm-bus-sim");
+    Options opt;
+    armcli::add_model_options(app, opt.model);
+    app.add_option("--link", opt.link, "Also make PATH a symlink to the pty (removed on exit)")
+        ->type_name("PATH");
+    app.add_option("--log", opt.log, "Write the traffic to FILE in socat's -x format "
+                                     "('>' host to devices, '<' replies); arm-packet-decode --input socat reads it")
+        ->type_name("FILE");
+    app.add_flag("--pace", opt.pace,
+                 "Deliver bytes at the nominal baud rate and honour the servos' return delay "
+                 "(default: replies at once, as fast as the pty allows)");
+    app.add_option("--baud", opt.baud, "Line rate for --pace [bit/s] (default: the model's)")
+        ->check(CLI::Range(300, 4000000));
+    app.add_option("--drop", opt.drop, "Lose each reply with probability P")->check(CLI::Range(0.0, 1.0))->type_name("P");
+    app.add_option("--corrupt", opt.corrupt, "Flip one bit of each reply with probability P")
+        ->check(CLI::Range(0.0, 1.0))->type_name("P");
+    app.add_option("--delay-ms", opt.delay_ms, "Delay every reply by MS milliseconds")
+        ->check(CLI::Range(0.0, 10000.0))->type_name("MS");
+    app.add_option("--dead", opt.dead, "A device id that never answers (repeatable)")
+        ->type_name("ID")->check(CLI::Range(0, 253));
+    app.add_flag("--echo", opt.echo, "Echo every byte the host sends, like some RS-485 adapters");
+    app.add_option("--seed", opt.seed, "Seed of the fault draws (same seed, same faults)")->type_name("N");
+    app.add_flag("-q,--quiet", opt.quiet, "No summary on standard error at exit");
+    if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+    if (opt.model.list_models) {
+        armcli::print_model_list(stdout);
+        return armcli::kExitOk;
+    }
+    auto model = armcli::load_model("arm-bus-sim", opt.model.model);
+    if (!model) return armcli::kExitUsage;
+
+    arm::sim::BusOptions bo;
+    bo.baud = opt.baud > 0 ? opt.baud : model->serial.baud;
+    bo.timed = opt.pace;
+    bo.echo = opt.echo;
+    bo.faults.seed = opt.seed;
+    bo.faults.drop = opt.drop;
+    bo.faults.corrupt = opt.corrupt;
+    bo.faults.delay_ns = static_cast<arm::Nanos>(std::llround(opt.delay_ms * 1e6));
+    bo.faults.dead = opt.dead;
+    std::string error;
+    auto bus = arm::sim::make_model_bus(*model, bo, error);
+    if (!bus) {
+        fmt::print(stderr, "arm-bus-sim: model {}: {}\n", model->name, error);
+        return armcli::kExitUsage;
+    }
+    std::FILE* log_file = nullptr;
+    if (!opt.log.empty() && !(log_file = std::fopen(opt.log.c_str(), "w"))) {
+        fmt::print(stderr, "arm-bus-sim: {}: cannot write the log: {}\n", opt.log, std::strerror(errno));
+        return armcli::kExitIo;
+    }
+    arm::sim::SocatLog log([&](std::string_view s) {
+        std::fwrite(s.data(), 1, s.size(), log_file);
+        std::fflush(log_file);  // readable while the simulator runs
+    });
+    auto pty = arm::sim::PtyHost::open(error);
+    if (!pty) {
+        fmt::print(stderr, "arm-bus-sim: {}\n", error);
+        return armcli::kExitIo;
+    }
+    if (!opt.link.empty() && !pty->make_link(opt.link, error)) {
+        fmt::print(stderr, "arm-bus-sim: {}\n", error);
+        return armcli::kExitIo;
+    }
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGTERM, &sa, nullptr);
+    signal(SIGPIPE, SIG_IGN);
+    // The first line is the contract: scripts read the path from it.
+    fmt::print("{}\n", pty->path());
+    std::fflush(stdout);
+
+    arm::sim::ServeOptions so;
+    so.log = log_file ? &log : nullptr;
+    so.stop = &g_stop;
+    error = arm::sim::serve_pty(*bus, *pty, so);
+    if (log_file) std::fclose(log_file);
+    if (!opt.quiet) {
+        const auto& s = bus->stats();
+        fmt::print(stderr, "arm-bus-sim: {}: {} bytes from the host, {} replies ({} dropped, {} corrupted)\n",
+                   pty->path(), s.host_bytes, s.replies, s.dropped, s.corrupted);
+    }
+    if (!error.empty()) {
+        fmt::print(stderr, "arm-bus-sim: {}\n", error);
+        return armcli::kExitIo;
+    }
+    return armcli::kExitOk;
+}
