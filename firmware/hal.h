@@ -6,6 +6,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /** Clock, pins, EUSART (115200 8N1), PWM (10-bit, ~20 kHz), the two counters, the 1 kHz tick;
  * leaves the bridge in its stop state with duty 0 and enables the UART RX interrupt. */
 void hal_init(void);
@@ -36,5 +40,9 @@ uint16_t hal_counter_ccw(void);
 
 /** 1 once per control tick (1 kHz) since the last call, else 0; clears the tick. */
 uint8_t hal_tick_elapsed(void);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

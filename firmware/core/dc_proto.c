@@ -29,6 +29,9 @@ static uint8_t dc_check_last(const uint8_t *b, uint8_t n)
 {
     uint8_t i = (uint8_t)(n - 1u);
     uint8_t v = b[i];
+    if (i == 0u) {
+        return (v == DC_START_JOINT || v == DC_START_ARM) ? DC_NEED : DC_BAD;
+    }
     if (b[0] == DC_START_JOINT) {
         if (i == 1u) {
             return v == DC_START_JOINT ? DC_NEED : DC_BAD;
@@ -138,7 +141,10 @@ uint8_t dc_parser_push(dc_parser *p, uint8_t byte, dc_frame *out)
                                : (uint8_t)(dc_checksum(p->buf + 2, (uint8_t)(len - 3u)) == p->buf[len - 1u]);
         out->length = len;
         out->bytes = p->buf;
-        p->pending = len;
+        /* A joint frame whose checksum fails is still handed out (the controller answers it with
+         * ERR 08), but only its first byte is consumed: a real packet may start inside it, e.g.
+         * after a truncated one, and the rescan finds it as a stream decoder would. */
+        p->pending = out->checksum_ok ? len : 1u;
         p->junk = 0;
         return 1;
     }

@@ -6,6 +6,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define DC_START_JOINT 0xFFu   /* two of these start a joint packet or a status reply */
 #define DC_START_ARM 0x05u     /* ENQ starts an arm packet */
 #define DC_ID_BROADCAST 0xFEu
@@ -63,5 +67,9 @@ uint8_t dc_parser_push(dc_parser *p, uint8_t byte, dc_frame *out);
 /** Encode a status reply `FF FF id LEN err [pos_l pos_h] CKS` into out (room for 8 bytes).
  * with_pos selects LEN 4 (READ reply) over LEN 2. Returns the byte count. */
 uint8_t dc_encode_status(uint8_t *out, uint8_t id, uint8_t err, uint8_t with_pos, uint16_t pos);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

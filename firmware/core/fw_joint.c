@@ -4,12 +4,27 @@
 /* Setpoint approach: inside the braking distance the setpoint velocity is dist/16 per tick, an
  * exponential approach with a 16 ms time constant; the acceleration limit is full speed in 16 ms.
  * Both are near the mechanical time constants of the Faulhaber motors (about 5-15 ms). */
+#ifndef FW_APPROACH_SHIFT
 #define FW_APPROACH_SHIFT 4
+#endif
+#ifndef FW_ACCEL_SHIFT
 #define FW_ACCEL_SHIFT 4
+#endif
 /* Proportional gain: an error of (full speed x FW_KP_TICKS ticks) of counts gives full duty. */
-#define FW_KP_TICKS 10
-/* Integral: adds the proportional term / 64 each tick (time constant 64 ms). */
-#define FW_KI_SHIFT 6
+#ifndef FW_KP_TICKS
+#define FW_KP_TICKS 20
+#endif
+/* Integral: adds the proportional term / 2^FW_KI_SHIFT each tick (time constant 256 ms): slow,
+ * because the velocity feed-forward already carries the duty and a fast integral overshoots. */
+#ifndef FW_KI_SHIFT
+#define FW_KI_SHIFT 8
+#endif
+/* Acceleration feed-forward [ticks]: the duty leads the setpoint velocity by this much of its
+ * change, to make up for the motor's mechanical time constant. 8 ms is at the low end of the
+ * Faulhaber motors' range, so the lead never exceeds the real lag (no speed overshoot from it). */
+#ifndef FW_TAU_TICKS
+#define FW_TAU_TICKS 8
+#endif
 #define FW_E_CLAMP 32767L
 
 void fw_config_default(fw_config *c, uint8_t id, uint16_t gear_ratio, uint16_t encoder_cpr, uint16_t motor_rpm)
@@ -109,6 +124,7 @@ uint8_t fw_init(fw_joint *j, const fw_config *c, uint16_t cw_count, uint16_t ccw
     j->goal = 0;
     j->sp_q8 = 0;
     j->v_q8 = 0;
+    j->a_q8 = 0;
     j->vmax_q8 = 0;
     j->i_q16 = 0;
     j->out = 0;
@@ -171,6 +187,7 @@ static void fw_motor_off(fw_joint *j)
     j->out = 0;
     j->bridge = FW_BRIDGE_STOP;
     j->v_q8 = 0;
+    j->a_q8 = 0;
     j->i_q16 = 0;
 }
 
@@ -413,9 +430,11 @@ static void fw_control(fw_joint *j)
     } else if (vdes < j->v_q8 - acc) {
         vdes = j->v_q8 - acc;
     }
+    j->a_q8 = vdes - j->v_q8;
     j->v_q8 = vdes;
     if (fw_abs32(dist_q8) <= fw_abs32(vdes) || j->vmax_q8 == 0) {
         j->sp_q8 = j->goal * 256L;
+        j->a_q8 = -j->v_q8;
         j->v_q8 = 0;
     } else {
         j->sp_q8 += vdes;
@@ -449,7 +468,7 @@ static void fw_control(fw_joint *j)
         e = -FW_E_CLAMP;
     }
     p = e * j->kp_q16; /* |p| <= 32767 * 65535 < 2^31 */
-    u = (j->v_q8 * 1023L) / j->full_q8 + (p >> 16) + (j->i_q16 >> 16);
+    u = ((j->v_q8 + FW_TAU_TICKS * j->a_q8) * 1023L) / j->full_q8 + (p >> 16) + (j->i_q16 >> 16);
     if (u > 1023L) {
         u = 1023L;
     } else if (u < -1023L) {

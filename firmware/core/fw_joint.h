@@ -23,6 +23,10 @@
 #include "dc_proto.h"
 #include "fw_ring.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define FW_TICK_HZ 1000u   /* control tick rate [Hz]; the slot timing and gains assume it */
 #define FW_DUTY_MAX 1023u  /* 10-bit PWM (CCPR1L:CCP1CON<5:4>), 1024 = 100 % with PR2 = 255 */
 
@@ -80,6 +84,7 @@ typedef struct {
     int32_t goal;        /* counts */
     int32_t sp_q8;       /* trajectory setpoint [counts, Q8] */
     int32_t v_q8;        /* setpoint velocity [counts per tick, Q8] */
+    int32_t a_q8;        /* setpoint velocity change in the last tick [counts per tick per tick, Q8] */
     int32_t vmax_q8;     /* commanded speed limit [counts per tick, Q8] */
     int32_t i_q16;       /* integral term [duty, Q16] */
     int16_t out;         /* last signed duty -1023..1023 */
@@ -122,5 +127,9 @@ uint8_t fw_state_bits(const fw_joint *j); /**< ERR state bits: 20 disabled, 40 f
 /** Counts for a position in 0.5 deg units (rounded) and back. */
 int32_t fw_units_to_counts(const fw_joint *j, uint16_t pos);
 uint16_t fw_counts_to_units(const fw_joint *j, int32_t counts);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -6,6 +6,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define FW_RING_SIZE 64u /* power of two; 64 bytes = 5.6 ms of traffic at 115200 baud */
 
 typedef struct {
@@ -22,5 +26,9 @@ uint8_t fw_ring_push(fw_ring *r, uint8_t b);
 uint8_t fw_ring_count(const fw_ring *r);
 /** Remove and return the oldest byte; only call when fw_ring_count() > 0. */
 uint8_t fw_ring_pop(fw_ring *r);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif
