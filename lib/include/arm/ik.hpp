@@ -12,6 +12,10 @@
 
 namespace arm {
 
+//! A pose record's elbow point (position - d5 * approach) may miss the upper arm's sphere by this
+//! much [mm] (printed, rounded poses) and is then solved for the direction it gives.
+inline constexpr double kPoseSlack = 0.01;
+
 enum class IkStatus {
     ok,
     out_of_reach,    //!< no configuration reaches the target at all
@@ -27,8 +31,12 @@ struct IkResult {
     std::string message;           //!< why it failed, for the user (no "line N:" prefix)
 };
 
-//! All exact solutions of a full pose (up to four), ignoring joint limits. Singular branches
-//! take the seed's value for the free joint. Returns the number of solutions written.
+//! All exact solutions of a full pose (up to four), ignoring joint limits, nearest the seed
+//! first. Each joint value is its representative (±360°) inside the limits nearest the seed, or in
+//! (-180°, 180°] when none is inside. Singular branches (s2 = 0 or s4 = 0, two joints on one
+//! axis, so only their sum or difference is fixed) take the pair nearest the seed, inside the
+//! limits: the correction is shared equally (docs/kinematics.md). Returns the number written.
+//! Zero when the pose is out of reach (elbow point off the upper arm's sphere by > kPoseSlack).
 int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed,
                 std::array<JointVector, 4>& solutions);
 

@@ -1,0 +1,837 @@
+// Closed-form inverse kinematics of the thesis's 5-DOF chain; the derivation, the corrections of
+// the printed formulas and the redundancy and singularity rules are in docs/kinematics.md.
+//
+// With every a = 0 and the twists -90, 90, -90, 90, 0 the DH chain reduces to
+//     R05 = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4) Rz(θ5),   p = d3 u + d5 a,
+// u = Rz(θ1) Ry(θ2) ez (the upper arm's direction) and a = R05 ez (the approach, the forearm's
+// direction), θi = qi + theta_offset_i. Everything below works in these θ ("DH angles") and
+// converts to joint values q at the end.
+#include "arm/ik.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#ifdef IK_DEBUG
+#include <cstdio>
+#endif
+
+namespace arm {
+
+namespace {
+
+constexpr double kTwoPi = 2 * kPi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Slack at a joint limit [rad]: answers computed exactly at a limit may land 1e-15 outside it.
+constexpr double kLimitSlack = 1e-10;
+// sin of the angle between two joint axes below which they are treated as aligned (s2 = 0 or
+// s4 = 0). At 1e-13 the position error of the singular rule is below 1e-10 mm.
+constexpr double kAligned = 1e-13;
+// A position this far [mm] outside the reachable shell is moved onto it (rounded input).
+constexpr double kReachSlack = 1e-6;
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+
+double wrap_pi(double x) {
+    x = std::remainder(x, kTwoPi);  // [-π, π]
+    return x <= -kPi ? x + kTwoPi : x;
+}
+
+// The model's link lengths, offsets and limits in θ space.
+struct Chain {
+    double d3 = 0, d5 = 0;
+    std::array<double, kJointCount> off{}, lo{}, hi{};
+};
+
+Chain chain_of(const Model& m, bool limited) {
+    Chain c;
+    c.d3 = m.joints[2].dh.d;
+    c.d5 = m.joints[4].dh.d;
+    for (int i = 0; i < kJointCount; ++i) {
+        c.off[i] = m.joints[i].dh.theta_offset;
+        c.lo[i] = limited ? m.joints[i].min + c.off[i] : -kInf;
+        c.hi[i] = limited ? m.joints[i].max + c.off[i] : kInf;
+    }
+    return c;
+}
+
+// The value v + 2πk inside [lo, hi] nearest to s; false when no k puts v inside.
+// (The limits get kLimitSlack.) On failure `out` is the representative nearest the limits,
+// clamped onto them: a lower bound of the distance near a limit.
+inline bool nearest_rep(double v, double s, double lo, double hi, double& out) {
+    lo -= kLimitSlack;
+    hi += kLimitSlack;
+    const double kmin = std::ceil((lo - v) / kTwoPi), kmax = std::floor((hi - v) / kTwoPi);
+    if (!(kmin <= kmax)) {
+        // kmax < kmin: v + 2π kmax lies below lo and v + 2π kmin above hi.
+        const double below = v + kTwoPi * kmax, above = v + kTwoPi * kmin;
+        out = lo - below <= above - hi ? lo : hi;
+        return false;
+    }
+    const double k = std::clamp(std::nearbyint((s - v) / kTwoPi), kmin, kmax);
+    out = v + kTwoPi * k;
+    return true;
+}
+
+inline double clamp_to(double s, double lo, double hi) { return std::clamp(s, lo, hi); }
+
+// Two joints i, j turning about one axis (a singular configuration): only θj - ε θi = c
+// (mod 2π) is fixed. Of that continuum, the pair inside both limits nearest the seed's (si, sj):
+// the correction is shared equally. False when no pair is inside the limits.
+bool split_aligned(double c, double eps, double si, double sj, double loi, double hii, double loj,
+                   double hij, double& ti, double& tj) {
+    double best = kInf;
+    const double k0 = std::nearbyint((sj - eps * si - c) / kTwoPi);
+    for (double k = k0 - 1; k <= k0 + 1; ++k) {
+        const double cc = c + kTwoPi * k;
+        // θj = cc + ε θi inside [loj, hij] bounds θi.
+        double lo = loi - kLimitSlack, hi = hii + kLimitSlack;
+        if (eps < 0) {
+            lo = std::max(lo, cc - hij - kLimitSlack);
+            hi = std::min(hi, cc - loj + kLimitSlack);
+        } else {
+            lo = std::max(lo, loj - cc - kLimitSlack);
+            hi = std::min(hi, hij - cc + kLimitSlack);
+        }
+        if (!(lo <= hi)) continue;
+        const double t = std::clamp(0.5 * (si + eps * (sj - cc)), lo, hi);
+        const double u = cc + eps * t;
+        const double d = (t - si) * (t - si) + (u - sj) * (u - sj);
+        if (d < best) best = d, ti = t, tj = u;
+    }
+    return best < kInf;
+}
+
+double sq_distance(const JointVector& a, const JointVector& b) { return (a - b).squaredNorm(); }
+
+Mat3 rot_z(double t) {
+    Mat3 m;
+    const double c = std::cos(t), s = std::sin(t);
+    m << c, -s, 0, s, c, 0, 0, 0, 1;
+    return m;
+}
+Mat3 rot_y(double t) {
+    Mat3 m;
+    const double c = std::cos(t), s = std::sin(t);
+    m << c, 0, s, 0, 1, 0, -s, 0, c;
+    return m;
+}
+
+std::string fmt_point(const Vec3& p) { return fmt::format("({}, {}, {})", p.x(), p.y(), p.z()); }
+
+std::string limit_message(const Model& m, const JointVector& q) {
+    for (int i = 0; i < kJointCount; ++i) {
+        const Joint& j = m.joints[i];
+        if (q[i] < j.min - 1e-9 || q[i] > j.max + 1e-9)
+            return fmt::format("joint {} ({}) would be {:.1f} deg, its limits are {:.1f} to {:.1f} deg",
+                               i + 1, j.name, rad_to_deg(q[i]), rad_to_deg(j.min),
+                               rad_to_deg(j.max));
+    }
+    return "a joint would be outside its limits";
+}
+
+// θ5 from the rest: Rz(θ5) = R04ᵀ R.
+double solve_theta5(const Mat3& R, double t1, double t2, double t3, double t4) {
+    const Mat3 R04 = rot_z(t1) * rot_y(t2) * rot_z(t3) * rot_y(t4);
+    const Vec3 x = R.col(0);
+    return std::atan2(R04.col(1).dot(x), R04.col(0).dot(x));
+}
+
+// Swivel of an elbow direction u for a target p (docs/kinematics.md): the angle of u about the
+// shoulder-to-target axis, right-handed, zero when the elbow is highest.
+struct SwivelFrame {
+    Vec3 ph, e1, e2;
+};
+SwivelFrame swivel_frame(const Vec3& p) {
+    SwivelFrame f;
+    const double rho = p.norm();
+    f.ph = rho > 0 ? Vec3(p / rho) : Vec3::UnitZ();
+    Vec3 up = Vec3::UnitZ() - f.ph.z() * f.ph;
+    if (up.norm() < 1e-9) up = Vec3::UnitX() - f.ph.x() * f.ph;  // target on the base axis
+    f.e1 = up.normalized();
+    f.e2 = f.ph.cross(f.e1);
+    return f;
+}
+double swivel_of(const SwivelFrame& f, const Vec3& u) { return std::atan2(u.dot(f.e2), u.dot(f.e1)); }
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// Pose IK (thesis Table 3.2 with notes items 1-6).
+
+int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed,
+                std::array<JointVector, 4>& solutions) {
+    const Chain lim = chain_of(model, true);
+    const Mat3 R = target.linear();
+    const Vec3 p = target.translation();
+    const Vec3 a = R.col(2).normalized();
+    const Vec3 e = p - lim.d5 * a;  // the elbow point (Q, N, M) of eq. (3.37)
+    const double ne = e.norm();
+    if (!(std::abs(ne - lim.d3) <= kPoseSlack) || ne == 0) return 0;
+    const Vec3 u = e / ne;
+    std::array<double, kJointCount> s;
+    for (int i = 0; i < kJointCount; ++i) s[i] = seed[i] + lim.off[i];
+
+    int n = 0;
+    // One solution from θ1, θ2 and the sign of s4; `t3_fixed` when a singular rule chose θ3.
+    auto solve_rest = [&](double t1, double t2, int s4, const double* t3_fixed) {
+        // The approach in frame 2: a2 = Ry(-θ2) Rz(-θ1) a = (c3 s4, s3 s4, c4), eq. (3.43).
+        const double c1 = std::cos(t1), sn1 = std::sin(t1), c2 = std::cos(t2), sn2 = std::sin(t2);
+        const double wx = c1 * a.x() + sn1 * a.y(), wy = -sn1 * a.x() + c1 * a.y();
+        const double a2x = c2 * wx - sn2 * a.z(), a2y = wy, a2z = sn2 * wx + c2 * a.z();
+        const double h = std::hypot(a2x, a2y);
+        const bool aligned4 = h <= kAligned;  // s4 = 0: joints 3 and 5 share an axis
+        if (aligned4 && s4 < 0) return;
+        const double t4 = std::atan2(aligned4 ? 0.0 : s4 * h, a2z);
+        double t3 = t3_fixed ? *t3_fixed : std::atan2(s4 * a2y, s4 * a2x);
+        if (aligned4) {
+            // Singular (s4 = 0): θ3 and θ5 turn about the forearm. With M = R02ᵀ R,
+            // θ3 + θ5 = atan2(M10, M00) when θ4 = 0, θ3 - θ5 = atan2(-M10, -M00) when θ4 = π.
+            const Mat3 M = (rot_z(t1) * rot_y(t2)).transpose() * R;
+            const bool straight = a2z > 0;
+            const double c =
+                straight ? std::atan2(M(1, 0), M(0, 0)) : -std::atan2(-M(1, 0), -M(0, 0));
+            double t3s, t5s;
+            t3 = split_aligned(c, straight ? -1.0 : 1.0, s[2], s[4], lim.lo[2], lim.hi[2],
+                               lim.lo[4], lim.hi[4], t3s, t5s)
+                     ? t3s
+                     : clamp_to(s[2], lim.lo[2], lim.hi[2]);
+        }
+        const double t5 = solve_theta5(R, t1, t2, t3, t4);
+        const double th[kJointCount] = {t1, t2, t3, t4, t5};
+        JointVector q;
+        for (int i = 0; i < kJointCount; ++i) {
+            double v;
+            // The representative inside the limits nearest the seed, else in (-π, π].
+            q[i] = nearest_rep(th[i], s[i], lim.lo[i], lim.hi[i], v) ? v - lim.off[i]
+                                                                       : wrap_pi(th[i] - lim.off[i]);
+        }
+        solutions[n++] = q;
+    };
+
+    const double r = std::hypot(u.x(), u.y());
+    if (r > kAligned) {
+        for (int s2 = 1; s2 >= -1; s2 -= 2) {
+            const double t1 = std::atan2(s2 * u.y(), s2 * u.x()), t2 = std::atan2(s2 * r, u.z());
+            for (int s4 = 1; s4 >= -1; s4 -= 2) solve_rest(t1, t2, s4, nullptr);
+        }
+    } else {
+        // Singular (s2 = 0): the upper arm is on the base axis, θ1 and θ3 turn about it. Only
+        // θ3 = λ - θ1 (top, θ2 = 0) or θ3 = π - λ + θ1 (bottom, θ2 = 180°) is fixed, λ the
+        // azimuth of the approach, +π when θ4 < 0: the pair nearest the seed is taken.
+        const bool top = u.z() > 0;
+        const double t2 = top ? 0.0 : kPi;
+        const double ha = std::hypot(a.x(), a.y());
+        if (ha <= kAligned) {
+            // The forearm is on the axis too: θ1 keeps the seed's value, θ3 and θ5 are split.
+            solve_rest(clamp_to(s[0], lim.lo[0], lim.hi[0]), t2, 1, nullptr);
+        } else {
+            const double lam = std::atan2(a.y(), a.x());
+            for (int s4 = 1; s4 >= -1; s4 -= 2) {
+                const double c = (top ? lam : kPi - lam) + (s4 < 0 ? kPi : 0.0);
+                double t1, t3;
+                if (!split_aligned(c, top ? -1.0 : 1.0, s[0], s[2], lim.lo[0], lim.hi[0],
+                                   lim.lo[2], lim.hi[2], t1, t3)) {
+                    t1 = clamp_to(s[0], lim.lo[0], lim.hi[0]);
+                    t3 = c + (top ? -t1 : t1);
+                }
+                solve_rest(t1, t2, s4, &t3);
+            }
+        }
+    }
+    // Nearest the seed first.
+    std::sort(solutions.begin(), solutions.begin() + n, [&](const JointVector& x, const JointVector& y) {
+        return sq_distance(x, seed) < sq_distance(y, seed);
+    });
+    return n;
+}
+
+IkResult ik_pose(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed) {
+    IkResult res;
+    std::array<JointVector, 4> sols;
+    const int n = ik_pose_all(model, target, seed, sols);
+    const Chain lim = chain_of(model, true);
+    if (n == 0) {
+        const Vec3 p = target.translation();
+        const Vec3 e = p - lim.d5 * target.linear().col(2).normalized();
+        res.status = IkStatus::out_of_reach;
+        res.message = fmt::format(
+            "pose at {} is out of reach: its elbow point (position - d5 * approach) is {:.1f} mm "
+            "from the shoulder, the upper arm is {:.1f} mm long",
+            fmt_point(p), e.norm(), lim.d3);
+        return res;
+    }
+    double best = kInf;
+    for (int k = 0; k < n; ++k) {
+        if (first_joint_outside_limits(model, sols[k])) continue;
+        const double d = sq_distance(sols[k], seed);
+        if (d < best) {
+            best = d;
+            res.q = sols[k];
+        }
+    }
+    if (best == kInf) {
+        res.status = IkStatus::outside_limits;
+        res.q = sols[0];
+        res.message = fmt::format("pose at {} is reachable only outside the joint limits: {}",
+                                  fmt_point(target.translation()), limit_message(model, sols[0]));
+        return res;
+    }
+    // Report the swivel and whether a singular rule chose a joint.
+    const JointVector th = res.q + Eigen::Map<const JointVector>(lim.off.data());
+    const Vec3 u(std::cos(th[0]) * std::sin(th[1]), std::sin(th[0]) * std::sin(th[1]),
+                 std::cos(th[1]));
+    res.swivel = swivel_of(swivel_frame(target.translation()), u);
+    res.singular = std::abs(std::sin(th[1])) <= kAligned || std::abs(std::sin(th[3])) <= kAligned;
+    return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Position IK: the one-parameter family and its global nearest-to-seed member.
+//
+// For a reachable point p (|d3 - d5| <= |p| <= d3 + d5) the elbow bend is fixed, θ4 = ±γ with
+// cos γ = (|p|² - d3² - d5²) / (2 d3 d5), and the upper arm's direction u lies on a circle about
+// p̂: u(ψ) = cos β p̂ + sin β (cos ψ e1 + sin ψ e2), ψ the swivel. For the branch θ2 >= 0, θ4 >= 0
+// the joints are
+//     α1 = atan2(uy, ux),  α2 = atan2(hypot(ux, uy), uz),  α3 = atan2(ux py - uy px, ρ cos β uz - pz)
+// (α3 is the bearing of the forearm in frame 2, eq. 3.43 with the 1/s2 factors cancelled), and
+// the other three branches follow by θ1 + π, -θ2, θ3 + π, -θ4. Every component of u is a sinusoid
+// c0 + c1 cos ψ + c2 sin ψ, and so are both atan2 arguments of α1 and α3. Hence, in closed form:
+// the turning points of each joint (where its derivative vanishes), the points where a joint equals
+// a given angle (its seed value, or a limit), each one sinusoid equation with at most two roots.
+// Between consecutive such points every joint is monotone, inside or outside its limits
+// throughout, and every term (θi - si)² of the distance is monotone. The distance's minimum over
+// such a piece is at an end unless the terms pull in opposite directions; only then is the piece
+// searched (Brent), and only if the terms' separate minima (a lower bound) could beat the best
+// answer so far. This is the whole family, to machine precision, in a fixed number of steps.
+
+namespace {
+
+struct Sinusoid {
+    double c0 = 0, c1 = 0, c2 = 0;  //!< c0 + c1 cos ψ + c2 sin ψ
+    double at(double c, double s) const { return c0 + c1 * c + c2 * s; }
+};
+
+// Roots ψ of k1 cos ψ + k2 sin ψ = k, appended to out (at most two).
+struct Breaks {
+    std::array<double, 40> v;
+    int n = 0;
+    void add(double psi) {
+        if (n < static_cast<int>(v.size())) v[n++] = psi;
+    }
+};
+
+void solve_sinusoid(double k1, double k2, double k, double scale, Breaks& out) {
+    const double R = std::hypot(k1, k2);
+    if (!(R > 1e-14 * scale)) return;  // constant: no isolated roots
+    const double x = k / R;
+    if (!(x >= -1 && x <= 1)) return;
+    const double phi = std::atan2(k2, k1), d = std::acos(x);
+    out.add(phi + d);
+    if (d > 0) out.add(phi - d);
+}
+
+// An angle atan2(Y(ψ), X(ψ)) of two sinusoids: where it turns, and where it equals λ (mod π).
+void atan2_turning_points(const Sinusoid& X, const Sinusoid& Y, double scale, Breaks& out) {
+    // X Y' - Y X' = (X1 Y2 - X2 Y1) + (X0 Y2 - X2 Y0) cos ψ + (X1 Y0 - X0 Y1) sin ψ
+    solve_sinusoid(X.c0 * Y.c2 - X.c2 * Y.c0, X.c1 * Y.c0 - X.c0 * Y.c1,
+                   -(X.c1 * Y.c2 - X.c2 * Y.c1), scale * scale, out);
+}
+void atan2_level_points(const Sinusoid& X, const Sinusoid& Y, double lambda, double scale,
+                        Breaks& out) {
+    if (!std::isfinite(lambda)) return;
+    const double cl = std::cos(lambda), sl = std::sin(lambda);
+    // Y cos λ - X sin λ = 0 (also holds at λ + π: those points are needed too, where the nearest
+    // representative of the joint switches).
+    solve_sinusoid(Y.c1 * cl - X.c1 * sl, Y.c2 * cl - X.c2 * sl, -(Y.c0 * cl - X.c0 * sl), scale,
+                   out);
+}
+
+struct Family {
+    Chain lim;
+    std::array<double, kJointCount> s{};  // seed, θ space
+    Vec3 p = Vec3::Zero();
+    double gamma = 0;
+    Sinusoid ux, uy, uz, y3, x3;
+    double rho = 0;
+    SwivelFrame frame;
+    std::array<double, 4> t4{}, f4{};  // θ4 of each branch and its term (inf: outside limits)
+};
+
+// The branch-independent angles at one swivel.
+struct Base {
+    double psi = 0;
+    double a1 = 0, a2 = 0, a3 = 0;
+    int pole = 0;     // +1 / -1: the upper arm points straight up / down (s2 = 0)
+    double lam = 0;   // at a pole: the azimuth of the approach
+};
+
+Base eval_base(const Family& F, double psi) {
+    Base b;
+    b.psi = psi;
+    const double c = std::cos(psi), s = std::sin(psi);
+    const double ux = F.ux.at(c, s), uy = F.uy.at(c, s), uz = F.uz.at(c, s);
+    const double r = std::sqrt(ux * ux + uy * uy);
+    if (r <= kAligned) {
+        b.pole = uz > 0 ? 1 : -1;
+        const Vec3 a = (F.p - F.lim.d3 * Vec3(0, 0, b.pole)) / F.lim.d5;
+        b.lam = std::atan2(a.y(), a.x());
+        b.a2 = b.pole > 0 ? 0 : kPi;
+        return b;
+    }
+    b.a1 = std::atan2(uy, ux);
+    b.a2 = std::atan2(r, uz);
+    b.a3 = std::atan2(F.y3.at(c, s), F.x3.at(c, s));
+    return b;
+}
+
+// One family member: branch br (bit 0: θ2 < 0, bit 1: θ4 < 0) at a swivel.
+struct Member {
+    std::array<double, 4> th{};  // θ1..θ4 [rad], the representatives nearest the seed
+    std::array<double, 3> f{};   // (θi - si)² for i = 1..3, inf outside the limits
+    double D = kInf;             // squared distance to the seed over θ1..θ4, inf outside
+};
+
+void eval_member(const Family& F, const Base& b, int br, Member& m) {
+    const bool neg2 = br & 1, neg4 = br & 2;
+    double t[3];
+    if (b.pole) {
+        // s2 = 0: θ1 and θ3 turn about the base axis; the pair nearest the seed
+        // (docs/kinematics.md). θ3 = λ - θ1 at the top, π - λ + θ1 at the bottom.
+        t[1] = b.pole > 0 ? 0.0 : (neg2 ? -kPi : kPi);
+        const double c = (b.pole > 0 ? b.lam : kPi - b.lam) + (neg4 ? kPi : 0.0);
+        if (!split_aligned(c, b.pole > 0 ? -1.0 : 1.0, F.s[0], F.s[2], F.lim.lo[0], F.lim.hi[0],
+                           F.lim.lo[2], F.lim.hi[2], t[0], t[2])) {
+            t[0] = clamp_to(F.s[0], F.lim.lo[0], F.lim.hi[0]);
+            t[2] = c + (b.pole > 0 ? -t[0] : t[0]);
+        }
+    } else {
+        t[0] = b.a1 + (neg2 ? kPi : 0.0);
+        t[1] = neg2 ? -b.a2 : b.a2;
+        t[2] = b.a3 + (neg2 != neg4 ? kPi : 0.0);
+    }
+    m.D = F.f4[br];
+    m.th[3] = F.t4[br];
+    for (int i = 0; i < 3; ++i) {
+        double v;
+        const bool inside = nearest_rep(t[i], F.s[i], F.lim.lo[i], F.lim.hi[i], v);
+        m.th[i] = v;
+        m.f[i] = (v - F.s[i]) * (v - F.s[i]);  // outside: at the nearer limit (a lower bound)
+        m.D += inside ? m.f[i] : kInf;
+    }
+}
+
+struct Best {
+    double D = kInf;
+    double psi = 0;
+    int br = 0;
+    Member m;
+    bool pole = false;
+    void offer(const Base& b, int br_, const Member& mm) {
+        if (mm.D < D) {
+            D = mm.D;
+            psi = b.psi;
+            br = br_;
+            m = mm;
+            pole = b.pole != 0;
+        }
+    }
+};
+
+// Brent's minimisation of the branch's distance over [lo, hi] (ends already offered).
+void brent_piece(const Family& F, int br, double lo, double hi, Best& best) {
+    constexpr double kGold = 0.3819660112501051;
+    constexpr int kMaxIter = 60;
+    double a = lo, b = hi;
+    double x = a + kGold * (b - a), w = x, v = x;
+    Base bx = eval_base(F, x);
+    Member mx;
+    eval_member(F, bx, br, mx);
+    best.offer(bx, br, mx);
+    double fx = mx.D, fw = fx, fv = fx;
+    double d = 0, e = 0;
+    for (int it = 0; it < kMaxIter; ++it) {
+        const double xm = 0.5 * (a + b);
+        const double tol1 = 1e-10 * std::abs(x) + 1e-12, tol2 = 2 * tol1;
+        if (std::abs(x - xm) <= tol2 - 0.5 * (b - a)) break;
+        bool golden = true;
+        if (std::abs(e) > tol1 && std::isfinite(fx) && std::isfinite(fw) && std::isfinite(fv)) {
+            double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), pp = (x - v) * q - (x - w) * r;
+            q = 2 * (q - r);
+            if (q > 0) pp = -pp;
+            q = std::abs(q);
+            const double etemp = e;
+            e = d;
+            if (!(std::abs(pp) >= std::abs(0.5 * q * etemp) || pp <= q * (a - x) || pp >= q * (b - x))) {
+                d = pp / q;
+                const double u = x + d;
+                if (u - a < tol2 || b - u < tol2) d = xm >= x ? tol1 : -tol1;
+                golden = false;
+            }
+        }
+        if (golden) {
+            e = (x >= xm ? a : b) - x;
+            d = kGold * e;
+        }
+        const double u = std::abs(d) >= tol1 ? x + d : x + (d >= 0 ? tol1 : -tol1);
+        const Base bu = eval_base(F, u);
+        Member mu;
+        eval_member(F, bu, br, mu);
+        best.offer(bu, br, mu);
+        const double fu = mu.D;
+        if (fu <= fx) {
+            (u >= x ? a : b) = x;
+            v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+        } else {
+            (u < x ? a : b) = u;
+            if (fu <= fw || w == x) {
+                v = w, fv = fw, w = u, fw = fu;
+            } else if (fu <= fv || v == x || v == w) {
+                v = u, fv = fu;
+            }
+        }
+    }
+}
+
+Family make_family(const Chain& lim, const JointVector& seed, const Vec3& p, double rho,
+                   double cb, double sb, double gamma) {
+    Family F;
+    F.lim = lim;
+    for (int i = 0; i < kJointCount; ++i) F.s[i] = seed[i] + lim.off[i];
+    F.p = p;
+    F.rho = rho;
+    F.gamma = gamma;
+    F.frame = swivel_frame(p);
+    const Vec3 u0 = cb * F.frame.ph, u1 = sb * F.frame.e1, u2 = sb * F.frame.e2;
+    F.ux = {u0.x(), u1.x(), u2.x()};
+    F.uy = {u0.y(), u1.y(), u2.y()};
+    F.uz = {u0.z(), u1.z(), u2.z()};
+    auto y3 = [&](const Vec3& uk) { return uk.x() * p.y() - uk.y() * p.x(); };
+    F.y3 = {y3(u0), y3(u1), y3(u2)};
+    F.x3 = {rho * cb * u0.z() - p.z(), rho * cb * u1.z(), rho * cb * u2.z()};
+    for (int br = 0; br < 4; ++br) {
+        const double t4 = (br & 2) ? -gamma : gamma;
+        double v;
+        if (nearest_rep(t4, F.s[3], lim.lo[3], lim.hi[3], v)) {
+            F.t4[br] = v;
+            F.f4[br] = (v - F.s[3]) * (v - F.s[3]);
+        } else {
+            F.t4[br] = t4;
+            F.f4[br] = kInf;
+        }
+    }
+    return F;
+}
+
+// Every swivel where some joint turns, meets its seed value (or its opposite) or meets a limit.
+void collect_breaks(const Family& F, Breaks& br) {
+    const double rho = F.rho;
+    atan2_turning_points(F.ux, F.uy, 1.0, br);
+    atan2_turning_points(F.x3, F.y3, rho, br);
+    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, br);  // uz' = 0: θ2 turns
+    const int n0 = br.n;
+    auto levels = [&](double lambda) {
+        atan2_level_points(F.ux, F.uy, lambda, 1.0, br);
+    };
+    auto levels3 = [&](double lambda) { atan2_level_points(F.x3, F.y3, lambda, rho, br); };
+    auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
+        if (std::isfinite(lambda)) solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, br);
+    };
+    levels(F.s[0]);
+    levels2(F.s[1]);
+    levels3(F.s[2]);
+    if (F.lim.hi[1] - F.lim.lo[1] > kTwoPi) levels2(F.s[1] + kPi);
+    levels(F.lim.lo[0]);
+    levels(F.lim.hi[0]);
+    levels2(F.lim.lo[1]);
+    levels2(F.lim.hi[1]);
+    levels3(F.lim.lo[2]);
+    levels3(F.lim.hi[2]);
+    (void)n0;
+    if (br.n < 2) {
+        br.add(0);
+        br.add(kPi);
+    }
+    for (int i = 0; i < br.n; ++i) {
+        double x = std::fmod(br.v[i], kTwoPi);
+        if (x < 0) x += kTwoPi;
+        br.v[i] = x;
+    }
+    std::sort(br.v.begin(), br.v.begin() + br.n);
+}
+
+// The nearest member over the whole family (or at a pinned swivel).
+Best search_family(const Family& F, const std::optional<double>& swivel) {
+    Best best;
+    if (swivel) {
+        const Base b = eval_base(F, *swivel);
+        for (int br = 0; br < 4; ++br) {
+            if (!std::isfinite(F.f4[br])) continue;
+            Member m;
+            eval_member(F, b, br, m);
+            best.offer(b, br, m);
+        }
+        return best;
+    }
+    Breaks brk;
+    collect_breaks(F, brk);
+    const int n = brk.n;
+    std::array<Base, 40> bases;
+    std::array<std::array<Member, 4>, 40> mem;
+    for (int k = 0; k < n; ++k) {
+        bases[k] = eval_base(F, brk.v[k]);
+        for (int br = 0; br < 4; ++br) {
+            if (!std::isfinite(F.f4[br])) continue;
+            eval_member(F, bases[k], br, mem[k][br]);
+            best.offer(bases[k], br, mem[k][br]);
+        }
+    }
+#ifdef IK_DEBUG
+    for (int k = 0; k < n; ++k) {
+        std::fprintf(stderr, "bp %d psi=%.6f a=(%.5f %.5f %.5f)", k, brk.v[k], bases[k].a1, bases[k].a2, bases[k].a3);
+        for (int br = 0; br < 4; ++br) if (std::isfinite(F.f4[br])) std::fprintf(stderr, " [%d: %.5f %.5f %.5f D=%.6f]", br, mem[k][br].f[0], mem[k][br].f[1], mem[k][br].f[2], mem[k][br].D);
+        std::fprintf(stderr, "\n");
+    }
+#endif
+    for (int k = 0; k < n; ++k) {
+        const int k2 = k + 1 < n ? k + 1 : 0;
+        const double lo = brk.v[k], hi = k + 1 < n ? brk.v[k2] : brk.v[0] + kTwoPi;
+        if (!(hi - lo > 1e-12)) continue;
+        for (int br = 0; br < 4; ++br) {
+            if (!std::isfinite(F.f4[br])) continue;
+            const Member& A = mem[k][br];
+            const Member& B = mem[k2][br];
+            // Each term is monotone on the piece: its minimum there is at an end.
+            double bound = F.f4[br];
+            bool inc = false, dec = false;
+            for (int i = 0; i < 3; ++i) {
+                bound += std::min(A.f[i], B.f[i]);
+                if (B.f[i] > A.f[i]) inc = true;
+                if (B.f[i] < A.f[i]) dec = true;
+            }
+            // At a pole the family jumps (θ1 by π): the ends' values bound nothing there.
+            const bool pole = bases[k].pole || bases[k2].pole;
+            if (!(bound < best.D) && !pole) continue;
+            if (!(inc && dec) && std::isfinite(A.D) && std::isfinite(B.D) && !pole) continue;
+            brent_piece(F, br, lo, hi, best);
+        }
+    }
+    return best;
+}
+
+JointVector to_q(const Chain& lim, const std::array<double, 4>& th, double q5) {
+    JointVector q;
+    for (int i = 0; i < 4; ++i) q[i] = th[i] - lim.off[i];
+    q[4] = q5;
+    return q;
+}
+
+// The reach check and the degenerate families shared by position and approach targets.
+struct Reach {
+    double rho = 0, cb = 1, sb = 0, gamma = 0;
+    Vec3 p = Vec3::Zero();
+};
+
+std::optional<std::string> reach(const Chain& lim, const Vec3& target, Reach& r) {
+    r.p = target;
+    r.rho = target.norm();
+    const double near = std::abs(lim.d3 - lim.d5), far = lim.d3 + lim.d5;
+    if (r.rho > far + kReachSlack || r.rho < near - kReachSlack)
+        return fmt::format("{} is out of reach: {:.1f} mm from the shoulder, the arm reaches {:.1f} "
+                           "to {:.1f} mm",
+                           fmt_point(target), r.rho, near, far);
+    // Points within the slack are moved onto the shell along the ray from the shoulder.
+    if (r.rho > far || r.rho < near) {
+        const double rho2 = std::clamp(r.rho, near, far);
+        r.p = r.rho > 0 ? Vec3(target * (rho2 / r.rho)) : Vec3(0, 0, rho2);
+        r.rho = rho2;
+    }
+    const double c4 = std::clamp((r.rho * r.rho - lim.d3 * lim.d3 - lim.d5 * lim.d5) /
+                                     (2 * lim.d3 * lim.d5), -1.0, 1.0);
+    r.gamma = std::acos(c4);
+    r.cb = r.rho > 0 ? std::clamp((lim.d3 * lim.d3 + r.rho * r.rho - lim.d5 * lim.d5) /
+                                      (2 * lim.d3 * r.rho), -1.0, 1.0)
+                     : 1.0;
+    r.sb = std::sqrt(std::max(0.0, 1 - r.cb * r.cb));
+    return std::nullopt;
+}
+
+// θ5: the roll if given (its representative inside the limits nearest the seed), else the
+// seed's value, moved inside the limits.
+bool pick_q5(const Model& model, const JointVector& seed, const PositionIkOptions& opt, double& q5) {
+    const Joint& j = model.joints[4];
+    if (opt.roll) return nearest_rep(*opt.roll, seed[4], j.min - kLimitSlack, j.max + kLimitSlack, q5);
+    q5 = std::clamp(seed[4], j.min, j.max);
+    return true;
+}
+
+// A degenerate family: the straight or folded arm (sin β = 0), where u = ±p̂ and θ3 is free, or
+// the target at the shoulder with d3 = d5, where u is free as well. Free joints keep the seed's
+// values (inside the limits).
+bool degenerate_member(const Chain& lim, const JointVector& seed, const Reach& r, JointVector& best_q,
+                       double& best_d) {
+    std::array<double, kJointCount> s;
+    for (int i = 0; i < kJointCount; ++i) s[i] = seed[i] + lim.off[i];
+    best_d = kInf;
+    const bool anywhere = r.rho <= 1e-12;
+    const Vec3 u = anywhere ? Vec3::UnitZ() : Vec3(r.cb * r.p / r.rho);
+    const double ru = std::hypot(u.x(), u.y());
+    for (int s2 = 1; s2 >= -1; s2 -= 2) {
+        double t[4];
+        if (anywhere) {
+            if (s2 < 0) break;
+            t[0] = clamp_to(s[0], lim.lo[0], lim.hi[0]);
+            t[1] = clamp_to(s[1], lim.lo[1], lim.hi[1]);
+        } else if (ru <= kAligned) {
+            if (s2 < 0) break;
+            t[0] = clamp_to(s[0], lim.lo[0], lim.hi[0]);
+            t[1] = u.z() > 0 ? 0.0 : kPi;
+        } else {
+            t[0] = std::atan2(s2 * u.y(), s2 * u.x());
+            t[1] = std::atan2(s2 * ru, u.z());
+        }
+        t[2] = clamp_to(s[2], lim.lo[2], lim.hi[2]);
+        t[3] = r.gamma;
+        std::array<double, 4> th;
+        double d = 0;
+        bool ok = true;
+        for (int i = 0; i < 4 && ok; ++i) {
+            ok = nearest_rep(t[i], s[i], lim.lo[i], lim.hi[i], th[i]);
+            d += (th[i] - s[i]) * (th[i] - s[i]);
+        }
+        if (ok && d < best_d) {
+            best_d = d;
+            best_q = to_q(lim, th, 0);
+        }
+    }
+    return best_d < kInf;
+}
+
+IkResult finish_position(const Model& model, const Chain& lim, const Family& F, const Best& b,
+                         double q5) {
+    IkResult res;
+    res.q = to_q(lim, b.m.th, q5);
+    res.swivel = wrap_pi(b.psi);
+    res.singular = b.pole || std::abs(std::sin(b.m.th[3])) <= kAligned;
+    (void)model;
+    (void)F;
+    return res;
+}
+
+IkResult position_impl(const Model& model, const Vec3& target, const JointVector& seed,
+                       const PositionIkOptions& opt, const Vec3* approach) {
+    IkResult res;
+    const Chain lim = chain_of(model, true);
+    Reach r;
+    if (auto msg = reach(lim, target, r)) {
+        res.status = IkStatus::out_of_reach;
+        res.message = *msg;
+        return res;
+    }
+    double q5 = 0;
+    if (!pick_q5(model, seed, opt, q5)) {
+        const Joint& j = model.joints[4];
+        res.status = IkStatus::outside_limits;
+        res.message = fmt::format("{} is reachable, but the roll {:.1f} deg is outside joint 5 ({})'s "
+                                  "limits {:.1f} to {:.1f} deg",
+                                  fmt_point(target), rad_to_deg(*opt.roll), j.name,
+                                  rad_to_deg(j.min), rad_to_deg(j.max));
+        return res;
+    }
+    if (r.sb <= kAligned || r.rho <= 1e-12) {
+        // The straight or folded arm: one elbow position, θ3 free.
+        JointVector q;
+        double d;
+        if (!degenerate_member(lim, seed, r, q, d)) {
+            const Chain free = chain_of(model, false);
+            degenerate_member(free, seed, r, q, d);
+            q[4] = q5;
+            res.status = IkStatus::outside_limits;
+            res.q = q;
+            res.message = fmt::format("{} is reachable only outside the joint limits: {}",
+                                      fmt_point(target), limit_message(model, q));
+            return res;
+        }
+        q[4] = q5;
+        res.q = q;
+        res.singular = true;
+        if (approach) {
+            const Eigen::Isometry3d T = forward_kinematics(model, q);
+            res.approach_error = std::acos(std::clamp(T.linear().col(2).dot(approach->normalized()), -1.0, 1.0));
+        }
+        return res;
+    }
+    const Family F = make_family(lim, seed, r.p, r.rho, r.cb, r.sb, r.gamma);
+    Best best;
+    std::optional<double> swivel = opt.swivel;
+    if (approach && !swivel) {
+        // a(ψ) = (p - d3 u(ψ)) / d5, so a·w is largest where u·w is smallest: one sinusoid.
+        const Vec3 w = approach->normalized();
+        const double k1 = r.sb * F.frame.e1.dot(w), k2 = r.sb * F.frame.e2.dot(w);
+        if (std::hypot(k1, k2) > 1e-12) {
+            const double psi_opt = std::atan2(-k2, -k1);
+            best = search_family(F, psi_opt);
+            if (best.D == kInf) {
+                // Outside the limits there: the feasible swivels nearest ψ_opt are limit points.
+                Breaks brk;
+                collect_breaks(F, brk);
+                double best_gap = kInf;
+                for (int k = 0; k < brk.n; ++k) {
+                    const Best c = search_family(F, brk.v[k]);
+                    if (c.D == kInf) continue;
+                    const double gap = std::abs(wrap_pi(brk.v[k] - psi_opt));
+                    if (gap < best_gap - 1e-12 || (gap < best_gap + 1e-12 && c.D < best.D)) {
+                        best_gap = gap;
+                        best = c;
+                    }
+                }
+            }
+        } else {
+            best = search_family(F, std::nullopt);  // every member has the same approach
+        }
+    } else {
+        best = search_family(F, swivel);
+    }
+    if (best.D == kInf) {
+        const Family G = make_family(chain_of(model, false), seed, r.p, r.rho, r.cb, r.sb, r.gamma);
+        const Best any = search_family(G, swivel);
+        res.status = IkStatus::outside_limits;
+        res.q = to_q(lim, any.m.th, q5);
+        res.message =
+            swivel ? fmt::format("{} at swivel {:.1f} deg is reachable only outside the joint limits: {}",
+                                 fmt_point(target), rad_to_deg(*swivel), limit_message(model, res.q))
+                   : fmt::format("{} is reachable only outside the joint limits: {}",
+                                 fmt_point(target), limit_message(model, res.q));
+        return res;
+    }
+    res = finish_position(model, lim, F, best, q5);
+    if (approach) {
+        const Eigen::Isometry3d T = forward_kinematics(model, res.q);
+        res.approach_error =
+            std::acos(std::clamp(T.linear().col(2).dot(approach->normalized()), -1.0, 1.0));
+    }
+    return res;
+}
+
+}  // namespace
+
+IkResult ik_position(const Model& model, const Eigen::Vector3d& target, const JointVector& seed,
+                     const PositionIkOptions& options) {
+    return position_impl(model, target, seed, options, nullptr);
+}
+
+IkResult ik_approach(const Model& model, const Eigen::Vector3d& target,
+                     const Eigen::Vector3d& approach, const JointVector& seed,
+                     const PositionIkOptions& options) {
+    if (!(approach.norm() > 0)) {
+        IkResult res;
+        res.status = IkStatus::out_of_reach;
+        res.message = "the approach direction is zero";
+        return res;
+    }
+    return position_impl(model, target, seed, options, &approach);
+}
+
+}  // namespace arm
