@@ -248,3 +248,91 @@ TransactionResult BusMaster::transact(std::span<const std::uint8_t> request,
 }
 
 }  // namespace arm
+
+namespace arm {
+
+namespace {
+
+const Actuator& actuator_of(const Model& model, int index) {
+    return index < kJointCount ? model.joints[index].actuator : model.gripper.actuator;
+}
+
+}  // namespace
+
+JointReadResult read_joint(BusMaster& master, const Model& model, int index) {
+    JointReadResult r;
+    const Actuator& act = actuator_of(model, index);
+    const BusDevice& dev = act.devices.front();
+    std::vector<std::uint8_t> packet;
+    if (model.protocol == Protocol::dc) {
+        packet = dc::joint_read(static_cast<std::uint8_t>(dev.id));
+    } else {
+        // present_position (36) through moving (46) in one READ.
+        packet = dxl::read(static_cast<std::uint8_t>(dev.id), 36, 11);
+    }
+    r.transaction = master.send(packet);
+    if (!r.ok() || r.transaction.replies.empty()) return r;
+    const Reply& reply = r.transaction.replies.front();
+    r.reading.error = reply.error;
+    if (model.protocol == Protocol::dc) {
+        auto st = dc::decode_status(reply.bytes);
+        r.reading.raw = st.value.position.value_or(0);
+    } else {
+        const dxl::ParseResult pr = dxl::parse_status(reply.bytes);
+        if (pr.packet.params.size() == 11) {
+            r.reading.raw = pr.packet.params[0] | (pr.packet.params[1] << 8);
+            r.reading.moving = pr.packet.params[10] != 0;
+        }
+    }
+    r.reading.angle = raw_to_angle(act, dev, r.reading.raw);
+    return r;
+}
+
+SettleResult wait_until_settled(BusMaster& master, const Model& model,
+                                const std::array<std::optional<double>, kJointCount + 1>& goals,
+                                double tolerance, Nanos timeout_ns, Nanos poll_ns) {
+    SettleResult res;
+    Transport& tr = master.transport();
+    const Nanos start = tr.now();
+    std::array<std::optional<int>, kJointCount + 1> last_raw;
+    for (;;) {
+        bool all = true;
+        for (int i = 0; i <= kJointCount; ++i) {
+            if (!goals[i]) continue;
+            JointReadResult rd = read_joint(master, model, i);
+            if (!rd.ok()) {
+                res.status = SettleResult::Status::bus_error;
+                res.transaction = std::move(rd.transaction);
+                res.joint = i;
+                res.elapsed_ns = tr.now() - start;
+                return res;
+            }
+            // DC controllers have no Moving flag: unchanged between two polls means stopped.
+            bool moving = rd.reading.moving;
+            if (model.protocol == Protocol::dc) moving = !last_raw[i] || *last_raw[i] != rd.reading.raw;
+            last_raw[i] = rd.reading.raw;
+            const bool at_goal = std::abs(rd.reading.angle - *goals[i]) <= tolerance;
+            if (!at_goal || moving) {
+                if (all) {
+                    res.joint = i;
+                    res.angle = rd.reading.angle;
+                    res.goal = *goals[i];
+                }
+                all = false;
+            }
+        }
+        res.elapsed_ns = tr.now() - start;
+        if (all) {
+            res.status = SettleResult::Status::settled;
+            res.joint = -1;
+            return res;
+        }
+        if (res.elapsed_ns >= timeout_ns) {
+            res.status = SettleResult::Status::timeout;
+            return res;
+        }
+        tr.pause(poll_ns);
+    }
+}
+
+}  // namespace arm

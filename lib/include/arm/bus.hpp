@@ -8,7 +8,9 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <map>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -101,6 +103,38 @@ private:
     BusMasterOptions options_;
     std::map<int, int> status_return_level_;
 };
+
+// ---- joints over the bus ------------------------------------------------------------------
+
+//! One joint's state as read from its (first) device.
+struct JointReading {
+    double angle = 0;     //!< [rad], through the model's actuator mapping
+    int raw = 0;          //!< device units
+    bool moving = false;  //!< RX-64 Moving register; DC: position changed since the last read
+    std::uint8_t error = 0;  //!< the status packet's error byte
+};
+
+//! Reads joint `index` (0..4, 5 = gripper): Dynamixel READ of present_position..moving (36..46),
+//! DC joint READ. On failure returns the transaction with its status and message.
+struct JointReadResult {
+    TransactionResult transaction;
+    JointReading reading;
+    bool ok() const { return transaction.status == TransactionStatus::ok; }
+};
+JointReadResult read_joint(BusMaster& master, const Model& model, int index);
+
+//! Polls the joints until each one with a goal has stopped within `tolerance` [rad] of it, or
+//! `timeout_ns` passes (on the transport's clock), reading every `poll_ns`.
+struct SettleResult {
+    enum class Status { settled, timeout, bus_error } status = Status::settled;
+    TransactionResult transaction;  //!< bus_error: the failed read
+    int joint = -1;                 //!< timeout: the first joint not settled (5 = gripper)
+    double angle = 0, goal = 0;     //!< timeout: where it was and where it should be [rad]
+    Nanos elapsed_ns = 0;
+};
+SettleResult wait_until_settled(BusMaster& master, const Model& model,
+                                const std::array<std::optional<double>, kJointCount + 1>& goals,
+                                double tolerance, Nanos timeout_ns, Nanos poll_ns);
 
 //! The bus timing a model implies: its baud (or `baud` > 0), its return delay, the DC slot.
 BusTiming model_timing(const Model& model, int baud, double latency_ms);

@@ -1,0 +1,2 @@
+add_executable(arm-send main.cpp)
+target_link_libraries(arm-send PRIVATE armcli arm)

@@ -1,0 +1,579 @@
+// arm-send: sends packets (from arm-packet-encode) to a bus one transaction at a time and prints
+// each transaction: the request and its replies decoded as arm-packet-decode prints them, and the
+// round-trip time. Refuses packets that would move a joint outside the model's limits.
+#include <signal.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <set>
+
+#include "arm/bus.hpp"
+#include "arm/dc_protocol.hpp"
+#include "arm/dxl.hpp"
+#include "arm/kinematics.hpp"
+#include "arm/motion.hpp"
+#include "arm/packet_text.hpp"
+#include "arm/stream.hpp"
+#include "arm/transport.hpp"
+#include "cli.hpp"
+#include "records.hpp"
+
+namespace {
+
+volatile sig_atomic_t g_stop = 0;
+extern "C" void on_signal(int) { g_stop = 1; }
+
+constexpr const char* kTool = "arm-send";
+
+struct Options {
+    armcli::ModelOptions model;
+    std::string port;
+    int baud = 0;
+    std::string input = "bin";
+    bool json = false, quiet = false, sequential = false, unsafe = false, dry_run = false;
+    bool torque_off = false, echo = false, list_ports = false, keep_going = false, read_back = false;
+    double rate = 0, latency_ms = 20, tolerance_deg = 1.0, settle_timeout_s = 30;
+    int retries = 2;
+};
+
+// Reads the input as a stream of packets: raw bytes, or hex text ("ff ff 01 ...", '#' comments).
+class PacketInput {
+public:
+    PacketInput(bool hex, arm::stream::Protocols protocols) : hex_(hex), framer_(protocols) {}
+    //! Next framer event; false at the end of input (or on a signal).
+    bool next(arm::stream::Event& ev, std::string& error) {
+        for (;;) {
+            if (fed_ && framer_.next(ev)) return true;
+            if (finished_) return false;
+            if (!refill(error)) {
+                framer_.finish();
+                finished_ = true;
+            }
+        }
+    }
+
+private:
+    bool refill(std::string& error) {
+        chunk_.clear();
+        while (chunk_.empty()) {
+            if (g_stop) return false;
+            if (hex_) {
+                std::string_view line;
+                if (!reader_.next(line)) return false;
+                line = armcli::strip_comment(line);
+                std::vector<std::string_view> tokens;
+                armcli::split_tokens(line, tokens);
+                for (std::string_view t : tokens) {
+                    if (t.starts_with("0x") || t.starts_with("0X")) t.remove_prefix(2);
+                    if (t.size() % 2 != 0) {
+                        error = fmt::format("line {}: '{}' is not hex bytes (expected pairs of hex digits)",
+                                            reader_.line_number(), t);
+                        return false;
+                    }
+                    for (size_t i = 0; i < t.size(); i += 2) {
+                        unsigned v = 0;
+                        if (std::sscanf(std::string(t.substr(i, 2)).c_str(), "%2x", &v) != 1 ||
+                            !std::isxdigit(static_cast<unsigned char>(t[i])) ||
+                            !std::isxdigit(static_cast<unsigned char>(t[i + 1]))) {
+                            error = fmt::format("line {}: '{}' is not hex bytes (expected pairs of hex digits)",
+                                                reader_.line_number(), t);
+                            return false;
+                        }
+                        chunk_.push_back(static_cast<std::uint8_t>(v));
+                    }
+                }
+            } else {
+                std::uint8_t buf[4096];
+                const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
+                if (n == 0) return false;
+                if (n < 0) {
+                    if (errno == EINTR) continue;  // a signal: g_stop decides
+                    error = fmt::format("cannot read standard input: {}", std::strerror(errno));
+                    return false;
+                }
+                chunk_.assign(buf, buf + n);
+            }
+        }
+        framer_.feed(chunk_);
+        fed_ = true;
+        return true;
+    }
+
+    bool hex_;
+    arm::stream::Framer framer_;
+    armcli::LineReader reader_{stdin};
+    std::vector<std::uint8_t> chunk_;
+    bool fed_ = false, finished_ = false;
+};
+
+// arm-packet-decode starts a line with the capture offset and direction ("@0 > "): arm-send's
+// own "#N >" / "#N <" prefix says both.
+std::string strip_origin(std::string s) {
+    if (s.starts_with("@")) {
+        const size_t sp = s.find(' ');
+        s.erase(0, sp == std::string::npos ? s.size() : sp + 1);
+        if (s.size() >= 2 && (s[0] == '>' || s[0] == '<') && s[1] == ' ') s.erase(0, 2);
+    }
+    return s;
+}
+
+std::string hex_of(std::span<const std::uint8_t> b) {
+    std::string s;
+    for (size_t i = 0; i < b.size(); ++i) s += fmt::format("{}{:02x}", i ? " " : "", b[i]);
+    return s;
+}
+
+// Device ids a request addresses (for --torque-off-on-exit); broadcast = every device.
+void note_ids(const arm::Model& model, std::span<const std::uint8_t> p, std::set<int>& ids) {
+    auto all = [&] {
+        for (const auto& j : model.joints)
+            for (const auto& d : j.actuator.devices) ids.insert(d.id);
+        for (const auto& d : model.gripper.actuator.devices) ids.insert(d.id);
+    };
+    if (model.protocol == arm::Protocol::dc) {
+        if (auto a = arm::dc::decode_arm_packet(p); a.ok()) {
+            for (const auto& c : a.value.entries()) ids.insert(c.id);
+        } else if (auto j = arm::dc::decode_joint_request(p); j.ok()) {
+            if (j.value.id == arm::dc::kBroadcastId) all();
+            else ids.insert(j.value.id);
+        }
+        return;
+    }
+    const auto r = arm::dxl::parse_instruction(p);
+    if (r.status != arm::dxl::ParseStatus::ok) return;
+    if (r.packet.code == static_cast<std::uint8_t>(arm::dxl::Instruction::sync_write)) {
+        const auto v = arm::dxl::sync_write_view(r.packet);
+        for (size_t i = 0; i < v.count; ++i) ids.insert(v.id(i));
+    } else if (r.packet.id == arm::dxl::kBroadcastId) {
+        all();
+    } else {
+        ids.insert(r.packet.id);
+    }
+}
+
+// The limit check of a packet's targets: "" when every target is inside the model's limits.
+std::string limit_violation(const arm::Model& model, const arm::motion::Targets& t) {
+    using arm::rad_to_deg;
+    for (int j = 0; j < arm::kJointCount; ++j) {
+        if (!t.q[j]) continue;
+        const arm::Joint& jt = model.joints[j];
+        // Half a device unit of slack: a goal the encoder rounded to the limit's raw value.
+        const double slack = arm::deg_to_rad(0.5 / jt.actuator.units_per_degree);
+        if (*t.q[j] < jt.min - slack || *t.q[j] > jt.max + slack)
+            return fmt::format("joint {} ({}) goal {:.3f} deg is outside its limits {:.1f}..{:.1f} deg", j + 1,
+                               jt.name, rad_to_deg(*t.q[j]), rad_to_deg(jt.min), rad_to_deg(jt.max));
+    }
+    if (t.gripper) {
+        const auto& g = model.gripper;
+        const double slack = arm::deg_to_rad(0.5 / g.actuator.units_per_degree);
+        if (*t.gripper < g.min - slack || *t.gripper > g.max + slack)
+            return fmt::format("gripper goal {:.3f} deg is outside its limits {:.1f}..{:.1f} deg",
+                               rad_to_deg(*t.gripper), rad_to_deg(g.min), rad_to_deg(g.max));
+    }
+    return {};
+}
+
+// Error bits that make a reply an error (exit 5). DC bit 20 (motor disabled) is the
+// controller's state, answered to every request while disabled (torque off), not a failure.
+std::uint8_t failing_bits(const arm::Model& model, std::uint8_t err) {
+    return model.protocol == arm::Protocol::dc ? (err & ~arm::dc::kErrMotorDisabled) : err;
+}
+
+std::string error_names(const arm::Model& model, std::uint8_t err) {
+    return model.protocol == arm::Protocol::dc ? arm::dc::error_names(err) : arm::dxl::error_names(err);
+}
+
+class Session {
+public:
+    Session(const Options& opt, const arm::Model& model, arm::Transport* tr)
+        : opt_(opt), model_(model), transport_(tr) {
+        out_.set_line_buffered(true);
+        if (tr) {
+            arm::BusMasterOptions bo;
+            bo.timing = arm::model_timing(model, tr->baud(), opt.latency_ms);
+            bo.retries = opt.retries;
+            bo.echo = opt.echo;
+            bo.protocol = model.protocol;
+            master_.emplace(*tr, bo);
+        }
+    }
+
+    // One packet; returns the exit status it calls for (0 = go on).
+    int packet(std::span<const std::uint8_t> bytes) {
+        ++count_;
+        const std::string desc = strip_origin(arm::text::describe_packet(
+            bytes, arm::text::Direction::to_device, text_options(false), protocols()));
+        auto targets = arm::motion::targets_of_packet(model_, bytes);
+        if (!targets.ok()) return bad(fmt::format("{} ({}): {}", desc, hex_of(bytes), targets.error));
+        if (!opt_.unsafe) {
+            if (auto v = limit_violation(model_, targets.targets); !v.empty())
+                return bad(fmt::format("{}: {} (refused; --unsafe sends it)", desc, v));
+        }
+        if (!master_) {
+            print_request(bytes);
+            if (!opt_.quiet) {
+                if (opt_.json) fmt::format_to(std::back_inserter(out_.buf()), ",\"dry_run\":true}}\n");
+                else fmt::format_to(std::back_inserter(out_.buf()), "#{} = dry run (not sent)\n", count_);
+            }
+            return flush();
+        }
+        if (opt_.rate > 0) {
+            const arm::Nanos period = static_cast<arm::Nanos>(1e9 / opt_.rate);
+            if (count_ > 1) {
+                const arm::Nanos wait = next_slot_ - transport_->now();
+                if (wait > 0) transport_->pause(wait);
+            }
+            next_slot_ = std::max(next_slot_, transport_->now()) + period;
+            if (count_ == 1) next_slot_ = transport_->now() + period;
+        }
+        note_ids(model_, bytes, addressed_);
+        arm::TransactionResult r = master_->send(bytes);
+        if (r.status == arm::TransactionStatus::gone || r.status == arm::TransactionStatus::io_error) {
+            error(fmt::format("packet {} ({}): {}", count_, desc, r.message));
+            return armcli::kExitIo;
+        }
+        print_transaction(bytes, r);
+        if (r.status == arm::TransactionStatus::no_reply) {
+            error(fmt::format("packet {} ({}): {}", count_, desc, r.message));
+            return armcli::kExitNoReply;
+        }
+        int status = 0;
+        for (const arm::Reply& rep : r.replies) {
+            if (const std::uint8_t bits = failing_bits(model_, rep.error)) {
+                error(fmt::format("{}: packet {} ({}): id {} replied with error {:02x} ({})", port(), count_,
+                                  desc, rep.id, rep.error, error_names(model_, bits)));
+                status = armcli::kExitDeviceError;
+            }
+        }
+        if (int f = flush()) return f;
+        if (status) return status;
+        if (opt_.sequential && targets.targets.moves()) return settle(targets.targets, desc);
+        if (targets.targets.moves()) {
+            for (int j = 0; j < arm::kJointCount; ++j)
+                if (targets.targets.q[j]) goals_[j] = targets.targets.q[j];
+            if (targets.targets.gripper) goals_[arm::kJointCount] = targets.targets.gripper;
+        }
+        return 0;
+    }
+
+    int junk(const arm::stream::Event& ev) {
+        ++count_;
+        return bad(fmt::format("{} byte{} at offset {} are not a packet of the {} protocol ({}{})", ev.size,
+                               ev.size == 1 ? "" : "s", ev.offset, arm::to_string(model_.protocol),
+                               hex_of(ev.bytes), ev.size > ev.bytes.size() ? " ..." : ""));
+    }
+
+    // After the last packet: --read-back prints the joints reached and the tool position.
+    int read_back() {
+        if (!master_) return 0;
+        if (!opt_.sequential) {
+            // Wait for the motion the packets started before reading where the arm ended up.
+            std::array<std::optional<double>, arm::kJointCount + 1> goals = goals_;
+            if (int s = settle_goals(goals, "read-back")) return s;
+        }
+        arm::JointVector q;
+        for (int j = 0; j < arm::kJointCount; ++j) {
+            arm::JointReadResult r = read_joint(*master_, model_, j);
+            if (!r.ok()) return bus_failure(r.transaction, fmt::format("read-back of joint {}", j + 1));
+            q[j] = r.reading.angle;
+        }
+        const Eigen::Vector3d p = arm::fk_position(model_, q);
+        auto it = std::back_inserter(out_.buf());
+        if (opt_.json) {
+            fmt::format_to(it, "{{\"port\":");
+            armcli::append_json_string(out_.buf(), port());
+            fmt::format_to(it, ",\"joints\":[");
+            for (int j = 0; j < arm::kJointCount; ++j) {
+                if (j) out_.buf().push_back(',');
+                armcli::append_number(out_.buf(), arm::rad_to_deg(q[j]), 3);
+            }
+            fmt::format_to(it, "],\"position\":[");
+            for (int i = 0; i < 3; ++i) {
+                if (i) out_.buf().push_back(',');
+                armcli::append_number(out_.buf(), p[i], 3);
+            }
+            fmt::format_to(it, "]}}\n");
+        } else {
+            fmt::format_to(it, "joints");
+            for (int j = 0; j < arm::kJointCount; ++j) {
+                out_.buf().push_back(' ');
+                armcli::append_number(out_.buf(), arm::rad_to_deg(q[j]), 3);
+            }
+            fmt::format_to(it, "\nposition");
+            for (int i = 0; i < 3; ++i) {
+                out_.buf().push_back(' ');
+                armcli::append_number(out_.buf(), p[i], 3);
+            }
+            out_.buf().push_back('\n');
+        }
+        return flush();
+    }
+
+    // --torque-off-on-exit: torque off on every device addressed.
+    void torque_off() {
+        if (!master_) return;
+        for (int id : addressed_) {
+            arm::motion::Command c;
+            c.kind = arm::motion::Kind::torque;
+            c.id = id;
+            c.on = false;
+            arm::motion::Bytes bytes;
+            if (auto e = arm::motion::encode(model_, c, bytes)) {
+                error(fmt::format("torque off id {}: {}", id, *e));
+                continue;
+            }
+            arm::TransactionResult r = master_->send(bytes);
+            if (r.status != arm::TransactionStatus::ok)
+                error(fmt::format("torque off id {}: {}", id, r.message));
+            else if (!opt_.quiet)
+                print_transaction(bytes, r);
+        }
+        flush();
+    }
+
+    long rejected() const { return rejected_; }
+
+private:
+    arm::text::Options text_options(bool json) const {
+        arm::text::Options o;
+        o.json = json;
+        o.model = &model_;
+        return o;
+    }
+    std::string port() const { return transport_ ? transport_->name() : opt_.port; }
+
+    // A packet as arm-packet-decode prints it. The printers keep the conversation, so that a
+    // READ's reply is annotated with the registers it asked for; the capture offset and
+    // direction arm-packet-decode puts first are left out (the #N > / < prefix says it).
+    std::string describe(std::span<const std::uint8_t> b, arm::text::Direction d, bool json) {
+        arm::text::Printer& printer = json ? json_printer_ : text_printer_;
+        arm::stream::Event ev;
+        ev.type = arm::stream::Event::Type::frame;
+        ev.size = b.size();
+        ev.bytes = b;
+        ev.readings = arm::stream::evaluate(b, protocols(), true).readings;
+        arm::text::Origin origin;
+        origin.direction = d;
+        fmt::memory_buffer line;
+        printer.event(ev, origin, line);
+        std::string s(line.data(), line.size());
+        while (!s.empty() && s.back() == '\n') s.pop_back();
+        return json ? s : strip_origin(std::move(s));
+    }
+    arm::stream::Protocols protocols() const {
+        return model_.protocol == arm::Protocol::dc ? arm::stream::Protocols::dc : arm::stream::Protocols::dynamixel;
+    }
+
+    void print_request(std::span<const std::uint8_t> bytes) {
+        if (opt_.quiet) return;
+        auto it = std::back_inserter(out_.buf());
+        if (opt_.json) {
+            fmt::format_to(it, "{{\"packet\":{},\"port\":", count_);
+            armcli::append_json_string(out_.buf(), port());
+            fmt::format_to(it, ",\"request\":{}", describe(bytes, arm::text::Direction::to_device, true));
+        } else {
+            fmt::format_to(it, "#{} > {}\n", count_, describe(bytes, arm::text::Direction::to_device, false));
+        }
+    }
+
+    void print_transaction(std::span<const std::uint8_t> bytes, const arm::TransactionResult& r) {
+        if (opt_.quiet) return;
+        print_request(bytes);
+        auto it = std::back_inserter(out_.buf());
+        const double rtt_ms = static_cast<double>(r.round_trip_ns) * 1e-6;
+        if (opt_.json) {
+            fmt::format_to(it, ",\"replies\":[");
+            for (size_t i = 0; i < r.replies.size(); ++i)
+                fmt::format_to(it, "{}{}", i ? "," : "", describe(r.replies[i].bytes, arm::text::Direction::from_device, true));
+            fmt::format_to(it, "],\"status\":\"{}\",\"rtt_ms\":{:.3f},\"attempts\":{},\"corrupt\":{}}}\n",
+                           r.status == arm::TransactionStatus::ok ? "ok" : "no_reply", rtt_ms, r.attempts, r.corrupt);
+            return;
+        }
+        for (const arm::Reply& rep : r.replies)
+            fmt::format_to(it, "#{} < {}\n", count_, describe(rep.bytes, arm::text::Direction::from_device, false));
+        if (r.status != arm::TransactionStatus::ok) {
+            fmt::format_to(it, "#{} = no reply from id {} after {} attempt{}\n", count_, r.missing_id, r.attempts,
+                           r.attempts == 1 ? "" : "s");
+            return;
+        }
+        fmt::format_to(it, "#{} = rtt {:.3f} ms, {} attempt{}{}{}\n", count_, rtt_ms, r.attempts,
+                       r.attempts == 1 ? "" : "s",
+                       r.corrupt ? fmt::format(", {} corrupt repl{} rejected", r.corrupt, r.corrupt == 1 ? "y" : "ies") : "",
+                       r.replies.empty() && r.status == arm::TransactionStatus::ok ? ", no reply expected" : "");
+    }
+
+    int settle(const arm::motion::Targets& t, const std::string& desc) {
+        std::array<std::optional<double>, arm::kJointCount + 1> goals;
+        for (int j = 0; j < arm::kJointCount; ++j) goals[j] = t.q[j];
+        goals[arm::kJointCount] = t.gripper;
+        return settle_goals(goals, fmt::format("packet {} ({})", count_, desc));
+    }
+
+    int settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals, const std::string& what) {
+        const auto s = arm::wait_until_settled(*master_, model_, goals, arm::deg_to_rad(opt_.tolerance_deg),
+                                               static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9), 20'000'000);
+        if (s.status == arm::SettleResult::Status::bus_error) return bus_failure(s.transaction, what);
+        if (s.status == arm::SettleResult::Status::timeout) {
+            const std::string joint = s.joint < arm::kJointCount
+                                          ? fmt::format("joint {} ({})", s.joint + 1, model_.joints[s.joint].name)
+                                          : std::string("the gripper");
+            error(fmt::format("{}: {}: {} did not settle within {:g} s (at {:.2f} deg, goal {:.2f} deg, tolerance {:g} deg)",
+                              port(), what, joint, opt_.settle_timeout_s, arm::rad_to_deg(s.angle),
+                              arm::rad_to_deg(s.goal), opt_.tolerance_deg));
+            return armcli::kExitIo;
+        }
+        if (!opt_.quiet && !opt_.json)
+            fmt::format_to(std::back_inserter(out_.buf()), "#{} = settled after {:.3f} s\n", count_,
+                           static_cast<double>(s.elapsed_ns) * 1e-9);
+        return flush();
+    }
+
+    int bus_failure(const arm::TransactionResult& r, const std::string& what) {
+        error(fmt::format("{}: {}", what, r.message));
+        return r.status == arm::TransactionStatus::no_reply ? armcli::kExitNoReply : armcli::kExitIo;
+    }
+
+    int bad(const std::string& message) {
+        ++rejected_;
+        fmt::print(stderr, "{}: packet {}: {}\n", kTool, count_, message);
+        return opt_.keep_going ? 0 : armcli::kExitBadRecord;
+    }
+    void error(const std::string& message) const { fmt::print(stderr, "{}: {}\n", kTool, message); }
+    int flush() {
+        if (out_.end_record()) return 0;
+        error("cannot write to standard output");
+        return armcli::kExitIo;
+    }
+
+    const Options& opt_;
+    const arm::Model& model_;
+    arm::Transport* transport_;
+    std::optional<arm::BusMaster> master_;
+    arm::text::Printer text_printer_{text_options(false)};
+    arm::text::Printer json_printer_{text_options(true)};
+    armcli::Output out_;
+    long count_ = 0, rejected_ = 0;
+    arm::Nanos next_slot_ = 0;
+    std::set<int> addressed_;
+    std::array<std::optional<double>, arm::kJointCount + 1> goals_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "Sends packets (binary from arm-packet-encode, or hex text with --input hex) to a bus, one "
+        "transaction at a time, and prints each: the request and its replies decoded as "
+        "arm-packet-decode prints them, and the round-trip time. Every packet is decoded first; "
+        "one that would move a joint outside the model's limits is refused (exit 1) unless "
+        "--unsafe. --port sim runs the model's simulated arm in-process.",
+        kTool};
+    armcli::configure_app(app, kTool);
+    Options opt;
+    armcli::add_model_options(app, opt.model);
+    app.add_option("--port", opt.port,
+                   "Serial port (/dev/ttyUSB0: libserialport), a pty or socat link (termios), or "
+                   "sim / sim:MODEL (the simulated bus in-process)")
+        ->type_name("PATH|sim|sim:MODEL");
+    app.add_option("--baud", opt.baud, "Line rate [bit/s] (default: the model's, 1000000 for ai-arm)")
+        ->check(CLI::Range(300, 4000000));
+    app.add_option("--input", opt.input, "Input format: bin (raw packets) or hex (hex text)")
+        ->check(CLI::IsMember({"bin", "hex"}));
+    app.add_flag("--json", opt.json, "One JSON object per transaction (JSON Lines)");
+    app.add_flag("-q,--quiet", opt.quiet, "Print errors only");
+    app.add_flag("--sequential", opt.sequential,
+                 "After a packet that sets goal positions, poll until every addressed joint has "
+                 "stopped at its goal before sending the next");
+    app.add_option("--tolerance", opt.tolerance_deg, "--sequential: goal tolerance [deg]")
+        ->check(CLI::PositiveNumber)->type_name("DEG");
+    app.add_option("--settle-timeout", opt.settle_timeout_s, "--sequential: give up after S seconds (exit 3)")
+        ->check(CLI::PositiveNumber)->type_name("S");
+    app.add_option("--rate", opt.rate, "Send at most HZ packets a second (a stream from arm-traj)")
+        ->check(CLI::PositiveNumber)->type_name("HZ");
+    app.add_flag("--read-back", opt.read_back,
+                 "At the end, wait for the arm to stop, read every joint's present position and "
+                 "print 'joints q1..q5' and 'position x y z' (forward kinematics)");
+    app.add_flag("--unsafe", opt.unsafe, "Send packets that move joints outside the model's limits");
+    app.add_flag("--dry-run", opt.dry_run, "Decode, check and print the packets without opening the port");
+    app.add_flag("--torque-off-on-exit", opt.torque_off,
+                 "On exit (end of input, an error, SIGINT or SIGTERM) switch off the torque of every "
+                 "device addressed");
+    app.add_option("--retries", opt.retries, "Resend a packet N times after a timeout or a corrupt reply")
+        ->check(CLI::Range(0, 100))->type_name("N");
+    app.add_option("--latency-ms", opt.latency_ms,
+                   "Latency margin added to every reply timeout [ms]; FTDI USB adapters hold bytes "
+                   "up to their latency timer (16 ms by default)")
+        ->check(CLI::Range(0.0, 10000.0))->type_name("MS");
+    app.add_flag("--echo", opt.echo, "The adapter echoes what it sends (some RS-485 converters): skip and check the echo");
+    app.add_flag("--keep-going", opt.keep_going, "Skip refused packets instead of stopping at the first");
+    app.add_flag("--list-ports", opt.list_ports, "List serial ports with their USB descriptions and exit");
+    if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+
+    if (opt.model.list_models) {
+        armcli::print_model_list(stdout);
+        return armcli::kExitOk;
+    }
+    if (opt.list_ports) {
+        std::string error;
+        auto ports = arm::list_serial_ports(error);
+        if (!error.empty()) {
+            fmt::print(stderr, "{}: {}\n", kTool, error);
+            return armcli::kExitIo;
+        }
+        for (const auto& p : ports) {
+            fmt::print("{}\t{}\t{}", p.name, p.transport, p.description);
+            if (p.usb_vid >= 0) fmt::print("\t{:04x}:{:04x}", p.usb_vid, p.usb_pid);
+            if (!p.manufacturer.empty() || !p.serial.empty()) fmt::print("\t{} {} {}", p.manufacturer, p.product, p.serial);
+            fmt::print("\n");
+        }
+        return armcli::kExitOk;
+    }
+    if (opt.port.empty() && !opt.dry_run) {
+        fmt::print(stderr, "{}: no --port given (a serial port, a pty, or sim; run '{} --help')\n", kTool, kTool);
+        return armcli::kExitUsage;
+    }
+    // --port sim:MODEL names the model too, unless --model says otherwise.
+    std::string model_name = opt.model.model;
+    if (opt.port.starts_with("sim:") && app.count("--model") == 0) model_name = opt.port.substr(4);
+    auto model = armcli::load_model(kTool, model_name);
+    if (!model) return armcli::kExitUsage;
+
+    std::unique_ptr<arm::Transport> transport;
+    if (!opt.dry_run) {
+        arm::OpenResult r = arm::open_port(opt.port, opt.baud, *model);
+        if (!r.transport) {
+            fmt::print(stderr, "{}: {}\n", kTool, r.error);
+            return armcli::kExitIo;
+        }
+        transport = std::move(r.transport);
+    }
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);  // no SA_RESTART: a blocked read of stdin returns EINTR
+    sigaction(SIGTERM, &sa, nullptr);
+    signal(SIGPIPE, SIG_IGN);
+
+    Session session(opt, *model, transport.get());
+    const auto protocols = model->protocol == arm::Protocol::dc ? arm::stream::Protocols::dc
+                                                                 : arm::stream::Protocols::dynamixel;
+    PacketInput input(opt.input == "hex", protocols);
+    arm::stream::Event ev;
+    std::string error;
+    int status = 0;
+    while (!g_stop && input.next(ev, error)) {
+        status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes) : session.junk(ev);
+        if (status) break;
+    }
+    if (!error.empty() && !status) {
+        fmt::print(stderr, "{}: {}\n", kTool, error);
+        status = armcli::kExitBadRecord;
+    }
+    if (g_stop) fmt::print(stderr, "{}: stopped by a signal after the current transaction\n", kTool);
+    if (!status && !g_stop && opt.read_back) status = session.read_back();
+    if (opt.torque_off) session.torque_off();
+    if (!status && session.rejected()) status = armcli::kExitBadRecord;
+    return status;
+}
