@@ -142,7 +142,9 @@ void Framer::add_junk(const uint8_t* p, size_t n, uint64_t offset) {
 }
 
 void Framer::note_reject(const Candidate& c, uint64_t offset) {
-    if (c.reason == Reject::none || junk_reject_ != Reject::none) return;
+    if (c.reason == Reject::none) return;
+    ++rejected_[size_t(c.reason)];
+    if (junk_reject_ != Reject::none) return;
     junk_reject_ = c.reason;
     junk_reject_offset_ = offset;
     junk_reject_checksum_ = c.checksum;

@@ -86,6 +86,9 @@ public:
     //! Bytes given so far.
     uint64_t fed() const { return fed_; }
     Protocols protocols() const { return protocols_; }
+    //! Candidates rejected so far for a bad checksum / out-of-range fields / truncation (every
+    //! one, not only the first of each junk span).
+    uint64_t rejected(Reject why) const { return rejected_[size_t(why)]; }
 
 private:
     bool step(Event& ev);
@@ -110,6 +113,7 @@ private:
     Reject junk_reject_ = Reject::none;
     uint64_t junk_reject_offset_ = 0;
     uint8_t junk_reject_checksum_ = 0, junk_reject_expected_ = 0;
+    std::array<uint64_t, 4> rejected_{};
     // A frame found after a junk run: reported right after the junk.
     bool pending_frame_ = false;
     Event pending_{};

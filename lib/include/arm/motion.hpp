@@ -1,0 +1,119 @@
+// Motion-command records (cli.md "Records": what arm-grasp and arm-traj write and
+// arm-packet-encode reads), the model-aware encoder that turns them into packets, and the inverse
+// used by arm-send's safety checks: the joint targets a packet would set.
+//
+//   q1 q2 q3 q4 q5 | move q1 .. q5       all joints
+//   joint J DEG                          joint J (1..5) alone
+//   gripper open|close|DEG
+//   ping ID | read ID REG [LEN] | write ID REG VALUE | reg-write ID REG VALUE | action |
+//   reset ID | sync-write REG ID=VALUE ... | torque ID|all on|off
+//   trailing, any order: speed=DEG_PER_S  arm=right|left  t=MS
+//
+// Angles are degrees unless `rad`; speed= is deg/s (rad/s with `rad`). t= (arm-traj's timestamp
+// for arm-send --rate) is carried in the command and ignored by the encoder.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "arm/model.hpp"
+
+namespace arm::motion {
+
+using Bytes = std::vector<uint8_t>;
+
+enum class Kind : uint8_t {
+    move, joint, gripper,  // motion
+    ping, read, write, reg_write, action, reset, sync_write, torque,  // raw protocol commands
+};
+std::string_view to_string(Kind k);  //!< the record keyword: "move", "reg-write", ...
+
+enum class GripperTarget : uint8_t { open, close, angle };
+enum class Side : uint8_t { unspecified, right, left };
+
+struct Command {
+    Kind kind = Kind::move;
+    std::array<double, kJointCount> q{};  //!< move: joint angles [rad]
+    int joint = 0;                        //!< joint: 1..5
+    double angle = 0;                     //!< joint / gripper (GripperTarget::angle) [rad]
+    GripperTarget gripper = GripperTarget::angle;
+    std::optional<double> speed;  //!< speed= [rad/s]
+    Side arm = Side::unspecified;  //!< arm= (DC models: which arm receives it)
+    std::optional<double> t_ms;    //!< t= [ms], carried, not encoded
+    // Raw commands.
+    int id = 0;          //!< device id; 254 = broadcast
+    bool all = false;    //!< torque all
+    std::string reg;     //!< REG as written (a control-table name or an address)
+    int length = 0;      //!< read: LEN, 0 = the register's size
+    long value = 0;      //!< write / reg-write
+    std::vector<std::pair<int, long>> sync;  //!< sync-write ID=VALUE pairs in record order
+    bool on = false;     //!< torque on
+    bool operator==(const Command&) const = default;
+};
+
+//! Parses one record (comment already stripped). Returns an error message naming the bad token
+//! and what was expected, or nullopt.
+std::optional<std::string> parse_command(std::string_view record, bool rad, Command& out);
+
+//! The record text of a command (what arm-grasp writes); parse_command reads it back to an
+//! equal command (angles printed with 17 significant digits).
+std::string to_record(const Command& c, bool rad);
+
+//! Protocol units used when a record has no speed= (DC: the SPEED field; SPEED 127 = the joint's
+//! full speed, 0 = hold). 32 is one quarter of full speed: moderate for an arm that was not told
+//! how fast to go. Dynamixel records without speed= leave moving_speed as it is.
+inline constexpr uint8_t kDcDefaultSpeed = 32;
+
+//! Appends the packets of one command for the model's protocol. On a bad command (outside joint
+//! limits or a register's range, unknown register, read-only register, arm= on a Dynamixel
+//! model, a command the protocol does not have) returns the message and leaves `out` as it was.
+//! `packet_ends` (optional) receives the end offset in `out` of each packet appended.
+//!
+//! Dynamixel: move -> one SYNC_WRITE of goal_position (goal_position + moving_speed with speed=)
+//! to every servo of joints 1..5 in joint order; joint J -> a SYNC_WRITE to that joint's
+//! servo(s); gripper -> a WRITE to the gripper servo; raw commands one packet each (torque ->
+//! WRITE torque_enable, `all` = broadcast). DC: move -> one arm packet WRITE of joints 1..5;
+//! joint J and gripper -> a joint WRITE; ping / read -> a joint READ; write ID goal_position V ->
+//! a joint WRITE (EN 1, default speed); torque ID|all on|off -> a joint WRITE with EN 1|0,
+//! SPEED 0 (hold: no motion) and POS 360.
+std::optional<std::string> encode(const Model& model, const Command& c, Bytes& out,
+                                  std::vector<size_t>* packet_ends = nullptr);
+
+//! What a packet would make the arm do, in joint terms. Unset = not touched by the packet.
+struct Targets {
+    std::array<std::optional<double>, kJointCount> q;      //!< goal angles [rad]
+    std::optional<double> gripper;                         //!< [rad]
+    std::array<std::optional<double>, kJointCount> speed;  //!< [rad/s]
+    std::optional<double> gripper_speed;                   //!< [rad/s]
+    //! Motor enable (torque_enable / DC EN) per joint 0..4, gripper at 5.
+    std::array<std::optional<bool>, kJointCount + 1> enable;
+    std::vector<int> unknown_ids;  //!< device ids the packet writes that the model does not have
+    bool moves() const;            //!< any q or gripper target
+};
+
+struct TargetsResult {
+    Targets targets;
+    //! Non-empty when the packet is not a valid request of the model's protocol, or would drive
+    //! a tandem pair to different joint angles (more than one raw unit apart).
+    std::string error;
+    bool ok() const { return error.empty(); }
+};
+
+//! The joint/gripper targets a request packet (one whole packet, as the framer gives it) would
+//! set on `model`'s arm. Dynamixel: WRITE / REG_WRITE / SYNC_WRITE touching goal_position,
+//! moving_speed (0 = full speed: the joint's max_speed) or torque_enable; broadcast WRITEs apply
+//! to every servo of the model. DC: joint WRITEs and arm-packet WRITE entries (for a DC model
+//! either arm is mapped through the built-in model of that side); SPEED 0 means hold, so no
+//! position target is reported for it. Reads, pings and the rest set nothing.
+TargetsResult targets_of_packet(const Model& model, std::span<const uint8_t> packet);
+
+//! The model for the arm a DC command goes to: `model` itself when it is that arm (or the side
+//! is unspecified), else the built-in dc-arm / dc-arm-left.
+const Model& model_for_side(const Model& model, Side side);
+
+}  // namespace arm::motion

@@ -1,0 +1,86 @@
+// Packets as one line of text (or one JSON object): what arm-packet-decode prints, and what
+// arm-send prints for replies ("decoded as arm-packet-decode would"). The printer keeps the
+// conversation state that tells replies from requests when the capture has no direction
+// (dc-protocol.md, last section), annotates status packets with the registers the preceding
+// READ asked for, and counts what it saw for --stats.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "arm/model.hpp"
+#include "arm/stream.hpp"
+
+namespace arm::text {
+
+//! Which way a packet travelled: host to device (requests) or device to host (status / replies).
+enum class Direction : uint8_t { unknown, to_device, from_device };
+
+struct Options {
+    bool json = false;
+    bool rad = false;       //!< joint angles in radians
+    int precision = 3;      //!< decimals of joint angles (cli.md default)
+    const Model* model = nullptr;  //!< ids as joints, positions as joint angles
+};
+
+//! Where a packet was seen: its stream offset, the capture's direction and timestamp if any.
+struct Origin {
+    uint64_t offset = 0;
+    Direction direction = Direction::unknown;
+    std::string_view timestamp;  //!< as the capture wrote it, "" when none
+};
+
+class Printer {
+public:
+    explicit Printer(Options opt);
+
+    //! Appends the line (with '\n') for one framer event.
+    void event(const stream::Event& ev, const Origin& origin, fmt::memory_buffer& out);
+
+    //! Appends the --stats summary (text lines or one JSON object). Adds the framer's counts of
+    //! rejected candidates when given.
+    void stats(fmt::memory_buffer& out, uint64_t bad_checksums, uint64_t bad_fields,
+               uint64_t truncated) const;
+
+    uint64_t packets() const { return packets_; }
+    uint64_t junk_bytes() const { return junk_bytes_; }
+
+private:
+    enum class Kind : uint8_t { dxl_instruction, dxl_status, dc_request, dc_status, dc_arm };
+    Kind classify(const stream::Event& ev, Direction known);
+    void remember_request(Kind kind, std::span<const uint8_t> b);
+    void frame(const stream::Event& ev, const Origin& o, fmt::memory_buffer& out);
+    void junk(const stream::Event& ev, const Origin& o, fmt::memory_buffer& out);
+    void prefix(const Origin& o, Direction d, fmt::memory_buffer& out) const;
+    void angle(double rad, fmt::memory_buffer& out) const;
+    void device(int id, bool dc, fmt::memory_buffer& out) const;
+    void dxl_fields(uint8_t address, std::span<const uint8_t> data, int id,
+                    fmt::memory_buffer& out) const;
+    void targets(std::span<const uint8_t> b, fmt::memory_buffer& out) const;
+
+    Options opt_;
+    bool prefer_dc_;
+    // Replies the conversation waits for, in order (a BULK_READ or arm packet names several).
+    std::array<uint8_t, 256> expected_{};
+    size_t expected_head_ = 0, expected_len_ = 0;
+    bool expected_dc_ = false;
+    // The last Dynamixel READ (to name the registers of its reply).
+    int read_id_ = -1;
+    uint8_t read_address_ = 0, read_length_ = 0;
+    // Statistics.
+    uint64_t packets_ = 0, junk_spans_ = 0, junk_bytes_ = 0;
+    std::array<uint64_t, 16> kind_counts_{};  //!< by kind_index()
+    std::array<uint64_t, 8> dxl_error_bits_{}, dc_error_bits_{};
+};
+
+//! One packet as a line without the trailing newline: for a caller that holds one whole packet
+//! (arm-send's replies). Bytes that are not one valid packet are described as junk.
+std::string describe_packet(std::span<const uint8_t> packet, Direction direction,
+                            const Options& opt, stream::Protocols protocols = stream::Protocols::both);
+
+}  // namespace arm::text

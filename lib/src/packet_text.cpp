@@ -1,0 +1,615 @@
+#include "arm/packet_text.hpp"
+
+#include <cmath>
+
+#include "arm/control_table.hpp"
+#include "arm/dc_protocol.hpp"
+#include "arm/dxl.hpp"
+#include "arm/kinematics.hpp"
+#include "arm/motion.hpp"
+
+namespace arm::text {
+
+namespace {
+
+using Buf = fmt::memory_buffer;
+
+void put(Buf& out, std::string_view s) { out.append(s.data(), s.data() + s.size()); }
+
+void put_json_string(Buf& out, std::string_view s) {
+    out.push_back('"');
+    for (char c : s) {
+        if (c == '"' || c == '\\') {
+            out.push_back('\\');
+            out.push_back(c);
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            fmt::format_to(std::back_inserter(out), "\\u{:04x}", int(static_cast<unsigned char>(c)));
+        } else {
+            out.push_back(c);
+        }
+    }
+    out.push_back('"');
+}
+
+void put_hex(Buf& out, std::span<const uint8_t> b) {
+    static constexpr char digits[] = "0123456789ABCDEF";
+    for (size_t i = 0; i < b.size(); ++i) {
+        if (i) out.push_back(' ');
+        out.push_back(digits[b[i] >> 4]);
+        out.push_back(digits[b[i] & 15]);
+    }
+}
+
+// Error bit names joined by '|' without allocating; `dc` picks the DC protocol's names.
+void put_errors(Buf& out, uint8_t err, bool dc) {
+    if (err == 0) {
+        put(out, "none");
+        return;
+    }
+    bool first = true;
+    for (int b = 0; b < 8; ++b) {
+        if (!(err & (1u << b))) continue;
+        if (!first) out.push_back('|');
+        first = false;
+        std::string_view n = dc ? dc::error_bit_name(b) : dxl::error_bit_name(b);
+        put(out, n.empty() ? std::string_view("bit7") : n);
+    }
+}
+
+// Counters for --stats, one per packet kind.
+enum KindIndex : size_t {
+    kPing, kRead, kWrite, kRegWrite, kAction, kReset, kSyncWrite, kBulkRead, kDxlStatus,
+    kDcWrite, kDcRead, kDcStatus, kDcArm, kKindCount
+};
+constexpr std::string_view kKindNames[kKindCount] = {
+    "dxl ping", "dxl read", "dxl write", "dxl reg_write", "dxl action", "dxl reset",
+    "dxl sync_write", "dxl bulk_read", "dxl status", "dc joint_write", "dc joint_read",
+    "dc status", "dc arm"};
+
+size_t dxl_kind_index(uint8_t code) {
+    switch (code) {
+        case 0x01: return kPing;
+        case 0x02: return kRead;
+        case 0x03: return kWrite;
+        case 0x04: return kRegWrite;
+        case 0x05: return kAction;
+        case 0x06: return kReset;
+        case 0x83: return kSyncWrite;
+        default: return kBulkRead;
+    }
+}
+
+uint16_t le16(std::span<const uint8_t> b, size_t i) { return uint16_t(b[i] | (b[i + 1] << 8)); }
+
+}  // namespace
+
+Printer::Printer(Options opt) : opt_(opt), prefer_dc_(opt.model && opt.model->protocol == Protocol::dc) {}
+
+void Printer::angle(double rad, Buf& out) const {
+    const double v = opt_.rad ? rad : rad_to_deg(rad);
+    double r = std::round(v * std::pow(10.0, opt_.precision)) / std::pow(10.0, opt_.precision);
+    if (r == 0) r = 0;  // never "-0.000"
+    fmt::format_to(std::back_inserter(out), "{:.{}f}", r, opt_.precision);
+}
+
+// The model's name of a device: "(joint 2 shoulder)" / "(gripper)"; nothing without a model.
+void Printer::device(int id, bool dc, Buf& out) const {
+    if (!opt_.model) return;
+    const Model* m = opt_.model;
+    if (dc && m->protocol == Protocol::dc) {
+        const int arm = dc::arm_of_id(id);
+        if (arm) m = &motion::model_for_side(*m, arm == 1 ? motion::Side::right : motion::Side::left);
+    }
+    auto j = joint_of_device(*m, id);
+    if (!j) return;
+    if (opt_.json) {
+        if (*j >= 0)
+            fmt::format_to(std::back_inserter(out), ",\"joint\":{}", *j + 1);
+        else
+            put(out, ",\"joint\":\"gripper\"");
+        return;
+    }
+    if (*j >= 0)
+        fmt::format_to(std::back_inserter(out), " (joint {} {})", *j + 1, m->joints[*j].name);
+    else
+        put(out, " (gripper)");
+}
+
+void Printer::prefix(const Origin& o, Direction d, Buf& out) const {
+    auto it = std::back_inserter(out);
+    if (opt_.json) {
+        fmt::format_to(it, "{{\"offset\":{}", o.offset);
+        if (!o.timestamp.empty()) {
+            put(out, ",\"timestamp\":");
+            put_json_string(out, o.timestamp);
+        }
+        put(out, d == Direction::to_device     ? ",\"direction\":\"to_device\""
+                 : d == Direction::from_device ? ",\"direction\":\"from_device\""
+                                               : ",\"direction\":\"unknown\"");
+        return;
+    }
+    if (!o.timestamp.empty()) {
+        put(out, o.timestamp);
+        out.push_back(' ');
+    }
+    fmt::format_to(it, "@{} ", o.offset);
+    put(out, d == Direction::to_device ? "> " : d == Direction::from_device ? "< " : "? ");
+}
+
+// Register fields of a Dynamixel write or read reply: `goal_position=512 (150.1 deg)`; with a
+// model, positions of a known servo as the joint angle they mean.
+void Printer::dxl_fields(uint8_t address, std::span<const uint8_t> data, int id, Buf& out) const {
+    auto it = std::back_inserter(out);
+    size_t i = 0;
+    const Actuator* act = nullptr;
+    const BusDevice* dev = nullptr;
+    if (opt_.model && opt_.model->protocol == Protocol::dynamixel1) {
+        for (int j = 0; j < kJointCount && !act; ++j)
+            for (const auto& d : opt_.model->joints[j].actuator.devices)
+                if (d.id == id) act = &opt_.model->joints[j].actuator, dev = &d;
+        for (const auto& d : opt_.model->gripper.actuator.devices)
+            if (!act && d.id == id) act = &opt_.model->gripper.actuator, dev = &d;
+    }
+    if (opt_.json) put(out, ",\"fields\":{");
+    bool first = true;
+    while (i < data.size()) {
+        const unsigned a = address + i;
+        const dxl::Register* r = a < 256 ? dxl::register_at(uint8_t(a)) : nullptr;
+        if (!opt_.json) out.push_back(' ');
+        if (opt_.json && !first) out.push_back(',');
+        first = false;
+        if (!r || i + r->size > data.size()) {
+            if (opt_.json)
+                fmt::format_to(it, "\"byte{}\":{}", a, data[i]);
+            else
+                fmt::format_to(it, "byte{}=0x{:02X}", a, data[i]);
+            ++i;
+            continue;
+        }
+        const int v = r->size == 2 ? le16(data, i) : data[i];
+        const std::string unit = dxl::format_unit(*r, v);
+        const bool is_pos = r->unit == dxl::Unit::position && r->size == 2 && act;
+        if (opt_.json) {
+            fmt::format_to(it, "\"{}\":{}", r->name, v);
+            if (!unit.empty()) {
+                fmt::format_to(it, ",\"{}_text\":", r->name);
+                put_json_string(out, unit);
+            }
+            if (is_pos) {
+                fmt::format_to(it, ",\"{}_q\":", r->name);
+                angle(raw_to_angle(*act, *dev, v), out);
+            }
+        } else {
+            fmt::format_to(it, "{}={}", r->name, v);
+            if (is_pos) {
+                put(out, " (q=");
+                angle(raw_to_angle(*act, *dev, v), out);
+                put(out, opt_.rad ? " rad)" : " deg)");
+            } else if (!unit.empty()) {
+                fmt::format_to(it, " ({})", unit);
+            }
+        }
+        i += r->size;
+    }
+    if (opt_.json) out.push_back('}');
+}
+
+// With a model: the joint targets the request sets, from motion::targets_of_packet (the same
+// function arm-send's safety checks use).
+void Printer::targets(std::span<const uint8_t> b, Buf& out) const {
+    if (!opt_.model) return;
+    auto r = motion::targets_of_packet(*opt_.model, b);
+    if (!r.targets.moves() && r.ok()) return;
+    auto it = std::back_inserter(out);
+    if (opt_.json) {
+        put(out, ",\"targets\":{\"q\":[");
+        for (int i = 0; i < kJointCount; ++i) {
+            if (i) out.push_back(',');
+            if (r.targets.q[i])
+                angle(*r.targets.q[i], out);
+            else
+                put(out, "null");
+        }
+        put(out, "],\"gripper\":");
+        if (r.targets.gripper)
+            angle(*r.targets.gripper, out);
+        else
+            put(out, "null");
+        put(out, opt_.rad ? ",\"unit\":\"rad\"" : ",\"unit\":\"deg\"");
+        if (!r.ok()) {
+            put(out, ",\"error\":");
+            put_json_string(out, r.error);
+        }
+        out.push_back('}');
+        return;
+    }
+    put(out, " targets:");
+    for (int i = 0; i < kJointCount; ++i) {
+        if (!r.targets.q[i]) continue;
+        fmt::format_to(it, " q{}=", i + 1);
+        angle(*r.targets.q[i], out);
+    }
+    if (r.targets.gripper) {
+        put(out, " gripper=");
+        angle(*r.targets.gripper, out);
+    }
+    put(out, opt_.rad ? " rad" : " deg");
+    if (!r.ok()) fmt::format_to(it, " (error: {})", r.error);
+}
+
+Printer::Kind Printer::classify(const stream::Event& ev, Direction known) {
+    const uint8_t r = ev.readings;
+    if (r & stream::kDcArm) {
+        prefer_dc_ = true;
+        return Kind::dc_arm;
+    }
+    const bool dxl_req = r & stream::kDxlInstruction, dc_req = r & stream::kDcRequest;
+    const bool dxl_sts = r & stream::kDxlStatus, dc_sts = r & stream::kDcStatus;
+    // Direction first. dc-protocol.md: a packet that directly follows a request to the same id
+    // that expects a reply is the reply.
+    bool reply;
+    if (known != Direction::unknown) {
+        reply = known == Direction::from_device;
+    } else {
+        const bool expected = expected_len_ > 0 && expected_[expected_head_] == ev.bytes[2];
+        reply = (expected && (dxl_sts || dc_sts)) || !(dxl_req || dc_req);
+    }
+    if (reply && !(dxl_sts || dc_sts)) reply = false;   // the capture says reply, the bytes cannot be
+    if (!reply && !(dxl_req || dc_req)) reply = true;
+    // Then the protocol: a packet only one protocol reads decides the capture's protocol from
+    // then on; a reply is read in the protocol of the request it answers.
+    bool dc;
+    if (reply) {
+        const bool expected = expected_len_ > 0 && expected_[expected_head_] == ev.bytes[2];
+        dc = dc_sts && (!dxl_sts || (expected ? expected_dc_ : prefer_dc_));
+    } else {
+        dc = dc_req && (!dxl_req || prefer_dc_);
+        if (dc_req != dxl_req) prefer_dc_ = dc_req;
+    }
+    if (reply) return dc ? Kind::dc_status : Kind::dxl_status;
+    return dc ? Kind::dc_request : Kind::dxl_instruction;
+}
+
+void Printer::remember_request(Kind kind, std::span<const uint8_t> b) {
+    expected_head_ = expected_len_ = 0;
+    read_id_ = -1;
+    if (kind == Kind::dxl_instruction) {
+        auto p = dxl::parse_frame(b).packet;
+        expected_dc_ = false;
+        if (p.code == uint8_t(dxl::Instruction::bulk_read)) {
+            auto v = dxl::bulk_read_view(p);
+            for (size_t i = 0; i < v.count && expected_len_ < expected_.size(); ++i)
+                expected_[expected_len_++] = v.entry(i).id;
+        } else if (dxl::expects_reply(p)) {
+            expected_[expected_len_++] = p.id;
+            if (p.code == uint8_t(dxl::Instruction::read)) {
+                read_id_ = p.id;
+                read_address_ = p.params[0];
+                read_length_ = p.params[1];
+            }
+        }
+    } else if (kind == Kind::dc_request) {
+        expected_dc_ = true;
+        if (b[2] != dc::kBroadcastId) expected_[expected_len_++] = b[2];
+    } else if (kind == Kind::dc_arm) {
+        expected_dc_ = true;
+        const size_t n = b[2];
+        for (size_t i = 0; i < n; ++i) expected_[expected_len_++] = b[3 + 6 * i];
+    }
+}
+
+void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
+    const Kind kind = classify(ev, o.direction);
+    const auto b = ev.bytes;
+    const bool is_request = kind == Kind::dxl_instruction || kind == Kind::dc_request ||
+                            kind == Kind::dc_arm;
+    Direction d = o.direction;
+    if (d == Direction::unknown) d = is_request ? Direction::to_device : Direction::from_device;
+    prefix(o, d, out);
+    auto it = std::back_inserter(out);
+    const bool json = opt_.json;
+    ++packets_;
+    switch (kind) {
+        case Kind::dxl_instruction: {
+            auto p = dxl::parse_frame(b).packet;
+            const auto ins = static_cast<dxl::Instruction>(p.code);
+            ++kind_counts_[dxl_kind_index(p.code)];
+            if (json)
+                fmt::format_to(it, ",\"protocol\":\"dxl\",\"type\":\"instruction\",\"instruction\":\"{}\",\"id\":{}",
+                               dxl::to_string(ins), p.id);
+            else
+                fmt::format_to(it, "dxl {} id={}", dxl::to_string(ins), p.id);
+            device(p.id, false, out);
+            switch (ins) {
+                case dxl::Instruction::read: {
+                    const dxl::Register* r = dxl::register_at(p.params[0]);
+                    if (json) {
+                        fmt::format_to(it, ",\"address\":{},\"length\":{}", p.params[0], p.params[1]);
+                        if (r) fmt::format_to(it, ",\"register\":\"{}\"", r->name);
+                    } else {
+                        fmt::format_to(it, " address={}", p.params[0]);
+                        if (r) fmt::format_to(it, " ({})", r->name);
+                        fmt::format_to(it, " length={}", p.params[1]);
+                    }
+                    break;
+                }
+                case dxl::Instruction::write:
+                case dxl::Instruction::reg_write:
+                    if (json) fmt::format_to(it, ",\"address\":{}", p.params[0]);
+                    dxl_fields(p.params[0], p.params.subspan(1), p.id, out);
+                    break;
+                case dxl::Instruction::sync_write: {
+                    auto v = dxl::sync_write_view(p);
+                    if (json)
+                        fmt::format_to(it, ",\"address\":{},\"data_length\":{},\"entries\":[",
+                                       v.address, v.data_length);
+                    else
+                        fmt::format_to(it, " address={} data_length={}", v.address, v.data_length);
+                    for (size_t i = 0; i < v.count; ++i) {
+                        if (json) {
+                            fmt::format_to(it, "{}{{\"id\":{}", i ? "," : "", v.id(i));
+                            device(v.id(i), false, out);
+                            dxl_fields(v.address, v.data(i), v.id(i), out);
+                            out.push_back('}');
+                        } else {
+                            fmt::format_to(it, " [id={}", v.id(i));
+                            device(v.id(i), false, out);
+                            dxl_fields(v.address, v.data(i), v.id(i), out);
+                            out.push_back(']');
+                        }
+                    }
+                    if (json) out.push_back(']');
+                    break;
+                }
+                case dxl::Instruction::bulk_read: {
+                    auto v = dxl::bulk_read_view(p);
+                    if (json) put(out, ",\"note\":\"the RX-64 does not support BULK_READ\",\"entries\":[");
+                    else put(out, " (the RX-64 does not support BULK_READ)");
+                    for (size_t i = 0; i < v.count; ++i) {
+                        auto e = v.entry(i);
+                        if (json)
+                            fmt::format_to(it, "{}{{\"id\":{},\"address\":{},\"length\":{}}}",
+                                           i ? "," : "", e.id, e.address, e.length);
+                        else
+                            fmt::format_to(it, " [id={} address={} length={}]", e.id, e.address, e.length);
+                    }
+                    if (json) out.push_back(']');
+                    break;
+                }
+                default: break;
+            }
+            if (ins == dxl::Instruction::write || ins == dxl::Instruction::reg_write ||
+                ins == dxl::Instruction::sync_write)
+                targets(b, out);
+            break;
+        }
+        case Kind::dxl_status: {
+            auto p = dxl::parse_frame(b).packet;
+            ++kind_counts_[kDxlStatus];
+            for (int bit = 0; bit < 8; ++bit)
+                if (p.code & (1u << bit)) ++dxl_error_bits_[bit];
+            if (json) {
+                fmt::format_to(it, ",\"protocol\":\"dxl\",\"type\":\"status\",\"id\":{}", p.id);
+                device(p.id, false, out);
+                fmt::format_to(it, ",\"error\":{},\"error_names\":\"", p.code);
+                put_errors(out, p.code, false);
+                out.push_back('"');
+            } else {
+                fmt::format_to(it, "dxl status id={}", p.id);
+                device(p.id, false, out);
+                put(out, " error=");
+                put_errors(out, p.code, false);
+            }
+            if (!p.params.empty()) {
+                if (read_id_ == p.id && read_length_ == p.params.size()) {
+                    dxl_fields(read_address_, p.params, p.id, out);
+                } else if (json) {
+                    put(out, ",\"params\":\"");
+                    put_hex(out, p.params);
+                    out.push_back('"');
+                } else {
+                    put(out, " params=");
+                    put_hex(out, p.params);
+                }
+            }
+            break;
+        }
+        case Kind::dc_request: {
+            auto d = dc::decode_joint_request(b).value;
+            const bool w = d.instr == dc::Instr::write;
+            ++kind_counts_[w ? kDcWrite : kDcRead];
+            if (json)
+                fmt::format_to(it, ",\"protocol\":\"dc\",\"type\":\"request\",\"instruction\":\"{}\",\"id\":{}",
+                               w ? "joint_write" : "joint_read", d.id);
+            else
+                fmt::format_to(it, "dc {} id={}", w ? "joint_write" : "joint_read", d.id);
+            device(d.id, true, out);
+            if (w) {
+                if (json)
+                    fmt::format_to(it, ",\"en\":{},\"speed\":{},\"position\":{},\"position_deg\":",
+                                   d.enable, d.speed, d.position);
+                else
+                    fmt::format_to(it, " en={} speed={} position={} (", d.enable, d.speed, d.position);
+                fmt::format_to(it, "{:+.1f}", dc::position_to_deg(d.position));
+                if (!json) put(out, " deg)");
+                targets(b, out);
+            }
+            break;
+        }
+        case Kind::dc_status: {
+            auto s = dc::decode_status(b).value;
+            ++kind_counts_[kDcStatus];
+            for (int bit = 0; bit < 8; ++bit)
+                if (s.error & (1u << bit)) ++dc_error_bits_[bit];
+            if (json) {
+                fmt::format_to(it, ",\"protocol\":\"dc\",\"type\":\"status\",\"id\":{}", s.id);
+                device(s.id, true, out);
+                fmt::format_to(it, ",\"error\":{},\"error_names\":\"", s.error);
+                put_errors(out, s.error, true);
+                out.push_back('"');
+                if (s.position)
+                    fmt::format_to(it, ",\"position\":{},\"position_deg\":{:+.1f}", *s.position,
+                                   dc::position_to_deg(*s.position));
+            } else {
+                fmt::format_to(it, "dc status id={}", s.id);
+                device(s.id, true, out);
+                put(out, " error=");
+                put_errors(out, s.error, true);
+                if (s.position)
+                    fmt::format_to(it, " position={} ({:+.1f} deg)", *s.position,
+                                   dc::position_to_deg(*s.position));
+            }
+            break;
+        }
+        case Kind::dc_arm: {
+            auto a = dc::decode_arm_packet(b).value;
+            ++kind_counts_[kDcArm];
+            if (json)
+                fmt::format_to(it, ",\"protocol\":\"dc\",\"type\":\"arm\",\"arm\":{},\"n\":{},\"joints\":[",
+                               a.arm, a.count);
+            else
+                fmt::format_to(it, "dc arm arm={} n={}", a.arm, a.count);
+            for (size_t i = 0; i < a.count; ++i) {
+                const auto& c = a.joints[i];
+                const bool w = c.instr == dc::Instr::write;
+                if (json) {
+                    fmt::format_to(it, "{}{{\"id\":{},\"instruction\":\"{}\"", i ? "," : "", c.id,
+                                   w ? "write" : "read");
+                    device(c.id, true, out);
+                    if (w)
+                        fmt::format_to(it, ",\"en\":{},\"speed\":{},\"position\":{},\"position_deg\":{:+.1f}",
+                                       c.enable, c.speed, c.position, dc::position_to_deg(c.position));
+                    out.push_back('}');
+                } else {
+                    fmt::format_to(it, " [id={}", c.id);
+                    device(c.id, true, out);
+                    if (w)
+                        fmt::format_to(it, " write en={} speed={} position={} ({:+.1f} deg)]",
+                                       c.enable, c.speed, c.position, dc::position_to_deg(c.position));
+                    else
+                        put(out, " read]");
+                }
+            }
+            if (json) out.push_back(']');
+            targets(b, out);
+            break;
+        }
+    }
+    put(out, json ? ",\"checksum\":\"ok\"}\n" : " checksum=ok\n");
+
+    // The conversation: a reply consumes what was expected, a request sets it.
+    if (is_request) {
+        remember_request(kind, b);
+    } else if (expected_len_ > 0 && expected_[expected_head_] == b[2]) {
+        ++expected_head_;
+        --expected_len_;
+        if (kind == Kind::dxl_status && expected_len_ == 0) read_id_ = -1;
+    } else {
+        expected_head_ = expected_len_ = 0;
+    }
+}
+
+void Printer::junk(const stream::Event& ev, const Origin& o, Buf& out) {
+    ++junk_spans_;
+    junk_bytes_ += ev.size;
+    auto it = std::back_inserter(out);
+    prefix(o, o.direction, out);
+    const bool more = ev.size > ev.bytes.size();
+    if (opt_.json) {
+        fmt::format_to(it, ",\"type\":\"junk\",\"size\":{},\"bytes\":\"", ev.size);
+        put_hex(out, ev.bytes);
+        put(out, more ? " ...\"" : "\"");
+        if (ev.reject != stream::Reject::none) {
+            fmt::format_to(it, ",\"rejected\":{{\"offset\":{},\"reason\":\"{}\"",
+                           o.offset + (ev.reject_offset - ev.offset), stream::to_string(ev.reject));
+            if (ev.reject == stream::Reject::bad_checksum)
+                fmt::format_to(it, ",\"checksum\":{},\"expected\":{}", ev.reject_checksum,
+                               ev.reject_expected);
+            out.push_back('}');
+        }
+        put(out, ",\"checksum\":\"none\"}\n");
+        return;
+    }
+    fmt::format_to(it, "junk size={} bytes=", ev.size);
+    put_hex(out, ev.bytes);
+    if (more) put(out, " ...");
+    if (ev.reject != stream::Reject::none) {
+        fmt::format_to(it, " (packet at @{} rejected: {}", o.offset + (ev.reject_offset - ev.offset),
+                       stream::to_string(ev.reject));
+        if (ev.reject == stream::Reject::bad_checksum)
+            fmt::format_to(it, ", checksum {:02X}, expected {:02X}", ev.reject_checksum,
+                           ev.reject_expected);
+        out.push_back(')');
+    }
+    out.push_back('\n');
+    // Junk breaks "directly follows".
+    expected_head_ = expected_len_ = 0;
+}
+
+void Printer::event(const stream::Event& ev, const Origin& origin, Buf& out) {
+    if (ev.type == stream::Event::Type::junk)
+        junk(ev, origin, out);
+    else
+        frame(ev, origin, out);
+}
+
+void Printer::stats(Buf& out, uint64_t bad_checksums, uint64_t bad_fields, uint64_t truncated) const {
+    auto it = std::back_inserter(out);
+    if (opt_.json) {
+        fmt::format_to(it, "{{\"stats\":{{\"packets\":{},\"kinds\":{{", packets_);
+        bool first = true;
+        for (size_t k = 0; k < kKindCount; ++k) {
+            if (!kind_counts_[k]) continue;
+            fmt::format_to(it, "{}\"{}\":{}", first ? "" : ",", kKindNames[k], kind_counts_[k]);
+            first = false;
+        }
+        fmt::format_to(it,
+                       "}},\"bad_checksums\":{},\"bad_fields\":{},\"truncated\":{},\"junk_spans\":{},"
+                       "\"junk_bytes\":{},\"dxl_error_bits\":{{",
+                       bad_checksums, bad_fields, truncated, junk_spans_, junk_bytes_);
+        first = true;
+        for (int b = 0; b < 7; ++b) {
+            if (!dxl_error_bits_[b]) continue;
+            fmt::format_to(it, "{}\"{}\":{}", first ? "" : ",", dxl::error_bit_name(b), dxl_error_bits_[b]);
+            first = false;
+        }
+        put(out, "},\"dc_error_bits\":{");
+        first = true;
+        for (int b = 0; b < 7; ++b) {
+            if (!dc_error_bits_[b]) continue;
+            fmt::format_to(it, "{}\"{}\":{}", first ? "" : ",", dc::error_bit_name(b), dc_error_bits_[b]);
+            first = false;
+        }
+        put(out, "}}}\n");
+        return;
+    }
+    fmt::format_to(it, "# packets: {}\n", packets_);
+    for (size_t k = 0; k < kKindCount; ++k)
+        if (kind_counts_[k]) fmt::format_to(it, "#   {}: {}\n", kKindNames[k], kind_counts_[k]);
+    fmt::format_to(it, "# bad checksums: {}\n# rejected fields: {}\n# truncated: {}\n", bad_checksums,
+                   bad_fields, truncated);
+    fmt::format_to(it, "# junk: {} bytes in {} spans\n", junk_bytes_, junk_spans_);
+    for (int b = 0; b < 7; ++b)
+        if (dxl_error_bits_[b])
+            fmt::format_to(it, "# dxl error {}: {}\n", dxl::error_bit_name(b), dxl_error_bits_[b]);
+    for (int b = 0; b < 7; ++b)
+        if (dc_error_bits_[b])
+            fmt::format_to(it, "# dc error {}: {}\n", dc::error_bit_name(b), dc_error_bits_[b]);
+}
+
+std::string describe_packet(std::span<const uint8_t> packet, Direction direction,
+                            const Options& opt, stream::Protocols protocols) {
+    stream::Framer f(protocols);
+    Printer p(opt);
+    Buf out;
+    f.feed(packet);
+    f.finish();
+    stream::Event ev;
+    while (f.next(ev)) p.event(ev, Origin{ev.offset, direction, {}}, out);
+    std::string s(out.data(), out.size());
+    // One line per event; a caller with one packet gets one line.
+    while (!s.empty() && s.back() == '\n') s.pop_back();
+    return s;
+}
+
+}  // namespace arm::text

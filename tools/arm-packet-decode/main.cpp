@@ -1,0 +1,125 @@
+// arm-packet-decode: captured serial traffic in (binary, hex, socat or interceptty dumps), one
+// line (or JSON object) per packet or junk span out.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <vector>
+
+#include "arm/capture.hpp"
+#include "cli.hpp"
+
+namespace {
+
+struct Options {
+    armcli::ModelOptions model;
+    armcli::FormatOptions format;
+    std::string input = "bin";
+    std::string protocol;  // dxl | dc | both; default: the model's, else both
+    bool stats = false;
+    bool swap = false;
+    std::vector<std::string> files;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "Decodes captured serial traffic: Dynamixel 1.0 and DC-protocol packets mixed with "
+        "garbage. Prints one line per packet (direction '>' to the device or '<' from it, "
+        "@offset or the capture's timestamp, protocol, instruction or status, id, fields by "
+        "name with units, checksum verdict) and one line per junk span; a packet with a bad "
+        "checksum is shown as junk, never as a packet. Input: raw bytes (default), hex text, "
+        "socat -x/-v dumps or interceptty output; --input auto tells them apart. Without a "
+        "direction in the input, replies are told from requests by the conversation. With "
+        "--model, ids are shown as joints and positions as joint angles.",
+        "arm-packet-decode"};
+    armcli::configure_app(app, "arm-packet-decode");
+    Options opt;
+    armcli::add_model_options(app, opt.model);
+    opt.format.precision = 3;
+    armcli::add_format_options(app, opt.format);
+    app.add_option("--input", opt.input, "Input format: bin, hex, socat, interceptty or auto")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"bin", "binary", "hex", "socat", "interceptty", "auto"}))
+        ->type_name("FORMAT");
+    app.add_option("--protocol", opt.protocol,
+                   "Packets to look for: dxl, dc or both (default: the --model's protocol, "
+                   "else both)")
+        ->check(CLI::IsMember({"dxl", "dc", "both"}))
+        ->type_name("dxl|dc|both");
+    app.add_flag("--stats", opt.stats,
+                 "At the end, print a summary: packets per kind, bad checksums, junk bytes, "
+                 "error bits seen");
+    app.add_flag("--swap-direction", opt.swap,
+                 "The capture's directions are the other way round (socat '<' / interceptty '>' "
+                 "is host to device)");
+    app.add_option("files", opt.files, "Capture files (default standard input)");
+    if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+
+    if (opt.model.list_models) {
+        armcli::print_model_list(stdout);
+        return armcli::kExitOk;
+    }
+    armcli::Reporter report("arm-packet-decode");
+    std::optional<arm::Model> model;
+    if (app.count("--model")) {
+        model = armcli::load_model("arm-packet-decode", opt.model.model);
+        if (!model) return armcli::kExitUsage;
+    }
+    arm::stream::Protocols protocols = arm::stream::Protocols::both;
+    if (opt.protocol == "dxl")
+        protocols = arm::stream::Protocols::dynamixel;
+    else if (opt.protocol == "dc")
+        protocols = arm::stream::Protocols::dc;
+    else if (opt.protocol.empty() && model)
+        protocols = model->protocol == arm::Protocol::dc ? arm::stream::Protocols::dc
+                                                         : arm::stream::Protocols::dynamixel;
+
+    arm::text::Options topt;
+    topt.json = opt.format.json;
+    topt.rad = opt.format.rad;
+    topt.precision = opt.format.precision;
+    topt.model = model ? &*model : nullptr;
+
+    armcli::Output out;
+    out.set_line_buffered(isatty(STDOUT_FILENO) && isatty(STDIN_FILENO));
+    std::vector<uint8_t> buf(1 << 20);
+    if (opt.files.empty()) opt.files.push_back("-");
+    for (const auto& file : opt.files) {
+        const int fd = file == "-" ? STDIN_FILENO : ::open(file.c_str(), O_RDONLY);
+        if (fd < 0) {
+            report.error(fmt::format("cannot open {}: {}", file, std::strerror(errno)));
+            return armcli::kExitIo;
+        }
+        arm::capture::Decoder dec(*arm::capture::format_from_string(opt.input), protocols, topt,
+                                  opt.swap, [&](long line, const std::string& msg) {
+                                      report.bad_record(line, msg);
+                                  });
+        // Interactive input (a person pasting hex) wants each line's answer at once.
+        const bool interactive = isatty(fd);
+        for (;;) {
+            ssize_t n = ::read(fd, buf.data(), interactive ? 4096 : buf.size());
+            if (n < 0 && errno == EINTR) continue;
+            if (n < 0) {
+                report.error(fmt::format("error reading {}: {}", file, std::strerror(errno)));
+                return armcli::kExitIo;
+            }
+            if (n == 0) break;
+            dec.feed(std::span<const uint8_t>(buf.data(), size_t(n)), out.buf());
+            if (!(interactive ? out.flush() : out.maybe_flush())) {
+                report.error("cannot write to standard output");
+                return armcli::kExitIo;
+            }
+        }
+        dec.finish(out.buf());
+        if (opt.stats) dec.stats(out.buf());
+        if (fd != STDIN_FILENO) ::close(fd);
+    }
+    if (!out.flush()) {
+        report.error("cannot write to standard output");
+        return armcli::kExitIo;
+    }
+    return report.rejected() ? armcli::kExitBadRecord : armcli::kExitOk;
+}

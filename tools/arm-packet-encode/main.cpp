@@ -1,0 +1,134 @@
+// arm-packet-encode: motion-command records in, packets of the model's protocol out.
+#include <unistd.h>
+
+#include "arm/motion.hpp"
+#include "arm/packet_text.hpp"
+#include "cli.hpp"
+#include "records.hpp"
+
+namespace {
+
+struct Options {
+    armcli::ModelOptions model;
+    bool rad = false;
+    std::string format;  // bin | hex; default: hex on a terminal, binary otherwise
+    bool keep_going = false;
+    bool explain = false;
+    std::vector<std::string> record;
+};
+
+void append_hex_line(fmt::memory_buffer& out, std::span<const uint8_t> p) {
+    static constexpr char digits[] = "0123456789ABCDEF";
+    for (size_t i = 0; i < p.size(); ++i) {
+        if (i) out.push_back(' ');
+        out.push_back(digits[p[i] >> 4]);
+        out.push_back(digits[p[i] & 15]);
+    }
+    out.push_back('\n');
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "Encodes motion-command records (cli.md) into packets of the model's protocol: "
+        "Dynamixel 1.0 for ai-arm (a joint record becomes one SYNC_WRITE of goal positions to "
+        "every servo, the tandem pair mirrored), the DC protocol for dc-arm and dc-arm-left (a "
+        "joint record becomes one arm packet). Records: 'q1 q2 q3 q4 q5' or 'move q1..q5', "
+        "'joint J DEG', 'gripper open|close|DEG', each with optional speed=DEG_PER_S (and "
+        "arm=right|left, t=MS from other tools); raw: 'ping ID', 'read ID REG [LEN]', "
+        "'write ID REG VALUE', 'reg-write ID REG VALUE', 'action', 'reset ID', "
+        "'sync-write REG ID=VALUE ...', 'torque ID|all on|off'. Writes raw bytes to a pipe or "
+        "file and hex text (one packet a line) to a terminal. A record outside the joint limits "
+        "or a register's range is rejected: nothing is written for it and the tool stops, "
+        "unless --keep-going.",
+        "arm-packet-encode"};
+    armcli::configure_app(app, "arm-packet-encode");
+    Options opt;
+    armcli::add_model_options(app, opt.model);
+    app.add_flag("--rad", opt.rad, "Angles (and speed=) in radians (default degrees)");
+    app.add_option("--format", opt.format,
+                   "Output: bin (raw bytes) or hex (one packet a line); default hex on a "
+                   "terminal, bin otherwise")
+        ->check(CLI::IsMember({"bin", "hex"}))
+        ->type_name("bin|hex");
+    app.add_flag("--keep-going", opt.keep_going,
+                 "After a bad record, go on with the next one (exit status is still 1)");
+    app.add_flag("--explain", opt.explain,
+                 "Write each packet, decoded field by field, to standard error");
+    app.add_option("record", opt.record, "One record as arguments (else records from stdin)");
+    if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+
+    if (opt.model.list_models) {
+        armcli::print_model_list(stdout);
+        return armcli::kExitOk;
+    }
+    auto model = armcli::load_model("arm-packet-encode", opt.model.model);
+    if (!model) return armcli::kExitUsage;
+    const bool hex = opt.format.empty() ? isatty(STDOUT_FILENO) != 0 : opt.format == "hex";
+
+    armcli::Reporter report("arm-packet-encode");
+    armcli::Output out;
+    arm::motion::Command cmd;
+    arm::motion::Bytes packets;
+    std::vector<size_t> ends;
+    arm::text::Options explain_opt;
+    explain_opt.model = &*model;
+    explain_opt.rad = opt.rad;
+    const auto protocols = model->protocol == arm::Protocol::dc ? arm::stream::Protocols::dc
+                                                                 : arm::stream::Protocols::dynamixel;
+
+    // Returns false when the tool must stop (a bad record without --keep-going).
+    auto one = [&](std::string_view record, long line) {
+        packets.clear();
+        ends.clear();
+        auto err = arm::motion::parse_command(record, opt.rad, cmd);
+        if (!err) err = arm::motion::encode(*model, cmd, packets, &ends);
+        if (err) {
+            report.bad_record(line, *err);
+            return opt.keep_going;
+        }
+        size_t begin = 0;
+        for (size_t end : ends) {
+            std::span<const uint8_t> p(packets.data() + begin, end - begin);
+            if (hex)
+                append_hex_line(out.buf(), p);
+            else
+                out.buf().append(p.data(), p.data() + p.size());
+            if (opt.explain)
+                fmt::print(stderr, "arm-packet-encode: line {}: {}\n", line,
+                           arm::text::describe_packet(p, arm::text::Direction::to_device,
+                                                      explain_opt, protocols));
+            begin = end;
+        }
+        return true;
+    };
+
+    if (!opt.record.empty()) {
+        one(armcli::join_args(opt.record), 1);
+    } else {
+        // A person typing, or a pipeline partner waiting for each packet: flush per record.
+        out.set_line_buffered(isatty(STDIN_FILENO));
+        armcli::LineReader reader(stdin);
+        std::string_view line;
+        while (reader.next(line)) {
+            std::string_view record = armcli::strip_comment(line);
+            if (record.empty()) continue;
+            const bool go_on = one(record, reader.line_number());
+            if (!out.end_record()) {
+                report.error("cannot write to standard output");
+                return armcli::kExitIo;
+            }
+            if (!go_on) break;
+        }
+        if (reader.failed()) {
+            report.error("error reading standard input");
+            return armcli::kExitIo;
+        }
+    }
+    if (!out.flush()) {
+        report.error("cannot write to standard output");
+        return armcli::kExitIo;
+    }
+    return report.rejected() ? armcli::kExitBadRecord : armcli::kExitOk;
+}
