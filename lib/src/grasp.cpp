@@ -337,17 +337,21 @@ PlanOutcome plan_grasp(const Model& model, const std::vector<Obstacle>& obstacle
     for (size_t i = 0; i < candidates.size(); ++i) {
         Prepared& p = prepared[i];
         p.grasp = candidates[i].q;
-        Eigen::Isometry3d T = forward_kinematics(model, p.grasp);
-        Eigen::Isometry3d T_pre = T, T_lift = T;
-        T_pre.translation() -= opt.pre_grasp_mm * candidates[i].approach;
-        T_lift.translation() += opt.lift_mm * up;
-        IkResult pre = ik_pose(model, T_pre, p.grasp);
+        // A 5-joint arm cannot keep the whole orientation while translating (the elbow would
+        // leave its sphere), so pre-grasp and lift keep the approach direction as nearly as the
+        // arm allows, on the grasp configuration's branch (seeded from it).
+        const Eigen::Vector3d& a = candidates[i].approach;
+        const Eigen::Vector3d pre_p = target - opt.pre_grasp_mm * a;
+        const Eigen::Vector3d lift_p = target + opt.lift_mm * up;
+        PositionIkOptions keep_roll;
+        keep_roll.roll = p.grasp[kJointCount - 1];
+        IkResult pre = ik_approach(model, pre_p, a, p.grasp, keep_roll);
         if (pre.status != IkStatus::ok) {
             p.problem = fmt::format("pre-grasp ({:.0f} mm back along the approach): {}",
                                     opt.pre_grasp_mm, pre.message);
             continue;
         }
-        IkResult lift = ik_pose(model, T_lift, p.grasp);
+        IkResult lift = ik_approach(model, lift_p, a, p.grasp, keep_roll);
         if (lift.status != IkStatus::ok) {
             p.problem = fmt::format("lift ({:.0f} mm up): {}", opt.lift_mm, lift.message);
             continue;
@@ -417,6 +421,10 @@ PlanOutcome plan_grasp(const Model& model, const std::vector<Obstacle>& obstacle
         plan.candidate = static_cast<int>(i);
         plan.candidates = static_cast<int>(candidates.size());
         plan.grasp_q = p.grasp;
+        plan.first_problem = !first_problem.empty() ? first_problem
+                             : go.preferred       ? std::string()
+                                                  : fmt::format("in the order {}, {}",
+                                                                joint_order_text(opt.order), go.problem);
         plan.min_clearance = kInf;
         for (auto& s : plan.steps) plan.min_clearance = std::min(plan.min_clearance, s.clearance);
         out.ok = true;
@@ -427,9 +435,10 @@ PlanOutcome plan_grasp(const Model& model, const std::vector<Obstacle>& obstacle
     out.message = fmt::format(
         "no collision-free plan: {}{}", first_problem,
         opt.alternatives
-            ? fmt::format(" (tried {} grasp configuration{} and every joint order: {} attempts, "
-                          "none clear)",
-                          candidates.size(), candidates.size() == 1 ? "" : "s", attempts)
+            ? fmt::format(" (tried {} grasp configuration{}{}: {} attempts, none clear)",
+                          candidates.size(), candidates.size() == 1 ? "" : "s",
+                          opt.together ? ", all joints together" : " and every joint order",
+                          attempts)
             : " (alternatives disabled)");
     return out;
 }

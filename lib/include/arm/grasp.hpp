@@ -68,6 +68,9 @@ struct GraspPlan {
     int candidates = 0;         //!< how many grasp configurations there were
     JointVector grasp_q = JointVector::Zero();  //!< the grasp configuration [rad]
     double min_clearance = 0;   //!< over the whole plan [mm]
+    //! Why earlier tries (the preferred order, nearer grasp configurations) were not used:
+    //! the first problem met; empty when the first try worked.
+    std::string first_problem;
 };
 
 struct PlanOutcome {

@@ -1,0 +1,2 @@
+add_executable(arm-grasp main.cpp plan_text.cpp)
+target_link_libraries(arm-grasp PRIVATE armcli arm)
