@@ -164,6 +164,9 @@ std::vector<std::uint8_t> Rx64Servo::execute(std::span<const std::uint8_t> bytes
     if (p.id != my_id && !broadcast) return {};
 
     const auto instr = dxl::instruction_from_byte(p.code);
+    // The level in force when the packet arrived decides its status packet (a WRITE that lowers
+    // the level is still answered), which is what a host that tracks the level predicts.
+    const int level = memory_[kStatusReturn];
     std::uint8_t error = 0;
     std::vector<std::uint8_t> params;
     bool reset_after = false;
@@ -218,7 +221,6 @@ std::vector<std::uint8_t> Rx64Servo::execute(std::span<const std::uint8_t> bytes
         }
     }
     // Status return level: 0 answers PING only, 1 also READ, 2 everything; broadcast never.
-    const int level = memory_[kStatusReturn];
     const bool answer = !broadcast && (instr == dxl::Instruction::ping ||
                                        (instr == dxl::Instruction::read && level >= 1) || level >= 2);
     std::vector<std::uint8_t> reply;

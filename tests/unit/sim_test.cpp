@@ -128,10 +128,10 @@ TEST(Rx64, ErrorBits) {
 
 TEST(Rx64, StatusReturnLevel) {
     Rx64Servo s(3, 512, 1000000, false);
-    EXPECT_EQ(ask(s, hand_packet(3, 0x03, {16, 1})).size(), 6u) << "answered at level 2";
+    EXPECT_EQ(ask(s, hand_packet(3, 0x03, {16, 1})).size(), 6u) << "answered at the level it arrived at (2)";
     EXPECT_TRUE(ask(s, hand_packet(3, 0x03, {25, 1})).empty()) << "level 1: no WRITE status";
     EXPECT_EQ(ask(s, hand_packet(3, 0x02, {25, 1})).size(), 7u) << "level 1 answers READ";
-    ask(s, hand_packet(3, 0x03, {16, 0}));
+    EXPECT_TRUE(ask(s, hand_packet(3, 0x03, {16, 0})).empty()) << "level 1: no WRITE status";
     EXPECT_TRUE(ask(s, hand_packet(3, 0x02, {25, 1})).empty()) << "level 0: no READ status";
     EXPECT_EQ(ask(s, hand_packet(3, 0x01, {})).size(), 6u) << "PING is always answered";
 }

@@ -85,7 +85,9 @@ OpenResult open_termios(const std::string& path, int baud) {
     t.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | PARENB | CRTSCTS | CSIZE);
     t.c_cflag |= CS8 | CLOCAL | CREAD;
     t.c_iflag &= ~static_cast<tcflag_t>(IXON | IXOFF | IXANY);
-    t.c_cc[VMIN] = 0;  // reads are non-blocking; waiting is poll's job
+    // With O_NONBLOCK and VMIN = 1 an empty pty reads EAGAIN (VMIN = 0 would read 0, which
+    // looks like end of file); waiting is poll's job.
+    t.c_cc[VMIN] = 1;
     t.c_cc[VTIME] = 0;
     if (speed_t s = termios_speed(baud); s != B0) cfsetspeed(&t, s);
     if (tcsetattr(fd, TCSANOW, &t) != 0) {

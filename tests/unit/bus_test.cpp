@@ -1,0 +1,265 @@
+// The bus master against a scripted in-memory transport (ninja-style fake) and the simulator.
+#include <gtest/gtest.h>
+
+#include <deque>
+#include <functional>
+
+#include "arm/bus.hpp"
+#include "arm/dc_protocol.hpp"
+#include "arm/dxl.hpp"
+#include "arm/kinematics.hpp"
+
+namespace arm {
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+// Replies come from a script: responder(request, attempt) gives the bytes that arrive after the
+// write, all at once, `delay` ns later on a simulated clock.
+class ScriptedTransport final : public Transport {
+public:
+    std::function<Bytes(std::span<const std::uint8_t>, int)> responder;
+    Nanos delay = 100'000;
+    bool gone = false;
+    int writes = 0;
+    std::vector<Bytes> sent;
+
+    IoResult write(std::span<const std::uint8_t> b) override {
+        if (gone) return {IoStatus::gone, 0, "fake: gone"};
+        sent.emplace_back(b.begin(), b.end());
+        Bytes r = responder ? responder(b, writes) : Bytes{};
+        ++writes;
+        for (auto x : r) rx_.push_back({x, now_ + delay});
+        return {IoStatus::ok, b.size(), {}};
+    }
+    IoResult read(std::span<std::uint8_t> buf, Nanos timeout) override {
+        if (gone) return {IoStatus::gone, 0, "fake: gone"};
+        if (rx_.empty() || rx_.front().second > now_ + timeout) {
+            now_ += timeout;
+            return {IoStatus::timeout, 0, {}};
+        }
+        now_ = std::max(now_, rx_.front().second);
+        size_t n = 0;
+        while (n < buf.size() && !rx_.empty() && rx_.front().second <= now_) {
+            buf[n++] = rx_.front().first;
+            rx_.pop_front();
+        }
+        return {IoStatus::ok, n, {}};
+    }
+    IoResult discard_input() override {
+        while (!rx_.empty() && rx_.front().second <= now_) rx_.pop_front();
+        return {};
+    }
+    Nanos now() const override { return now_; }
+    void pause(Nanos ns) override { now_ += ns; }
+    const std::string& name() const override { return name_; }
+    int baud() const override { return 1000000; }
+
+private:
+    std::deque<std::pair<std::uint8_t, Nanos>> rx_;
+    Nanos now_ = 0;
+    std::string name_ = "fake";
+};
+
+BusMasterOptions options(int retries = 2) {
+    BusMasterOptions o;
+    o.timing.baud = 1000000;
+    o.timing.return_delay_us = 500;
+    o.timing.latency_ms = 1;
+    o.retries = retries;
+    return o;
+}
+
+TEST(Timing, TimeoutFromBaudBytesDelayAndLatency) {
+    BusTiming t;
+    t.baud = 1000000;
+    t.return_delay_us = 500;
+    t.latency_ms = 20;
+    const ExpectedReply one[] = {{1, 8}};
+    // 8 + 8 bytes × 10 µs, one 500 µs return delay, 20 ms margin.
+    EXPECT_EQ(reply_timeout_ns(t, 8, one), 160'000 + 500'000 + 20'000'000);
+    t.baud = 115200;
+    t.return_delay_us = 0;
+    t.latency_ms = 0;
+    t.slot_us = 2000;
+    const ExpectedReply three[] = {{1, 8}, {2, 8}, {3, 8}};
+    // 22-byte arm packet + 3 replies of 8 bytes = 46 bytes × 86.8 µs, plus three 2 ms slots.
+    EXPECT_NEAR(static_cast<double>(reply_timeout_ns(t, 22, three)), 46 * 10 * 1e9 / 115200 + 6e6, 2);
+    EXPECT_EQ(wire_time_ns(1, 1000000), 10'000);
+}
+
+TEST(ExpectedReplies, FollowTheProtocolAndStatusReturnLevel) {
+    ScriptedTransport fake;
+    fake.responder = [](std::span<const std::uint8_t> req, int) {
+        return dxl::status(req[2], 0);
+    };
+    BusMaster m(fake, options());
+    EXPECT_EQ(m.expected_replies(dxl::ping(3)).size(), 1u);
+    EXPECT_TRUE(m.expected_replies(dxl::ping(dxl::kBroadcastId)).empty());
+    const auto rd = m.expected_replies(dxl::read(3, 36, 2));
+    ASSERT_EQ(rd.size(), 1u);
+    EXPECT_EQ(rd[0].id, 3);
+    EXPECT_EQ(rd[0].size, 8u);
+    const dxl::SyncWriteEntry e[] = {{1, {0, 2}}, {2, {0, 2}}};
+    EXPECT_TRUE(m.expected_replies(dxl::sync_write(30, 2, e)).empty());
+    // Status return level 1: READs answered, WRITEs not.
+    const std::uint8_t one[] = {1};
+    ASSERT_EQ(m.send(dxl::write(3, 16, one)).status, TransactionStatus::ok);
+    EXPECT_EQ(m.status_return_level(3), 1);
+    EXPECT_TRUE(m.expected_replies(dxl::write(3, 25, one)).empty());
+    EXPECT_EQ(m.expected_replies(dxl::read(3, 36, 2)).size(), 1u);
+    EXPECT_EQ(m.expected_replies(dxl::ping(3)).size(), 1u);
+    EXPECT_EQ(m.expected_replies(dxl::write(4, 25, one)).size(), 1u) << "other servos keep level 2";
+
+    BusMasterOptions dco = options();
+    dco.protocol = Protocol::dc;
+    BusMaster dcm(fake, dco);
+    dc::ArmPacket p;
+    p.arm = 1;
+    p.count = 3;
+    p.joints[0] = {4, dc::Instr::write, 1, 10, 400};
+    p.joints[1] = {2, dc::Instr::read, 0, 0, 0};
+    p.joints[2] = {6, dc::Instr::write, 1, 10, 300};
+    const auto arm = dcm.expected_replies(dc::arm_packet(p));
+    ASSERT_EQ(arm.size(), 3u);
+    EXPECT_EQ(arm[0].id, 4);
+    EXPECT_EQ(arm[1].id, 2);
+    EXPECT_EQ(arm[2].id, 6);
+    EXPECT_EQ(dcm.expected_replies(dc::joint_write(3, 1, 64, 540)).at(0).size, 6u);
+    EXPECT_EQ(dcm.expected_replies(dc::joint_read(3)).at(0).size, 8u);
+    EXPECT_TRUE(dcm.expected_replies(dc::joint_write(dc::kBroadcastId, 1, 64, 540)).empty());
+}
+
+TEST(Transact, CorruptReplyIsRetriedNeverAccepted) {
+    ScriptedTransport fake;
+    fake.responder = [](std::span<const std::uint8_t>, int attempt) {
+        Bytes r = dxl::status(1, 0);
+        if (attempt == 0) r[4] ^= 0x04;  // one bit flipped: checksum fails
+        return r;
+    };
+    BusMaster m(fake, options());
+    TransactionResult r = m.send(dxl::ping(1));
+    EXPECT_EQ(r.status, TransactionStatus::ok);
+    EXPECT_EQ(r.attempts, 2);
+    EXPECT_EQ(r.corrupt, 1);
+    ASSERT_EQ(r.replies.size(), 1u);
+    EXPECT_EQ(r.replies[0].bytes, dxl::status(1, 0));
+
+    fake.responder = [](std::span<const std::uint8_t>, int) {
+        Bytes r = dxl::status(1, 0);
+        r[5] ^= 0x80;
+        return r;
+    };
+    r = m.send(dxl::ping(1));
+    EXPECT_EQ(r.status, TransactionStatus::no_reply) << "only corrupt replies: never accepted";
+    EXPECT_EQ(r.missing_id, 1);
+    EXPECT_EQ(r.attempts, 3);
+    EXPECT_NE(r.message.find("corrupt"), std::string::npos);
+}
+
+TEST(Transact, NoReplyNamesTheIdAndCountsAttempts) {
+    ScriptedTransport fake;
+    BusMaster m(fake, options(4));
+    TransactionResult r = m.send(dxl::ping(9));
+    EXPECT_EQ(r.status, TransactionStatus::no_reply);
+    EXPECT_EQ(r.missing_id, 9);
+    EXPECT_EQ(r.attempts, 5);
+    EXPECT_EQ(fake.writes, 5);
+    EXPECT_NE(r.message.find("id 9"), std::string::npos);
+    EXPECT_NE(r.message.find("fake"), std::string::npos) << "names the port";
+}
+
+TEST(Transact, WrongIdIsNotAReply) {
+    ScriptedTransport fake;
+    fake.responder = [](std::span<const std::uint8_t>, int) { return dxl::status(2, 0); };
+    BusMaster m(fake, options(0));
+    EXPECT_EQ(m.send(dxl::ping(1)).status, TransactionStatus::no_reply);
+}
+
+TEST(Transact, EchoIsSkipped) {
+    ScriptedTransport fake;
+    fake.responder = [](std::span<const std::uint8_t> req, int) {
+        Bytes r(req.begin(), req.end());
+        Bytes s = dxl::status(1, 0, std::vector<std::uint8_t>{0x00, 0x02});
+        r.insert(r.end(), s.begin(), s.end());
+        return r;
+    };
+    BusMasterOptions o = options(0);
+    o.echo = true;
+    BusMaster m(fake, o);
+    TransactionResult r = m.send(dxl::read(1, 36, 2));
+    ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
+    EXPECT_EQ(r.echoes, 1);
+    // Without --echo the master still does not mistake the echoed READ for its reply.
+    BusMaster plain(fake, options(0));
+    r = plain.send(dxl::read(1, 36, 2));
+    ASSERT_EQ(r.status, TransactionStatus::ok);
+    EXPECT_EQ(r.replies[0].bytes.size(), 8u);
+    EXPECT_EQ(r.echoes, 1);
+}
+
+TEST(Transact, GoneIsReported) {
+    ScriptedTransport fake;
+    fake.gone = true;
+    BusMaster m(fake, options());
+    EXPECT_EQ(m.send(dxl::ping(1)).status, TransactionStatus::gone);
+}
+
+TEST(Transact, ErrorBitsAreCarried) {
+    ScriptedTransport fake;
+    fake.responder = [](std::span<const std::uint8_t>, int) { return dxl::status(1, dxl::kErrAngleLimit); };
+    BusMaster m(fake, options());
+    TransactionResult r = m.send(dxl::ping(1));
+    ASSERT_EQ(r.status, TransactionStatus::ok);
+    EXPECT_EQ(r.replies[0].error, dxl::kErrAngleLimit);
+}
+
+TEST(Transact, DroppedRepliesRetriedOnTheSimulatedBus) {
+    const Model model = *builtin_model("ai-arm");
+    SimPortOptions so;
+    so.drop = 0.3;
+    so.seed = 7;
+    OpenResult port = open_sim(model, 0, so);
+    ASSERT_TRUE(port.transport) << port.error;
+    BusMasterOptions o;
+    o.timing = model_timing(model, 0, 1);
+    o.retries = 10;
+    BusMaster m(*port.transport, o);
+    int retried = 0;
+    for (int i = 0; i < 40; ++i) {
+        TransactionResult r = m.send(dxl::read(static_cast<std::uint8_t>(1 + i % 7), 36, 2));
+        ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
+        if (r.attempts > 1) ++retried;
+    }
+    EXPECT_GT(retried, 3);
+}
+
+TEST(Joints, ReadAndSettleOnTheSimulatedArm) {
+    const Model model = *builtin_model("ai-arm");
+    OpenResult port = open_sim(model, 0);
+    ASSERT_TRUE(port.transport);
+    BusMasterOptions o;
+    o.timing = model_timing(model, 0, 1);
+    BusMaster m(*port.transport, o);
+    // Joint 4 (servo 5) to raw 700: (700 - 512) / (1023/300) = 55.13 deg.
+    const std::uint8_t goal[] = {0xBC, 0x02};
+    ASSERT_EQ(m.send(dxl::write(5, 30, goal)).status, TransactionStatus::ok);
+    std::array<std::optional<double>, kJointCount + 1> goals;
+    goals[3] = deg_to_rad((700 - 512) * 300.0 / 1023.0);
+    SettleResult s = wait_until_settled(m, model, goals, deg_to_rad(0.5), 5'000'000'000LL, 20'000'000);
+    ASSERT_EQ(s.status, SettleResult::Status::settled);
+    // Full speed 382 deg/s: 55° take 0.144 s (to within a poll).
+    EXPECT_NEAR(static_cast<double>(s.elapsed_ns) * 1e-9, 55.13 / (60.0 / 0.157), 0.03);
+    JointReadResult j = read_joint(m, model, 3);
+    ASSERT_TRUE(j.ok());
+    EXPECT_EQ(j.reading.raw, 700);
+    EXPECT_FALSE(j.reading.moving);
+    // An unreachable goal times out and says which joint.
+    goals[3] = deg_to_rad(10);
+    s = wait_until_settled(m, model, goals, deg_to_rad(0.5), 200'000'000, 20'000'000);
+    EXPECT_EQ(s.status, SettleResult::Status::timeout);
+    EXPECT_EQ(s.joint, 3);
+}
+
+}  // namespace
+}  // namespace arm
