@@ -128,3 +128,188 @@ TEST(Stream, LongJunkKeepsPreviewOnly) {
     EXPECT_EQ(out[0].bytes.size(), stream::kJunkPreview);
     EXPECT_EQ(out[1].offset, 100000u);
 }
+
+// ---- properties ------------------------------------------------------------------------
+
+#include <random>
+
+namespace {
+
+// A random valid packet of any kind, built with the codecs.
+std::vector<uint8_t> random_packet(std::mt19937& rng) {
+    std::uniform_int_distribution<int> byte(0, 255), kind(0, 9);
+    auto id = [&] { return uint8_t(std::uniform_int_distribution<int>(0, 253)(rng)); };
+    switch (kind(rng)) {
+        case 0: return dxl::ping(id());
+        case 1: return dxl::read(id(), uint8_t(byte(rng) % 50), uint8_t(1 + byte(rng) % 50));
+        case 2: {
+            std::vector<uint8_t> d(1 + byte(rng) % 40);
+            for (auto& x : d) x = uint8_t(byte(rng));
+            return dxl::write(id(), uint8_t(byte(rng)), d);
+        }
+        case 3: {
+            std::vector<dxl::SyncWriteEntry> e(1 + byte(rng) % 7);
+            for (auto& x : e) x = {id(), {uint8_t(byte(rng)), uint8_t(byte(rng))}};
+            return dxl::sync_write(30, 2, e);
+        }
+        case 4: {
+            std::vector<uint8_t> d(byte(rng) % 8);
+            for (auto& x : d) x = uint8_t(byte(rng));
+            return dxl::status(id(), uint8_t(byte(rng) & 0x7F), d);
+        }
+        case 5: return dc::joint_write(uint8_t(1 + byte(rng) % 12), uint8_t(byte(rng) % 2),
+                                       uint8_t(byte(rng) % 128), uint16_t(byte(rng) * 720 / 255));
+        case 6: return dc::joint_read(uint8_t(1 + byte(rng) % 12));
+        case 7: {
+            dc::JointStatus s{uint8_t(1 + byte(rng) % 12), uint8_t(byte(rng) & 0x7F), std::nullopt};
+            if (byte(rng) % 2) s.position = uint16_t(byte(rng) * 2);
+            return dc::status(s);
+        }
+        default: {
+            dc::ArmPacket a;
+            a.arm = uint8_t(1 + byte(rng) % 2);
+            a.count = uint8_t(1 + byte(rng) % 6);
+            for (int i = 0; i < a.count; ++i)
+                a.joints[i] = {uint8_t((a.arm - 1) * 6 + 1 + i),
+                               byte(rng) % 2 ? dc::Instr::write : dc::Instr::read,
+                               uint8_t(byte(rng) % 2), uint8_t(byte(rng) % 128),
+                               uint16_t(byte(rng) % 256 * 2)};
+            for (int i = 0; i < a.count; ++i)  // read entries carry zeros on the wire
+                if (a.joints[i].instr == dc::Instr::read) a.joints[i].enable = a.joints[i].speed = 0, a.joints[i].position = 0;
+            return dc::arm_packet(a);
+        }
+    }
+}
+
+// The rule of dc-protocol.md written out directly over the whole buffer with the codecs'
+// decoders: the reference the streaming framer must match for any chunking.
+std::vector<Out> reference(const std::vector<uint8_t>& s) {
+    std::vector<Out> out;
+    size_t i = 0, junk_start = 0;
+    bool in_junk = false;
+    auto close_junk = [&](size_t end) {
+        if (in_junk) {
+            std::vector<uint8_t> preview(s.begin() + long(junk_start),
+                                         s.begin() + long(std::min(end, junk_start + stream::kJunkPreview)));
+            out.push_back({Event::Type::junk, junk_start, end - junk_start, preview, stream::Reject::none});
+        }
+        in_junk = false;
+    };
+    while (i < s.size()) {
+        auto rest = std::span(s).subspan(i);
+        size_t size = 0;
+        if (s[i] == 0xFF) {
+            auto r = dxl::parse_frame(rest);
+            if (r.status == dxl::ParseStatus::ok &&
+                (dxl::check_instruction(r.packet) == dxl::ParseStatus::ok ||
+                 dxl::check_status(r.packet) == dxl::ParseStatus::ok || dc::decode_status(rest).ok() ||
+                 dc::decode_joint_request(rest).ok()))
+                size = r.packet.bytes.size();
+            if (!size && (dc::decode_status(rest).ok() || dc::decode_joint_request(rest).ok()))
+                size = std::max(dc::decode_status(rest).size, dc::decode_joint_request(rest).size);
+        } else if (s[i] == 0x05) {
+            auto d = dc::decode_arm_packet(rest);
+            if (d.ok()) size = d.size;
+        }
+        if (size) {
+            close_junk(i);
+            out.push_back({Event::Type::frame, i, size, {s.begin() + long(i), s.begin() + long(i + size)},
+                           stream::Reject::none});
+            i += size;
+        } else {
+            if (!in_junk) junk_start = i;
+            in_junk = true;
+            ++i;
+        }
+    }
+    close_junk(s.size());
+    return out;
+}
+
+std::vector<Out> without_reasons(std::vector<Out> v) {
+    for (auto& o : v) o.reject = stream::Reject::none;
+    return v;
+}
+
+}  // namespace
+
+// Random garbage (no FF or 05 bytes, so that it cannot hide a header) with valid packets embedded
+// at random offsets: every packet comes out at its offset, everything else as junk.
+TEST(StreamProperty, EmbeddedPacketsFoundAtTheirOffsets) {
+    std::mt19937 rng(2026);
+    std::uniform_int_distribution<int> byte(0, 255), gap(0, 30), chunk(1, 300);
+    for (int round = 0; round < 300; ++round) {
+        std::vector<uint8_t> s;
+        std::vector<std::pair<size_t, std::vector<uint8_t>>> embedded;
+        for (int k = 0; k < 20; ++k) {
+            for (int g = gap(rng); g > 0; --g) {
+                uint8_t b;
+                do b = uint8_t(byte(rng)); while (b == 0xFF || b == 0x05);
+                s.push_back(b);
+            }
+            auto p = random_packet(rng);
+            embedded.emplace_back(s.size(), p);
+            append(s, p);
+        }
+        auto out = run(s, size_t(chunk(rng)));
+        std::vector<Out> frames;
+        uint64_t junk = 0;
+        for (const auto& o : out) {
+            if (o.type == Event::Type::frame) frames.push_back(o);
+            else junk += o.size;
+        }
+        ASSERT_EQ(frames.size(), embedded.size()) << "round " << round;
+        uint64_t packet_bytes = 0;
+        for (size_t k = 0; k < frames.size(); ++k) {
+            EXPECT_EQ(frames[k].offset, embedded[k].first);
+            EXPECT_EQ(frames[k].bytes, embedded[k].second);
+            packet_bytes += embedded[k].second.size();
+        }
+        EXPECT_EQ(junk + packet_bytes, s.size());
+    }
+}
+
+// Fully random bytes (with extra FF and 05 to provoke false headers) and packets: the streaming
+// framer equals the whole-buffer reference for random chunkings.
+TEST(StreamProperty, MatchesReferenceForAnyChunking) {
+    std::mt19937 rng(99);
+    std::uniform_int_distribution<int> byte(0, 255), chunk(1, 64);
+    for (int round = 0; round < 200; ++round) {
+        std::vector<uint8_t> s;
+        for (int k = 0; k < 30; ++k) {
+            for (int g = byte(rng) % 12; g > 0; --g) {
+                const int r = byte(rng);
+                s.push_back(r < 40 ? 0xFF : r < 60 ? 0x05 : uint8_t(byte(rng)));
+            }
+            if (byte(rng) % 3) append(s, random_packet(rng));
+        }
+        const auto ref = reference(s);
+        EXPECT_EQ(without_reasons(run(s, s.size())), ref) << "round " << round;
+        EXPECT_EQ(without_reasons(run(s, size_t(chunk(rng)))), ref) << "round " << round;
+    }
+}
+
+// Every single-bit flip of a valid packet is detected (no frame of the original length at its
+// offset) or yields a different valid packet; never a crash (the fuzzers run this under ASan).
+TEST(StreamProperty, SingleBitFlipsDetected) {
+    std::mt19937 rng(4242);
+    size_t flips = 0, different = 0;
+    for (int n = 0; n < 400; ++n) {
+        const auto p = random_packet(rng);
+        for (size_t i = 0; i < p.size(); ++i)
+            for (int bit = 0; bit < 8; ++bit) {
+                auto q = p;
+                q[i] ^= uint8_t(1u << bit);
+                ++flips;
+                for (const auto& o : run(q, 1 + i % 7)) {
+                    if (o.type != Event::Type::frame) continue;
+                    EXPECT_FALSE(o.offset == 0 && o.size == p.size())
+                        << "flip of byte " << i << " bit " << bit << " accepted";
+                    EXPECT_NE(o.bytes, p);
+                    ++different;
+                }
+            }
+    }
+    EXPECT_GT(flips, 10000u);
+    (void)different;
+}

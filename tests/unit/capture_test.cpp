@@ -1,0 +1,128 @@
+// Capture formats: hex text, socat -x / -x -v dumps (the socat texts below were produced by
+// socat 1.7.4 on this machine: `socat -x -v -u OPEN:in.bin STDOUT`), interceptty lines.
+#include <gtest/gtest.h>
+
+#include "arm/capture.hpp"
+#include "arm/dxl.hpp"
+
+using namespace arm;
+using capture::Format;
+using capture::Line;
+
+namespace {
+
+std::string decode(Format f, std::string_view input, size_t chunk, bool json = false,
+                   long* bad = nullptr) {
+    text::Options o;
+    o.json = json;
+    long errors = 0;
+    capture::Decoder d(f, stream::Protocols::both, o, false,
+                       [&](long, const std::string&) { ++errors; });
+    fmt::memory_buffer out;
+    auto bytes = std::span(reinterpret_cast<const uint8_t*>(input.data()), input.size());
+    for (size_t i = 0; i < bytes.size(); i += chunk)
+        d.feed(bytes.subspan(i, std::min(chunk, bytes.size() - i)), out);
+    d.finish(out);
+    if (bad) *bad = errors;
+    return std::string(out.data(), out.size());
+}
+
+// Real socat output: ping 1 (FF FF 01 02 01 FB) followed by "Hello\r\n", one block.
+constexpr std::string_view kSocatXV =
+    "> 2026/12/13 08:58:07.000125038  length=13 from=0 to=12\n"
+    " ff ff 01 02 01 fb 48 65 6c 6c 6f 0d 0a           ......Hello..\n"
+    "--\n";
+constexpr std::string_view kSocatX =
+    "> 2026/12/13 08:58:07.000197239  length=13 from=0 to=12\n"
+    " ff ff 01 02 01 fb 48 65 6c 6c 6f 0d 0a\n";
+
+}  // namespace
+
+TEST(Capture, HexLines) {
+    Line l;
+    capture::parse_hex_line("FF ff 0x01 02,01\tFB  # ping", l);
+    ASSERT_EQ(l.type, Line::Type::data);
+    EXPECT_EQ(l.bytes, dxl::ping(1));
+    capture::parse_hex_line("FFFF010201FB", l);
+    EXPECT_EQ(l.bytes, dxl::ping(1));
+    capture::parse_hex_line("   # only a comment", l);
+    EXPECT_EQ(l.type, Line::Type::skip);
+    capture::parse_hex_line("FF GG", l);
+    EXPECT_EQ(l.type, Line::Type::error);
+    EXPECT_NE(l.error.find("GG"), std::string::npos);
+    capture::parse_hex_line("FFF", l);
+    EXPECT_EQ(l.type, Line::Type::error);
+}
+
+TEST(Capture, SocatLines) {
+    Line l;
+    capture::parse_socat_line("< 2026/12/13 08:58:07.000125038  length=13 from=0 to=12", l);
+    ASSERT_EQ(l.type, Line::Type::header);
+    EXPECT_EQ(l.direction, text::Direction::from_device);
+    EXPECT_EQ(l.timestamp, "2026/12/13 08:58:07.000125038");
+    // The ASCII column of -v ("de ad" would look like hex) is not read.
+    capture::parse_socat_line(" 01 02                                            de ad", l);
+    EXPECT_EQ(l.bytes, (std::vector<uint8_t>{1, 2}));
+    capture::parse_socat_line("--", l);
+    EXPECT_EQ(l.type, Line::Type::skip);
+}
+
+TEST(Capture, Interceptty) {
+    Line l;
+    capture::parse_interceptty_line("< 0x54 (T)", l);
+    ASSERT_EQ(l.type, Line::Type::data);
+    EXPECT_EQ(l.direction, text::Direction::to_device);
+    EXPECT_EQ(l.bytes, std::vector<uint8_t>{0x54});
+    capture::parse_interceptty_line(">\t0x4b (K)", l);
+    EXPECT_EQ(l.direction, text::Direction::from_device);
+    EXPECT_EQ(l.bytes, std::vector<uint8_t>{0x4B});
+    capture::parse_interceptty_line("? 0x4b", l);
+    EXPECT_EQ(l.type, Line::Type::error);
+}
+
+TEST(Capture, Detect) {
+    auto d = [](std::string_view s) {
+        return capture::detect(std::span(reinterpret_cast<const uint8_t*>(s.data()), s.size()));
+    };
+    EXPECT_EQ(d(kSocatXV), Format::socat);
+    EXPECT_EQ(d("< 0xff\n< 0xff\n> 0x01\n"), Format::interceptty);
+    EXPECT_EQ(d("FF FF 01 02 01 FB\nFF FF\n"), Format::hex);
+    auto p = dxl::ping(1);
+    EXPECT_EQ(capture::detect(p), Format::binary);
+}
+
+TEST(Capture, SocatDecodesWithTimestampAndDirection) {
+    for (auto input : {kSocatXV, kSocatX}) {
+        const std::string out = decode(Format::socat, input, input.size());
+        EXPECT_NE(out.find("2026/12/13 08:58:07."), std::string::npos) << out;
+        EXPECT_NE(out.find("@0 > dxl ping id=1 checksum=ok"), std::string::npos) << out;
+        EXPECT_NE(out.find("junk size=7 bytes=48 65 6C 6C 6F 0D 0A"), std::string::npos) << out;
+        // Same output whatever the chunking, and auto-detection finds socat.
+        EXPECT_EQ(decode(Format::socat, input, 1), out);
+        EXPECT_EQ(decode(Format::auto_detect, input, 3), out);
+    }
+}
+
+TEST(Capture, InterceptySplitPacketBothDirections) {
+    // READ present_position of servo 1, its reply interleaved byte by byte after it.
+    std::string in;
+    for (uint8_t b : dxl::read(1, 36, 2)) in += fmt::format("< 0x{:02x}\n", b);
+    for (uint8_t b : dxl::status(1, 0, dxl::le_bytes(512))) in += fmt::format("> 0x{:02x}\n", b);
+    const std::string out = decode(Format::interceptty, in, 5);
+    EXPECT_NE(out.find("> dxl read id=1 address=36 (present_position) length=2"), std::string::npos) << out;
+    EXPECT_NE(out.find("< dxl status id=1 error=none present_position=512 (150.1 deg)"), std::string::npos) << out;
+}
+
+TEST(Capture, BadHexLinesReportedAndSkipped) {
+    long bad = 0;
+    const std::string out = decode(Format::hex, "FF FF 01 02 01 FB\nzz\nFF FF 02 02 01 FA\n", 4, false, &bad);
+    EXPECT_EQ(bad, 1);
+    EXPECT_NE(out.find("ping id=1"), std::string::npos);
+    EXPECT_NE(out.find("ping id=2"), std::string::npos);
+}
+
+TEST(Capture, JsonLinesHaveSameContent) {
+    const std::string out = decode(Format::hex, "FF FF 01 02 01 FB 00\n", 100, true);
+    EXPECT_NE(out.find("{\"offset\":0,\"direction\":\"to_device\",\"protocol\":\"dxl\",\"type\":\"instruction\",\"instruction\":\"ping\",\"id\":1,\"checksum\":\"ok\"}"), std::string::npos) << out;
+    EXPECT_NE(out.find("\"type\":\"junk\",\"size\":1"), std::string::npos) << out;
+}
