@@ -430,7 +430,10 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                                    d.enable, d.speed, d.position);
                 else
                     fmt::format_to(it, " en={} speed={} position={} (", d.enable, d.speed, d.position);
-                fmt::format_to(it, "{:+.1f}", dc::position_to_deg(d.position));
+                if (json)
+                    fmt::format_to(it, "{:.1f}", dc::position_to_deg(d.position));
+                else
+                    fmt::format_to(it, "{:+.1f}", dc::position_to_deg(d.position));
                 if (!json) put(out, " deg)");
                 targets(b, out);
             }
@@ -448,7 +451,7 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                 put_errors(out, s.error, true);
                 out.push_back('"');
                 if (s.position)
-                    fmt::format_to(it, ",\"position\":{},\"position_deg\":{:+.1f}", *s.position,
+                    fmt::format_to(it, ",\"position\":{},\"position_deg\":{:.1f}", *s.position,
                                    dc::position_to_deg(*s.position));
             } else {
                 fmt::format_to(it, "dc status id={}", s.id);
@@ -477,7 +480,7 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                                    w ? "write" : "read");
                     device(c.id, true, out);
                     if (w)
-                        fmt::format_to(it, ",\"en\":{},\"speed\":{},\"position\":{},\"position_deg\":{:+.1f}",
+                        fmt::format_to(it, ",\"en\":{},\"speed\":{},\"position\":{},\"position_deg\":{:.1f}",
                                        c.enable, c.speed, c.position, dc::position_to_deg(c.position));
                     out.push_back('}');
                 } else {

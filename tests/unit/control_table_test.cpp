@@ -2,6 +2,9 @@
 // addresses, sizes, access and initial values checked one by one from that page's two tables.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 #include "arm/control_table.hpp"
 
 using namespace arm::dxl;
@@ -96,4 +99,19 @@ TEST(ControlTable, DefaultMemory) {
     EXPECT_EQ(m[34] | (m[35] << 8), m[14] | (m[15] << 8));  // torque limit = max torque
     EXPECT_EQ(m[48], 32);
     EXPECT_EQ(m[24], 0);
+}
+
+// armkit-protocols(7) lists the same table: every register's address, size and name on one row.
+TEST(ControlTable, ManPageInStep) {
+    const char* src = std::getenv("ARM_SRC");
+    std::ifstream in(std::string(src ? src : ARM_SOURCE_DIR) + "/man/armkit-protocols.7");
+    ASSERT_TRUE(in) << "man/armkit-protocols.7";
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (const auto& r : rx64_control_table()) {
+        const std::string row = std::to_string(r.address) + "\t" + std::to_string(r.size) + "\t" +
+                                std::string(r.name) + "\t" +
+                                (r.access == Access::read_only ? "R" : "RW") + "\t" +
+                                std::to_string(r.min) + ".." + std::to_string(r.max) + "\t";
+        EXPECT_NE(text.find(row), std::string::npos) << "man page row for " << r.name;
+    }
 }

@@ -1,0 +1,71 @@
+#!/usr/bin/env bash
+# CLI test of arm-packet-encode: expected bytes are hand-worked (see tests/unit/motion_test.cpp)
+# or from dc-protocol.md's worked example.
+set -u
+BIN=${ARM_BIN:?ARM_BIN not set}
+SRC=${ARM_SRC:?ARM_SRC not set}
+ENC="$BIN/arm-packet-encode"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+[ -x "$ENC" ] || fail "$ENC not built"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+# dc-protocol.md worked example: joint 3, enabled, speed 64 (126.6142 deg/s of 251.25), +90 deg.
+out=$(echo "joint 3 90 speed=126.6142" | "$ENC" --model dc-arm --format hex) || fail "worked example exit $?"
+[ "$out" = "FF FF 03 06 00 01 40 1C 02 97" ] || fail "worked example: got '$out'"
+
+# Binary to a pipe by default: ai-arm q2 = 30 deg -> SYNC_WRITE (hand-worked bytes).
+"$ENC" --model ai-arm 0 30 0 0 0 | od -An -tx1 | tr -s ' \n' ' ' > "$tmp/od" || fail "pipe"
+want=" ff ff fe 16 83 1e 02 01 00 02 02 66 02 03 9a 01 04 00 02 05 00 02 06 00 02 28 "
+[ "$(cat "$tmp/od")" = "$want" ] || fail "binary SYNC_WRITE: got '$(cat "$tmp/od")'"
+
+# A bad record: exit 1, message naming the line, nothing emitted for it, and the tool stops.
+printf 'ping 1\n0 0 0 170 0\nping 2\n' | "$ENC" --format hex > "$tmp/out" 2> "$tmp/err"
+rc=$?
+[ $rc -eq 1 ] || fail "bad record: exit $rc, expected 1"
+grep -q "arm-packet-encode: line 2: joint 4 (elbow) = 170.000 deg is outside its limits" "$tmp/err" \
+    || fail "bad record message: $(cat "$tmp/err")"
+[ "$(cat "$tmp/out")" = "FF FF 01 02 01 FB" ] || fail "stop at first bad record: $(cat "$tmp/out")"
+printf 'ping 1\n0 0 0 170 0\nping 2\n' | "$ENC" --format hex --keep-going > "$tmp/out" 2>/dev/null
+[ $? -eq 1 ] || fail "--keep-going exit status"
+[ "$(wc -l < "$tmp/out")" -eq 2 ] || fail "--keep-going should emit ping 1 and ping 2: $(cat "$tmp/out")"
+
+# Register range and read-only registers.
+"$ENC" --format hex write 1 goal_position 1024 > /dev/null 2> "$tmp/err" && fail "1024 accepted"
+grep -q "outside 0..1023" "$tmp/err" || fail "range message: $(cat "$tmp/err")"
+"$ENC" --format hex write 1 present_position 3 > /dev/null 2> "$tmp/err" && fail "read-only accepted"
+grep -q "read-only" "$tmp/err" || fail "read-only message"
+
+# arm= on the one-armed ai-arm is refused; on dc-arm it selects the arm.
+"$ENC" --format hex 'gripper open arm=left' > /dev/null 2> "$tmp/err" && fail "arm= on ai-arm accepted"
+grep -q "one arm" "$tmp/err" || fail "arm= message: $(cat "$tmp/err")"
+out=$("$ENC" --model dc-arm --format hex joint 1 0 arm=left) || fail "arm=left"
+[ "$out" = "FF FF 07 06 00 01 20 68 01 68" ] || fail "arm=left joint 1: $out"
+# t= is carried harmlessly.
+a=$("$ENC" --model dc-arm --format hex joint 1 0 t=250)
+b=$("$ENC" --model dc-arm --format hex joint 1 0)
+[ "$a" = "$b" ] || fail "t= changed the packet"
+
+# --explain decodes each packet on stderr, stdout unchanged.
+"$ENC" --format hex --explain 0 30 0 0 0 > "$tmp/out" 2> "$tmp/err" || fail "--explain exit"
+grep -q "dxl sync_write id=254" "$tmp/err" || fail "--explain: $(cat "$tmp/err")"
+grep -q "targets: q1=0.000 q2=29.912" "$tmp/err" || fail "--explain targets: $(cat "$tmp/err")"
+[ "$(wc -l < "$tmp/out")" -eq 1 ] || fail "--explain changed stdout"
+
+# --rad.
+a=$("$ENC" --format hex --rad joint 2 0.5235987755982988)
+b=$("$ENC" --format hex joint 2 30)
+[ "$a" = "$b" ] || fail "--rad: '$a' vs '$b'"
+
+# Usage errors exit 2.
+"$ENC" --format xml ping 1 > /dev/null 2>&1; [ $? -eq 2 ] || fail "bad --format should exit 2"
+"$ENC" --model no-such-arm ping 1 > /dev/null 2>&1; [ $? -eq 2 ] || fail "bad --model should exit 2"
+
+# Help and man page agree on the options.
+"$ENC" --help > "$tmp/help" || fail "--help"
+for o in --model --rad --format --keep-going --explain --list-models; do
+    grep -q -- "$o" "$tmp/help" || fail "--help lacks $o"
+    grep -q -- "${o//-/\\\\-}" "$SRC/man/arm-packet-encode.1" || fail "man page lacks $o"
+done
+man -l "$SRC/man/arm-packet-encode.1" > /dev/null 2>&1 || MANWIDTH=80 groff -man -Tutf8 "$SRC/man/arm-packet-encode.1" > /dev/null \
+    || fail "man page does not render"
+echo "arm-packet-encode: all checks passed"
