@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     app.add_option("--dead", opt.dead, "A device id that never answers (repeatable)")
         ->type_name("ID")->check(CLI::Range(0, 253));
     app.add_flag("--echo", opt.echo, "Echo every byte the host sends, like some RS-485 adapters");
-    app.add_option("--seed", opt.seed, "Seed of the fault draws (same seed, same faults)")->type_name("N");
+    app.add_option("--seed", opt.seed, "Seed of the fault draws (same seed, same faults)")->type_name("N")->capture_default_str();
     app.add_flag("-q,--quiet", opt.quiet, "No summary on standard error at exit");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     if (opt.model.list_models) {

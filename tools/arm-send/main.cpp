@@ -23,7 +23,7 @@
 namespace {
 
 volatile sig_atomic_t g_stop = 0;
-extern "C" void on_signal(int) { g_stop = 1; }
+extern "C" void on_signal(int sig) { g_stop = sig; }
 
 constexpr const char* kTool = "arm-send";
 
@@ -334,6 +334,7 @@ public:
     }
 
     long rejected() const { return rejected_; }
+    long count() const { return count_; }
 
 private:
     arm::text::Options text_options(bool json) const {
@@ -480,16 +481,16 @@ int main(int argc, char** argv) {
     app.add_option("--baud", opt.baud, "Line rate [bit/s] (default: the model's, 1000000 for ai-arm)")
         ->check(CLI::Range(300, 4000000));
     app.add_option("--input", opt.input, "Input format: bin (raw packets) or hex (hex text)")
-        ->check(CLI::IsMember({"bin", "hex"}));
+        ->check(CLI::IsMember({"bin", "hex"}))->capture_default_str();
     app.add_flag("--json", opt.json, "One JSON object per transaction (JSON Lines)");
     app.add_flag("-q,--quiet", opt.quiet, "Print errors only");
     app.add_flag("--sequential", opt.sequential,
                  "After a packet that sets goal positions, poll until every addressed joint has "
                  "stopped at its goal before sending the next");
     app.add_option("--tolerance", opt.tolerance_deg, "--sequential: goal tolerance [deg]")
-        ->check(CLI::PositiveNumber)->type_name("DEG");
+        ->check(CLI::PositiveNumber)->type_name("DEG")->capture_default_str();
     app.add_option("--settle-timeout", opt.settle_timeout_s, "--sequential: give up after S seconds (exit 3)")
-        ->check(CLI::PositiveNumber)->type_name("S");
+        ->check(CLI::PositiveNumber)->type_name("S")->capture_default_str();
     app.add_option("--rate", opt.rate, "Send at most HZ packets a second (a stream from arm-traj)")
         ->check(CLI::PositiveNumber)->type_name("HZ");
     app.add_flag("--read-back", opt.read_back,
@@ -501,9 +502,9 @@ int main(int argc, char** argv) {
                  "On exit (end of input, an error, SIGINT or SIGTERM) switch off the torque of every "
                  "device addressed");
     app.add_option("--retries", opt.retries, "Resend a packet N times after a timeout or a corrupt reply")
-        ->check(CLI::Range(0, 100))->type_name("N");
+        ->check(CLI::Range(0, 100))->type_name("N")->capture_default_str();
     app.add_option("--latency-ms", opt.latency_ms,
-                   "Latency margin added to every reply timeout [ms]; FTDI USB adapters hold bytes "
+                   "Latency margin added to every reply timeout [ms]->capture_default_str(); FTDI USB adapters hold bytes "
                    "up to their latency timer (16 ms by default)")
         ->check(CLI::Range(0.0, 10000.0))->type_name("MS");
     app.add_flag("--echo", opt.echo, "The adapter echoes what it sends (some RS-485 converters): skip and check the echo");
@@ -571,9 +572,14 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "{}: {}\n", kTool, error);
         status = armcli::kExitBadRecord;
     }
-    if (g_stop) fmt::print(stderr, "{}: stopped by a signal after the current transaction\n", kTool);
-    if (!status && !g_stop && opt.read_back) status = session.read_back();
+    const int signal_number = g_stop;
+    if (signal_number)
+        fmt::print(stderr, "{}: {}: stopped by {} after packet {}\n", kTool, opt.port,
+                   signal_number == SIGINT ? "SIGINT" : "SIGTERM", session.count());
+    if (!status && !signal_number && opt.read_back) status = session.read_back();
     if (opt.torque_off) session.torque_off();
     if (!status && session.rejected()) status = armcli::kExitBadRecord;
+    // Interrupted: the shell's convention, 128 + the signal number (130 SIGINT, 143 SIGTERM).
+    if (!status && signal_number) status = 128 + signal_number;
     return status;
 }
