@@ -63,6 +63,12 @@ Chain chain_of(const Model& m, bool limited) {
 inline bool nearest_rep(double v, double s, double lo, double hi, double& out) {
     lo -= kLimitSlack;
     hi += kLimitSlack;
+    // Usually the representative nearest the seed is inside.
+    const double x = v + kTwoPi * std::nearbyint((s - v) * (1 / kTwoPi));
+    if (x >= lo && x <= hi) {
+        out = x;
+        return true;
+    }
     const double kmin = std::ceil((lo - v) / kTwoPi), kmax = std::floor((hi - v) / kTwoPi);
     if (!(kmin <= kmax)) {
         // kmax < kmin: v + 2π kmax lies below lo and v + 2π kmin above hi.
@@ -360,20 +366,31 @@ struct Family {
     std::array<double, 4> t4{}, f4{};  // θ4 of each branch and its term (inf: outside limits)
 };
 
-// The branch-independent angles at one swivel.
+// The branch-independent angles at one swivel, and their rates dα/dψ.
 struct Base {
     double psi = 0;
     double a1 = 0, a2 = 0, a3 = 0;
-    int pole = 0;     // +1 / -1: the upper arm points straight up / down (s2 = 0)
-    double lam = 0;   // at a pole: the azimuth of the approach
+    double d1 = 0, d2 = 0, d3 = 0;
+    int pole = 0;    // +1 / -1: the upper arm points straight up / down (s2 = 0)
+    double lam = 0;  // at a pole: the azimuth of the approach
 };
 
+#ifdef IK_DEBUG
+long g_evals = 0, g_refines = 0, g_breaks = 0, g_calls = 0;
+struct PrintCounts {
+    ~PrintCounts() { std::fprintf(stderr, "per call: evals %.2f refines %.2f breaks %.2f\n", double(g_evals)/g_calls, double(g_refines)/g_calls, double(g_breaks)/g_calls); }
+} g_print_counts;
+#define IK_COUNT(x) ++(x)
+#else
+#define IK_COUNT(x)
+#endif
 Base eval_base(const Family& F, double psi) {
+    IK_COUNT(g_evals);
     Base b;
     b.psi = psi;
     const double c = std::cos(psi), s = std::sin(psi);
     const double ux = F.ux.at(c, s), uy = F.uy.at(c, s), uz = F.uz.at(c, s);
-    const double r = std::sqrt(ux * ux + uy * uy);
+    const double r2 = ux * ux + uy * uy, r = std::sqrt(r2);
     if (r <= kAligned) {
         b.pole = uz > 0 ? 1 : -1;
         const Vec3 a = (F.p - F.lim.d3 * Vec3(0, 0, b.pole)) / F.lim.d5;
@@ -381,17 +398,25 @@ Base eval_base(const Family& F, double psi) {
         b.a2 = b.pole > 0 ? 0 : kPi;
         return b;
     }
+    const double dux = F.ux.c2 * c - F.ux.c1 * s, duy = F.uy.c2 * c - F.uy.c1 * s,
+                 duz = F.uz.c2 * c - F.uz.c1 * s;
     b.a1 = std::atan2(uy, ux);
+    b.d1 = (ux * duy - uy * dux) / r2;
     b.a2 = std::atan2(r, uz);
-    b.a3 = std::atan2(F.y3.at(c, s), F.x3.at(c, s));
+    b.d2 = (uz * (ux * dux + uy * duy) / r - r * duz) / (r2 + uz * uz);
+    const double X = F.x3.at(c, s), Y = F.y3.at(c, s);
+    const double dX = F.x3.c2 * c - F.x3.c1 * s, dY = F.y3.c2 * c - F.y3.c1 * s;
+    b.a3 = std::atan2(Y, X);
+    b.d3 = (X * dY - Y * dX) / (X * X + Y * Y);
     return b;
 }
 
 // One family member: branch br (bit 0: θ2 < 0, bit 1: θ4 < 0) at a swivel.
 struct Member {
     std::array<double, 4> th{};  // θ1..θ4 [rad], the representatives nearest the seed
-    std::array<double, 3> f{};   // (θi - si)² for i = 1..3, inf outside the limits
+    std::array<double, 3> f{};   // (θi - si)² for i = 1..3 (outside the limits: at the limit)
     double D = kInf;             // squared distance to the seed over θ1..θ4, inf outside
+    double dD = 0;               // dD/dψ
 };
 
 void eval_member(const Family& F, const Base& b, int br, Member& m) {
@@ -412,14 +437,17 @@ void eval_member(const Family& F, const Base& b, int br, Member& m) {
         t[1] = neg2 ? -b.a2 : b.a2;
         t[2] = b.a3 + (neg2 != neg4 ? kPi : 0.0);
     }
+    const double rate[3] = {b.d1, neg2 ? -b.d2 : b.d2, b.d3};
     m.D = F.f4[br];
     m.th[3] = F.t4[br];
+    m.dD = 0;
     for (int i = 0; i < 3; ++i) {
         double v;
         const bool inside = nearest_rep(t[i], F.s[i], F.lim.lo[i], F.lim.hi[i], v);
         m.th[i] = v;
         m.f[i] = (v - F.s[i]) * (v - F.s[i]);  // outside: at the nearer limit (a lower bound)
         m.D += inside ? m.f[i] : kInf;
+        m.dD += 2 * (v - F.s[i]) * rate[i];
     }
 }
 
@@ -440,58 +468,33 @@ struct Best {
     }
 };
 
-// Brent's minimisation of the branch's distance over [lo, hi] (ends already offered).
-void brent_piece(const Family& F, int br, double lo, double hi, Best& best) {
-    constexpr double kGold = 0.3819660112501051;
-    constexpr int kMaxIter = 60;
-    double a = lo, b = hi;
-    double x = a + kGold * (b - a), w = x, v = x;
-    Base bx = eval_base(F, x);
-    Member mx;
-    eval_member(F, bx, br, mx);
-    best.offer(bx, br, mx);
-    double fx = mx.D, fw = fx, fv = fx;
-    double d = 0, e = 0;
-    for (int it = 0; it < kMaxIter; ++it) {
-        const double xm = 0.5 * (a + b);
-        const double tol1 = 1e-10 * std::abs(x) + 1e-12, tol2 = 2 * tol1;
-        if (std::abs(x - xm) <= tol2 - 0.5 * (b - a)) break;
-        bool golden = true;
-        if (std::abs(e) > tol1 && std::isfinite(fx) && std::isfinite(fw) && std::isfinite(fv)) {
-            double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), pp = (x - v) * q - (x - w) * r;
-            q = 2 * (q - r);
-            if (q > 0) pp = -pp;
-            q = std::abs(q);
-            const double etemp = e;
-            e = d;
-            if (!(std::abs(pp) >= std::abs(0.5 * q * etemp) || pp <= q * (a - x) || pp >= q * (b - x))) {
-                d = pp / q;
-                const double u = x + d;
-                if (u - a < tol2 || b - u < tol2) d = xm >= x ? tol1 : -tol1;
-                golden = false;
-            }
-        }
-        if (golden) {
-            e = (x >= xm ? a : b) - x;
-            d = kGold * e;
-        }
-        const double u = std::abs(d) >= tol1 ? x + d : x + (d >= 0 ? tol1 : -tol1);
-        const Base bu = eval_base(F, u);
-        Member mu;
-        eval_member(F, bu, br, mu);
-        best.offer(bu, br, mu);
-        const double fu = mu.D;
-        if (fu <= fx) {
-            (u >= x ? a : b) = x;
-            v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+// The minimum of branch br's distance inside (a, b), where dD/dψ goes from negative to positive:
+// the root of dD/dψ by regula falsi with the Illinois step (superlinear, never leaves the bracket).
+void refine_piece(const Family& F, int br, double a, double ga, double b, double gb, Best& best) {
+    IK_COUNT(g_refines);
+    int side = 0;
+    double x_prev = a;
+    for (int it = 0; it < 40; ++it) {
+        double x = (a * gb - b * ga) / (gb - ga);
+        if (!(x > a && x < b)) x = 0.5 * (a + b);
+        const Base bx = eval_base(F, x);
+        Member mx;
+        eval_member(F, bx, br, mx);
+        best.offer(bx, br, mx);
+        const double gx = mx.dD;
+        if (!std::isfinite(mx.D) || bx.pole || gx == 0) return;
+        if (gx < 0) {
+            a = x, ga = gx;
+            if (side < 0) gb *= 0.5;
+            side = -1;
         } else {
-            (u < x ? a : b) = u;
-            if (fu <= fw || w == x) {
-                v = w, fv = fw, w = u, fw = fu;
-            } else if (fu <= fv || v == x || v == w) {
-                v = u, fv = fu;
-            }
+            b = x, gb = gx;
+            if (side > 0) ga *= 0.5;
+            side = 1;
         }
+        // ψ to 1e-10 rad leaves the distance within 1e-19 of the minimum.
+        if (std::abs(x - x_prev) < 1e-10 || b - a < 1e-10) return;
+        x_prev = x;
     }
 }
 
@@ -514,42 +517,48 @@ Family make_family(const Chain& lim, const JointVector& seed, const Vec3& p, dou
     for (int br = 0; br < 4; ++br) {
         const double t4 = (br & 2) ? -gamma : gamma;
         double v;
-        if (nearest_rep(t4, F.s[3], lim.lo[3], lim.hi[3], v)) {
-            F.t4[br] = v;
-            F.f4[br] = (v - F.s[3]) * (v - F.s[3]);
-        } else {
-            F.t4[br] = t4;
-            F.f4[br] = kInf;
-        }
+        const bool inside = nearest_rep(t4, F.s[3], lim.lo[3], lim.hi[3], v);
+        F.t4[br] = v;
+        F.f4[br] = inside ? (v - F.s[3]) * (v - F.s[3]) : kInf;
     }
     return F;
 }
 
-// Every swivel where some joint turns, meets its seed value (or its opposite) or meets a limit.
+// A pole (the upper arm on the base axis) splits the family: these swivels stand beside it.
+constexpr double kBesidePole = 1e-7;  // [rad]
+
+// Every swivel where some joint turns, meets its seed value (or its opposite) or meets a limit,
+// sorted in [0, 2π).
 void collect_breaks(const Family& F, Breaks& br) {
     const double rho = F.rho;
     atan2_turning_points(F.ux, F.uy, 1.0, br);
     atan2_turning_points(F.x3, F.y3, rho, br);
     solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, br);  // uz' = 0: θ2 turns
-    const int n0 = br.n;
-    auto levels = [&](double lambda) {
-        atan2_level_points(F.ux, F.uy, lambda, 1.0, br);
-    };
+    auto levels1 = [&](double lambda) { atan2_level_points(F.ux, F.uy, lambda, 1.0, br); };
     auto levels3 = [&](double lambda) { atan2_level_points(F.x3, F.y3, lambda, rho, br); };
     auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
-        if (std::isfinite(lambda)) solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, br);
+        if (std::isfinite(lambda))
+            solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, br);
     };
-    levels(F.s[0]);
+    levels1(F.s[0]);
     levels2(F.s[1]);
     levels3(F.s[2]);
     if (F.lim.hi[1] - F.lim.lo[1] > kTwoPi) levels2(F.s[1] + kPi);
-    levels(F.lim.lo[0]);
-    levels(F.lim.hi[0]);
+    levels1(F.lim.lo[0]);
+    levels1(F.lim.hi[0]);
     levels2(F.lim.lo[1]);
     levels2(F.lim.hi[1]);
     levels3(F.lim.lo[2]);
     levels3(F.lim.hi[2]);
-    (void)n0;
+    // The poles can only be where uz is extreme: ψ = 0 or π (e2 is horizontal).
+    for (double psi : {0.0, kPi}) {
+        const double c = std::cos(psi);
+        if (std::hypot(F.ux.at(c, 0), F.uy.at(c, 0)) <= kAligned) {
+            br.add(psi);
+            br.add(psi - kBesidePole);
+            br.add(psi + kBesidePole);
+        }
+    }
     if (br.n < 2) {
         br.add(0);
         br.add(kPi);
@@ -560,6 +569,54 @@ void collect_breaks(const Family& F, Breaks& br) {
         br.v[i] = x;
     }
     std::sort(br.v.begin(), br.v.begin() + br.n);
+}
+
+// Each term (θi - si)² is monotone on a piece between breaks, so its minimum over any part
+// [x, y] of the piece is at x or y; their sum bounds the distance there from below.
+double piece_bound(const Family& F, int br, const Member& A, const Member& B) {
+    double bound = F.f4[br];
+    for (int i = 0; i < 3; ++i) bound += std::min(A.f[i], B.f[i]);
+    return bound;
+}
+
+struct End {
+    double psi;
+    Member m;
+};
+
+// Branch and bound over one piece: a part is dropped when its bound cannot beat the best, split
+// while wider than kPart, and searched for the root of dD/dψ when its slope turns from falling
+// to rising. Parts of at most kPart rad hold at most one minimum in every case the tests probe
+// (a brute-force scan of 1,500 families, docs/kinematics.md).
+constexpr double kPart = 0.15;  // [rad] of swivel
+
+void search_piece(const Family& F, int br, const End& a, const End& b, Best& best) {
+    std::array<std::pair<End, End>, 64> stack;
+    int top = 0;
+    stack[top++] = {a, b};
+    while (top > 0) {
+        const auto [x, y] = stack[--top];
+        if (!(piece_bound(F, br, x.m, y.m) < best.D)) continue;
+        if (y.psi - x.psi > kPart && top + 2 <= static_cast<int>(stack.size())) {
+            End mid;
+            mid.psi = 0.5 * (x.psi + y.psi);
+            const Base bm = eval_base(F, mid.psi);
+            eval_member(F, bm, br, mid.m);
+            best.offer(bm, br, mid.m);
+            if (bm.pole || !std::isfinite(mid.m.D)) continue;
+            // The part with the lower bound is searched first (it is popped first).
+            const bool left_first = piece_bound(F, br, x.m, mid.m) <= piece_bound(F, br, mid.m, y.m);
+            if (left_first) {
+                stack[top++] = {mid, y};
+                stack[top++] = {x, mid};
+            } else {
+                stack[top++] = {x, mid};
+                stack[top++] = {mid, y};
+            }
+            continue;
+        }
+        if (x.m.dD < 0 && y.m.dD > 0) refine_piece(F, br, x.psi, x.m.dD, y.psi, y.m.dD, best);
+    }
 }
 
 // The nearest member over the whole family (or at a pinned swivel).
@@ -578,6 +635,10 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     Breaks brk;
     collect_breaks(F, brk);
     const int n = brk.n;
+    IK_COUNT(g_calls);
+#ifdef IK_DEBUG
+    g_breaks += n;
+#endif
     std::array<Base, 40> bases;
     std::array<std::array<Member, 4>, 40> mem;
     for (int k = 0; k < n; ++k) {
@@ -588,35 +649,35 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
             best.offer(bases[k], br, mem[k][br]);
         }
     }
-#ifdef IK_DEBUG
-    for (int k = 0; k < n; ++k) {
-        std::fprintf(stderr, "bp %d psi=%.6f a=(%.5f %.5f %.5f)", k, brk.v[k], bases[k].a1, bases[k].a2, bases[k].a3);
-        for (int br = 0; br < 4; ++br) if (std::isfinite(F.f4[br])) std::fprintf(stderr, " [%d: %.5f %.5f %.5f D=%.6f]", br, mem[k][br].f[0], mem[k][br].f[1], mem[k][br].f[2], mem[k][br].D);
-        std::fprintf(stderr, "\n");
-    }
-#endif
+    // Pieces that may hold a smaller distance inside, by their lower bound.
+    struct Candidate {
+        double bound;
+        int k, br;
+    };
+    std::array<Candidate, 160> cand;
+    int nc = 0;
     for (int k = 0; k < n; ++k) {
         const int k2 = k + 1 < n ? k + 1 : 0;
         const double lo = brk.v[k], hi = k + 1 < n ? brk.v[k2] : brk.v[0] + kTwoPi;
-        if (!(hi - lo > 1e-12)) continue;
+        if (!(hi - lo > 1e-12) || bases[k].pole || bases[k2].pole) continue;
         for (int br = 0; br < 4; ++br) {
             if (!std::isfinite(F.f4[br])) continue;
             const Member& A = mem[k][br];
             const Member& B = mem[k2][br];
-            // Each term is monotone on the piece: its minimum there is at an end.
-            double bound = F.f4[br];
-            bool inc = false, dec = false;
-            for (int i = 0; i < 3; ++i) {
-                bound += std::min(A.f[i], B.f[i]);
-                if (B.f[i] > A.f[i]) inc = true;
-                if (B.f[i] < A.f[i]) dec = true;
-            }
-            // At a pole the family jumps (θ1 by π): the ends' values bound nothing there.
-            const bool pole = bases[k].pole || bases[k2].pole;
-            if (!(bound < best.D) && !pole) continue;
-            if (!(inc && dec) && std::isfinite(A.D) && std::isfinite(B.D) && !pole) continue;
-            brent_piece(F, br, lo, hi, best);
+            // Limits hold throughout a piece or nowhere in it (its ends include every limit
+            // crossing), so a piece with an end outside is outside.
+            if (!std::isfinite(A.D) || !std::isfinite(B.D)) continue;
+            const double bound = piece_bound(F, br, A, B);
+            if (bound < best.D) cand[nc++] = {bound, k, br};
         }
+    }
+    std::sort(cand.begin(), cand.begin() + nc,
+              [](const Candidate& x, const Candidate& y) { return x.bound < y.bound; });
+    for (int c = 0; c < nc; ++c) {
+        if (!(cand[c].bound < best.D)) break;
+        const int k = cand[c].k, k2 = k + 1 < n ? k + 1 : 0;
+        const double lo = brk.v[k], hi = k + 1 < n ? brk.v[k2] : brk.v[0] + kTwoPi;
+        search_piece(F, cand[c].br, {lo, mem[k][cand[c].br]}, {hi, mem[k2][cand[c].br]}, best);
     }
     return best;
 }
