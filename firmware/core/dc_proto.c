@@ -1,7 +1,7 @@
 /* DC protocol frame finder and status encoder; see dc_proto.h. */
 #include "dc_proto.h"
 
-uint8_t dc_checksum(const uint8_t *bytes, uint8_t n)
+uint8_t dc_checksum(const FW_DATA uint8_t *bytes, uint8_t n)
 {
     uint8_t sum = 0;
     uint8_t i;
@@ -11,7 +11,7 @@ uint8_t dc_checksum(const uint8_t *bytes, uint8_t n)
     return (uint8_t)~sum;
 }
 
-void dc_parser_init(dc_parser *p)
+void dc_parser_init(FW_DATA dc_parser *p)
 {
     p->n = 0;
     p->pending = 0;
@@ -25,7 +25,7 @@ void dc_parser_init(dc_parser *p)
 
 /* Only the newest byte is new information, so each call checks just what it adds: O(1) per byte,
  * plus one checksum pass when the frame completes. */
-static uint8_t dc_check_last(const uint8_t *b, uint8_t n)
+static uint8_t dc_check_last(const FW_DATA uint8_t *b, uint8_t n)
 {
     uint8_t i = (uint8_t)(n - 1u);
     uint8_t v = b[i];
@@ -77,7 +77,7 @@ static uint8_t dc_check_last(const uint8_t *b, uint8_t n)
 
 /* Check the whole buffer from scratch (after a shift): apply dc_check_last to each prefix and
  * stop at the first verdict. *len gets the prefix length a DONE verdict applies to. */
-static uint8_t dc_check_all(const uint8_t *b, uint8_t n, uint8_t *len)
+static uint8_t dc_check_all(const FW_DATA uint8_t *b, uint8_t n, FW_DATA uint8_t *len)
 {
     uint8_t k;
     for (k = 1; k <= n; ++k) {
@@ -91,7 +91,7 @@ static uint8_t dc_check_all(const uint8_t *b, uint8_t n, uint8_t *len)
     return DC_NEED;
 }
 
-static void dc_drop(dc_parser *p, uint8_t count)
+static void dc_drop(FW_DATA dc_parser *p, uint8_t count)
 {
     uint8_t k;
     for (k = count; k < p->n; ++k) {
@@ -100,7 +100,7 @@ static void dc_drop(dc_parser *p, uint8_t count)
     p->n = (uint8_t)(p->n - count);
 }
 
-uint8_t dc_parser_push(dc_parser *p, uint8_t byte, dc_frame *out)
+uint8_t dc_parser_push(FW_DATA dc_parser *p, uint8_t byte, FW_DATA dc_frame *out)
 {
     uint8_t r;
     uint8_t len;
@@ -151,7 +151,7 @@ uint8_t dc_parser_push(dc_parser *p, uint8_t byte, dc_frame *out)
     return 0;
 }
 
-uint8_t dc_encode_status(uint8_t *out, uint8_t id, uint8_t err, uint8_t with_pos, uint16_t pos)
+uint8_t dc_encode_status(FW_DATA uint8_t *out, uint8_t id, uint8_t err, uint8_t with_pos, uint16_t pos)
 {
     uint8_t n = 5;
     out[0] = DC_START_JOINT;

@@ -6,6 +6,8 @@
 
 #include <stdint.h>
 
+#include "fw_compiler.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -43,7 +45,7 @@ typedef struct {
     uint8_t kind;        /* enum dc_frame_kind */
     uint8_t checksum_ok; /* joint frames: 1 if CKS holds; arm frames are only returned when it does */
     uint8_t length;      /* bytes in the frame, start code(s) and CKS included */
-    const uint8_t *bytes;
+    const FW_DATA uint8_t *bytes;
 } dc_frame;
 
 /** Frame finder state. Keeps the bytes of the candidate so it can rescan them one byte later
@@ -56,17 +58,17 @@ typedef struct {
 } dc_parser;
 
 /** ~(sum of bytes) & 0xFF over `n` bytes. */
-uint8_t dc_checksum(const uint8_t *bytes, uint8_t n);
+uint8_t dc_checksum(const FW_DATA uint8_t *bytes, uint8_t n);
 
-void dc_parser_init(dc_parser *p);
+void dc_parser_init(FW_DATA dc_parser *p);
 
 /** Feed one received byte. Returns 1 and fills *out when a frame completed with this byte, else 0.
  * A byte can complete at most one frame; bytes that start no valid candidate are dropped. */
-uint8_t dc_parser_push(dc_parser *p, uint8_t byte, dc_frame *out);
+uint8_t dc_parser_push(FW_DATA dc_parser *p, uint8_t byte, FW_DATA dc_frame *out);
 
 /** Encode a status reply `FF FF id LEN err [pos_l pos_h] CKS` into out (room for 8 bytes).
  * with_pos selects LEN 4 (READ reply) over LEN 2. Returns the byte count. */
-uint8_t dc_encode_status(uint8_t *out, uint8_t id, uint8_t err, uint8_t with_pos, uint16_t pos);
+uint8_t dc_encode_status(FW_DATA uint8_t *out, uint8_t id, uint8_t err, uint8_t with_pos, uint16_t pos);
 
 #ifdef __cplusplus
 }

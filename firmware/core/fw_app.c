@@ -3,7 +3,7 @@
 #include "../hal.h"
 #include "fw_table.h"
 
-uint8_t fw_app_init(fw_joint *j)
+uint8_t fw_app_init(FW_DATA fw_joint *j)
 {
     fw_config c;
     uint8_t ok;
@@ -17,7 +17,7 @@ uint8_t fw_app_init(fw_joint *j)
     return ok;
 }
 
-void fw_app_poll(fw_joint *j)
+void fw_app_poll(FW_DATA fw_joint *j)
 {
     while (hal_uart_rx_count()) {
         fw_uart_rx_byte(j, hal_uart_rx_pop());

@@ -9,9 +9,9 @@ extern "C" {
 #endif
 
 /** hal_init, then fw_init with this board's Table 2.3 constants; returns fw_init's result. */
-uint8_t fw_app_init(fw_joint *j);
+uint8_t fw_app_init(FW_DATA fw_joint *j);
 /** One pass of the main loop: drain RX into the core, send one pending byte, run a due tick. */
-void fw_app_poll(fw_joint *j);
+void fw_app_poll(FW_DATA fw_joint *j);
 
 #ifdef __cplusplus
 }

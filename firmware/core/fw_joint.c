@@ -27,7 +27,7 @@
 #endif
 #define FW_E_CLAMP 32767L
 
-void fw_config_default(fw_config *c, uint8_t id, uint16_t gear_ratio, uint16_t encoder_cpr, uint16_t motor_rpm)
+void fw_config_default(FW_DATA fw_config *c, uint8_t id, uint16_t gear_ratio, uint16_t encoder_cpr, uint16_t motor_rpm)
 {
     c->id = id;
     c->gear_ratio = gear_ratio;
@@ -49,23 +49,36 @@ static int32_t fw_div_round(int32_t a, int32_t b)
     return -((-a + b / 2) / b);
 }
 
-int32_t fw_units_to_counts(const fw_joint *j, uint16_t pos)
+int32_t fw_units_to_counts(const FW_DATA fw_joint *j, uint16_t pos)
 {
     /* (pos - zero) * counts_per_rev fits in 32 bits: 720 * 849,920 < 2^31. */
-    int32_t du = (int32_t)pos - (int32_t)j->cfg.zero_pos;
+    /* Both are at most 720: the difference in 16 bits, then widened (see fw_count on SDCC). */
+    int16_t du16 = (int16_t)pos - (int16_t)j->cfg.zero_pos;
+    int32_t du = du16;
     return fw_div_round(du * (int32_t)j->counts_per_rev, 720L);
 }
 
-uint16_t fw_counts_to_units(const fw_joint *j, int32_t counts)
+uint16_t fw_counts_to_units(const FW_DATA fw_joint *j, int32_t counts)
 {
     int32_t lim = (int32_t)j->counts_per_rev * 2L; /* beyond two turns the result clamps anyway */
+    int32_t num;
+    int32_t den;
+    int32_t q;
     int32_t u;
     if (counts > lim) {
         counts = lim;
     } else if (counts < -lim) {
         counts = -lim;
     }
-    u = (int32_t)j->cfg.zero_pos + fw_div_round(counts * 720L / 4L, (int32_t)j->counts_per_rev / 4L);
+    /* Rounded half up, as the incremental position in fw_count keeps it:
+     * floor((counts * 720 / 4 + cpr / 8) / (cpr / 4)); cpr is a multiple of 4. */
+    num = counts * 180L + (int32_t)(j->counts_per_rev / 8UL);
+    den = (int32_t)(j->counts_per_rev / 4UL);
+    q = num / den;
+    if (num < 0 && q * den != num) {
+        q -= 1; /* floor, not truncation toward zero */
+    }
+    u = (int32_t)j->cfg.zero_pos + q;
     if (u < 0) {
         return 0;
     }
@@ -75,7 +88,7 @@ uint16_t fw_counts_to_units(const fw_joint *j, int32_t counts)
     return (uint16_t)u;
 }
 
-uint8_t fw_init(fw_joint *j, const fw_config *c, uint16_t cw_count, uint16_t ccw_count)
+uint8_t fw_init(FW_DATA fw_joint *j, const FW_DATA fw_config *c, uint16_t cw_count, uint16_t ccw_count)
 {
     int32_t full_cpm; /* counts per minute at full speed / 1000 ticks... see below */
     if (c->id < 1u || c->id > 12u || c->gear_ratio == 0u || c->encoder_cpr == 0u || c->motor_rpm == 0u ||
@@ -108,20 +121,28 @@ uint8_t fw_init(fw_joint *j, const fw_config *c, uint16_t cw_count, uint16_t ccw
         int32_t kp = (int32_t)((1023UL * 65536UL) / (uint32_t)(denom > 0 ? denom : 1));
         j->kp_q16 = kp > 65535L ? 65535L : kp;
     }
+    /* Feed-forward gain: duty per (counts per tick, Q8), Q16; precomputed so the tick divides nothing. */
+    j->ff_q16 = (int32_t)((1023UL * 65536UL) / (uint32_t)j->full_q8);
     j->deadband = (int32_t)(j->counts_per_rev / 1440UL);
     if (j->deadband < 1) {
         j->deadband = 1;
     }
     j->follow_counts = (int32_t)((j->counts_per_rev * (uint32_t)c->following_limit) / 720UL);
+    /* Limit trip: the measured position beyond the limits by more than the following limit. */
+    j->trip_lo = fw_units_to_counts(j, c->pos_min) - j->follow_counts;
+    j->trip_hi = fw_units_to_counts(j, c->pos_max) + j->follow_counts;
     j->last_cw = cw_count;
     j->last_ccw = ccw_count;
     j->counts = 0;
+    j->pos_q = 0;
+    j->pos_r = (int32_t)(j->counts_per_rev / 2UL);
     j->cw_wraps = 0;
     j->ccw_wraps = 0;
     j->enabled = 0;
     j->following = 0;
     j->at_goal = 0;
     j->goal = 0;
+    j->goal_q8 = 0;
     j->sp_q8 = 0;
     j->v_q8 = 0;
     j->a_q8 = 0;
@@ -138,37 +159,45 @@ uint8_t fw_init(fw_joint *j, const fw_config *c, uint16_t cw_count, uint16_t ccw
     return 1;
 }
 
-uint8_t fw_uart_tx_pending(const fw_joint *j)
+uint8_t fw_uart_tx_pending(const FW_DATA fw_joint *j)
 {
     return fw_ring_count(&j->tx);
 }
 
-uint8_t fw_uart_tx_pop(fw_joint *j)
+uint8_t fw_uart_tx_pop(FW_DATA fw_joint *j)
 {
     return fw_ring_pop(&j->tx);
 }
 
-uint16_t fw_duty(const fw_joint *j)
+uint16_t fw_duty(const FW_DATA fw_joint *j)
 {
     return j->duty;
 }
 
-uint8_t fw_bridge(const fw_joint *j)
+uint8_t fw_bridge(const FW_DATA fw_joint *j)
 {
     return j->bridge;
 }
 
-int32_t fw_counts(const fw_joint *j)
+int32_t fw_counts(const FW_DATA fw_joint *j)
 {
     return j->counts;
 }
 
-uint16_t fw_position(const fw_joint *j)
+uint16_t fw_position(const FW_DATA fw_joint *j)
 {
-    return fw_counts_to_units(j, j->counts);
+    /* Kept up to date by fw_count without a division: q = floor((counts * 720 + cpr / 2) / cpr). */
+    int32_t u = (int32_t)j->cfg.zero_pos + j->pos_q;
+    if (u < 0) {
+        return 0;
+    }
+    if (u > (int32_t)DC_POS_MAX) {
+        return DC_POS_MAX;
+    }
+    return (uint16_t)u;
 }
 
-uint8_t fw_state_bits(const fw_joint *j)
+uint8_t fw_state_bits(const FW_DATA fw_joint *j)
 {
     uint8_t e = 0;
     if (!j->enabled) {
@@ -180,7 +209,7 @@ uint8_t fw_state_bits(const fw_joint *j)
     return e;
 }
 
-static void fw_motor_off(fw_joint *j)
+static void fw_motor_off(FW_DATA fw_joint *j)
 {
     j->enabled = 0;
     j->duty = 0;
@@ -191,7 +220,7 @@ static void fw_motor_off(fw_joint *j)
     j->i_q16 = 0;
 }
 
-static void fw_send_status(fw_joint *j, uint8_t err, uint8_t with_pos)
+static void fw_send_status(FW_DATA fw_joint *j, uint8_t err, uint8_t with_pos)
 {
     uint8_t b[8];
     uint8_t n;
@@ -203,7 +232,7 @@ static void fw_send_status(fw_joint *j, uint8_t err, uint8_t with_pos)
 }
 
 /* Range checks of a WRITE's parameters; returns the error bits (0 = executable). */
-static uint8_t fw_check_write(const fw_joint *j, uint8_t en, uint8_t speed, uint16_t pos)
+static uint8_t fw_check_write(const FW_DATA fw_joint *j, uint8_t en, uint8_t speed, uint16_t pos)
 {
     uint8_t err = 0;
     /* EN has no bit of its own in the ERR byte; a value other than 0/1 is reported as a range error. */
@@ -216,7 +245,7 @@ static uint8_t fw_check_write(const fw_joint *j, uint8_t en, uint8_t speed, uint
     return err;
 }
 
-static void fw_exec_write(fw_joint *j, uint8_t en, uint8_t speed, uint16_t pos)
+static void fw_exec_write(FW_DATA fw_joint *j, uint8_t en, uint8_t speed, uint16_t pos)
 {
     if (en == 0u) {
         fw_motor_off(j);
@@ -235,15 +264,17 @@ static void fw_exec_write(fw_joint *j, uint8_t en, uint8_t speed, uint16_t pos)
         /* SPEED 0 = hold: stop the setpoint where it is. */
         j->goal = j->sp_q8 >> 8;
         j->sp_q8 = j->goal * 256L;
+        j->goal_q8 = j->sp_q8;
         j->v_q8 = 0;
         j->vmax_q8 = 0;
     } else {
         j->goal = fw_units_to_counts(j, pos);
+        j->goal_q8 = j->goal * 256L;
         j->vmax_q8 = (j->full_q8 * (int32_t)speed) / (int32_t)DC_SPEED_MAX;
     }
 }
 
-static void fw_handle_joint(fw_joint *j, const uint8_t *b, uint8_t checksum_ok)
+static void fw_handle_joint(FW_DATA fw_joint *j, const FW_DATA uint8_t *b, uint8_t checksum_ok)
 {
     uint8_t id = b[2];
     uint8_t len = b[3];
@@ -297,7 +328,7 @@ static void fw_handle_joint(fw_joint *j, const uint8_t *b, uint8_t checksum_ok)
     }
 }
 
-static void fw_arm_maybe_send(fw_joint *j)
+static void fw_arm_maybe_send(FW_DATA fw_joint *j)
 {
     if (j->arm.active && j->arm.cur == j->arm.mine) {
         fw_send_status(j, j->arm.err, 1);
@@ -305,13 +336,13 @@ static void fw_arm_maybe_send(fw_joint *j)
     }
 }
 
-static void fw_handle_arm(fw_joint *j, const uint8_t *b)
+static void fw_handle_arm(FW_DATA fw_joint *j, const FW_DATA uint8_t *b)
 {
     uint8_t n = b[2];
     uint8_t k;
     j->arm.active = 0;
     for (k = 0; k < n; ++k) {
-        const uint8_t *e = b + 3 + 6u * k;
+        const FW_DATA uint8_t *e = b + 3 + 6u * k;
         j->arm.order[k] = e[0];
         if (e[0] == j->cfg.id) {
             uint8_t err = 0;
@@ -339,7 +370,7 @@ static void fw_handle_arm(fw_joint *j, const uint8_t *b)
     }
 }
 
-void fw_uart_rx_byte(fw_joint *j, uint8_t byte)
+void fw_uart_rx_byte(FW_DATA fw_joint *j, uint8_t byte)
 {
     dc_frame f;
     if (j->arm.active && !j->arm.begun) {
@@ -361,12 +392,15 @@ void fw_uart_rx_byte(fw_joint *j, uint8_t byte)
     fw_arm_maybe_send(j);
 }
 
-static void fw_count(fw_joint *j, uint16_t cw, uint16_t ccw)
+static void fw_count(FW_DATA fw_joint *j, uint16_t cw, uint16_t ccw)
 {
     /* Differences of 16-bit counters are right modulo 2^16 as long as fewer than 65536 pulses
      * arrive between two ticks (223 per ms at the fastest motor). */
     uint16_t dcw = (uint16_t)(cw - j->last_cw);
     uint16_t dccw = (uint16_t)(ccw - j->last_ccw);
+    int16_t d16;
+    int32_t d;
+    int32_t cpr;
     if (cw < j->last_cw) {
         j->cw_wraps++;
     }
@@ -375,10 +409,30 @@ static void fw_count(fw_joint *j, uint16_t cw, uint16_t ccw)
     }
     j->last_cw = cw;
     j->last_ccw = ccw;
-    j->counts += (int32_t)dcw - (int32_t)dccw;
+    /* Net motion in 16 bits first: valid while it stays below 32,768 counts per tick (150 times the
+     * fastest motor). Also sidesteps an SDCC 4.2 pic16 register-allocation bug: it miscompiles
+     * (int32_t)u16 - (int32_t)u16 (the upper bytes reuse the result's low registers). */
+    d16 = (int16_t)(uint16_t)(dcw - dccw);
+    d = d16;
+    if (d == 0) {
+        return;
+    }
+    j->counts += d;
+    /* Position in 0.5 deg units by remainder bookkeeping: a few subtractions per tick instead of a
+     * 32-bit division (about 1,600 cycles with SDCC's library on the PIC18). */
+    cpr = (int32_t)j->counts_per_rev;
+    j->pos_r += d * 720L;
+    while (j->pos_r >= cpr) {
+        j->pos_r -= cpr;
+        j->pos_q++;
+    }
+    while (j->pos_r < 0) {
+        j->pos_r += cpr;
+        j->pos_q--;
+    }
 }
 
-static void fw_slots(fw_joint *j)
+static void fw_slots(FW_DATA fw_joint *j)
 {
     if (!j->arm.active || j->arm.cur == j->arm.mine) {
         return;
@@ -392,20 +446,18 @@ static void fw_slots(fw_joint *j)
     }
 }
 
-static int32_t fw_abs32(int32_t v)
-{
-    return v < 0 ? -v : v;
-}
+/* A macro, not a function: 32-bit arguments are costly to pass on the PIC18. */
+#define FW_ABS(v) ((v) < 0 ? -(v) : (v))
 
-static void fw_control(fw_joint *j)
+static void fw_control(FW_DATA fw_joint *j)
 {
+    int32_t goal_q8;
     int32_t dist_q8;
     int32_t vdes;
     int32_t acc;
     int32_t e;
     int32_t u;
     int32_t p;
-    uint16_t pos;
     uint8_t want;
 
     if (!j->enabled) {
@@ -413,8 +465,9 @@ static void fw_control(fw_joint *j)
         return;
     }
     /* Trajectory: move the setpoint toward the goal no faster than the commanded speed. */
-    dist_q8 = j->goal * 256L - j->sp_q8;
-    vdes = fw_abs32(dist_q8) >> FW_APPROACH_SHIFT;
+    goal_q8 = j->goal_q8;
+    dist_q8 = goal_q8 - j->sp_q8;
+    vdes = FW_ABS(dist_q8) >> FW_APPROACH_SHIFT;
     if (vdes < 256) {
         vdes = 256; /* at least one count per tick, so the setpoint lands on the goal */
     }
@@ -432,8 +485,8 @@ static void fw_control(fw_joint *j)
     }
     j->a_q8 = vdes - j->v_q8;
     j->v_q8 = vdes;
-    if (fw_abs32(dist_q8) <= fw_abs32(vdes) || j->vmax_q8 == 0) {
-        j->sp_q8 = j->goal * 256L;
+    if (FW_ABS(dist_q8) <= FW_ABS(vdes) || j->vmax_q8 == 0) {
+        j->sp_q8 = goal_q8;
         j->a_q8 = -j->v_q8;
         j->v_q8 = 0;
     } else {
@@ -442,17 +495,14 @@ static void fw_control(fw_joint *j)
 
     /* Protection: following error, and a joint that left its limits. */
     e = (j->sp_q8 >> 8) - j->counts;
-    pos = fw_position(j);
-    if (fw_abs32(e) > j->follow_counts ||
-        (int32_t)pos < (int32_t)j->cfg.pos_min - (int32_t)j->cfg.following_limit ||
-        (int32_t)pos > (int32_t)j->cfg.pos_max + (int32_t)j->cfg.following_limit) {
+    if (FW_ABS(e) > j->follow_counts || j->counts < j->trip_lo || j->counts > j->trip_hi) {
         fw_motor_off(j);
         j->following = 1;
         return;
     }
 
     /* At the goal and inside the deadband: bridge in its stop state. */
-    if (j->sp_q8 == j->goal * 256L && fw_abs32(e) <= j->deadband) {
+    if (j->sp_q8 == goal_q8 && FW_ABS(e) <= j->deadband) {
         j->at_goal = 1;
         j->duty = 0;
         j->out = 0;
@@ -468,7 +518,7 @@ static void fw_control(fw_joint *j)
         e = -FW_E_CLAMP;
     }
     p = e * j->kp_q16; /* |p| <= 32767 * 65535 < 2^31 */
-    u = ((j->v_q8 + FW_TAU_TICKS * j->a_q8) * 1023L) / j->full_q8 + (p >> 16) + (j->i_q16 >> 16);
+    u = (((j->v_q8 + j->a_q8 * FW_TAU_TICKS) * j->ff_q16) >> 16) + (p >> 16) + (j->i_q16 >> 16);
     if (u > 1023L) {
         u = 1023L;
     } else if (u < -1023L) {
@@ -493,7 +543,7 @@ static void fw_control(fw_joint *j)
     j->duty = (uint16_t)(u < 0 ? -u : u);
 }
 
-void fw_control_tick(fw_joint *j, uint16_t cw_count, uint16_t ccw_count)
+void fw_control_tick(FW_DATA fw_joint *j, uint16_t cw_count, uint16_t ccw_count)
 {
     j->now = (uint16_t)(j->now + 1u);
     fw_count(j, cw_count, ccw_count);

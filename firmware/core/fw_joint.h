@@ -71,17 +71,22 @@ typedef struct {
     uint32_t counts_per_rev;  /* x4 counts per joint turn = gear_ratio * encoder_cpr * 4 */
     int32_t full_q8;          /* counts per tick at SPEED 127, Q8 (x256) */
     int32_t kp_q16;           /* duty per count of position error, Q16 */
+    int32_t ff_q16;           /* feed-forward: duty per (counts per tick, Q8), Q16 */
     int32_t deadband;         /* counts: half a 0.5 deg unit; inside it at the goal = stop */
+    int32_t trip_lo, trip_hi; /* counts: limit trip beyond pos_min/pos_max by the following limit */
     int32_t follow_counts;    /* following_limit in counts */
     /* counting */
     uint16_t last_cw, last_ccw; /* hardware counter values at the previous tick */
     int32_t counts;             /* 32-bit position [x4 counts], 0 = zero_pos */
+    int32_t pos_q;              /* floor((counts * 720 + cpr / 2) / cpr): position - zero_pos [0.5 deg] */
+    int32_t pos_r;              /* the remainder of that division, 0 <= pos_r < cpr */
     uint16_t cw_wraps, ccw_wraps; /* 16-bit counter wraps seen (diagnostic) */
     /* control */
     uint8_t enabled;     /* 0: PWM off, bridge stop */
     uint8_t following;   /* 1: latched following error / limit trip (ERR 40) until the next enable */
     uint8_t at_goal;     /* 1 while holding inside the deadband at the goal */
     int32_t goal;        /* counts */
+    int32_t goal_q8;     /* goal [counts, Q8], kept with goal so the tick does not multiply */
     int32_t sp_q8;       /* trajectory setpoint [counts, Q8] */
     int32_t v_q8;        /* setpoint velocity [counts per tick, Q8] */
     int32_t a_q8;        /* setpoint velocity change in the last tick [counts per tick per tick, Q8] */
@@ -99,34 +104,35 @@ typedef struct {
 } fw_joint;
 
 /** Fill a config with the defaults: zero 360, limits 0..720, following limit 20 (10 deg), slot 2 ms. */
-void fw_config_default(fw_config *c, uint8_t id, uint16_t gear_ratio, uint16_t encoder_cpr, uint16_t motor_rpm);
+void fw_config_default(FW_DATA fw_config *c, uint8_t id, uint16_t gear_ratio, uint16_t encoder_cpr, uint16_t motor_rpm);
 
 /** Start a controller: motor disabled, position zero_pos at the given counter values.
  * Returns 1, or 0 when the config is unusable (id not 1..12, zero gear/cpr/rpm, limits disordered). */
-uint8_t fw_init(fw_joint *j, const fw_config *c, uint16_t cw_count, uint16_t ccw_count);
+uint8_t fw_init(FW_DATA fw_joint *j, const FW_DATA fw_config *c, uint16_t cw_count, uint16_t ccw_count);
 
 /** One byte heard on the bus (UART RX ISR on the chip). Feed every byte this controller did not send
  * itself: host requests and the status replies of the other controllers. */
-void fw_uart_rx_byte(fw_joint *j, uint8_t byte);
+void fw_uart_rx_byte(FW_DATA fw_joint *j, uint8_t byte);
 
 /** Bytes waiting to be transmitted. */
-uint8_t fw_uart_tx_pending(const fw_joint *j);
+uint8_t fw_uart_tx_pending(const FW_DATA fw_joint *j);
 /** Next byte to transmit; only when fw_uart_tx_pending() > 0. */
-uint8_t fw_uart_tx_pop(fw_joint *j);
+uint8_t fw_uart_tx_pop(FW_DATA fw_joint *j);
 
 /** The 1 kHz control tick with the two hardware counters (CW pulses, CCW pulses; 16-bit, wrapping;
  * each may advance at most 65535 between ticks). Updates counts, reply slots and the outputs. */
-void fw_control_tick(fw_joint *j, uint16_t cw_count, uint16_t ccw_count);
+void fw_control_tick(FW_DATA fw_joint *j, uint16_t cw_count, uint16_t ccw_count);
 
-uint16_t fw_duty(const fw_joint *j);    /**< PWM duty 0..1023 (of 1024) */
-uint8_t fw_bridge(const fw_joint *j);   /**< bridge pins FW_PIN_A..D (FW_BRIDGE_CW / CCW / STOP) */
-int32_t fw_counts(const fw_joint *j);   /**< extended position [x4 counts], 0 at zero_pos */
-uint16_t fw_position(const fw_joint *j); /**< present position [0.5 deg units], clamped to 0..720 */
-uint8_t fw_state_bits(const fw_joint *j); /**< ERR state bits: 20 disabled, 40 following error */
+uint16_t fw_duty(const FW_DATA fw_joint *j);    /**< PWM duty 0..1023 (of 1024) */
+uint8_t fw_bridge(const FW_DATA fw_joint *j);   /**< bridge pins FW_PIN_A..D (FW_BRIDGE_CW / CCW / STOP) */
+int32_t fw_counts(const FW_DATA fw_joint *j);   /**< extended position [x4 counts], 0 at zero_pos */
+uint16_t fw_position(const FW_DATA fw_joint *j); /**< present position [0.5 deg units], clamped to 0..720 */
+uint8_t fw_state_bits(const FW_DATA fw_joint *j); /**< ERR state bits: 20 disabled, 40 following error */
 
-/** Counts for a position in 0.5 deg units (rounded) and back. */
-int32_t fw_units_to_counts(const fw_joint *j, uint16_t pos);
-uint16_t fw_counts_to_units(const fw_joint *j, int32_t counts);
+/** Counts for a position in 0.5 deg units (rounded half away from zero) and back (rounded half
+ * up, clamped to 0..720). */
+int32_t fw_units_to_counts(const FW_DATA fw_joint *j, uint16_t pos);
+uint16_t fw_counts_to_units(const FW_DATA fw_joint *j, int32_t counts);
 
 #ifdef __cplusplus
 }

@@ -2,19 +2,19 @@
 
 #define FW_RING_MASK (FW_RING_SIZE - 1u)
 
-void fw_ring_init(fw_ring *r)
+void fw_ring_init(FW_DATA fw_ring *r)
 {
     r->head = 0;
     r->tail = 0;
     r->overflows = 0;
 }
 
-uint8_t fw_ring_count(const fw_ring *r)
+uint8_t fw_ring_count(const FW_DATA fw_ring *r)
 {
     return (uint8_t)((uint8_t)(r->head - r->tail) & FW_RING_MASK);
 }
 
-uint8_t fw_ring_push(fw_ring *r, uint8_t b)
+uint8_t fw_ring_push(FW_DATA fw_ring *r, uint8_t b)
 {
     uint8_t next = (uint8_t)((r->head + 1u) & FW_RING_MASK);
     if (next == r->tail) {
@@ -28,7 +28,7 @@ uint8_t fw_ring_push(fw_ring *r, uint8_t b)
     return 1;
 }
 
-uint8_t fw_ring_pop(fw_ring *r)
+uint8_t fw_ring_pop(FW_DATA fw_ring *r)
 {
     uint8_t b = r->data[r->tail];
     r->tail = (uint8_t)((r->tail + 1u) & FW_RING_MASK);

@@ -6,6 +6,8 @@
 
 #include <stdint.h>
 
+#include "fw_compiler.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -19,13 +21,13 @@ typedef struct {
     uint8_t overflows;     /* bytes dropped because the ring was full (saturates at 255) */
 } fw_ring;
 
-void fw_ring_init(fw_ring *r);
+void fw_ring_init(FW_DATA fw_ring *r);
 /** Append a byte; returns 0 (and counts an overflow) when the ring is full. */
-uint8_t fw_ring_push(fw_ring *r, uint8_t b);
+uint8_t fw_ring_push(FW_DATA fw_ring *r, uint8_t b);
 /** Bytes waiting. */
-uint8_t fw_ring_count(const fw_ring *r);
+uint8_t fw_ring_count(const FW_DATA fw_ring *r);
 /** Remove and return the oldest byte; only call when fw_ring_count() > 0. */
-uint8_t fw_ring_pop(fw_ring *r);
+uint8_t fw_ring_pop(FW_DATA fw_ring *r);
 
 #ifdef __cplusplus
 }

@@ -6,7 +6,7 @@ static const uint16_t fw_gear[6] = {415, 246, 160, 160, 246, 246};
 static const uint16_t fw_cpr[6] = {500, 500, 500, 500, 512, 512};
 static const uint16_t fw_rpm[6] = {6700, 6700, 6700, 6400, 8500, 7800};
 
-uint8_t fw_config_for_id(fw_config *c, uint8_t id)
+uint8_t fw_config_for_id(FW_DATA fw_config *c, uint8_t id)
 {
     uint8_t k;
     if (id < 1u || id > 12u) {

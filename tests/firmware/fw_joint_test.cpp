@@ -3,6 +3,7 @@
 // protections, and the arm-packet reply slots on a simulated half-duplex bus.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -79,6 +80,31 @@ TEST(FwJoint, UnitConversionIsHalfDegreesThroughTheGear) {
     for (int u = 0; u <= 720; ++u) EXPECT_EQ(fw_counts_to_units(&j, fw_units_to_counts(&j, u)), u);
 }
 
+TEST(FwJoint, IncrementalPositionAgreesWithTheDivisionEverywhere) {
+    // fw_position (remainder bookkeeping in the tick) against fw_counts_to_units (a division) and
+    // the hand formula floor((counts * 720 + cpr / 2) / cpr), on a random walk over +-1.2 turns.
+    for (int id : {1, 4, 6}) {
+        auto j = make_joint(id);
+        const int64_t cpr = j.counts_per_rev;
+        uint16_t cw = 0, ccw = 0;
+        int64_t c = 0;
+        uint32_t s = 12345;
+        for (int t = 0; t < 20000; ++t) {
+            s = s * 1103515245u + 12345u;
+            int step = static_cast<int>((s >> 16) % 447) - 223;
+            if ((c + step) * 10 > cpr * 12 || (c + step) * 10 < -cpr * 12) step = -step;
+            c += step;
+            if (step > 0) cw = static_cast<uint16_t>(cw + step); else ccw = static_cast<uint16_t>(ccw - step);
+            fw_control_tick(&j, cw, ccw);
+            int64_t num = 2 * c * 720 + cpr;
+            int64_t q = num >= 0 ? num / (2 * cpr) : -((-num + 2 * cpr - 1) / (2 * cpr));
+            int64_t expect = std::clamp<int64_t>(360 + q, 0, 720);
+            ASSERT_EQ(fw_position(&j), expect) << "id " << id << " counts " << c;
+            ASSERT_EQ(fw_counts_to_units(&j, static_cast<int32_t>(c)), expect) << "id " << id << " counts " << c;
+        }
+    }
+}
+
 TEST(FwJoint, CountsExtendPastSixteenBitWrapsBothWays) {
     auto j = make_joint(1, 65000, 100);
     uint16_t cw = 65000, ccw = 100;
@@ -90,6 +116,7 @@ TEST(FwJoint, CountsExtendPastSixteenBitWrapsBothWays) {
         fw_control_tick(&j, cw, ccw);
     }
     EXPECT_EQ(fw_counts(&j), truth);
+    EXPECT_EQ(fw_position(&j), fw_counts_to_units(&j, fw_counts(&j)));
     EXPECT_GE(j.cw_wraps, 4);
     for (int i = 0; i < 2242; ++i) {
         ccw = static_cast<uint16_t>(ccw + 223);
@@ -97,11 +124,22 @@ TEST(FwJoint, CountsExtendPastSixteenBitWrapsBothWays) {
         fw_control_tick(&j, cw, ccw);
     }
     EXPECT_EQ(fw_counts(&j), truth);
+    EXPECT_EQ(fw_position(&j), fw_counts_to_units(&j, fw_counts(&j)));
     EXPECT_GE(j.ccw_wraps, 7);
-    // Both counters moving in one tick (a reversal within the tick) nets out.
-    cw = static_cast<uint16_t>(cw + 40000);
-    ccw = static_cast<uint16_t>(ccw + 39000);
-    truth += 1000;
+    // Both counters moving in one tick (a reversal within the tick) nets out, also when one of
+    // them wraps inside the tick.
+    cw = static_cast<uint16_t>(cw + 200);
+    ccw = static_cast<uint16_t>(ccw + 150);
+    truth += 50;
+    fw_control_tick(&j, cw, ccw);
+    EXPECT_EQ(fw_counts(&j), truth);
+    cw = 65500;
+    ccw = 65530;
+    fw_control_tick(&j, cw, ccw);
+    truth = fw_counts(&j);
+    cw = static_cast<uint16_t>(cw + 100);  // wraps
+    ccw = static_cast<uint16_t>(ccw + 20);  // wraps
+    truth += 80;
     fw_control_tick(&j, cw, ccw);
     EXPECT_EQ(fw_counts(&j), truth);
 }

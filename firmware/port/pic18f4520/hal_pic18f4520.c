@@ -1,7 +1,7 @@
 /* hal.h for the PIC18F4520 at 20 MHz (HS crystal, 5 MIPS). The only file with registers.
  *
- * Pins: RC6/TX, RC7/RX EUSART; RC5 bus driver enable; RC2/CCP1 PWM; RA4/T0CKI CW pulses
- * (Timer0); RC0/T13CKI CCW pulses (Timer1); RD0..RD3 bridge A..D. Timer3 + CCP2 special event
+ * Pins: RC6/TX, RC7/RX EUSART; RC5 bus driver enable; RC2/CCP1 PWM; RC0/T13CKI CW pulses
+ * (Timer1); RA4/T0CKI CCW pulses (Timer0); RD0..RD3 bridge A..D. Timer3 + CCP2 special event
  * make the 1 kHz tick; Timer2 is the PWM time base. Register names come from the declarations
  * scripts/pic-toolchain generates from gputils' p18f4520.inc (no bitfield structs: masks). */
 #include "../../hal.h"
@@ -83,7 +83,9 @@ void hal_init(void)
     CCP1CON = 0x0C;           /* PWM mode, duty LSBs 0 */
     T2CON = 0x04;             /* TMR2ON, prescale 1:1, postscale 1:1 */
 
-    /* Counters: the decoder board's CW pulses on T0CKI, CCW pulses on T13CKI, rising edges. */
+    /* Counters: the decoder board's CW pulses on T13CKI (Timer1), CCW pulses on T0CKI (Timer0),
+     * rising edges. (CW is on Timer1 because gpsim 0.31 counts Fosc/4 in Timer0's 16-bit mode
+     * whatever T0CS says, so only Timer1's path can be tested there: docs/firmware.md.) */
     T0CON = 0xA8;             /* TMR0ON, 16-bit, T0CKI, rising edge, no prescaler */
     TMR0H = 0;
     TMR0L = 0;
@@ -92,8 +94,9 @@ void hal_init(void)
     TMR1L = 0;
 
     /* Tick: Timer3 at Fosc/4 = 5 MHz, CCP2 compare with special event trigger resets it every
-     * 5000 cycles = 1 ms. T3CCP2:T3CCP1 = 01: Timer3 clocks CCP2. */
-    T3CON = 0x89;             /* RD16, T3CCP1, 1:1, internal clock, TMR3ON */
+     * 5000 cycles = 1 ms. T3CCP2 = 1: Timer3 is the compare time base of both CCPs (CCP1's PWM
+     * uses Timer2 whatever these bits say), so Timer1 stays a pure counter. */
+    T3CON = 0xC9;             /* RD16, T3CCP2 (+T3CCP1), 1:1, internal clock, TMR3ON */
     TMR3H = 0;
     TMR3L = 0;
     CCPR2H = (uint8_t)(4999u >> 8);
@@ -159,14 +162,14 @@ void hal_bridge_set(uint8_t pins)
 
 uint16_t hal_counter_cw(void)
 {
-    uint8_t lo = TMR0L; /* reading TMR0L latches TMR0H */
-    return (uint16_t)(((uint16_t)TMR0H << 8) | lo);
+    uint8_t lo = TMR1L; /* RD16: reading TMR1L latches TMR1H, so the two bytes belong together */
+    return (uint16_t)(((uint16_t)TMR1H << 8) | lo);
 }
 
 uint16_t hal_counter_ccw(void)
 {
-    uint8_t lo = TMR1L; /* RD16: reading TMR1L latches TMR1H */
-    return (uint16_t)(((uint16_t)TMR1H << 8) | lo);
+    uint8_t lo = TMR0L; /* reading TMR0L latches TMR0H */
+    return (uint16_t)(((uint16_t)TMR0H << 8) | lo);
 }
 
 uint8_t hal_tick_elapsed(void)
