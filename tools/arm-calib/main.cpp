@@ -1,0 +1,177 @@
+// arm-calib: fits the camera-to-base transform from point pairs (Umeyama) and writes it as a
+// calibration file; or fits per-joint zero offsets from commanded and measured joint angles.
+#include <algorithm>
+#include <fstream>
+
+#include "arm/calibration.hpp"
+#include "calibration_cli.hpp"
+#include "cli.hpp"
+#include "records.hpp"
+
+namespace {
+
+struct Options {
+    armcli::ModelOptions model;
+    std::string output, obstacles_from, name;
+    double min_spread = 1.0;
+    bool rad = false;
+    int precision = 3;
+};
+
+// Reads every record of standard input as numbers; stops at the first bad one.
+bool read_all(armcli::Reporter& report, std::vector<std::vector<double>>& rows, std::vector<long>& lines,
+              const std::vector<size_t>& counts, const std::string& expected) {
+    armcli::LineReader reader(stdin);
+    std::string_view line;
+    std::vector<double> v;
+    while (reader.next(line)) {
+        std::string_view rec = armcli::strip_comment(line);
+        if (rec.empty()) continue;
+        if (auto e = armcli::parse_numbers(rec, v)) {
+            report.bad_record(reader.line_number(), *e + " (expected " + expected + ")");
+            return false;
+        }
+        if (std::find(counts.begin(), counts.end(), v.size()) == counts.end()) {
+            report.bad_record(reader.line_number(),
+                              fmt::format("{} numbers (expected {})", v.size(), expected));
+            return false;
+        }
+        rows.push_back(v);
+        lines.push_back(reader.line_number());
+    }
+    if (reader.failed()) {
+        report.error("error reading standard input");
+        return false;
+    }
+    return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "Calibrates the camera to an arm. 'fit' reads point pairs, one a line: 'cx cy cz bx by "
+        "bz' (a point in camera mm and the same point in base mm) or 'cx cy cz q1 q2 q3 q4 q5' "
+        "(the base point is FK of the joints, e.g. while the gripper touches a marker the cameras "
+        "see); needs 3 or more pairs not on one line. It fits the rigid transform (Eigen's "
+        "Umeyama, no scale) and writes a calibration file with the residual of every pair and "
+        "the RMS as comments. 'offsets' reads 'c1..c5 m1..m5' (commanded and measured joint "
+        "angles) and prints each joint's zero offset (measured = commanded + offset), its "
+        "scatter, and the corrected zero_units for the model file.",
+        "arm-calib"};
+    armcli::configure_app(app, "arm-calib");
+    app.require_subcommand(1);
+    Options opt;
+    armcli::add_model_options(app, opt.model);
+    app.add_flag("--rad", opt.rad, "Joint angles in radians, in and out (default degrees)");
+    app.add_option("--precision", opt.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
+    CLI::App* fit = app.add_subcommand("fit", "Fit the camera-to-base transform from point pairs");
+    fit->add_option("-o,--output", opt.output, "Write the calibration file here instead of standard output")->type_name("FILE");
+    fit->add_option("--obstacles-from", opt.obstacles_from,
+                    "Copy the obstacles from this calibration file (default: the model's built-in default)")
+        ->type_name("FILE");
+    fit->add_option("--name", opt.name, "The calibration's name (default: MODEL-fitted)");
+    fit->add_option("--min-spread", opt.min_spread, "Reject pairs within this RMS distance of a line [mm]")
+        ->capture_default_str()->check(CLI::PositiveNumber);
+    CLI::App* offsets = app.add_subcommand("offsets", "Fit per-joint zero offsets from commanded and measured angles");
+    if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+    if (opt.model.list_models) {
+        armcli::print_model_list(stdout);
+        return armcli::kExitOk;
+    }
+    const char* tool = "arm-calib";
+    auto model = armcli::load_model(tool, opt.model.model);
+    if (!model) return armcli::kExitUsage;
+    armcli::Reporter report(tool);
+    auto angle = [&](double v) { return opt.rad ? v : arm::deg_to_rad(v); };
+    std::vector<std::vector<double>> rows;
+    std::vector<long> lines;
+
+    if (offsets->parsed()) {
+        if (!read_all(report, rows, lines, {10}, "commanded c1..c5 then measured m1..m5")) return armcli::kExitBadRecord;
+        std::vector<arm::JointVector> cmd, meas;
+        for (auto& r : rows) {
+            arm::JointVector c, m;
+            for (int j = 0; j < arm::kJointCount; ++j) {
+                c[j] = angle(r[j]);
+                m[j] = angle(r[j + arm::kJointCount]);
+            }
+            cmd.push_back(c);
+            meas.push_back(m);
+        }
+        arm::JointOffsetFit f = arm::fit_joint_offsets(cmd, meas);
+        if (!f.ok) {
+            report.error(f.message);
+            return armcli::kExitBadRecord;
+        }
+        const int p = opt.precision;
+        const char* unit = opt.rad ? "rad" : "deg";
+        fmt::print("# arm-calib offsets: {} samples of {}; measured = commanded + offset.\n"
+                   "# To correct, command (wanted - offset), or put zero_units in the model file.\n",
+                   f.samples, model->name);
+        fmt::print("# joint  name  offset_{0}  rms_{0}  zero_units  (was)\n", unit);
+        for (int j = 0; j < arm::kJointCount; ++j) {
+            const arm::Actuator& a = model->joints[j].actuator;
+            const double off_deg = arm::rad_to_deg(f.offset[j]);
+            // Raw r moves the joint to (r - zero)/(dir·u) + offset: shifting zero by dir·u·offset
+            // cancels it (for the first device; a tandem pair shifts each by its direction).
+            const double zero = a.zero_units + a.devices[0].direction * a.units_per_degree * off_deg;
+            fmt::print("{} {} {:.{}f} {:.{}f} {:.{}f} ({:.{}f})\n", j + 1, model->joints[j].name,
+                       opt.rad ? f.offset[j] : off_deg, p, opt.rad ? f.rms_residual[j] : arm::rad_to_deg(f.rms_residual[j]),
+                       p, zero, p, a.zero_units, p);
+        }
+        return armcli::kExitOk;
+    }
+
+    // fit
+    if (!read_all(report, rows, lines, {6, 8}, "'cx cy cz bx by bz' or 'cx cy cz q1 q2 q3 q4 q5'"))
+        return armcli::kExitBadRecord;
+    std::vector<Eigen::Vector3d> cam, base;
+    for (auto& r : rows) {
+        cam.emplace_back(r[0], r[1], r[2]);
+        if (r.size() == 6) {
+            base.emplace_back(r[3], r[4], r[5]);
+        } else {
+            arm::JointVector q;
+            for (int j = 0; j < arm::kJointCount; ++j) q[j] = angle(r[3 + j]);
+            base.push_back(arm::fk_position(*model, q));
+        }
+    }
+    arm::RigidFit f = arm::fit_rigid_transform(cam, base, opt.min_spread);
+    if (f.status != arm::FitStatus::ok) {
+        report.error(f.message);
+        return armcli::kExitBadRecord;
+    }
+    arm::Calibration c;
+    if (!opt.obstacles_from.empty() || arm::builtin_calibration(model->name)) {
+        auto src = armcli::load_calibration(tool, opt.obstacles_from, *model);
+        if (!src) return armcli::kExitUsage;
+        c.obstacles = src->obstacles;
+    }
+    c.name = opt.name.empty() ? model->name + "-fitted" : opt.name;
+    c.model = model->name;
+    c.note = fmt::format("Fitted by arm-calib from {} point pairs, RMS residual {:.3f} mm. Obstacles copied from {}.",
+                         cam.size(), f.rms,
+                         opt.obstacles_from.empty() ? (c.obstacles.empty() ? "nowhere (none)" : "the built-in default (ASSUMED sizes)")
+                                                    : opt.obstacles_from);
+    c.camera_to_base = f.transform;
+    std::string text = arm::calibration_to_toml(c);
+    text += fmt::format("\n# Residuals |T * camera - base| per pair (mm), by input line:\n");
+    for (size_t i = 0; i < f.residuals.size(); ++i)
+        text += fmt::format("#   line {}: {:.{}f}\n", lines[i], f.residuals[i], opt.precision);
+    text += fmt::format("# RMS: {:.{}f} mm over {} pairs\n", f.rms, opt.precision, f.residuals.size());
+    if (opt.output.empty()) {
+        fmt::print("{}", text);
+        if (std::fflush(stdout) != 0) return armcli::kExitIo;
+    } else {
+        std::ofstream out(opt.output, std::ios::binary);
+        out << text;
+        if (!out) {
+            report.error(fmt::format("cannot write '{}'", opt.output));
+            return armcli::kExitIo;
+        }
+    }
+    fmt::print(stderr, "arm-calib: {} pairs, RMS residual {:.{}f} mm, largest {:.{}f} mm\n", f.residuals.size(), f.rms,
+               opt.precision, *std::max_element(f.residuals.begin(), f.residuals.end()), opt.precision);
+    return armcli::kExitOk;
+}

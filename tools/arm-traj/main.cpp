@@ -1,0 +1,205 @@
+// arm-traj: motion-command records in (as arm-grasp writes them), timed joint trajectories out:
+// each move becomes a synchronised trapezoidal (or quintic) profile within the joints' speed and
+// acceleration limits, sampled at --rate Hz into records with t= (ms) for arm-send --rate.
+#include <unistd.h>
+
+#include <map>
+
+#include "arm/motion.hpp"
+#include "arm/trajectory.hpp"
+#include "cli.hpp"
+#include "records.hpp"
+
+namespace {
+
+struct Options {
+    armcli::ModelOptions model;
+    std::string profile = "trapezoid";
+    double rate = 50;
+    std::optional<double> max_speed, max_accel;
+    std::vector<double> from;
+    bool csv = false, rad = false;
+    int precision = 3;
+};
+
+struct ArmState {
+    arm::JointVector q = arm::JointVector::Zero();
+    double gripper = 0;
+};
+
+class Writer {
+public:
+    Writer(const Options& o, armcli::Output& out) : opt_(o), out_(out) {
+        if (opt_.csv) {
+            fmt::format_to(std::back_inserter(out_.buf()), "t_ms,arm");
+            for (const char* k : {"q", "v", "a"})
+                for (int j = 1; j <= arm::kJointCount; ++j) fmt::format_to(std::back_inserter(out_.buf()), ",{}{}", k, j);
+            out_.buf().push_back('\n');
+        }
+    }
+    void angle(double rad, bool sep_comma) {
+        out_.buf().push_back(sep_comma ? ',' : ' ');
+        armcli::append_number(out_.buf(), opt_.rad ? rad : arm::rad_to_deg(rad), opt_.precision);
+    }
+    void time(double t_s) {
+        // Whole milliseconds print without decimals; rates that do not divide 1000 get 3.
+        double ms = std::round(t_s * 1e6) / 1e3;
+        if (std::abs(ms - std::round(ms)) < 1e-9)
+            fmt::format_to(std::back_inserter(out_.buf()), "{}", static_cast<long long>(std::llround(ms)));
+        else
+            fmt::format_to(std::back_inserter(out_.buf()), "{:.3f}", ms);
+    }
+    void sample(double t_s, const arm::JointState& st, const std::string& tag) {
+        auto& b = out_.buf();
+        if (opt_.csv) {
+            time(t_s);
+            fmt::format_to(std::back_inserter(b), ",{}", tag);
+            for (int j = 0; j < arm::kJointCount; ++j) angle(st.q[j], true);
+            for (int j = 0; j < arm::kJointCount; ++j) angle(st.v[j], true);
+            for (int j = 0; j < arm::kJointCount; ++j) angle(st.a[j], true);
+        } else {
+            for (int j = 0; j < arm::kJointCount; ++j) {
+                if (j) b.push_back(' ');
+                armcli::append_number(b, opt_.rad ? st.q[j] : arm::rad_to_deg(st.q[j]), opt_.precision);
+            }
+            fmt::format_to(std::back_inserter(b), " t=");
+            time(t_s);
+            if (!tag.empty()) fmt::format_to(std::back_inserter(b), " arm={}", tag);
+        }
+        b.push_back('\n');
+    }
+    void gripper(double t_s, const std::string& word, const std::string& tag) {
+        if (opt_.csv) return;  // the CSV holds joint samples only
+        fmt::format_to(std::back_inserter(out_.buf()), "gripper {} t=", word);
+        time(t_s);
+        if (!tag.empty()) fmt::format_to(std::back_inserter(out_.buf()), " arm={}", tag);
+        out_.buf().push_back('\n');
+    }
+
+private:
+    const Options& opt_;
+    armcli::Output& out_;
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{
+        "Times motion-command records (move / q1..q5, joint J DEG, gripper ...; as arm-grasp "
+        "writes them) into joint trajectories: every move is a trapezoidal velocity profile per "
+        "joint within the model's max_speed and max_accel (or --max-speed / --max-accel), "
+        "synchronised so all joints arrive together, or a quintic polynomial (zero velocity and "
+        "acceleration at both ends). Samples at --rate Hz are written as 'q1 q2 q3 q4 q5 t=MS' "
+        "records for arm-send --rate, or with --csv as t_ms, q, velocity and acceleration "
+        "columns for plotting. A record's speed= lowers that move's speed limit; arm= keeps a "
+        "separate state per arm.",
+        "arm-traj"};
+    armcli::configure_app(app, "arm-traj");
+    Options opt;
+    armcli::add_model_options(app, opt.model);
+    app.add_option("--profile", opt.profile, "trapezoid or quintic")
+        ->capture_default_str()->check(CLI::IsMember({"trapezoid", "quintic"}));
+    app.add_option("--rate", opt.rate, "Samples per second [Hz]")->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+    app.add_option("--max-speed", opt.max_speed, "Speed limit of every joint, at most the model's [deg/s]")
+        ->type_name("DEG_PER_S")->check(CLI::PositiveNumber);
+    app.add_option("--max-accel", opt.max_accel, "Acceleration limit of every joint, at most the model's [deg/s²]")
+        ->type_name("DEG_PER_S2")->check(CLI::PositiveNumber);
+    app.add_option("--from", opt.from, "Start configuration q1..q5 (default home, all 0)")->expected(5)->type_name("Q");
+    app.add_flag("--csv", opt.csv, "Write CSV: t_ms,arm,q1..q5,v1..v5,a1..a5 (deg, deg/s, deg/s²)");
+    app.add_flag("--rad", opt.rad, "Angles in radians, in and out (default degrees)");
+    app.add_option("--precision", opt.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
+    if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+    if (opt.model.list_models) {
+        armcli::print_model_list(stdout);
+        return armcli::kExitOk;
+    }
+    auto model = armcli::load_model("arm-traj", opt.model.model);
+    if (!model) return armcli::kExitUsage;
+    arm::JointLimits base_limits = arm::model_limits(*model);
+    for (int j = 0; j < arm::kJointCount; ++j) {
+        if (opt.max_speed) base_limits.max_speed[j] = std::min(base_limits.max_speed[j], arm::deg_to_rad(*opt.max_speed));
+        if (opt.max_accel) base_limits.max_accel[j] = std::min(base_limits.max_accel[j], arm::deg_to_rad(*opt.max_accel));
+    }
+    const arm::Profile profile = opt.profile == "quintic" ? arm::Profile::quintic : arm::Profile::trapezoid;
+    const double quantum = 1.0 / opt.rate;
+    ArmState start;
+    start.gripper = model->gripper.open;
+    for (size_t j = 0; j < opt.from.size(); ++j) start.q[j] = opt.rad ? opt.from[j] : arm::deg_to_rad(opt.from[j]);
+
+    armcli::Reporter report("arm-traj");
+    armcli::Output out;
+    out.set_line_buffered(isatty(STDIN_FILENO));
+    Writer writer(opt, out);
+    std::map<std::string, ArmState> arms;
+    double now = 0;  // [s] one clock for all arms: records run one after another
+    armcli::LineReader reader(stdin);
+    std::string_view line;
+    while (reader.next(line)) {
+        std::string_view rec = armcli::strip_comment(line);
+        if (rec.empty()) continue;
+        arm::motion::Command c;
+        if (auto e = arm::motion::parse_command(rec, opt.rad, c)) {
+            report.bad_record(reader.line_number(), *e);
+            break;
+        }
+        const std::string tag = c.arm == arm::motion::Side::right  ? "right"
+                                : c.arm == arm::motion::Side::left ? "left"
+                                                                   : "";
+        ArmState& st = arms.try_emplace(tag, start).first->second;
+        if (c.kind == arm::motion::Kind::gripper) {
+            double target = c.gripper == arm::motion::GripperTarget::open    ? model->gripper.open
+                            : c.gripper == arm::motion::GripperTarget::close ? model->gripper.close
+                                                                             : c.angle;
+            writer.gripper(now, c.gripper == arm::motion::GripperTarget::open    ? "open"
+                                : c.gripper == arm::motion::GripperTarget::close ? "close"
+                                                                                 : fmt::format("{:.3f}", opt.rad ? target : arm::rad_to_deg(target)),
+                           tag);
+            // The gripper's travel at its speed limit, in whole samples: the joints hold.
+            double travel = std::abs(target - st.gripper) / model->gripper.max_speed;
+            now += std::ceil(travel / quantum - 1e-9) * quantum;
+            st.gripper = target;
+        } else if (c.kind == arm::motion::Kind::move || c.kind == arm::motion::Kind::joint) {
+            arm::JointVector goal = st.q;
+            if (c.kind == arm::motion::Kind::move)
+                for (int j = 0; j < arm::kJointCount; ++j) goal[j] = c.q[j];
+            else
+                goal[c.joint - 1] = c.angle;
+            if (auto j = arm::first_joint_outside_limits(*model, goal)) {
+                report.bad_record(reader.line_number(),
+                                  fmt::format("joint {} ({}) = {:.3f} deg is outside its limits {:.1f}..{:.1f} deg",
+                                              *j + 1, model->joints[*j].name, arm::rad_to_deg(goal[*j]),
+                                              arm::rad_to_deg(model->joints[*j].min), arm::rad_to_deg(model->joints[*j].max)));
+                break;
+            }
+            arm::JointLimits limits = base_limits;
+            if (c.speed)
+                for (int j = 0; j < arm::kJointCount; ++j) limits.max_speed[j] = std::min(limits.max_speed[j], *c.speed);
+            arm::Segment seg = arm::plan_segment(st.q, goal, limits, profile, 0, quantum);
+            const long n = std::lround(seg.duration / quantum);
+            if (n == 0) writer.sample(now, arm::evaluate(seg, 0), tag);  // already there: say so once
+            for (long k = 1; k <= n; ++k)
+                writer.sample(now + k * quantum, arm::evaluate(seg, k == n ? seg.duration : k * quantum), tag);
+            now += n * quantum;
+            st.q = goal;
+        } else {
+            report.bad_record(reader.line_number(),
+                              fmt::format("'{}' is not a motion record (expected move / q1..q5, joint J DEG "
+                                          "or gripper open|close|DEG)",
+                                          arm::motion::to_string(c.kind)));
+            break;
+        }
+        if (!out.end_record()) {
+            report.error("cannot write to standard output");
+            return armcli::kExitIo;
+        }
+    }
+    if (reader.failed()) {
+        report.error("error reading standard input");
+        return armcli::kExitIo;
+    }
+    if (!out.flush()) {
+        report.error("cannot write to standard output");
+        return armcli::kExitIo;
+    }
+    return report.rejected() ? armcli::kExitBadRecord : armcli::kExitOk;
+}
