@@ -596,6 +596,18 @@ std::optional<std::string> encode(const Model& model, const Command& c, Bytes& o
     } else {
         e = encode_dc(model, c, out, packet_ends);
     }
+    // Raw writes bypass the joint mapping: check what they would do to the arm. cli.md: a command
+    // that would move a joint outside the model's limits is a bad record; a tandem pair must not
+    // be driven apart.
+    if (!e && (c.kind == Kind::write || c.kind == Kind::reg_write || c.kind == Kind::sync_write)) {
+        auto t = targets_of_packet(model_for_side(model, c.arm),
+                                   std::span<const uint8_t>(out).subspan(before));
+        const Model& m = model_for_side(model, c.arm);
+        if (!t.ok()) e = t.error;
+        for (int i = 0; i < kJointCount && !e; ++i)
+            if (t.targets.q[i]) e = check_joint(m.joints[i], i, *t.targets.q[i]);
+        if (!e && t.targets.gripper) e = check_gripper(m.gripper, *t.targets.gripper);
+    }
     if (e) {
         out.resize(before);
         if (packet_ends) packet_ends->resize(ends_before);

@@ -178,6 +178,14 @@ TEST(MotionEncode, BadRecordsEmitNothing) {
     EXPECT_NE(bad(dcr(), "0 0 0 0 179").find("outside its limits"), std::string::npos);
     EXPECT_NE(bad(dcr(), "action").find("not part of the DC protocol"), std::string::npos);
     EXPECT_NE(bad(dcr(), "write 3 goal_position 721").find("0..720"), std::string::npos);
+    // Raw writes are checked for what they do to the joints: 1023 on servo 1 is +149.9 deg (the
+    // limit is 149); a broadcast goal drives the mirrored tandem servos 2 and 3 apart.
+    EXPECT_NE(bad(ai(), "write 1 goal_position 1023").find("outside its limits"), std::string::npos);
+    EXPECT_NE(bad(ai(), "write 254 goal_position 600").find("tandem"), std::string::npos);
+    EXPECT_NE(bad(ai(), "sync-write goal_position 2=600 3=600").find("tandem"), std::string::npos);
+    EXPECT_NE(bad(dcr(), "write 1 goal_position 1").find("outside its limits"), std::string::npos);
+    encode_ok(ai(), "write 1 goal_position 600");
+    encode_ok(ai(), "sync-write goal_position 2=600 3=424");
 }
 
 TEST(MotionEncode, RawDynamixelOneToOne) {
@@ -290,8 +298,9 @@ TEST(MotionProperty, EncodeDecodeIdentity) {
                     ASSERT_TRUE(got_speed);
                     const double half = deg_to_rad(0.5 / act.speed_units_per_deg_s) * 1.000001;
                     // Tiny speeds round up to one unit (never to 0 = hold / full speed).
-                    if (rad_to_deg(*c.speed) * act.speed_units_per_deg_s >= 0.5)
+                    if (rad_to_deg(*c.speed) * act.speed_units_per_deg_s >= 0.5) {
                         EXPECT_NEAR(*got_speed, *c.speed, half);
+                    }
                     EXPECT_LE(*got_speed, max_speed * 1.01);
                 }
             };
@@ -304,7 +313,9 @@ TEST(MotionProperty, EncodeDecodeIdentity) {
                 check(m->joints[i].actuator, t.targets.q[i], c.angle, t.targets.speed[i],
                       m->joints[i].max_speed);
                 for (int k = 0; k < kJointCount; ++k)
-                    if (k != i) EXPECT_FALSE(t.targets.q[k]);
+                    if (k != i) {
+                        EXPECT_FALSE(t.targets.q[k]);
+                    }
             } else {
                 check(m->gripper.actuator, t.targets.gripper, c.angle, t.targets.gripper_speed,
                       m->gripper.max_speed);
