@@ -55,45 +55,76 @@ public:
     }
 
 private:
+    // Reads what standard input has now (read(2), not stdio: a pipeline partner that writes one
+    // packet at a time must get its transaction at once, not when a buffer fills).
+    bool read_stdin(std::string& error, bool& eof) {
+        std::uint8_t buf[4096];
+        for (;;) {
+            if (g_stop) return false;
+            const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
+            if (n == 0) {
+                eof = true;
+                return true;
+            }
+            if (n < 0) {
+                if (errno == EINTR) continue;  // a signal: g_stop decides
+                error = fmt::format("cannot read standard input: {}", std::strerror(errno));
+                return false;
+            }
+            raw_.assign(buf, buf + n);
+            return true;
+        }
+    }
+
+    // Hex text: the bytes of every complete line ("ff ff 01 ...", 0x prefixes, # comments).
+    bool hex_line(std::string_view line, std::string& error) {
+        ++line_number_;
+        line = armcli::strip_comment(line);
+        std::vector<std::string_view> tokens;
+        armcli::split_tokens(line, tokens);
+        for (std::string_view t : tokens) {
+            if (t.starts_with("0x") || t.starts_with("0X")) t.remove_prefix(2);
+            const auto hexval = [](char c) {
+                return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10
+                                                      : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1;
+            };
+            bool ok = !t.empty() && t.size() % 2 == 0;
+            for (size_t i = 0; ok && i < t.size(); i += 2) {
+                const int hi = hexval(t[i]), lo = hexval(t[i + 1]);
+                if (hi < 0 || lo < 0) ok = false;
+                else chunk_.push_back(static_cast<std::uint8_t>(hi * 16 + lo));
+            }
+            if (!ok) {
+                error = fmt::format("line {}: '{}' is not hex bytes (expected pairs of hex digits)", line_number_, t);
+                return false;
+            }
+        }
+        return true;
+    }
+
     bool refill(std::string& error) {
         chunk_.clear();
         while (chunk_.empty()) {
-            if (g_stop) return false;
-            if (hex_) {
-                std::string_view line;
-                if (!reader_.next(line)) return false;
-                line = armcli::strip_comment(line);
-                std::vector<std::string_view> tokens;
-                armcli::split_tokens(line, tokens);
-                for (std::string_view t : tokens) {
-                    if (t.starts_with("0x") || t.starts_with("0X")) t.remove_prefix(2);
-                    if (t.size() % 2 != 0) {
-                        error = fmt::format("line {}: '{}' is not hex bytes (expected pairs of hex digits)",
-                                            reader_.line_number(), t);
-                        return false;
-                    }
-                    for (size_t i = 0; i < t.size(); i += 2) {
-                        unsigned v = 0;
-                        if (std::sscanf(std::string(t.substr(i, 2)).c_str(), "%2x", &v) != 1 ||
-                            !std::isxdigit(static_cast<unsigned char>(t[i])) ||
-                            !std::isxdigit(static_cast<unsigned char>(t[i + 1]))) {
-                            error = fmt::format("line {}: '{}' is not hex bytes (expected pairs of hex digits)",
-                                                reader_.line_number(), t);
-                            return false;
-                        }
-                        chunk_.push_back(static_cast<std::uint8_t>(v));
-                    }
-                }
-            } else {
-                std::uint8_t buf[4096];
-                const ssize_t n = ::read(STDIN_FILENO, buf, sizeof buf);
-                if (n == 0) return false;
-                if (n < 0) {
-                    if (errno == EINTR) continue;  // a signal: g_stop decides
-                    error = fmt::format("cannot read standard input: {}", std::strerror(errno));
-                    return false;
-                }
-                chunk_.assign(buf, buf + n);
+            bool eof = false;
+            if (!read_stdin(error, eof)) return false;
+            if (!hex_) {
+                if (eof) return false;
+                chunk_ = raw_;
+                break;
+            }
+            text_.append(raw_.begin(), raw_.end());
+            raw_.clear();
+            size_t nl;
+            while ((nl = text_.find('\n')) != std::string::npos) {
+                std::string line = text_.substr(0, nl);
+                text_.erase(0, nl + 1);
+                if (!line.empty() && line.back() == '\r') line.pop_back();
+                if (!hex_line(line, error)) return false;
+            }
+            if (eof) {
+                if (!text_.empty() && !hex_line(text_, error)) return false;
+                text_.clear();
+                if (chunk_.empty()) return false;
             }
         }
         framer_.feed(chunk_);
@@ -103,8 +134,9 @@ private:
 
     bool hex_;
     arm::stream::Framer framer_;
-    armcli::LineReader reader_{stdin};
-    std::vector<std::uint8_t> chunk_;
+    std::vector<std::uint8_t> chunk_, raw_;
+    std::string text_;
+    long line_number_ = 0;
     bool fed_ = false, finished_ = false;
 };
 
