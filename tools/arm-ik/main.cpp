@@ -176,9 +176,11 @@ int main(int argc, char** argv) {
     CLI::App app{
         "Inverse kinematics: reads position records 'x y z' (mm), approach records "
         "'x y z ax ay az' or 12-number pose records, and writes joint records 'q1 q2 q3 q4 q5' "
-        "(degrees unless --rad), each the solution nearest the seed within the joint limits. "
-        "The seed is --seed for the first record and then each previous answer. One record may "
-        "be given as arguments.",
+        "(degrees unless --rad), each the solution nearest the seed within the joint limits "
+        "(least sum of squared joint changes). A point leaves the elbow's swivel and q5 free: "
+        "the answer is the nearest member of the whole family, q5 the seed's. The seed is "
+        "--seed for the first record and then each previous answer, so a stream of points gives "
+        "a continuous path. One record may be given as arguments.",
         "arm-ik"};
     armcli::configure_app(app, "arm-ik");
     Options opt;
@@ -188,7 +190,7 @@ int main(int argc, char** argv) {
                    "Joint angles the first record's answer should be nearest to (default 0 0 0 0 0)")
         ->expected(arm::kJointCount)
         ->allow_extra_args(false)
-        ->type_name("Q1 Q2 Q3 Q4 Q5");
+        ->type_name("Q1..Q5");
     app.add_flag("--all", opt.all,
                  "Pose records: write every exact solution (up to four), nearest the seed first");
     app.add_option("--swivel", opt.swivel,
