@@ -335,4 +335,43 @@ SettleResult wait_until_settled(BusMaster& master, const Model& model,
     }
 }
 
+SettleResult wait_until_stopped(BusMaster& master, const Model& model, Nanos timeout_ns, Nanos poll_ns) {
+    SettleResult res;
+    Transport& tr = master.transport();
+    const Nanos start = tr.now();
+    std::array<std::optional<int>, kJointCount> last_raw;
+    for (;;) {
+        bool still = true;
+        for (int i = 0; i < kJointCount; ++i) {
+            JointReadResult rd = read_joint(master, model, i);
+            if (!rd.ok()) {
+                res.status = SettleResult::Status::bus_error;
+                res.transaction = std::move(rd.transaction);
+                res.joint = i;
+                return res;
+            }
+            const bool moving = model.protocol == Protocol::dc
+                                    ? (!last_raw[i] || *last_raw[i] != rd.reading.raw)
+                                    : rd.reading.moving;
+            last_raw[i] = rd.reading.raw;
+            if (moving && still) {
+                still = false;
+                res.joint = i;
+                res.angle = rd.reading.angle;
+            }
+        }
+        res.elapsed_ns = tr.now() - start;
+        if (still) {
+            res.status = SettleResult::Status::settled;
+            res.joint = -1;
+            return res;
+        }
+        if (res.elapsed_ns >= timeout_ns) {
+            res.status = SettleResult::Status::timeout;
+            return res;
+        }
+        tr.pause(poll_ns);
+    }
+}
+
 }  // namespace arm

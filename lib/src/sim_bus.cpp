@@ -150,10 +150,15 @@ std::string SocatLog::format(bool host_to_device, std::span<const std::uint8_t> 
 }
 
 void SocatLog::record(bool host_to_device, std::span<const std::uint8_t> bytes, std::int64_t unix_ns) {
-    if (bytes.empty()) return;
     long& counter = host_to_device ? sent_ : received_;
-    sink_(format(host_to_device, bytes, unix_ns, counter));
-    counter += static_cast<long>(bytes.size());
+    // Records of at most 16 bytes: what socat itself writes for reads of that size, and what
+    // every socat-log reader takes (arm-packet-decode reads hex from the first 48 columns only,
+    // the layout of socat -x -v).
+    for (size_t at = 0; at < bytes.size(); at += kMaxRecord) {
+        const auto chunk = bytes.subspan(at, std::min(kMaxRecord, bytes.size() - at));
+        sink_(format(host_to_device, chunk, unix_ns, counter));
+        counter += static_cast<long>(chunk.size());
+    }
 }
 
 }  // namespace arm::sim

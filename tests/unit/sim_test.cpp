@@ -268,6 +268,12 @@ TEST(SocatLog, FormatCountsBytesPerDirection) {
     EXPECT_NE(text.find("length=6 from=6 to=11\n ff ff 01 02 01 fb\n"), std::string::npos);
     EXPECT_EQ(text[0], '>');
     EXPECT_NE(text.find("\n< "), std::string::npos);
+    // A 20-byte chunk: two records, 16 and 4 bytes, offsets running on.
+    text.clear();
+    std::vector<std::uint8_t> long_chunk(20, 0xAB);
+    log.record(false, long_chunk, 0);
+    EXPECT_NE(text.find("length=16 from=6 to=21\n"), std::string::npos) << text;
+    EXPECT_NE(text.find("length=4 from=22 to=25\n ab ab ab ab\n"), std::string::npos) << text;
 }
 
 TEST(ModelBus, AiArmHasSevenServosAtJointZero) {

@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -301,9 +302,21 @@ public:
     int read_back() {
         if (!master_) return 0;
         if (!opt_.sequential) {
-            // Wait for the motion the packets started before reading where the arm ended up.
-            std::array<std::optional<double>, arm::kJointCount + 1> goals = goals_;
-            if (int s = settle_goals(goals, "read-back")) return s;
+            // Wait for the motion the packets started (or, for a run that sent none, any motion
+            // in progress) to end before reading where the arm ended up.
+            const bool any = std::any_of(goals_.begin(), goals_.end(), [](const auto& g) { return g.has_value(); });
+            if (any) {
+                if (int s = settle_goals(goals_, "read-back", false)) return s;
+            } else {
+                const auto s = arm::wait_until_stopped(*master_, model_, static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9),
+                                                       20'000'000);
+                if (s.status == arm::SettleResult::Status::bus_error) return bus_failure(s.transaction, "read-back");
+                if (s.status == arm::SettleResult::Status::timeout) {
+                    error(fmt::format("{}: read-back: joint {} still moving after {:g} s", port(), s.joint + 1,
+                                      opt_.settle_timeout_s));
+                    return armcli::kExitIo;
+                }
+            }
         }
         arm::JointVector q;
         for (int j = 0; j < arm::kJointCount; ++j) {
@@ -441,10 +454,11 @@ private:
         std::array<std::optional<double>, arm::kJointCount + 1> goals;
         for (int j = 0; j < arm::kJointCount; ++j) goals[j] = t.q[j];
         goals[arm::kJointCount] = t.gripper;
-        return settle_goals(goals, fmt::format("packet {} ({})", count_, desc));
+        return settle_goals(goals, fmt::format("packet {} ({})", count_, desc), true);
     }
 
-    int settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals, const std::string& what) {
+    int settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals, const std::string& what,
+                     bool report) {
         const auto s = arm::wait_until_settled(*master_, model_, goals, arm::deg_to_rad(opt_.tolerance_deg),
                                                static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9), 20'000'000);
         if (s.status == arm::SettleResult::Status::bus_error) return bus_failure(s.transaction, what);
@@ -457,7 +471,7 @@ private:
                               arm::rad_to_deg(s.goal), opt_.tolerance_deg));
             return armcli::kExitIo;
         }
-        if (!opt_.quiet && !opt_.json)
+        if (report && !opt_.quiet && !opt_.json)
             fmt::format_to(std::back_inserter(out_.buf()), "#{} = settled after {:.3f} s\n", count_,
                            static_cast<double>(s.elapsed_ns) * 1e-9);
         return flush();

@@ -136,6 +136,10 @@ SettleResult wait_until_settled(BusMaster& master, const Model& model,
                                 const std::array<std::optional<double>, kJointCount + 1>& goals,
                                 double tolerance, Nanos timeout_ns, Nanos poll_ns);
 
+//! Polls joints 0..4 until none moves (RX-64 Moving register 0; DC: the same position on two
+//! polls), or `timeout_ns` passes: for reading where an arm ended up whose goals are unknown.
+SettleResult wait_until_stopped(BusMaster& master, const Model& model, Nanos timeout_ns, Nanos poll_ns);
+
 //! The bus timing a model implies: its baud (or `baud` > 0), its return delay, the DC slot.
 BusTiming model_timing(const Model& model, int baud, double latency_ms);
 
