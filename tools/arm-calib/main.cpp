@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
         "arm-calib"};
     armcli::configure_app(app, "arm-calib");
     app.require_subcommand(1);
+    app.fallthrough();  // common options may follow the subcommand: arm-calib fit --model dc-arm
     Options opt;
     armcli::add_model_options(app, opt.model);
     app.add_flag("--rad", opt.rad, "Joint angles in radians, in and out (default degrees)");
