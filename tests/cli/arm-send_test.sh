@@ -1,0 +1,122 @@
+#!/usr/bin/env bash
+# arm-send: usage, safety (out-of-limit refused, --dry-run opens nothing), exit statuses,
+# SIGTERM with --torque-off-on-exit, --rate, --echo, --keep-going, --list-ports.
+set -euo pipefail
+B=${ARM_BIN:?ARM_BIN not set}
+T=$(mktemp -d)
+PIDS=()
+cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$T"; }
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+start_sim() {  # start_sim NAME OPTIONS...: sets PTY, SIM_PID
+    local name=$1; shift
+    timeout 120 "$B/arm-bus-sim" -q "$@" > "$T/$name.out" 2> "$T/$name.err" &
+    SIM_PID=$!
+    PIDS+=("$SIM_PID")
+    for _ in $(seq 100); do [ -s "$T/$name.out" ] && break; sleep 0.05; done
+    PTY=$(head -1 "$T/$name.out")
+    [ -n "$PTY" ] || fail "$name: arm-bus-sim printed no pty path"
+}
+expect_rc() {  # expect_rc WANT COMMAND...: runs it (stdout/stderr in $T/out, $T/err)
+    local want=$1; shift
+    set +e
+    "$@" > "$T/out" 2> "$T/err"
+    local rc=$?
+    set -e
+    [ "$rc" = "$want" ] || fail "'$*' exited $rc, expected $want: $(cat "$T/err")"
+}
+# hex PACKET-SPEC...: Dynamixel packets "id instr p1 p2 ..." with the checksum computed here.
+hex() {
+    python3 - "$@" <<'PY'
+import sys
+for spec in sys.argv[1:]:
+    b = [int(x, 0) for x in spec.split()]
+    b = [b[0], len(b)] + b[1:]
+    print(" ".join(f"{x:02x}" for x in [0xFF, 0xFF] + b + [(~sum(b)) & 0xFF]))
+PY
+}
+
+timeout 10 "$B/arm-send" --help > "$T/help" || fail "--help"
+for o in --port --sequential --rate --unsafe --dry-run --torque-off-on-exit --retries --latency-ms --echo --list-ports --baud --json --quiet; do
+    grep -q -- "$o" "$T/help" || fail "--help lacks $o"
+    grep -q -- "$(echo "$o" | sed 's/-/\\\\-/g')" "$ARM_SRC/man/arm-send.1" || fail "man page lacks $o"
+done
+man -l "$ARM_SRC/man/arm-send.1" > /dev/null 2>&1 || fail "man/arm-send.1 does not render"
+grep -q "latency_timer" "$ARM_SRC/man/arm-send.1" || fail "man page lacks the USB latency-timer note"
+
+expect_rc 2 timeout 10 "$B/arm-send" < /dev/null
+grep -q -- "--port" "$T/err" || fail "no-port message does not mention --port"
+expect_rc 2 timeout 10 "$B/arm-send" --port sim --bogus
+expect_rc 2 timeout 10 "$B/arm-send" --port sim --model no-such-arm < /dev/null
+expect_rc 3 timeout 10 "$B/arm-send" --port /dev/ttyUSB-armkit-missing < /dev/null
+grep -q "/dev/ttyUSB-armkit-missing" "$T/err" || fail "open failure does not name the port"
+expect_rc 0 timeout 10 "$B/arm-send" --list-ports
+
+# Safety: a SYNC_WRITE that sends joint 1 (servo 1) to raw 1023 = 149.85 deg (limit 149).
+hex "0xfe 0x83 30 2 1 0xff 0x03" > "$T/over.hex"
+expect_rc 1 timeout 10 "$B/arm-send" --port sim --input hex < "$T/over.hex"
+grep -q "joint 1 (base)" "$T/err" || fail "refusal does not name the joint: $(cat "$T/err")"
+grep -q "packet 1" "$T/err" || fail "refusal does not name the packet"
+expect_rc 0 timeout 10 "$B/arm-send" --port sim --input hex --unsafe < "$T/over.hex"
+# The refused packet is not sent, and nothing after it either: the simulator's log shows no byte.
+start_sim safety --log "$T/safety.log"
+{ hex "1 1"; cat "$T/over.hex"; hex "2 1"; } > "$T/mixed.hex"
+expect_rc 1 timeout 10 "$B/arm-send" --port "$PTY" --input hex < "$T/mixed.hex"
+grep -q "#1 < dxl status id=1" "$T/out" || fail "the packet before the refused one was not sent"
+grep -q "id=2" "$T/out" && fail "a packet after the refused one was sent"
+expect_rc 1 timeout 10 "$B/arm-send" --port "$PTY" --input hex --keep-going < "$T/mixed.hex"
+grep -q "#3 < dxl status id=2" "$T/out" || fail "--keep-going did not go on after the refused packet"
+# --dry-run opens nothing: not even a port that does not exist, and the pty sees no byte.
+before=$(wc -c < "$T/safety.log")
+expect_rc 0 timeout 10 "$B/arm-send" --dry-run --port /dev/ttyUSB-armkit-missing --input hex < <(hex "1 1")
+grep -q "dry run" "$T/out" || fail "--dry-run does not say so"
+expect_rc 0 timeout 10 "$B/arm-send" --dry-run --port "$PTY" --input hex < <(hex "1 1" "2 1")
+sleep 0.2
+[ "$(wc -c < "$T/safety.log")" = "$before" ] || fail "--dry-run sent bytes to the port"
+expect_rc 1 timeout 10 "$B/arm-send" --dry-run --input hex < "$T/over.hex"
+# Bytes that are not a packet.
+expect_rc 1 timeout 10 "$B/arm-send" --port sim --input hex <<< "01 02 03"
+grep -q "not a packet" "$T/err" || fail "junk input not reported"
+expect_rc 1 timeout 10 "$B/arm-send" --port sim --input hex <<< "ff ff 0g"
+kill "$SIM_PID"
+
+# SIGTERM: stops after the current transaction; --torque-off-on-exit switches the torque off.
+start_sim sig
+mkfifo "$T/fifo"
+timeout 30 "$B/arm-send" --port "$PTY" --torque-off-on-exit < "$T/fifo" > "$T/sig.out" 2> "$T/sig.err" &
+SEND_PID=$!
+PIDS+=("$SEND_PID")
+exec 3> "$T/fifo"
+echo "joint 4 30" | timeout 10 "$B/arm-packet-encode" --model ai-arm --format bin >&3
+for _ in $(seq 100); do grep -q "#1 =" "$T/sig.out" 2>/dev/null && break; sleep 0.05; done
+grep -q "#1 = " "$T/sig.out" || fail "the first packet was not sent"
+kill -TERM "$SEND_PID"
+set +e
+wait "$SEND_PID"
+rc=$?
+set -e
+exec 3>&-
+[ $rc = 143 ] || fail "after SIGTERM exit $rc, expected 143 ($(cat "$T/sig.err"))"
+grep -q "SIGTERM" "$T/sig.err" || fail "SIGTERM not reported"
+grep -q "torque_enable=0" "$T/sig.out" || fail "no torque-off packet was sent on exit: $(cat "$T/sig.out")"
+# Servo 5 (joint 4) really has its torque off now.
+expect_rc 0 timeout 10 "$B/arm-send" --port "$PTY" --input hex < <(hex "5 2 24 1")
+grep -q "torque_enable=0" "$T/out" || fail "servo 5 still has torque: $(cat "$T/out")"
+
+# --rate: 6 packets at 20 Hz take at least the 5 periods between them (0.25 s).
+hex "1 1" "2 1" "3 1" "4 1" "5 1" "6 1" > "$T/six.hex"
+start=$(date +%s%N)
+expect_rc 0 timeout 10 "$B/arm-send" --port "$PTY" --input hex --rate 20 < "$T/six.hex"
+elapsed=$(( ($(date +%s%N) - start) / 1000000 ))
+[ "$elapsed" -ge 250 ] || fail "--rate 20 sent 6 packets in $elapsed ms"
+kill "$SIM_PID"
+
+# --echo: an adapter that echoes; the echo is checked and skipped (and never taken for a reply
+# even without --echo).
+start_sim echo --echo
+expect_rc 0 timeout 10 "$B/arm-send" --port "$PTY" --input hex --echo --json < <(hex "1 2 36 2")
+grep -q '"present_position":512' "$T/out" || fail "--echo: no reply with the position: $(cat "$T/out")"
+expect_rc 0 timeout 10 "$B/arm-send" --port "$PTY" --input hex < <(hex "1 2 36 2")
+grep -q "present_position=512" "$T/out" || fail "echo taken for the reply without --echo"
+kill "$SIM_PID"
+echo "arm-send: ok"
