@@ -1,6 +1,7 @@
 #include "arm/packet_text.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "arm/control_table.hpp"
 #include "arm/dc_protocol.hpp"
@@ -14,7 +15,12 @@ namespace {
 
 using Buf = fmt::memory_buffer;
 
-void put(Buf& out, std::string_view s) { out.append(s.data(), s.data() + s.size()); }
+// Appends without a library call per piece: inlined, a literal's memcpy has a constant size.
+inline __attribute__((always_inline)) void put(Buf& out, std::string_view s) {
+    const size_t n = out.size();
+    out.resize(n + s.size());
+    std::memcpy(out.data() + n, s.data(), s.size());
+}
 
 void put_json_string(Buf& out, std::string_view s) {
     out.push_back('"');
@@ -23,7 +29,7 @@ void put_json_string(Buf& out, std::string_view s) {
             out.push_back('\\');
             out.push_back(c);
         } else if (static_cast<unsigned char>(c) < 0x20) {
-            fmt::format_to(std::back_inserter(out), "\\u{:04x}", int(static_cast<unsigned char>(c)));
+            fmt::format_to(fmt::appender(out), "\\u{:04x}", int(static_cast<unsigned char>(c)));
         } else {
             out.push_back(c);
         }
@@ -81,6 +87,68 @@ size_t dxl_kind_index(uint8_t code) {
 
 uint16_t le16(std::span<const uint8_t> b, size_t i) { return uint16_t(b[i] | (b[i + 1] << 8)); }
 
+// Integers and tenths without fmt's format-string machinery: the decoder prints millions of
+// them a second.
+inline __attribute__((always_inline)) void put_u(Buf& out, uint64_t v) {
+    char tmp[20];
+    char* e = tmp + sizeof tmp;
+    char* p = e;
+    do {
+        *--p = char('0' + v % 10);
+        v /= 10;
+    } while (v);
+    const size_t n = out.size(), k = size_t(e - p);
+    out.resize(n + k);
+    std::memcpy(out.data() + n, p, k);
+}
+// `tenths` / 10 with one decimal; `plus` prints '+' for values >= 0 (DC positions).
+void put_tenths(Buf& out, long tenths, bool plus = false) {
+    if (tenths < 0) {
+        out.push_back('-');
+        tenths = -tenths;
+    } else if (plus) {
+        out.push_back('+');
+    }
+    put_u(out, uint64_t(tenths / 10));
+    out.push_back('.');
+    out.push_back(char('0' + tenths % 10));
+}
+// Rounded n / d for n >= 0, d > 0.
+long div_round(long n, long d) { return (2 * n + d) / (2 * d); }
+
+// The unit text of a register value, as dxl::format_unit gives it, with integer arithmetic for
+// the common units; false when there is none.
+bool put_unit(Buf& out, const dxl::Register& r, int v) {
+    switch (r.unit) {
+        case dxl::Unit::none: return false;
+        case dxl::Unit::position:
+            put_tenths(out, div_round(long(v) * 3000, 1023));
+            put(out, " deg");
+            return true;
+        case dxl::Unit::speed_rpm:
+            if (r.address == 32 && v == 0) {
+                put(out, "full speed");
+                return true;
+            }
+            put_tenths(out, div_round(long(v) * 111, 100));
+            put(out, " rpm");
+            return true;
+        case dxl::Unit::torque:
+            put_tenths(out, div_round(long(v) * 1000, 1023));
+            put(out, " %");
+            return true;
+        case dxl::Unit::voltage:
+            put_tenths(out, v);
+            put(out, " V");
+            return true;
+        default: {
+            const std::string u = dxl::format_unit(r, v);
+            put(out, u);
+            return !u.empty();
+        }
+    }
+}
+
 }  // namespace
 
 Printer::Printer(Options opt) : opt_(opt), prefer_dc_(opt.model && opt.model->protocol == Protocol::dc) {}
@@ -89,7 +157,7 @@ void Printer::angle(double rad, Buf& out) const {
     const double v = opt_.rad ? rad : rad_to_deg(rad);
     double r = std::round(v * std::pow(10.0, opt_.precision)) / std::pow(10.0, opt_.precision);
     if (r == 0) r = 0;  // never "-0.000"
-    fmt::format_to(std::back_inserter(out), "{:.{}f}", r, opt_.precision);
+    fmt::format_to(fmt::appender(out), "{:.{}f}", r, opt_.precision);
 }
 
 // The model's name of a device: "(joint 2 shoulder)" / "(gripper)"; nothing without a model.
@@ -104,21 +172,21 @@ void Printer::device(int id, bool dc, Buf& out) const {
     if (!j) return;
     if (opt_.json) {
         if (*j >= 0)
-            fmt::format_to(std::back_inserter(out), ",\"joint\":{}", *j + 1);
+            fmt::format_to(fmt::appender(out), ",\"joint\":{}", *j + 1);
         else
             put(out, ",\"joint\":\"gripper\"");
         return;
     }
     if (*j >= 0)
-        fmt::format_to(std::back_inserter(out), " (joint {} {})", *j + 1, m->joints[*j].name);
+        fmt::format_to(fmt::appender(out), " (joint {} {})", *j + 1, m->joints[*j].name);
     else
         put(out, " (gripper)");
 }
 
 void Printer::prefix(const Origin& o, Direction d, Buf& out) const {
-    auto it = std::back_inserter(out);
     if (opt_.json) {
-        fmt::format_to(it, "{{\"offset\":{}", o.offset);
+        put(out, "{\"offset\":");
+        put_u(out, o.offset);
         if (!o.timestamp.empty()) {
             put(out, ",\"timestamp\":");
             put_json_string(out, o.timestamp);
@@ -132,14 +200,16 @@ void Printer::prefix(const Origin& o, Direction d, Buf& out) const {
         put(out, o.timestamp);
         out.push_back(' ');
     }
-    fmt::format_to(it, "@{} ", o.offset);
+    out.push_back('@');
+    put_u(out, o.offset);
+    out.push_back(' ');
     put(out, d == Direction::to_device ? "> " : d == Direction::from_device ? "< " : "? ");
 }
 
 // Register fields of a Dynamixel write or read reply: `goal_position=512 (150.1 deg)`; with a
 // model, positions of a known servo as the joint angle they mean.
 void Printer::dxl_fields(uint8_t address, std::span<const uint8_t> data, int id, Buf& out) const {
-    auto it = std::back_inserter(out);
+    auto it = fmt::appender(out);
     size_t i = 0;
     const Actuator* act = nullptr;
     const BusDevice* dev = nullptr;
@@ -167,26 +237,37 @@ void Printer::dxl_fields(uint8_t address, std::span<const uint8_t> data, int id,
             continue;
         }
         const int v = r->size == 2 ? le16(data, i) : data[i];
-        const std::string unit = dxl::format_unit(*r, v);
         const bool is_pos = r->unit == dxl::Unit::position && r->size == 2 && act;
         if (opt_.json) {
-            fmt::format_to(it, "\"{}\":{}", r->name, v);
-            if (!unit.empty()) {
-                fmt::format_to(it, ",\"{}_text\":", r->name);
-                put_json_string(out, unit);
+            out.push_back('"');
+            put(out, r->name);
+            put(out, "\":");
+            put_u(out, unsigned(v));
+            if (r->unit != dxl::Unit::none) {
+                put(out, ",\"");
+                put(out, r->name);
+                put(out, "_text\":\"");
+                put_unit(out, *r, v);
+                out.push_back('"');
             }
             if (is_pos) {
-                fmt::format_to(it, ",\"{}_q\":", r->name);
+                put(out, ",\"");
+                put(out, r->name);
+                put(out, "_q\":");
                 angle(raw_to_angle(*act, *dev, v), out);
             }
         } else {
-            fmt::format_to(it, "{}={}", r->name, v);
+            put(out, r->name);
+            out.push_back('=');
+            put_u(out, unsigned(v));
             if (is_pos) {
                 put(out, " (q=");
                 angle(raw_to_angle(*act, *dev, v), out);
                 put(out, opt_.rad ? " rad)" : " deg)");
-            } else if (!unit.empty()) {
-                fmt::format_to(it, " ({})", unit);
+            } else if (r->unit != dxl::Unit::none) {
+                put(out, " (");
+                put_unit(out, *r, v);
+                out.push_back(')');
             }
         }
         i += r->size;
@@ -200,7 +281,7 @@ void Printer::targets(std::span<const uint8_t> b, Buf& out) const {
     if (!opt_.model) return;
     auto r = motion::targets_of_packet(*opt_.model, b);
     if (!r.targets.moves() && r.ok()) return;
-    auto it = std::back_inserter(out);
+    auto it = fmt::appender(out);
     if (opt_.json) {
         put(out, ",\"targets\":{\"q\":[");
         for (int i = 0; i < kJointCount; ++i) {
@@ -306,7 +387,7 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
     Direction d = o.direction;
     if (d == Direction::unknown) d = is_request ? Direction::to_device : Direction::from_device;
     prefix(o, d, out);
-    auto it = std::back_inserter(out);
+    auto it = fmt::appender(out);
     const bool json = opt_.json;
     ++packets_;
     switch (kind) {
@@ -318,7 +399,12 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                 fmt::format_to(it, ",\"protocol\":\"dxl\",\"type\":\"instruction\",\"instruction\":\"{}\",\"id\":{}",
                                dxl::to_string(ins), p.id);
             else
-                fmt::format_to(it, "dxl {} id={}", dxl::to_string(ins), p.id);
+            {
+                put(out, "dxl ");
+                put(out, dxl::to_string(ins));
+                put(out, " id=");
+                put_u(out, p.id);
+            }
             device(p.id, false, out);
             switch (ins) {
                 case dxl::Instruction::read: {
@@ -343,8 +429,12 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                     if (json)
                         fmt::format_to(it, ",\"address\":{},\"data_length\":{},\"entries\":[",
                                        v.address, v.data_length);
-                    else
-                        fmt::format_to(it, " address={} data_length={}", v.address, v.data_length);
+                    else {
+                        put(out, " address=");
+                        put_u(out, v.address);
+                        put(out, " data_length=");
+                        put_u(out, v.data_length);
+                    }
                     for (size_t i = 0; i < v.count; ++i) {
                         if (json) {
                             fmt::format_to(it, "{}{{\"id\":{}", i ? "," : "", v.id(i));
@@ -352,7 +442,8 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                             dxl_fields(v.address, v.data(i), v.id(i), out);
                             out.push_back('}');
                         } else {
-                            fmt::format_to(it, " [id={}", v.id(i));
+                            put(out, " [id=");
+                            put_u(out, v.id(i));
                             device(v.id(i), false, out);
                             dxl_fields(v.address, v.data(i), v.id(i), out);
                             out.push_back(']');
@@ -395,7 +486,8 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                 put_errors(out, p.code, false);
                 out.push_back('"');
             } else {
-                fmt::format_to(it, "dxl status id={}", p.id);
+                put(out, "dxl status id=");
+                put_u(out, p.id);
                 device(p.id, false, out);
                 put(out, " error=");
                 put_errors(out, p.code, false);
@@ -422,18 +514,25 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                 fmt::format_to(it, ",\"protocol\":\"dc\",\"type\":\"request\",\"instruction\":\"{}\",\"id\":{}",
                                w ? "joint_write" : "joint_read", d.id);
             else
-                fmt::format_to(it, "dc {} id={}", w ? "joint_write" : "joint_read", d.id);
+            {
+                put(out, w ? "dc joint_write id=" : "dc joint_read id=");
+                put_u(out, d.id);
+            }
             device(d.id, true, out);
             if (w) {
                 if (json)
                     fmt::format_to(it, ",\"en\":{},\"speed\":{},\"position\":{},\"position_deg\":",
                                    d.enable, d.speed, d.position);
-                else
-                    fmt::format_to(it, " en={} speed={} position={} (", d.enable, d.speed, d.position);
-                if (json)
-                    fmt::format_to(it, "{:.1f}", dc::position_to_deg(d.position));
-                else
-                    fmt::format_to(it, "{:+.1f}", dc::position_to_deg(d.position));
+                else {
+                    put(out, " en=");
+                    put_u(out, d.enable);
+                    put(out, " speed=");
+                    put_u(out, d.speed);
+                    put(out, " position=");
+                    put_u(out, d.position);
+                    put(out, " (");
+                }
+                put_tenths(out, (long(d.position) - dc::kPositionZero) * 5, !json);
                 if (!json) put(out, " deg)");
                 targets(b, out);
             }
@@ -454,13 +553,18 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                     fmt::format_to(it, ",\"position\":{},\"position_deg\":{:.1f}", *s.position,
                                    dc::position_to_deg(*s.position));
             } else {
-                fmt::format_to(it, "dc status id={}", s.id);
+                put(out, "dc status id=");
+                put_u(out, s.id);
                 device(s.id, true, out);
                 put(out, " error=");
                 put_errors(out, s.error, true);
-                if (s.position)
-                    fmt::format_to(it, " position={} ({:+.1f} deg)", *s.position,
-                                   dc::position_to_deg(*s.position));
+                if (s.position) {
+                    put(out, " position=");
+                    put_u(out, *s.position);
+                    put(out, " (");
+                    put_tenths(out, (long(*s.position) - dc::kPositionZero) * 5, true);
+                    put(out, " deg)");
+                }
             }
             break;
         }
@@ -471,7 +575,12 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                 fmt::format_to(it, ",\"protocol\":\"dc\",\"type\":\"arm\",\"arm\":{},\"n\":{},\"joints\":[",
                                a.arm, a.count);
             else
-                fmt::format_to(it, "dc arm arm={} n={}", a.arm, a.count);
+            {
+                put(out, "dc arm arm=");
+                put_u(out, a.arm);
+                put(out, " n=");
+                put_u(out, a.count);
+            }
             for (size_t i = 0; i < a.count; ++i) {
                 const auto& c = a.joints[i];
                 const bool w = c.instr == dc::Instr::write;
@@ -484,13 +593,22 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                                        c.enable, c.speed, c.position, dc::position_to_deg(c.position));
                     out.push_back('}');
                 } else {
-                    fmt::format_to(it, " [id={}", c.id);
+                    put(out, " [id=");
+                    put_u(out, c.id);
                     device(c.id, true, out);
-                    if (w)
-                        fmt::format_to(it, " write en={} speed={} position={} ({:+.1f} deg)]",
-                                       c.enable, c.speed, c.position, dc::position_to_deg(c.position));
-                    else
+                    if (w) {
+                        put(out, " write en=");
+                        put_u(out, c.enable);
+                        put(out, " speed=");
+                        put_u(out, c.speed);
+                        put(out, " position=");
+                        put_u(out, c.position);
+                        put(out, " (");
+                        put_tenths(out, (long(c.position) - dc::kPositionZero) * 5, true);
+                        put(out, " deg)]");
+                    } else {
                         put(out, " read]");
+                    }
                 }
             }
             if (json) out.push_back(']');
@@ -515,7 +633,7 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
 void Printer::junk(const stream::Event& ev, const Origin& o, Buf& out) {
     ++junk_spans_;
     junk_bytes_ += ev.size;
-    auto it = std::back_inserter(out);
+    auto it = fmt::appender(out);
     prefix(o, o.direction, out);
     const bool more = ev.size > ev.bytes.size();
     if (opt_.json) {
@@ -550,6 +668,8 @@ void Printer::junk(const stream::Event& ev, const Origin& o, Buf& out) {
 }
 
 void Printer::event(const stream::Event& ev, const Origin& origin, Buf& out) {
+    // Room for the longest line (a SYNC_WRITE of 81 entries) so that appends do not reallocate.
+    if (out.capacity() - out.size() < 8192) out.reserve(out.size() * 2 + 16384);
     if (ev.type == stream::Event::Type::junk)
         junk(ev, origin, out);
     else
@@ -557,7 +677,7 @@ void Printer::event(const stream::Event& ev, const Origin& origin, Buf& out) {
 }
 
 void Printer::stats(Buf& out, uint64_t bad_checksums, uint64_t bad_fields, uint64_t truncated) const {
-    auto it = std::back_inserter(out);
+    auto it = fmt::appender(out);
     if (opt_.json) {
         fmt::format_to(it, "{{\"stats\":{{\"packets\":{},\"kinds\":{{", packets_);
         bool first = true;

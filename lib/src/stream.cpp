@@ -34,7 +34,9 @@ Candidate need_more_or_truncated(bool at_end) {
     return c;
 }
 
-Candidate evaluate_ff(std::span<const uint8_t> b, Protocols protocols, bool at_end) {
+// Inlined into the framer's fast path: it runs once per packet.
+inline __attribute__((always_inline)) Candidate evaluate_ff(std::span<const uint8_t> b,
+                                                            Protocols protocols, bool at_end) {
     // b[0] == FF here.
     if (b.size() < 2) return need_more_or_truncated(at_end);
     if (b[1] != 0xFF) return reject(Reject::none);
@@ -72,8 +74,21 @@ Candidate evaluate_ff(std::span<const uint8_t> b, Protocols protocols, bool at_e
         if (dxl::check_status(v) == dxl::ParseStatus::ok) readings |= kDxlStatus;
     }
     if (dc && len <= 6) {
-        if (dc::decode_joint_request(packet).ok()) readings |= kDcRequest;
-        if (dc::decode_status(packet).ok()) readings |= kDcStatus;
+        // The field rules of dc::decode_joint_request / decode_status, inline: the checksum is
+        // already verified and this runs for every packet of a capture.
+        const uint8_t id = b[2], code = b[4];
+        const bool joint_id = id >= dc::kMinId && id <= dc::kMaxId;
+        if (joint_id || id == dc::kBroadcastId) {
+            if (code == 0x00 && len == 6) {
+                if (b[5] <= 1 && b[6] <= dc::kSpeedMax && (b[7] | (b[8] << 8)) <= dc::kPositionMax)
+                    readings |= kDcRequest;
+            } else if (code == 0x01 && len == 2) {
+                readings |= kDcRequest;
+            }
+        }
+        if (joint_id && !(code & 0x80) &&
+            (len == 2 || (len == 4 && (b[5] | (b[6] << 8)) <= dc::kPositionMax)))
+            readings |= kDcStatus;
     }
     if (!readings) return reject(Reject::bad_fields, total);
     Candidate c;
@@ -107,13 +122,19 @@ Candidate evaluate_arm(std::span<const uint8_t> b, bool at_end) {
     return c;
 }
 
-}  // namespace
-
-Candidate evaluate(std::span<const uint8_t> b, Protocols protocols, bool at_end) {
+// The rule at one offset; inlined into the framer's fast path.
+inline __attribute__((always_inline)) Candidate evaluate_inline(std::span<const uint8_t> b,
+                                                                Protocols protocols, bool at_end) {
     if (b.empty()) return Candidate{};
     if (b[0] == 0xFF) return evaluate_ff(b, protocols, at_end);
     if (b[0] == dc::kStartCode && has(protocols, Protocols::dc)) return evaluate_arm(b, at_end);
     return Candidate{};
+}
+
+}  // namespace
+
+Candidate evaluate(std::span<const uint8_t> b, Protocols protocols, bool at_end) {
+    return evaluate_inline(b, protocols, at_end);
 }
 
 Framer::Framer(Protocols protocols) : protocols_(protocols) {
@@ -181,22 +202,22 @@ bool Framer::next(Event& ev) {
 bool Framer::step(Event& ev) {
     auto found = [&](const uint8_t* p, size_t size, uint8_t readings, uint64_t offset,
                      bool copy) {
-        Event f;
-        f.type = Event::Type::frame;
-        f.offset = offset;
-        f.size = size;
-        f.readings = readings;
         if (copy) {
             std::memcpy(frame_copy_.data(), p, size);
             p = frame_copy_.data();
         }
-        f.bytes = std::span<const uint8_t>(p, size);
-        if (take_junk(ev)) {
-            pending_ = f;
+        // A junk run before the frame is reported first; the frame waits in pending_.
+        Event& f = junk_len_ ? pending_ : ev;
+        if (junk_len_) {
+            take_junk(ev);
             pending_frame_ = true;
-        } else {
-            ev = f;
         }
+        f.type = Event::Type::frame;
+        f.offset = offset;
+        f.size = size;
+        f.readings = readings;
+        f.bytes = std::span<const uint8_t>(p, size);
+        f.reject = Reject::none;
         return true;
     };
 
@@ -244,7 +265,7 @@ bool Framer::step(Event& ev) {
                 if (i == chunk_len_) break;
             }
             std::span<const uint8_t> w(chunk_ + pos_, chunk_len_ - pos_);
-            Candidate c = evaluate(w, protocols_, false);
+            Candidate c = evaluate_inline(w, protocols_, false);
             if (c.verdict == Candidate::Verdict::need_more) {
                 // Carry the tail (shorter than the candidate, so at most kMaxFrame bytes).
                 std::memcpy(carry_.data(), w.data(), w.size());

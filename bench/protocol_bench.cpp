@@ -1,0 +1,172 @@
+// Packet protocol benchmarks: the framer alone, the framer + text printer (what
+// arm-packet-decode does per byte), and record parsing + encoding (arm-packet-encode per
+// record). Also writes the mixed-traffic capture that scripts/bench feeds to the real tools:
+//
+//   protocol_bench --generate-capture FILE BYTES     (then exits)
+//   protocol_bench --generate-records FILE COUNT     (motion-command records, then exits)
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "arm/capture.hpp"
+#include "arm/dc_protocol.hpp"
+#include "arm/dxl.hpp"
+#include "arm/motion.hpp"
+#include "arm/stream.hpp"
+
+using namespace arm;
+
+namespace {
+
+// Mixed traffic as both arms' buses would carry it, interleaved: an ai-arm SYNC_WRITE with
+// speeds, a READ of present_position and its status, a DC arm packet and the five joint
+// replies, a DC joint WRITE and its status, with line noise (3 %) and a corrupted packet
+// (bad checksum) now and then. Deterministic for a seed.
+void append_traffic(std::vector<uint8_t>& out, std::mt19937& rng) {
+    std::uniform_int_distribution<int> byte(0, 255), pos(0, 1023), dcpos(0, 720), sp(1, 127);
+    std::vector<uint8_t> flat;
+    for (uint8_t id = 1; id <= 6; ++id) {
+        const auto p = dxl::le_bytes(uint16_t(pos(rng)));
+        const auto s = dxl::le_bytes(uint16_t(1 + pos(rng)));
+        flat.insert(flat.end(), {id, p[0], p[1], s[0], s[1]});
+    }
+    dxl::append_sync_write(out, 30, 4, flat);
+    const uint8_t id = uint8_t(1 + byte(rng) % 7);
+    auto r = dxl::read(id, 36, 2);
+    out.insert(out.end(), r.begin(), r.end());
+    auto st = dxl::status(id, 0, dxl::le_bytes(uint16_t(pos(rng))));
+    out.insert(out.end(), st.begin(), st.end());
+    dc::ArmPacket a;
+    a.arm = 1;
+    a.count = 5;
+    for (int i = 0; i < 5; ++i)
+        a.joints[i] = {uint8_t(i + 1), dc::Instr::write, 1, uint8_t(sp(rng)), uint16_t(dcpos(rng))};
+    dc::append_arm_packet(out, a);
+    for (int i = 0; i < 5; ++i)
+        dc::append_status(out, {uint8_t(i + 1), 0, uint16_t(dcpos(rng))});
+    dc::append_joint_request(out, {uint8_t(1 + byte(rng) % 12), dc::Instr::write, 1,
+                                   uint8_t(sp(rng)), uint16_t(dcpos(rng))});
+    dc::append_status(out, {uint8_t(1 + byte(rng) % 12), 0, std::nullopt});
+    if (byte(rng) < 8) {
+        for (int k = 0; k < 3; ++k) out.push_back(uint8_t(byte(rng)));
+    }
+    if (byte(rng) < 4) {
+        auto bad = dxl::ping(uint8_t(byte(rng) % 200));
+        bad.back() ^= 0x5A;
+        out.insert(out.end(), bad.begin(), bad.end());
+    }
+}
+
+const std::vector<uint8_t>& traffic() {
+    static const std::vector<uint8_t> t = [] {
+        std::vector<uint8_t> v;
+        std::mt19937 rng(1);
+        while (v.size() < (16u << 20)) append_traffic(v, rng);
+        return v;
+    }();
+    return t;
+}
+
+void BM_Framer(benchmark::State& state) {
+    const auto& t = traffic();
+    const size_t chunk = 1 << 16;
+    uint64_t frames = 0;
+    for (auto _ : state) {
+        stream::Framer f(stream::Protocols::both);
+        stream::Event ev;
+        for (size_t i = 0; i < t.size(); i += chunk) {
+            f.feed(std::span(t).subspan(i, std::min(chunk, t.size() - i)));
+            while (f.next(ev)) frames += ev.type == stream::Event::Type::frame;
+        }
+        f.finish();
+        while (f.next(ev)) ++frames;
+        benchmark::DoNotOptimize(frames);
+    }
+    state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(t.size()));
+}
+BENCHMARK(BM_Framer)->Unit(benchmark::kMillisecond);
+
+void BM_DecodeToText(benchmark::State& state) {
+    const auto& t = traffic();
+    const size_t chunk = 1 << 20;
+    for (auto _ : state) {
+        capture::Decoder d(capture::Format::binary, stream::Protocols::both, text::Options{});
+        fmt::memory_buffer out;
+        for (size_t i = 0; i < t.size(); i += chunk) {
+            d.feed(std::span(t).subspan(i, std::min(chunk, t.size() - i)), out);
+            benchmark::DoNotOptimize(out.data());
+            out.clear();
+        }
+        d.finish(out);
+    }
+    state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(t.size()));
+}
+BENCHMARK(BM_DecodeToText)->Unit(benchmark::kMillisecond);
+
+std::string record(std::mt19937& rng) {
+    std::uniform_real_distribution<double> q(-140, 140);
+    return fmt::format("{:.3f} {:.3f} {:.3f} {:.3f} {:.3f} speed=30", q(rng), q(rng), q(rng),
+                       q(rng), q(rng));
+}
+
+void BM_EncodeRecords(benchmark::State& state) {
+    const Model m = *builtin_model(state.range(0) ? "dc-arm" : "ai-arm");
+    std::mt19937 rng(3);
+    std::vector<std::string> recs;
+    for (int i = 0; i < 4096; ++i) recs.push_back(record(rng));
+    motion::Command c;
+    motion::Bytes out;
+    size_t i = 0;
+    for (auto _ : state) {
+        out.clear();
+        const auto& r = recs[i++ & 4095];
+        if (motion::parse_command(r, false, c) || motion::encode(m, c, out)) state.SkipWithError("bad record");
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.SetItemsProcessed(int64_t(state.iterations()));
+}
+BENCHMARK(BM_EncodeRecords)->Arg(0)->Arg(1);
+
+int generate_capture(const char* file, const char* bytes) {
+    const unsigned long long want = std::strtoull(bytes, nullptr, 10);
+    std::FILE* f = std::fopen(file, "wb");
+    if (!f) return 3;
+    std::mt19937 rng(7);
+    std::vector<uint8_t> buf;
+    unsigned long long done = 0;
+    while (done < want) {
+        buf.clear();
+        while (buf.size() < (1u << 20)) append_traffic(buf, rng);
+        const size_t n = size_t(std::min<unsigned long long>(buf.size(), want - done));
+        if (std::fwrite(buf.data(), 1, n, f) != n) return 3;
+        done += n;
+    }
+    return std::fclose(f) == 0 ? 0 : 3;
+}
+
+int generate_records(const char* file, const char* count) {
+    const unsigned long n = std::strtoul(count, nullptr, 10);
+    std::FILE* f = std::fopen(file, "w");
+    if (!f) return 3;
+    std::mt19937 rng(5);
+    for (unsigned long i = 0; i < n; ++i) std::fprintf(f, "%s\n", record(rng).c_str());
+    return std::fclose(f) == 0 ? 0 : 3;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc == 4 && std::strcmp(argv[1], "--generate-capture") == 0)
+        return generate_capture(argv[2], argv[3]);
+    if (argc == 4 && std::strcmp(argv[1], "--generate-records") == 0)
+        return generate_records(argv[2], argv[3]);
+    benchmark::Initialize(&argc, argv);
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
