@@ -86,6 +86,10 @@ std::int64_t unix_ns() {
 
 }  // namespace
 
+// How far a paced bus may be simulated ahead of the wall clock: enough for a request on the
+// wire and an RX-64's default 500 µs return delay, short against motion (0.76° at full speed).
+constexpr Nanos kLookahead = 2'000'000;
+
 std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
     // Pacing at 1 Mbit/s schedules bytes 10 µs apart; the default 50 µs timer slack would blur it.
     prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
@@ -118,7 +122,18 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 break;
             }
         }
-        const Nanos next = std::min(bus.next_event(), bus.next_host_rx());
+        // Paced: simulate ahead (at most kLookahead) until the next byte for the host is
+        // scheduled, so that the loop wakes once per reply, at the time its byte is due, and
+        // not once per byte the devices hear; a late wake-up then delays only the delivery.
+        if (bus.byte_time() > 0) {
+            const Nanos horizon = clock() + kLookahead;
+            while (bus.next_host_rx() == kNever) {
+                const Nanos e = bus.next_event();
+                if (e == kNever || e > horizon) break;
+                bus.run_until(e);
+            }
+        }
+        const Nanos next = bus.next_host_rx() != kNever ? bus.next_host_rx() : bus.next_event();
         timespec ts{};
         timespec* tsp = nullptr;
         if (next != kNever) {

@@ -1,0 +1,155 @@
+// Bus round trips over a real pty to arm-bus-sim (started from this binary's directory):
+//  - PING round trip without pacing: median over 10,000 transactions (target < 200 µs);
+//  - with --pace at 1 Mbit/s, a 5-joint SYNC_WRITE plus five READs of present position,
+//    against the time its bytes take on the wire (target: within 10 %).
+// The bus master is the library's, over the termios backend, exactly as arm-send runs it.
+#include <benchmark/benchmark.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "arm/bus.hpp"
+#include "arm/dxl.hpp"
+#include "arm/motion.hpp"
+#include "arm/transport.hpp"
+
+extern char** environ;
+
+namespace {
+
+// arm-bus-sim as a child process; its first line is the pty path.
+class SimProcess {
+public:
+    explicit SimProcess(std::vector<std::string> args) {
+        const auto exe = std::filesystem::read_symlink("/proc/self/exe").parent_path() / "arm-bus-sim";
+        args.insert(args.begin(), exe.string());
+        args.push_back("-q");
+        std::vector<char*> argv;
+        for (auto& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        int fds[2];
+        if (pipe(fds) != 0) throw std::runtime_error("pipe");
+        posix_spawn_file_actions_t fa;
+        posix_spawn_file_actions_init(&fa);
+        posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
+        posix_spawn_file_actions_addclose(&fa, fds[0]);
+        if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) != 0)
+            throw std::runtime_error("cannot start " + exe.string());
+        posix_spawn_file_actions_destroy(&fa);
+        close(fds[1]);
+        FILE* out = fdopen(fds[0], "r");
+        char line[256] = {};
+        if (!fgets(line, sizeof line, out)) throw std::runtime_error("arm-bus-sim printed no path");
+        fclose(out);
+        path_ = line;
+        while (!path_.empty() && path_.back() == '\n') path_.pop_back();
+    }
+    ~SimProcess() {
+        kill(pid_, SIGTERM);
+        waitpid(pid_, nullptr, 0);
+    }
+    const std::string& path() const { return path_; }
+
+private:
+    pid_t pid_ = -1;
+    std::string path_;
+};
+
+double percentile(std::vector<double> v, double p) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<size_t>(p * (v.size() - 1))];
+}
+
+void BM_PtyPingRoundTrip(benchmark::State& state) {
+    const arm::Model model = *arm::builtin_model("ai-arm");
+    SimProcess sim({"--model", "ai-arm"});
+    arm::OpenResult port = arm::open_port(sim.path(), 0, model);
+    if (!port.transport) {
+        state.SkipWithError(port.error.c_str());
+        return;
+    }
+    arm::BusMasterOptions o;
+    o.timing = arm::model_timing(model, 0, 20);
+    arm::BusMaster master(*port.transport, o);
+    const auto ping = arm::dxl::ping(1);
+    std::vector<double> us;
+    us.reserve(10000);
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const arm::TransactionResult r = master.send(ping);
+        const auto t1 = std::chrono::steady_clock::now();
+        if (r.status != arm::TransactionStatus::ok) {
+            state.SkipWithError(r.message.c_str());
+            return;
+        }
+        us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    state.counters["median_us"] = percentile(us, 0.5);
+    state.counters["p90_us"] = percentile(us, 0.9);
+    state.counters["p99_us"] = percentile(us, 0.99);
+}
+BENCHMARK(BM_PtyPingRoundTrip)->Iterations(10000)->Unit(benchmark::kMicrosecond);
+
+void BM_PacedSyncWriteAndReads(benchmark::State& state) {
+    const arm::Model model = *arm::builtin_model("ai-arm");
+    SimProcess sim({"--model", "ai-arm", "--pace", "--baud", "1000000"});
+    arm::OpenResult port = arm::open_port(sim.path(), 1000000, model);
+    if (!port.transport) {
+        state.SkipWithError(port.error.c_str());
+        return;
+    }
+    arm::BusMasterOptions o;
+    o.timing = arm::model_timing(model, 1000000, 20);
+    arm::BusMaster master(*port.transport, o);
+    // Return delay 0 on every servo (broadcast WRITE, no reply) so that the reference is the
+    // wire alone; the master's timeouts still assume the model's 500 µs.
+    const std::uint8_t zero[] = {0};
+    master.send(arm::dxl::write(arm::dxl::kBroadcastId, 5, zero));
+    // The 5-joint move as arm-packet-encode writes it (one SYNC_WRITE to the six servos).
+    arm::motion::Command move;
+    move.kind = arm::motion::Kind::move;
+    move.q = {0.1, 0.2, -0.3, -0.4, 0.2};
+    arm::motion::Bytes sync;
+    if (auto e = arm::motion::encode(model, move, sync)) {
+        state.SkipWithError(e->c_str());
+        return;
+    }
+    std::vector<arm::motion::Bytes> reads;
+    for (const auto& j : model.joints)
+        reads.push_back(arm::dxl::read(static_cast<std::uint8_t>(j.actuator.devices.front().id), 36, 2));
+    size_t bytes = sync.size();
+    for (const auto& r : reads) bytes += r.size() + arm::dxl::kMinPacketSize + 2;
+    const double wire_us = static_cast<double>(arm::wire_time_ns(bytes, 1000000)) * 1e-3;
+    std::vector<double> ratio;
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        master.send(sync);
+        for (const auto& r : reads) {
+            if (master.send(r).status != arm::TransactionStatus::ok) {
+                state.SkipWithError("a READ failed");
+                return;
+            }
+        }
+        const auto t1 = std::chrono::steady_clock::now();
+        ratio.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / wire_us);
+    }
+    state.counters["wire_us"] = wire_us;
+    state.counters["bytes"] = static_cast<double>(bytes);
+    state.counters["median_ratio"] = percentile(ratio, 0.5);
+    state.counters["p90_ratio"] = percentile(ratio, 0.9);
+}
+BENCHMARK(BM_PacedSyncWriteAndReads)->Iterations(2000)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
