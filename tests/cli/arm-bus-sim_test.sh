@@ -124,8 +124,12 @@ err, _ = transact(7, 0x06); assert err == 0
 write(packet(7, 0x01)); assert read_some(6) == b"", "id 7 is now id 1"
 print("client: all checks passed")
 PY
-timeout 30 python3 "$T/client.py" "$PTY" > "$T/client.out" 2>&1 || { cat "$T/client.out" >&2; fail "independent client"; }
+# The Debian python3 has pyserial (python3-serial); another python3 first on PATH may not.
+PY=python3
+/usr/bin/python3 -c "import serial" 2>/dev/null && PY=/usr/bin/python3
+timeout 30 "$PY" "$T/client.py" "$PTY" > "$T/client.out" 2>&1 || { cat "$T/client.out" >&2; fail "independent client"; }
 grep -q "all checks passed" "$T/client.out" || fail "client did not finish"
+head -1 "$T/client.out"
 
 # The link works as a port name for arm-send (termios backend through the symlink).
 printf 'ff ff 02 02 01 fa\n' | timeout 10 "$B/arm-send" --port "$T/arm0" --input hex > "$T/send.out" \
