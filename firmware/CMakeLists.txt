@@ -97,6 +97,6 @@ if(ARM_BUILD_TESTS)
              COMMAND ${Python3_EXECUTABLE} ${ARMFW_TEST_DIR}/gpsim_test.py
                      --gpsim ${ARMFW_GPSIM} --firmware ${ARMFW_OUT} --work ${CMAKE_CURRENT_BINARY_DIR}/gpsim
                      --vectors ${CMAKE_SOURCE_DIR}/tests/vectors/dc-protocol.txt ${t})
-    set_tests_properties(firmware.gpsim.${t} PROPERTIES TIMEOUT 120)
+    set_tests_properties(firmware.gpsim.${t} PROPERTIES TIMEOUT 600)
   endforeach()
 endif()

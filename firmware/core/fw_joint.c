@@ -40,22 +40,19 @@ void fw_config_default(FW_DATA fw_config *c, uint8_t id, uint16_t gear_ratio, ui
     c->slot_ticks = 2;
 }
 
-/* a / b rounded to nearest, halves away from zero; b > 0. */
-static int32_t fw_div_round(int32_t a, int32_t b)
-{
-    if (a >= 0) {
-        return (a + b / 2) / b;
-    }
-    return -((-a + b / 2) / b);
-}
-
 int32_t fw_units_to_counts(const FW_DATA fw_joint *j, uint16_t pos)
 {
-    /* (pos - zero) * counts_per_rev fits in 32 bits: 720 * 849,920 < 2^31. */
-    /* Both are at most 720: the difference in 16 bits, then widened (see fw_count on SDCC). */
+    /* |pos - zero| * counts per unit (Q8, precomputed) instead of a division: within one count of
+     * (pos - zero) * cpr / 720 (the Q8 rounding error times 360 units stays below 0.71 counts),
+     * rounded half away from zero. Both are at most 720: the difference in 16 bits (see fw_count). */
     int16_t du16 = (int16_t)pos - (int16_t)j->cfg.zero_pos;
-    int32_t du = du16;
-    return fw_div_round(du * (int32_t)j->counts_per_rev, 720L);
+    int32_t mag;
+    if (du16 < 0) {
+        mag = ((int32_t)(-du16) * j->cpu_q8 + 128L) >> 8;
+        return -mag;
+    }
+    mag = ((int32_t)du16 * j->cpu_q8 + 128L) >> 8;
+    return mag;
 }
 
 uint16_t fw_counts_to_units(const FW_DATA fw_joint *j, int32_t counts)
@@ -124,6 +121,9 @@ uint8_t fw_init(FW_DATA fw_joint *j, const FW_DATA fw_config *c, uint16_t cw_cou
     /* Feed-forward gain: duty per (counts per tick, Q8), Q16; precomputed so the tick divides nothing. */
     j->ff_q16 = (int32_t)((1023UL * 65536UL) / (uint32_t)j->full_q8);
     j->deadband = (int32_t)(j->counts_per_rev / 1440UL);
+    /* Counts per 0.5 deg unit, Q8, rounded; and the setpoint speed of one SPEED step, Q8. */
+    j->cpu_q8 = (int32_t)((j->counts_per_rev * 256UL + 360UL) / 720UL);
+    j->vstep_q8 = (j->full_q8 + 63L) / 127L;
     if (j->deadband < 1) {
         j->deadband = 1;
     }
@@ -270,7 +270,7 @@ static void fw_exec_write(FW_DATA fw_joint *j, uint8_t en, uint8_t speed, uint16
     } else {
         j->goal = fw_units_to_counts(j, pos);
         j->goal_q8 = j->goal * 256L;
-        j->vmax_q8 = (j->full_q8 * (int32_t)speed) / (int32_t)DC_SPEED_MAX;
+        j->vmax_q8 = j->vstep_q8 * (int32_t)(int16_t)speed; /* speed / 127 of full speed, no division */
     }
 }
 

@@ -72,6 +72,8 @@ typedef struct {
     int32_t full_q8;          /* counts per tick at SPEED 127, Q8 (x256) */
     int32_t kp_q16;           /* duty per count of position error, Q16 */
     int32_t ff_q16;           /* feed-forward: duty per (counts per tick, Q8), Q16 */
+    int32_t cpu_q8;           /* counts per 0.5 deg unit, Q8 (830000 * 256 / 720 for shoulder pitch) */
+    int32_t vstep_q8;         /* setpoint speed of SPEED 1 [counts per tick, Q8] = full / 127 */
     int32_t deadband;         /* counts: half a 0.5 deg unit; inside it at the goal = stop */
     int32_t trip_lo, trip_hi; /* counts: limit trip beyond pos_min/pos_max by the following limit */
     int32_t follow_counts;    /* following_limit in counts */

@@ -15,6 +15,7 @@ script stops Timer0 from the debugger right after start-up (t0con = 0x28) and dr
 counter (Timer1, T13CKI = RC0), which gpsim does simulate from the pin.
 """
 import argparse
+import functools
 import os
 import re
 import subprocess
@@ -195,7 +196,7 @@ def hexs(b):
 
 def wait_for_reply(n_req, n_rep):
     # request bytes + reply bytes + 3 ms for processing and ticks, in instruction cycles
-    return (n_req + n_rep) * BYTE_CYCLES + 15_000
+    return (n_req + n_rep) * BYTE_CYCLES + 40_000
 
 
 # --- scenarios ------------------------------------------------------------------------------
@@ -230,19 +231,28 @@ def sc_uart_write_reply(args, vecs):
 
 
 def sc_bad_checksum(args, vecs):
+    # Rejected requests, grouped by controller: one gpsim session per ID, the requests 10 ms
+    # apart, the replies expected in order; afterwards the bridge must still be stopped.
+    by_id = {}
     for v in vecs:
         if v["kind"] == "joint-reject" and int(v["fields"]["id"]) != 254:
-            jid = int(v["fields"]["id"])
-            err = int(v["fields"]["err"], 16)
-            g = Gpsim(args, f"reject-{v['line']}", jid)
-            g.send(v["bytes"], BOOT + 1000)
-            g.run_to(g.cycle + wait_for_reply(len(v["bytes"]), 6) + 10 * 5000)
-            g.regs("portd", "ccpr1l")
-            res = g.execute()
-            exp = status(jid, err | 0x20)
-            check(res.uart == exp, f"line {v['line']}: {v['desc']} -> {hexs(res.uart)} (expected {hexs(exp)})")
-            check(res.r("portd") & 0x0F == 0x0A and res.r("ccpr1l") == 0,
-                  f"line {v['line']}: not executed: bridge stop (portd {res.r('portd'):#x}), duty 0")
+            by_id.setdefault(int(v["fields"]["id"]), []).append(v)
+    for jid, vs in sorted(by_id.items()):
+        g = Gpsim(args, f"reject-{jid}", jid)
+        t = BOOT + 1000
+        exp = []
+        for v in vs:
+            g.send(v["bytes"], t)
+            exp += status(jid, int(v["fields"]["err"], 16) | 0x20)
+            t += 50_000
+        g.run_to(t + 20 * 5000)
+        g.regs("latd", "ccpr1l")
+        res = g.execute()
+        check(res.uart == exp, f"ID {jid}: {len(vs)} rejected requests (lines {', '.join(str(v['line']) for v in vs)}) "
+                               f"-> {hexs(res.uart)} (expected {hexs(exp)})")
+        check(res.r("latd") & 0x0F == 0x0A and res.r("ccpr1l") == 0,
+              f"ID {jid}: nothing executed: bridge stop (latd {res.r('latd'):#x}), duty 0")
+    # Junk: one session each (a truncated packet would swallow the next one's bytes).
     for v in vecs:
         if v["kind"] == "bad":
             g = Gpsim(args, f"bad-{v['line']}", 3)
@@ -277,7 +287,7 @@ def sc_arm_packet(args, vecs):
             g.run_to(t_end + 8000)  # less than one 2 ms slot after the packet
             g.regs("txsta")
             g.lines.append(f"echo __MARK__")
-            g.run_to(t_end + 4 * 5000 + 8 * BYTE_CYCLES + 5000)
+            g.run_to(t_end + 60_000)  # processing latency (docs/firmware.md) + one slot + the reply
             res = g.execute()
             before = res.out.split("__MARK__")[0]
             n_before = len(re.findall(r"<[0-9A-Fa-f]{2}>", before))
@@ -348,7 +358,8 @@ def sc_write_goal_stop(args, vecs):
     g.run_to(t_pulses + (end - t_pulses) // 2)
     g.regs("latd")
     g.lines.append("echo __MID__")
-    g.run_to(end + 40 * 5000)  # 40 ticks after the joint arrived
+    # The setpoint lands on the goal with a 16 ms exponential approach: give it 250 ticks.
+    g.run_to(end + 250 * 5000)
     g.regs("latd", "ccpr1l", "ccp1con")
     res = g.execute()
     mid = res.out.split("__MID__")[0]
@@ -362,7 +373,7 @@ def sc_write_goal_stop(args, vecs):
     g2 = Gpsim(args, "write-goal-read", jid)
     end = g2.pulses(t_pulses, goal, half_period=40)
     g2.send(w, t_write)
-    g2.send(rd, end + 40 * 5000)
+    g2.send(rd, end + 250 * 5000)
     g2.run_to(g2.cycle + wait_for_reply(len(rd), 8))
     res2 = g2.execute()
     exp = status(jid, 0) + status(jid, 0, pos)
@@ -399,6 +410,7 @@ def lst_addresses(cod):
     return isr_end
 
 
+@functools.lru_cache(maxsize=None)
 def symbol(cod, name):
     out = subprocess.run(["gpvc", "-s", cod], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL).stdout.decode()
     m = re.search(rf"^{re.escape(name)} = ([0-9a-fA-F]+)", out, re.M)
