@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# CLI test of arm-plot: the SVG is well formed (python's XML parser), every drawn arm point is
+# where FK (arm-fk, an independent tool) and the documented projection put it, the target is
+# where the thesis's camera point maps, the time plot's lines are the samples, and the picture
+# renders to PNG (rsvg-convert).
+set -u
+BIN=${ARM_BIN:?ARM_BIN not set}
+SRC=${ARM_SRC:?ARM_SRC not set}
+P="$BIN/arm-plot"; FK="$BIN/arm-fk"; G="$BIN/arm-grasp"; T="$BIN/arm-traj"
+fail() { echo "FAIL: $*" >&2; exit 1; }
+for t in "$P" "$FK" "$G" "$T"; do [ -x "$t" ] || fail "$t not built"; done
+command -v rsvg-convert >/dev/null || fail "rsvg-convert missing: run scripts/setup (librsvg2-bin)"
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+
+"$G" --model dc-arm bottle 76.35 1.62 438.5 > "$tmp/plan" || fail "arm-grasp: exit $?"
+"$P" --model dc-arm --target 76.35 1.62 438.5 < "$tmp/plan" > "$tmp/views.svg" || fail "views: exit $?"
+# The configurations the records reach, one a line, and their frame origins from arm-fk.
+awk 'BEGIN { for (j = 1; j <= 5; j++) q[j] = 0 }
+     $1 == "move" { for (j = 1; j <= 5; j++) q[j] = $(j + 1) }
+     $1 == "joint" { q[$2] = $3 }
+     $1 == "move" || $1 == "joint" { print q[1], q[2], q[3], q[4], q[5] }' "$tmp/plan" > "$tmp/poses"
+"$FK" --model dc-arm --frames --precision 9 < "$tmp/poses" > "$tmp/frames" || fail "arm-fk --frames"
+python3 - "$tmp/views.svg" "$tmp/frames" <<'PY' || fail "views: the SVG does not match FK"
+import sys, xml.etree.ElementTree as ET
+ns = {"s": "http://www.w3.org/2000/svg"}
+root = ET.parse(sys.argv[1]).getroot()          # well formed, or this raises
+frames = [[float(x) for x in l.split()] for l in open(sys.argv[2])]
+views = root.findall(".//s:g[@class='view']", ns)
+assert [v.get("id") for v in views] == ["front", "side", "top"], [v.get("id") for v in views]
+# Default calibration (hand-worked from the brief): base = (cx - 40.75, cz - 16.7, -cy - 56.68).
+cam = (76.35, 1.62, 438.5)
+target = (cam[0] + (35.6 - 76.35), cam[2] + (421.8 - 438.5), -cam[1] + (-58.3 + 1.62))
+for v in views:
+    u = [float(x) for x in v.get("data-axis-u").split(",")]
+    w = [float(x) for x in v.get("data-axis-v").split(",")]
+    s, cx, cy = (float(v.get(k)) for k in ("data-scale", "data-cx", "data-cy"))
+    px = lambda p: (cx + s * sum(a * b for a, b in zip(p, u)), cy - s * sum(a * b for a, b in zip(p, w)))
+    arms = v.findall("s:g/s:polyline[@class='arm']", ns)
+    assert len(arms) == len(frames), (v.get("id"), len(arms), len(frames))
+    for k, (pl, f) in enumerate(zip(arms, frames)):
+        assert pl.get("data-pose") == str(k)
+        pts = [tuple(map(float, xy.split(","))) for xy in pl.get("points").split()]
+        origins = [f[i:i + 3] for i in range(0, 18, 3)]
+        distinct = [o for i, o in enumerate(origins) if i == 0 or max(abs(a - b) for a, b in zip(o, origins[i - 1])) > 1e-6]
+        want = [px(o) for o in distinct]
+        assert len(pts) == len(want) == 3, (k, pts, want)   # shoulder, elbow, tool
+        for a, b in zip(pts, want):
+            assert abs(a[0] - b[0]) < 0.01 and abs(a[1] - b[1]) < 0.01, (v.get("id"), k, a, b)
+    tg = v.find("s:g/s:g[@class='target']", ns)
+    tx, ty = px(target)
+    assert abs(float(tg.get("data-x")) - tx) < 0.01 and abs(float(tg.get("data-y")) - ty) < 0.01, (v.get("id"), tg.attrib, tx, ty)
+    names = [o.get("data-name") for o in v.findall("s:g/s:polygon[@class='obstacle']", ns)]
+    assert "platform" in names, (v.get("id"), names)
+# Views are true projections (not mirrored): u x v points at the viewer (front: forward = +y,
+# side: the robot's right = -x, top: up = -z in the default base frame).
+for v, toward in zip(views, ([0, 1, 0], [-1, 0, 0], [0, 0, -1])):
+    u = [float(x) for x in v.get("data-axis-u").split(",")]; w = [float(x) for x in v.get("data-axis-v").split(",")]
+    n = [u[1]*w[2] - u[2]*w[1], u[2]*w[0] - u[0]*w[2], u[0]*w[1] - u[1]*w[0]]
+    assert max(abs(a - b) for a, b in zip(n, toward)) < 1e-9, (v.get("id"), n)
+PY
+rsvg-convert "$tmp/views.svg" -o "$tmp/views.png" || fail "rsvg-convert cannot render the views"
+head -c 8 "$tmp/views.png" | od -An -tx1 | grep -q "89 50 4e 47" || fail "views.png is not a PNG"
+
+# The time plot: arm-traj's samples; every line point is a sample (t s, angle deg).
+"$T" --model dc-arm --rate 20 < "$tmp/plan" > "$tmp/traj" || fail "arm-traj: exit $?"
+"$P" --model dc-arm -o "$tmp/joints.svg" < "$tmp/traj" || fail "joints: exit $?"
+python3 - "$tmp/joints.svg" "$tmp/traj" <<'PY' || fail "joints: the SVG does not match the samples"
+import sys, xml.etree.ElementTree as ET
+ns = {"s": "http://www.w3.org/2000/svg"}
+root = ET.parse(sys.argv[1]).getroot()
+rows = [l.split() for l in open(sys.argv[2]) if l.strip() and not l.startswith("gripper")]
+samples = [(float(r[5][2:]) / 1000.0, [float(x) for x in r[:5]]) for r in rows]
+g = root.find(".//s:g[@class='plot']", ns)
+t0, sx, y0, sy = (float(g.get(k)) for k in ("data-t0", "data-sx", "data-y0", "data-sy"))
+lines = g.findall("s:polyline[@class='joint']", ns)
+assert len(lines) == 5
+for j, pl in enumerate(lines):
+    assert pl.get("data-joint") == str(j + 1)
+    pts = [tuple(map(float, xy.split(","))) for xy in pl.get("points").split()]
+    assert len(pts) == len(samples), (len(pts), len(samples))
+    for (x, y), (t, q) in zip(pts, samples):
+        assert abs((x - t0) / sx - t) < 1e-3 and abs((y0 - y) / sy - q[j]) < 0.01, (j, x, y, t, q)
+PY
+rsvg-convert "$tmp/joints.svg" -o "$tmp/joints.png" || fail "rsvg-convert cannot render the time plot"
+# A tray plan: one arm at a time; a single pose as arguments.
+"$G" --model dc-arm tray 281.1 -62.2 533 -145.8 -62.2 533 | "$P" --model dc-arm-left --arm left > "$tmp/left.svg" || fail "--arm left: exit $?"
+python3 -c "import xml.etree.ElementTree as E; E.parse('$tmp/left.svg')" || fail "left.svg not well formed"
+"$P" --model dc-arm 40 80 -110 -110 -30 --title 'Table 5.2 <pose> & "grasp"' > "$tmp/one.svg" || fail "one pose: exit $?"
+python3 -c "import xml.etree.ElementTree as E; r = E.parse('$tmp/one.svg').getroot(); assert 'Table 5.2 <pose>' in ''.join(r.itertext())" \
+  || fail "a title with markup characters is not escaped"
+# Bad input.
+printf '1 2 3 4 5\nbogus\n' | "$P" --model dc-arm > "$tmp/bad.svg" 2>"$tmp/err"; rc=$?
+[ $rc = 1 ] && grep -q "line 2:" "$tmp/err" || fail "bad record: exit $rc, '$(cat "$tmp/err")'"
+python3 -c "import xml.etree.ElementTree as E; E.parse('$tmp/bad.svg')" || fail "with a bad record the good ones are still drawn"
+"$P" --model dc-arm </dev/null >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc = 1 ] && grep -q "no poses" "$tmp/err" || fail "no records: exit $rc"
+"$P" --model dc-arm -o /no/such/dir/x.svg 1 2 3 4 5 2>/dev/null; [ $? = 3 ] || fail "unwritable -o: want exit 3"
+# --help and the man page agree on the options.
+"$P" --help >"$tmp/help" || fail "--help: exit $?"
+LC_ALL=C MANWIDTH=200 man -l "$SRC/man/arm-plot.1" 2>/dev/null | col -b >"$tmp/man" || fail "man -l man/arm-plot.1 does not render"
+grep -q "arm-plot \[OPTIONS\] \[record...\]" "$tmp/man" || fail "man page synopsis differs from --help's usage"
+for o in $(grep -o -- '--[a-z][a-z-]*' "$tmp/help" | sort -u); do
+  grep -q -- "$o" "$tmp/man" || fail "option $o of --help is not in man/arm-plot.1"
+done
+echo "arm-plot: all passed"
