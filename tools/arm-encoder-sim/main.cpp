@@ -1,0 +1,340 @@
+// arm-encoder-sim: what a joint's quadrature encoder and its decoders do during a motion
+// (thesis 4.1). Parse options, build the drive and the motion, stream the edges through the
+// decoders and the chosen writers, print a summary. See arm-encoder-sim(1).
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "arm/encoder.hpp"
+#include "cli.hpp"
+#include "records.hpp"
+
+namespace {
+
+constexpr const char* kTool = "arm-encoder-sim";
+
+struct Options {
+    armcli::ModelOptions model{"dc-arm", false};
+    std::string joint = "shoulder-pitch";
+    std::string encoder;
+    double gear = 0, motor_rpm = 0;
+    double rpm = 0;
+    bool rpm_set = false;
+    double duration = 1.0;
+    std::vector<double> move;
+    double speed = 0, accel = 0;
+    std::string profile;
+    std::string decoders = "x1,x2,x4,thesis,sampled";
+    double sample_rate = 0;
+    std::string csv, vcd, edges;
+    double csv_rate = 0;
+    bool counts_only = false;
+    double glitch_rate = 0, phase_error = 0;
+    uint64_t seed = 1;
+    double step_us = 0;
+    bool json = false;
+    int precision = 3;
+};
+
+// A profile file: "t_ms angle_deg" per line; '#' comments, blank lines skipped.
+bool read_profile(const std::string& path, std::vector<std::pair<double, double>>& pts, armcli::Reporter& rep) {
+    std::ifstream in(path);
+    if (!in) {
+        rep.error(fmt::format("cannot open profile {}", path));
+        return false;
+    }
+    std::string line;
+    long n = 0;
+    std::vector<double> v;
+    while (std::getline(in, line)) {
+        ++n;
+        auto rec = armcli::strip_comment(line);
+        if (rec.find_first_not_of(" \t\r") == std::string_view::npos) continue;
+        if (auto err = armcli::parse_numbers(rec, v)) {
+            rep.bad_record(n, fmt::format("{} (expected 't_ms angle_deg')", *err));
+            return false;
+        }
+        if (v.size() != 2) {
+            rep.bad_record(n, fmt::format("{} numbers (expected 2: t_ms angle_deg)", v.size()));
+            return false;
+        }
+        const double t = v[0] / 1000.0;
+        if (!pts.empty() && t <= pts.back().first) {
+            rep.bad_record(n, fmt::format("time {} ms is not after the previous line (expected increasing t_ms)", v[0]));
+            return false;
+        }
+        if (!std::isfinite(v[1]) || !std::isfinite(t) || t < 0) {
+            rep.bad_record(n, "not a finite time and angle (expected t_ms >= 0 and an angle)");
+            return false;
+        }
+        pts.emplace_back(t, v[1]);
+    }
+    if (pts.size() < 2) {
+        rep.error(fmt::format("{}: {} point(s) (expected at least 2 lines 't_ms angle_deg')", path, pts.size()));
+        return false;
+    }
+    return true;
+}
+
+// VCD writer: 1 ns timescale; A, B, index, and the thesis decoder's CW/CCW pulses (20 ns wide).
+class Vcd {
+public:
+    explicit Vcd(std::FILE* f, const arm::QuadState& s0) : f_(f) {
+        fmt::print(f_, "$version arm-encoder-sim (armkit) $end\n$timescale 1ns $end\n$scope module encoder $end\n"
+                       "$var wire 1 ! A $end\n$var wire 1 \" B $end\n$var wire 1 # Z $end\n"
+                       "$var wire 1 $ CW $end\n$var wire 1 % CCW $end\n$upscope $end\n$enddefinitions $end\n"
+                       "#0\n$dumpvars\n{}!\n{}\"\n{}#\n0$\n0%\n$end\n",
+                   s0.a, s0.b, s0.z);
+    }
+    void edge(const arm::Edge& e, int pulse) {
+        const long long ns = std::llround(e.t * 1e9);
+        flush_pulse(ns);
+        stamp(ns);
+        static const char ids[] = {'!', '"', '#'};
+        fmt::print(f_, "{}{}\n", e.level, ids[e.channel]);
+        if (pulse != 0) {
+            pulse_id_ = pulse > 0 ? '$' : '%';
+            fmt::print(f_, "1{}\n", pulse_id_);
+            pulse_end_ = ns + 20;
+        }
+    }
+    void finish(double t_end) { flush_pulse(std::llround(t_end * 1e9) + 21); stamp(std::llround(t_end * 1e9) + 21); }
+
+private:
+    void stamp(long long ns) {
+        if (ns != last_) {
+            fmt::print(f_, "#{}\n", ns);
+            last_ = ns;
+        }
+    }
+    void flush_pulse(long long ns) {
+        if (pulse_id_ && pulse_end_ <= ns) {
+            stamp(std::max(pulse_end_, last_));
+            fmt::print(f_, "0{}\n", pulse_id_);
+            pulse_id_ = 0;
+        } else if (pulse_id_) {
+            stamp(ns);  // the next edge comes first: end the pulse there
+            fmt::print(f_, "0{}\n", pulse_id_);
+            pulse_id_ = 0;
+        }
+    }
+    std::FILE* f_;
+    long long last_ = 0, pulse_end_ = 0;
+    char pulse_id_ = 0;
+};
+
+struct Files {
+    std::FILE* csv = nullptr;
+    std::FILE* vcd = nullptr;
+    std::FILE* edges = nullptr;
+    ~Files() {
+        for (auto* f : {csv, vcd, edges})
+            if (f && f != stdout) std::fclose(f);
+    }
+};
+
+std::FILE* open_out(const std::string& path, armcli::Reporter& rep) {
+    if (path == "-") return stdout;
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    if (!f) rep.error(fmt::format("cannot write {}", path));
+    return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"Simulate a joint's quadrature encoder: edges, A/B/index samples, VCD, and the counts of "
+                 "ideal x1/x2/x4, the thesis's CW/CCW 16-bit counters, and a sampled software decoder."};
+    armcli::configure_app(app, kTool);
+    Options o;
+    armcli::add_model_options(app, o.model);
+    app.add_option("--joint", o.joint, "Joint of the model whose motor, gear and encoder are used")->capture_default_str();
+    app.add_option("--encoder", o.encoder, "Encoder type instead of the joint's: HEDS-5500 or IE2-512");
+    app.add_option("--gear", o.gear, "Gear ratio instead of the joint's (motor turns per joint turn)")->check(CLI::PositiveNumber);
+    app.add_option("--motor-rpm", o.motor_rpm, "Motor no-load speed instead of the joint's [rpm]")->check(CLI::PositiveNumber);
+    auto* rpm = app.add_option("--rpm", o.rpm, "Motion: constant motor speed [rpm], signed");
+    app.add_option("--duration", o.duration, "Length of a --rpm motion [s]")->capture_default_str()->check(CLI::PositiveNumber);
+    auto* move = app.add_option("--move", o.move, "Motion: trapezoidal move from FROM to TO [joint deg]")->expected(2)->type_name("FROM TO");
+    app.add_option("--speed", o.speed, "Speed limit of --move [joint deg/s] (default: the motor's no-load speed)")->check(CLI::PositiveNumber);
+    app.add_option("--accel", o.accel, "Acceleration of --move [joint deg/s^2] (default: reach the speed in 50 ms)")->check(CLI::PositiveNumber);
+    auto* prof = app.add_option("--profile", o.profile, "Motion: a file of 't_ms angle_deg' lines, linear in between");
+    rpm->excludes(move)->excludes(prof);
+    move->excludes(prof);
+    app.add_option("--decoder", o.decoders, "Decoders to report, comma-separated: x1,x2,x4,thesis,sampled")->capture_default_str();
+    app.add_option("--sample-rate", o.sample_rate, "Sampled decoder's rate [Hz] (default twice the peak edge rate)")->check(CLI::PositiveNumber);
+    app.add_option("--csv", o.csv, "Write sampled A,B,index as CSV (t_s,A,B,Z) to FILE ('-' = stdout)");
+    app.add_option("--csv-rate", o.csv_rate, "CSV sample rate [Hz] (default the --sample-rate)")->check(CLI::PositiveNumber);
+    app.add_option("--vcd", o.vcd, "Write a VCD (A, B, Z, CW, CCW; GTKWave, PulseView, sigrok-cli) to FILE");
+    app.add_option("--edges", o.edges, "Write one line per edge, 't_s channel level', to FILE ('-' = stdout)");
+    app.add_flag("--counts-only", o.counts_only, "Count only: no CSV, VCD or edge output (fastest)");
+    app.add_option("--glitch-rate", o.glitch_rate, "Random 50 ns glitches on A or B [per s]")->check(CLI::NonNegativeNumber);
+    app.add_option("--phase-error-deg", o.phase_error, "B's error from 90 electrical degrees behind A [deg]")->check(CLI::Range(-80.0, 80.0));
+    app.add_option("--seed", o.seed, "Seed of the glitch generator")->capture_default_str();
+    app.add_option("--step-us", o.step_us, "Time step following the motion [us] (default 10; 1000 for --rpm)")->check(CLI::PositiveNumber);
+    app.add_flag("--json", o.json, "Write the summary as one JSON object");
+    app.add_option("--precision", o.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
+    if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+    armcli::Reporter rep(kTool);
+    if (o.model.list_models) {
+        armcli::print_model_list(stdout);
+        return armcli::kExitOk;
+    }
+
+    auto model = armcli::load_model(kTool, o.model.model);
+    if (!model) return armcli::kExitUsage;
+    auto drive = arm::drive_of_joint(*model, o.joint);
+    if (!drive) {
+        std::string names;
+        for (auto& j : model->joints) names += (names.empty() ? "" : ", ") + j.name;
+        names += ", " + model->gripper.name;
+        rep.error(fmt::format("joint '{}' has no DC drive in model {} (expected one of: {})", o.joint, model->name, names));
+        return armcli::kExitUsage;
+    }
+    if (!o.encoder.empty()) {
+        auto t = arm::find_encoder(o.encoder);
+        if (!t) {
+            rep.error(fmt::format("unknown encoder '{}' (expected HEDS-5500 or IE2-512)", o.encoder));
+            return armcli::kExitUsage;
+        }
+        drive->encoder = *t;
+    }
+    if (o.gear > 0) drive->gear_ratio = o.gear;
+    if (o.motor_rpm > 0) drive->motor_rpm = o.motor_rpm;
+
+    const double full_deg_s = drive->motor_rpm / 60.0 * 360.0 / drive->gear_ratio;
+    arm::Motion m;
+    if (!o.move.empty()) {
+        double v = o.speed > 0 ? o.speed : full_deg_s;
+        if (v <= 0) {
+            rep.error("--move needs --speed: the drive has no motor speed");
+            return armcli::kExitUsage;
+        }
+        m = arm::trapezoid_move(o.move[0], o.move[1], v, o.accel > 0 ? o.accel : v / 0.05);
+    } else if (!o.profile.empty()) {
+        m.kind = arm::Motion::Kind::profile;
+        if (!read_profile(o.profile, m.points, rep)) return rep.rejected() ? armcli::kExitBadRecord : armcli::kExitUsage;
+        m.duration_s = m.points.back().first;
+    } else {
+        double r = rpm->count() ? o.rpm : drive->motor_rpm;
+        m = arm::constant_rpm(r, drive->gear_ratio, o.duration);
+    }
+    const double step = o.step_us > 0 ? o.step_us * 1e-6 : (m.kind == arm::Motion::Kind::constant_rpm ? 1e-3 : 10e-6);
+
+    auto sum = arm::summarize(*drive, m);
+    const double sample_rate = o.sample_rate > 0 ? o.sample_rate : std::max(1.0, 2.0 * sum.peak_edge_rate_hz);
+    arm::Impairments imp;
+    imp.glitch_rate_hz = o.glitch_rate;
+    imp.phase_error_deg = o.phase_error;
+    imp.seed = o.seed;
+
+    Files files;
+    if (!o.counts_only) {
+        if (!o.csv.empty() && !(files.csv = open_out(o.csv, rep))) return armcli::kExitIo;
+        if (!o.vcd.empty() && !(files.vcd = open_out(o.vcd, rep))) return armcli::kExitIo;
+        if (!o.edges.empty() && !(files.edges = open_out(o.edges, rep))) return armcli::kExitIo;
+    }
+    const int64_t k0 = arm::edge_index_at(*drive, m.angle_deg(0));
+    const arm::QuadState s0 = arm::start_state(m, *drive, imp);
+    std::unique_ptr<Vcd> vcd;
+    if (files.vcd) vcd = std::make_unique<Vcd>(files.vcd, s0);
+    if (files.csv) fmt::print(files.csv, "t_s,A,B,Z\n");
+    const double csv_period = 1.0 / (o.csv_rate > 0 ? o.csv_rate : sample_rate);
+    uint64_t csv_n = 0;
+    uint8_t lv[3] = {s0.a, s0.b, s0.z};
+    auto csv_until = [&](double t) {
+        while (files.csv && static_cast<double>(csv_n) * csv_period < t) {
+            fmt::print(files.csv, "{:.9f},{},{},{}\n", static_cast<double>(csv_n) * csv_period, lv[0], lv[1], lv[2]);
+            ++csv_n;
+        }
+    };
+
+    arm::DecoderBank bank(*drive, sample_rate);
+    bank.start(s0);
+    const uint64_t n = arm::generate_edges(m, *drive, imp, step, [&](const arm::Edge& e) {
+        int before = static_cast<int>(bank.thesis().cw_pulses - bank.thesis().ccw_pulses);
+        csv_until(e.t);
+        bank.on_edge(e);
+        lv[e.channel] = e.level;
+        if (files.edges) fmt::print(files.edges, "{:.9f} {} {}\n", e.t, "ABZ"[e.channel], e.level);
+        if (vcd) {
+            int after = static_cast<int>(bank.thesis().cw_pulses - bank.thesis().ccw_pulses);
+            vcd->edge(e, e.channel < 2 ? after - before : 0);
+        }
+    });
+    csv_until(m.duration_s + 1e-12);
+    if (vcd) vcd->finish(m.duration_s);
+    const int64_t true_x4 = arm::edge_index_at(*drive, m.angle_deg(m.duration_s)) - k0;
+    bank.finish(m.duration_s, true_x4);
+
+    // The summary.
+    auto has = [&](const char* d) { return ("," + o.decoders + ",").find(std::string(",") + d + ",") != std::string::npos; };
+    const auto& id = bank.ideal();
+    const auto& th = bank.thesis();
+    const auto& sd = bank.sampled();
+    const bool keeps_up = sd.illegal == 0 && sd.missed == 0;
+    std::vector<std::pair<std::string, std::string>> kv;
+    auto num = [&](double v) {
+        fmt::memory_buffer b;
+        armcli::append_number(b, v, o.precision);
+        return fmt::to_string(b);
+    };
+    kv.emplace_back("joint", o.joint);
+    kv.emplace_back("encoder", drive->encoder.name);
+    kv.emplace_back("encoder_cpr", std::to_string(drive->encoder.cpr));
+    kv.emplace_back("gear_ratio", num(drive->gear_ratio));
+    kv.emplace_back("motor_rpm", num(drive->motor_rpm));
+    kv.emplace_back("duration_s", num(m.duration_s));
+    kv.emplace_back("counts_per_motor_rev", std::to_string(sum.counts_per_motor_rev));
+    kv.emplace_back("counts_per_joint_rev", std::to_string(std::llround(sum.counts_per_joint_deg * 360.0)));
+    kv.emplace_back("counts_per_joint_deg", num(sum.counts_per_joint_deg));
+    kv.emplace_back("resolution_deg", fmt::format("{:.{}g}", sum.resolution_deg, std::max(3, o.precision)));
+    kv.emplace_back("peak_edge_rate_hz", num(sum.peak_edge_rate_hz));
+    kv.emplace_back("full_speed_edge_rate_hz", num(sum.full_speed_edge_rate_hz));
+    kv.emplace_back("wrap16_time_s", num(sum.wrap_time_s));
+    kv.emplace_back("edges", std::to_string(n));
+    kv.emplace_back("true_x4", std::to_string(true_x4));
+    if (has("x1")) kv.emplace_back("x1", std::to_string(id.x1));
+    if (has("x2")) kv.emplace_back("x2", std::to_string(id.x2));
+    if (has("x4")) kv.emplace_back("x4", std::to_string(id.x4));
+    if (has("thesis")) {
+        kv.emplace_back("thesis_cw_pulses", std::to_string(th.cw_pulses));
+        kv.emplace_back("thesis_ccw_pulses", std::to_string(th.ccw_pulses));
+        kv.emplace_back("thesis_cw_counter", std::to_string(th.cw));
+        kv.emplace_back("thesis_ccw_counter", std::to_string(th.ccw));
+        kv.emplace_back("thesis_cw_wraps", std::to_string(th.cw_wraps));
+        kv.emplace_back("thesis_ccw_wraps", std::to_string(th.ccw_wraps));
+        kv.emplace_back("thesis_net", std::to_string(th.net()));
+        std::string w;
+        for (size_t i = 0; i < th.wrap_times.size() && i < 8; ++i) w += (i ? "," : "") + num(th.wrap_times[i]);
+        kv.emplace_back("thesis_wrap_times_s", w.empty() ? "-" : w);
+    }
+    if (has("sampled")) {
+        kv.emplace_back("sampled_rate_hz", num(sd.sample_rate_hz));
+        kv.emplace_back("sampled_count", std::to_string(sd.count));
+        kv.emplace_back("sampled_illegal", std::to_string(sd.illegal));
+        kv.emplace_back("sampled_missed", std::to_string(sd.missed));
+        kv.emplace_back("sampled_keeps_up", keeps_up ? "yes" : "no");
+    }
+    fmt::memory_buffer out;
+    if (o.json) {
+        out.push_back('{');
+        for (size_t i = 0; i < kv.size(); ++i) {
+            if (i) out.push_back(',');
+            armcli::append_json_string(out, kv[i].first);
+            out.push_back(':');
+            const auto& v = kv[i].second;
+            bool numeric = !v.empty() && v.find_first_not_of("-0123456789.e+") == std::string::npos && v != "-";
+            if (numeric) fmt::format_to(std::back_inserter(out), "{}", v); else armcli::append_json_string(out, v);
+        }
+        out.push_back('}');
+        out.push_back('\n');
+    } else {
+        for (auto& [k, v] : kv) fmt::format_to(std::back_inserter(out), "{} {}\n", k, v);
+    }
+    std::fwrite(out.data(), 1, out.size(), stdout);
+    return std::fflush(stdout) == 0 ? armcli::kExitOk : armcli::kExitIo;
+}
