@@ -22,8 +22,15 @@ void append_tail(fmt::memory_buffer& out, const ArmPlan& a, const TextOptions& o
     out.push_back('\n');
 }
 
+// Rounded to what is printed, so that -1e-17 prints as 0.00 and not -0.00.
+double tidy(double v, int decimals) {
+    const double k = std::pow(10.0, decimals);
+    return std::round(v * k) / k + 0.0;
+}
+
 std::string vec(const Eigen::Vector3d& v, int decimals = 1) {
-    return fmt::format("({:.{}f}, {:.{}f}, {:.{}f})", v.x(), decimals, v.y(), decimals, v.z(), decimals);
+    return fmt::format("({:.{}f}, {:.{}f}, {:.{}f})", tidy(v.x(), decimals), decimals, tidy(v.y(), decimals),
+                       decimals, tidy(v.z(), decimals), decimals);
 }
 
 }  // namespace
@@ -90,8 +97,9 @@ std::string explain(const ArmPlan& a, const std::string& kind, const arm::GraspO
     for (size_t i = 0; i < p.steps.size(); ++i) {
         const arm::PlanStep& s = p.steps[i];
         fmt::format_to(it, "  {:>2}  {:<14}", i + 1, arm::step_label(s));
-        for (int j = 0; j < arm::kJointCount; ++j) fmt::format_to(it, " {:8.2f}", arm::rad_to_deg(s.q[j]));
-        fmt::format_to(it, "  {:8.1f} {:8.1f} {:8.1f}", s.position.x(), s.position.y(), s.position.z());
+        for (int j = 0; j < arm::kJointCount; ++j) fmt::format_to(it, " {:8.2f}", tidy(arm::rad_to_deg(s.q[j]), 2));
+        fmt::format_to(it, "  {:8.1f} {:8.1f} {:8.1f}", tidy(s.position.x(), 1), tidy(s.position.y(), 1),
+                       tidy(s.position.z(), 1));
         if (std::isfinite(s.clearance))
             fmt::format_to(it, "  {:7.1f}mm  {}\n", s.clearance, s.closest);
         else
