@@ -89,6 +89,10 @@ gl=$(awk '$1 == "gripper" && $2 == "close" && $3 == "arm=left" { print pl } $NF 
 near "$("$FK" --model dc-arm $gr)" "-186.55 516.3 5.52" 0.5 || fail "tray: right grasp at $("$FK" --model dc-arm $gr)"
 near "$("$FK" --model dc-arm-left $gl)" "186.55 516.3 5.52" 0.5 || fail "tray: left grasp at $("$FK" --model dc-arm-left $gl)"
 
+# The AI-Robot Arm alone cannot take a tray.
+"$G" tray 281.1 -62.2 533 -145.8 -62.2 533 >/dev/null 2>"$tmp/err"; rc=$?
+[ $rc = 2 ] && grep -q "a tray needs two arms" "$tmp/err" || fail "tray with ai-arm: exit $rc, '$(cat "$tmp/err")'"
+
 # ---- Behind the platform (under its shelf, base (0, 500, 250)): the default order collides,
 # another order is found.
 "$G" --model dc-arm --no-alternatives bottle 40.75 -306.68 516.7 >"$tmp/out" 2>"$tmp/err"

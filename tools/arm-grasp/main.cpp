@@ -162,6 +162,14 @@ int main(int argc, char** argv) {
     std::optional<arm::Calibration> left_calib;
     for (auto& t : targets)
         if (t.kind == "tray" && !left_model) {
+            // The tray needs a pair of arms: the DC-Robot Arm's. The AI-Robot Arm is alone.
+            if (model->protocol != arm::Protocol::dc && app.get_option("--left-model")->count() == 0) {
+                fmt::print(stderr,
+                           "{}: a tray needs two arms, and {} has no partner: use --model dc-arm "
+                           "(with dc-arm-left), or name the left arm with --left-model\n",
+                           tool, model->name);
+                return armcli::kExitUsage;
+            }
             left_model = armcli::load_model(tool, opt.left_model);
             if (!left_model) return armcli::kExitUsage;
             left_calib = armcli::load_calibration(tool, opt.left_calib, *left_model);
