@@ -13,9 +13,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#ifdef IK_DEBUG
-#include <cstdio>
-#endif
 
 namespace arm {
 
@@ -33,6 +30,34 @@ constexpr double kReachSlack = 1e-6;
 
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
+
+// atan2 to within a few ulps, about three times faster than libm's (the position search calls
+// it some 60 times a point). Reduces y/x to [0, 1], then to |u| <= tan(π/48) around the nearest
+// of tan(kπ/24), k = 0..6, where six terms of the Taylor series of atan leave < 3e-17.
+double fast_atan2(double y, double x) {
+    struct Table {
+        double tan_k[7], mid[6];
+        Table() {
+            for (int k = 0; k < 7; ++k) tan_k[k] = std::tan(k * kPi / 24);
+            for (int k = 0; k < 6; ++k) mid[k] = std::tan((k + 0.5) * kPi / 24);
+        }
+    };
+    static const Table tab;
+    const double ax = std::abs(x), ay = std::abs(y);
+    const bool swap = ay > ax;
+    const double num = swap ? ax : ay, den = swap ? ay : ax;
+    if (!(den > 0)) return std::atan2(y, x);  // zeros, NaN
+    const double t = num / den;
+    int k = 0;
+    for (int i = 0; i < 6; ++i) k += t > tab.mid[i];
+    const double tk = tab.tan_k[k];
+    const double u = (t - tk) / (1 + t * tk), u2 = u * u;
+    double a = u * (1 + u2 * (-1.0 / 3 + u2 * (1.0 / 5 + u2 * (-1.0 / 7 + u2 * (1.0 / 9 + u2 * (-1.0 / 11))))));
+    a += k * (kPi / 24);
+    if (swap) a = kPi / 2 - a;
+    if (std::signbit(x)) a = kPi - a;
+    return std::signbit(y) ? -a : a;
+}
 
 double wrap_pi(double x) {
     x = std::remainder(x, kTwoPi);  // [-π, π]
@@ -321,11 +346,14 @@ struct Sinusoid {
 };
 
 // Roots ψ of k1 cos ψ + k2 sin ψ = k, appended to out (at most two).
+// Swivels, each with its cosine and sine (computed without trigonometry where they come from a
+// root, and reused by eval_base).
 struct Breaks {
-    std::array<double, 40> v;
+    std::array<double, 40> v, c, s;
     int n = 0;
-    void add(double psi) {
-        if (n < static_cast<int>(v.size())) v[n++] = psi;
+    void add(double psi) { add(psi, std::cos(psi), std::sin(psi)); }
+    void add(double psi, double cp, double sp) {
+        if (n < static_cast<int>(v.size())) v[n] = psi, c[n] = cp, s[n] = sp, ++n;
     }
 };
 
@@ -334,9 +362,14 @@ void solve_sinusoid(double k1, double k2, double k, double scale, Breaks& out) {
     if (!(R > 1e-14 * scale)) return;  // constant: no isolated roots
     const double x = k / R;
     if (!(x >= -1 && x <= 1)) return;
-    const double phi = std::atan2(k2, k1), d = std::acos(x);
-    out.add(phi + d);
-    if (d > 0) out.add(phi - d);
+    // ψ = φ ± δ with (cos φ, sin φ) = (k1, k2) / R and cos δ = x.
+    const double cf = k1 / R, sf = k2 / R, y = std::sqrt(std::max(0.0, 1 - x * x));
+    const double c1 = cf * x - sf * y, s1 = sf * x + cf * y;
+    out.add(fast_atan2(s1, c1), c1, s1);
+    if (y > 0) {
+        const double c2 = cf * x + sf * y, s2 = sf * x - cf * y;
+        out.add(fast_atan2(s2, c2), c2, s2);
+    }
 }
 
 // An angle atan2(Y(ψ), X(ψ)) of two sinusoids: where it turns, and where it equals λ (mod π).
@@ -375,20 +408,9 @@ struct Base {
     double lam = 0;  // at a pole: the azimuth of the approach
 };
 
-#ifdef IK_DEBUG
-long g_evals = 0, g_refines = 0, g_breaks = 0, g_calls = 0;
-struct PrintCounts {
-    ~PrintCounts() { std::fprintf(stderr, "per call: evals %.2f refines %.2f breaks %.2f\n", double(g_evals)/g_calls, double(g_refines)/g_calls, double(g_breaks)/g_calls); }
-} g_print_counts;
-#define IK_COUNT(x) ++(x)
-#else
-#define IK_COUNT(x)
-#endif
-Base eval_base(const Family& F, double psi) {
-    IK_COUNT(g_evals);
+Base eval_base(const Family& F, double psi, double c, double s) {
     Base b;
     b.psi = psi;
-    const double c = std::cos(psi), s = std::sin(psi);
     const double ux = F.ux.at(c, s), uy = F.uy.at(c, s), uz = F.uz.at(c, s);
     const double r2 = ux * ux + uy * uy, r = std::sqrt(r2);
     if (r <= kAligned) {
@@ -400,23 +422,24 @@ Base eval_base(const Family& F, double psi) {
     }
     const double dux = F.ux.c2 * c - F.ux.c1 * s, duy = F.uy.c2 * c - F.uy.c1 * s,
                  duz = F.uz.c2 * c - F.uz.c1 * s;
-    b.a1 = std::atan2(uy, ux);
+    b.a1 = fast_atan2(uy, ux);
     b.d1 = (ux * duy - uy * dux) / r2;
-    b.a2 = std::atan2(r, uz);
+    b.a2 = fast_atan2(r, uz);
     b.d2 = (uz * (ux * dux + uy * duy) / r - r * duz) / (r2 + uz * uz);
     const double X = F.x3.at(c, s), Y = F.y3.at(c, s);
     const double dX = F.x3.c2 * c - F.x3.c1 * s, dY = F.y3.c2 * c - F.y3.c1 * s;
-    b.a3 = std::atan2(Y, X);
+    b.a3 = fast_atan2(Y, X);
     b.d3 = (X * dY - Y * dX) / (X * X + Y * Y);
     return b;
 }
+Base eval_base(const Family& F, double psi) { return eval_base(F, psi, std::cos(psi), std::sin(psi)); }
 
 // One family member: branch br (bit 0: θ2 < 0, bit 1: θ4 < 0) at a swivel.
 struct Member {
-    std::array<double, 4> th{};  // θ1..θ4 [rad], the representatives nearest the seed
-    std::array<double, 3> f{};   // (θi - si)² for i = 1..3 (outside the limits: at the limit)
-    double D = kInf;             // squared distance to the seed over θ1..θ4, inf outside
-    double dD = 0;               // dD/dψ
+    std::array<double, 4> th;  // θ1..θ4 [rad], the representatives nearest the seed
+    std::array<double, 3> f;   // (θi - si)² for i = 1..3 (outside the limits: at the limit)
+    double D;                  // squared distance to the seed over θ1..θ4, inf outside
+    double dD;                 // dD/dψ
 };
 
 void eval_member(const Family& F, const Base& b, int br, Member& m) {
@@ -471,7 +494,6 @@ struct Best {
 // The minimum of branch br's distance inside (a, b), where dD/dψ goes from negative to positive:
 // the root of dD/dψ by regula falsi with the Illinois step (superlinear, never leaves the bracket).
 void refine_piece(const Family& F, int br, double a, double ga, double b, double gb, Best& best) {
-    IK_COUNT(g_refines);
     int side = 0;
     double x_prev = a;
     for (int it = 0; it < 40; ++it) {
@@ -619,36 +641,144 @@ void search_piece(const Family& F, int br, const End& a, const End& b, Best& bes
     }
 }
 
+// Whether angle x lies on the arc from lo turning `span` (>= 0) radians counterclockwise.
+inline bool on_arc(double x, double lo, double span) {
+    double d = std::fmod(x - lo, kTwoPi);
+    if (d < 0) d += kTwoPi;
+    return d <= span + 1e-9 || d >= kTwoPi - 1e-9;
+}
+
+// The arc an angle atan2(Y, X) of the family sweeps: from its two turning points (an ellipse
+// that does not enclose the origin is seen under less than π), or everything.
+struct Arc {
+    double lo = 0, span = kTwoPi;
+    bool has(double x) const { return span >= kTwoPi || on_arc(x, lo, span); }
+    bool has_mod_pi(double x) const { return has(x) || has(x + kPi); }
+};
+Arc arc_between(double a, double b) {
+    double d = std::fmod(b - a, kTwoPi);
+    if (d < 0) d += kTwoPi;
+    return d <= kPi ? Arc{a, d} : Arc{b, kTwoPi - d};
+}
+
 // The nearest member over the whole family (or at a pinned swivel).
+//
+// The breaks are found in three steps so that most need not be computed: first the member at
+// the seed's own swivel bounds the answer (in a stream it is nearly the answer) and rules out
+// branches whose θ4 and θ2 ranges alone are farther; then the turning points give each joint's
+// range over the family; a joint's seed value or limit that lies outside that range (in every
+// live branch) cannot be met inside, and its breaks are not computed.
 Best search_family(const Family& F, const std::optional<double>& swivel) {
     Best best;
-    if (swivel) {
-        const Base b = eval_base(F, *swivel);
+    std::array<bool, 4> live;
+    for (int br = 0; br < 4; ++br) live[br] = std::isfinite(F.f4[br]);
+    auto offer_all = [&](const Base& b, std::array<Member, 4>* out) {
         for (int br = 0; br < 4; ++br) {
-            if (!std::isfinite(F.f4[br])) continue;
+            if (!live[br]) continue;
             Member m;
             eval_member(F, b, br, m);
             best.offer(b, br, m);
+            if (out) (*out)[br] = m;
         }
+    };
+    if (swivel) {
+        offer_all(eval_base(F, *swivel), nullptr);
         return best;
     }
+    // 1. The seed's swivel: the seed's elbow direction seen about the shoulder-target axis.
+    {
+        const double t1 = F.s[0], t2 = F.s[1];
+        const Vec3 us(std::cos(t1) * std::sin(t2), std::sin(t1) * std::sin(t2), std::cos(t2));
+        offer_all(eval_base(F, swivel_of(F.frame, us)), nullptr);
+    }
+    // θ2 ranges over the family (uz is a sinusoid): with θ4, a lower bound per branch.
+    const double zr = std::hypot(F.uz.c1, F.uz.c2);
+    const double a2_lo = std::acos(std::clamp(F.uz.c0 + zr, -1.0, 1.0)),
+                 a2_hi = std::acos(std::clamp(F.uz.c0 - zr, -1.0, 1.0));
+    for (int br = 0; br < 4; ++br) {
+        if (!live[br]) continue;
+        const double lo = (br & 1) ? -a2_hi : a2_lo, hi = (br & 1) ? -a2_lo : a2_hi;
+        double d2 = kInf;
+        for (double k = -1; k <= 1; ++k) {
+            const double x = F.s[1] - kTwoPi * k;
+            const double gap = x < lo ? lo - x : (x > hi ? x - hi : 0.0);
+            d2 = std::min(d2, gap * gap);
+        }
+        live[br] = F.f4[br] + d2 < best.D;
+    }
+    if (!(live[0] || live[1] || live[2] || live[3])) return best;
+
+    // 2. Turning points, and the arcs α1 and α3 sweep.
     Breaks brk;
-    collect_breaks(F, brk);
-    const int n = brk.n;
-    IK_COUNT(g_calls);
-#ifdef IK_DEBUG
-    g_breaks += n;
-#endif
+    atan2_turning_points(F.ux, F.uy, 1.0, brk);
+    const int n1 = brk.n;
+    atan2_turning_points(F.x3, F.y3, F.rho, brk);
+    const int n3 = brk.n;
+    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, brk);  // uz' = 0: θ2 turns
+    const int nt = brk.n;
     std::array<Base, 40> bases;
     std::array<std::array<Member, 4>, 40> mem;
-    for (int k = 0; k < n; ++k) {
-        bases[k] = eval_base(F, brk.v[k]);
-        for (int br = 0; br < 4; ++br) {
-            if (!std::isfinite(F.f4[br])) continue;
-            eval_member(F, bases[k], br, mem[k][br]);
-            best.offer(bases[k], br, mem[k][br]);
+    for (int k = 0; k < nt; ++k) {
+        bases[k] = eval_base(F, brk.v[k], brk.c[k], brk.s[k]);
+        offer_all(bases[k], &mem[k]);
+    }
+    auto arc_of = [&](int from, int to, double Base::*angle) {
+        if (to - from != 2 || bases[from].pole || bases[from + 1].pole) return Arc{};
+        return arc_between(bases[from].*angle, bases[from + 1].*angle);
+    };
+    const Arc arc1 = arc_of(0, n1, &Base::a1), arc3 = arc_of(n1, n3, &Base::a3);
+    // 3. The points where a joint meets its seed value (or the opposite, where the nearest
+    // representative switches) or a limit, when that value is inside its range.
+    auto levels1 = [&](double lambda) {
+        if (std::isfinite(lambda) && arc1.has_mod_pi(lambda)) atan2_level_points(F.ux, F.uy, lambda, 1.0, brk);
+    };
+    auto levels3 = [&](double lambda) {
+        if (std::isfinite(lambda) && arc3.has_mod_pi(lambda)) atan2_level_points(F.x3, F.y3, lambda, F.rho, brk);
+    };
+    auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
+        if (!std::isfinite(lambda)) return;
+        const double a = std::abs(wrap_pi(lambda));
+        if (a >= a2_lo - 1e-9 && a <= a2_hi + 1e-9)
+            solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, brk);
+    };
+    levels1(F.s[0]);
+    levels2(F.s[1]);
+    levels3(F.s[2]);
+    if (F.lim.hi[1] - F.lim.lo[1] > kTwoPi) levels2(F.s[1] + kPi);
+    levels1(F.lim.lo[0]);
+    levels1(F.lim.hi[0]);
+    levels2(F.lim.lo[1]);
+    levels2(F.lim.hi[1]);
+    levels3(F.lim.lo[2]);
+    levels3(F.lim.hi[2]);
+    // The poles can only be where uz is extreme: ψ = 0 or π (e2 is horizontal).
+    for (double psi : {0.0, kPi}) {
+        const double c = std::cos(psi);
+        if (std::hypot(F.ux.at(c, 0), F.uy.at(c, 0)) <= kAligned) {
+            brk.add(psi);
+            brk.add(psi - kBesidePole);
+            brk.add(psi + kBesidePole);
         }
     }
+    if (brk.n < 2) {
+        brk.add(0);
+        brk.add(kPi);
+    }
+    for (int k = nt; k < brk.n; ++k) {
+        bases[k] = eval_base(F, brk.v[k], brk.c[k], brk.s[k]);
+        offer_all(bases[k], &mem[k]);
+    }
+    // Sorted by swivel in [0, 2π).
+    const int n = brk.n;
+    std::array<int, 40> order;
+    std::array<double, 40> at;
+    for (int k = 0; k < n; ++k) {
+        order[k] = k;
+        double x = std::fmod(brk.v[k], kTwoPi);
+        at[k] = x < 0 ? x + kTwoPi : x;
+    }
+    std::sort(order.begin(), order.begin() + n, [&](int x, int y) { return at[x] < at[y]; });
+
     // Pieces that may hold a smaller distance inside, by their lower bound.
     struct Candidate {
         double bound;
@@ -656,28 +786,29 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     };
     std::array<Candidate, 160> cand;
     int nc = 0;
-    for (int k = 0; k < n; ++k) {
-        const int k2 = k + 1 < n ? k + 1 : 0;
-        const double lo = brk.v[k], hi = k + 1 < n ? brk.v[k2] : brk.v[0] + kTwoPi;
+    for (int j = 0; j < n; ++j) {
+        const int k = order[j], k2 = order[j + 1 < n ? j + 1 : 0];
+        const double lo = at[k], hi = j + 1 < n ? at[k2] : at[k2] + kTwoPi;
         if (!(hi - lo > 1e-12) || bases[k].pole || bases[k2].pole) continue;
         for (int br = 0; br < 4; ++br) {
-            if (!std::isfinite(F.f4[br])) continue;
+            if (!live[br]) continue;
             const Member& A = mem[k][br];
             const Member& B = mem[k2][br];
             // Limits hold throughout a piece or nowhere in it (its ends include every limit
             // crossing), so a piece with an end outside is outside.
             if (!std::isfinite(A.D) || !std::isfinite(B.D)) continue;
             const double bound = piece_bound(F, br, A, B);
-            if (bound < best.D) cand[nc++] = {bound, k, br};
+            if (bound < best.D) cand[nc++] = {bound, j, br};
         }
     }
     std::sort(cand.begin(), cand.begin() + nc,
               [](const Candidate& x, const Candidate& y) { return x.bound < y.bound; });
     for (int c = 0; c < nc; ++c) {
         if (!(cand[c].bound < best.D)) break;
-        const int k = cand[c].k, k2 = k + 1 < n ? k + 1 : 0;
-        const double lo = brk.v[k], hi = k + 1 < n ? brk.v[k2] : brk.v[0] + kTwoPi;
-        search_piece(F, cand[c].br, {lo, mem[k][cand[c].br]}, {hi, mem[k2][cand[c].br]}, best);
+        const int j = cand[c].k, br = cand[c].br;
+        const int k = order[j], k2 = order[j + 1 < n ? j + 1 : 0];
+        const double lo = at[k], hi = j + 1 < n ? at[k2] : at[k2] + kTwoPi;
+        search_piece(F, br, {lo, mem[k][br]}, {hi, mem[k2][br]}, best);
     }
     return best;
 }
