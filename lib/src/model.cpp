@@ -400,6 +400,33 @@ std::string quoted(const std::string& s) {
     return out + "\"";
 }
 
+// Line of the TOML node a field path names ("joint[2].dh.alpha_deg": joints count from 1 in
+// messages, other lists from 0), or of the deepest node on the path that exists; 0 if none.
+int line_of_field(const toml::table& root, const std::string& field) {
+    const toml::node* node = &root;
+    int line = 0;
+    size_t pos = 0;
+    while (pos < field.size() && node) {
+        size_t dot = field.find('.', pos);
+        std::string seg = field.substr(pos, dot == std::string::npos ? std::string::npos : dot - pos);
+        pos = dot == std::string::npos ? field.size() : dot + 1;
+        std::optional<size_t> index;
+        if (auto br = seg.find('['); br != std::string::npos) {
+            index = std::stoul(seg.substr(br + 1));
+            if (seg.compare(0, br, "joint") == 0 && *index > 0) --*index;
+            seg = seg.substr(0, br);
+        }
+        const toml::table* t = node->as_table();
+        node = t ? t->get(seg) : nullptr;
+        if (node && index) {
+            const toml::array* a = node->as_array();
+            node = a ? a->get(*index) : nullptr;
+        }
+        if (node && node->source().begin.line > 0) line = static_cast<int>(node->source().begin.line);
+    }
+    return line;
+}
+
 }  // namespace
 
 const std::vector<std::string>& builtin_model_names() {
@@ -424,7 +451,17 @@ Model parse_model_toml(std::string_view text, const std::string& origin) {
                          fmt::format("{}:{}: not valid TOML: {}", origin, line, e.description()));
     }
     Model m = TomlReader(origin).model(root);
-    validate_model(m, origin);
+    try {
+        validate_model(m, origin);
+    } catch (const ModelError& e) {
+        // validate_model sees only the model; point the message at the field's line.
+        int line = line_of_field(root, e.field());
+        if (line == 0) throw;
+        std::string what = e.what();
+        std::string prefix = origin + ": ";
+        if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+        throw ModelError(origin, line, e.field(), fmt::format("{}:{}: {}", origin, line, what));
+    }
     return m;
 }
 

@@ -108,7 +108,7 @@ TEST(Model, BadFilesNameLineAndField) {
     std::string bad_dir = with_replaced(good, "direction = 1", "direction = 2");
     std::string syntax = with_replaced(good, "name = \"elbow\"", "name = elbow\"");
     const Case cases[] = {
-        {bad_alpha, "joint[2].dh.alpha_deg", 0},
+        {bad_alpha, "joint[2].dh.alpha_deg", line_of(bad_alpha, "alpha_deg = 45.0")},
         {bad_type, "serial.baud", line_of(bad_type, "baud = \"fast\"")},
         {typo, "joint[1].max_acel_deg_s2", line_of(typo, "max_acel_deg_s2")},
         {bad_dir, "joint[1].actuator.devices[0].direction", line_of(bad_dir, "direction = 2")},
