@@ -85,7 +85,8 @@ int main(int argc, char** argv) {
 
     armcli::Output out;
     out.set_line_buffered(isatty(STDOUT_FILENO) && isatty(STDIN_FILENO));
-    std::vector<uint8_t> buf(1 << 20);
+    // 64 KiB reads: the text of one read (about 10x its size) stays well under the 16 MB budget.
+    std::vector<uint8_t> buf(1 << 16);
     if (opt.files.empty()) opt.files.push_back("-");
     for (const auto& file : opt.files) {
         const int fd = file == "-" ? STDIN_FILENO : ::open(file.c_str(), O_RDONLY);
