@@ -149,6 +149,119 @@ bool put_unit(Buf& out, const dxl::Register& r, int v) {
     }
 }
 
+
+// A cursor into room reserved in the output buffer: the text fast path writes whole lines with
+// plain stores and commits the size once per line.
+struct Raw {
+    char* p;
+    void s(std::string_view v) {
+        std::memcpy(p, v.data(), v.size());
+        p += v.size();
+    }
+    void c(char ch) { *p++ = ch; }
+    void u(unsigned v) {
+        char tmp[12];
+        char* e = tmp + sizeof tmp;
+        char* q = e;
+        do {
+            *--q = char('0' + v % 10);
+            v /= 10;
+        } while (v);
+        std::memcpy(p, q, size_t(e - q));
+        p += e - q;
+    }
+    void tenths(long t, bool plus) {
+        if (t < 0) {
+            c('-');
+            t = -t;
+        } else if (plus) {
+            c('+');
+        }
+        u(unsigned(t / 10));
+        c('.');
+        c(char('0' + t % 10));
+    }
+    void hex(std::span<const uint8_t> b) {
+        static constexpr char digits[] = "0123456789ABCDEF";
+        for (size_t i = 0; i < b.size(); ++i) {
+            if (i) c(' ');
+            c(digits[b[i] >> 4]);
+            c(digits[b[i] & 15]);
+        }
+    }
+    void errors(uint8_t err, bool dc) {
+        if (err == 0) {
+            s("none");
+            return;
+        }
+        bool first = true;
+        for (int b = 0; b < 8; ++b) {
+            if (!(err & (1u << b))) continue;
+            if (!first) c('|');
+            first = false;
+            std::string_view n = dc ? dc::error_bit_name(b) : dxl::error_bit_name(b);
+            s(n.empty() ? std::string_view("bit7") : n);
+        }
+    }
+    // Register fields without a model, as Printer::dxl_fields writes them.
+    void fields(uint8_t address, std::span<const uint8_t> data) {
+        size_t i = 0;
+        while (i < data.size()) {
+            const unsigned a = address + i;
+            const dxl::Register* r = a < 256 ? dxl::register_at(uint8_t(a)) : nullptr;
+            c(' ');
+            if (!r || i + r->size > data.size()) {
+                static constexpr char digits[] = "0123456789ABCDEF";
+                s("byte");
+                u(a);
+                s("=0x");
+                c(digits[data[i] >> 4]);
+                c(digits[data[i] & 15]);
+                ++i;
+                continue;
+            }
+            const int v = r->size == 2 ? le16(data, i) : data[i];
+            s(r->name);
+            c('=');
+            u(unsigned(v));
+            switch (r->unit) {
+                case dxl::Unit::none: break;
+                case dxl::Unit::position:
+                    s(" (");
+                    tenths(div_round(long(v) * 3000, 1023), false);
+                    s(" deg)");
+                    break;
+                case dxl::Unit::speed_rpm:
+                    if (r->address == 32 && v == 0) {
+                        s(" (full speed)");
+                    } else {
+                        s(" (");
+                        tenths(div_round(long(v) * 111, 100), false);
+                        s(" rpm)");
+                    }
+                    break;
+                case dxl::Unit::torque:
+                    s(" (");
+                    tenths(div_round(long(v) * 1000, 1023), false);
+                    s(" %)");
+                    break;
+                case dxl::Unit::voltage:
+                    s(" (");
+                    tenths(v, false);
+                    s(" V)");
+                    break;
+                default: {
+                    const std::string t = dxl::format_unit(*r, v);
+                    s(" (");
+                    s(t);
+                    c(')');
+                }
+            }
+            i += r->size;
+        }
+    }
+};
+
 }  // namespace
 
 Printer::Printer(Options opt) : opt_(opt), prefer_dc_(opt.model && opt.model->protocol == Protocol::dc) {}
@@ -386,6 +499,11 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                             kind == Kind::dc_arm;
     Direction d = o.direction;
     if (d == Direction::unknown) d = is_request ? Direction::to_device : Direction::from_device;
+    if (!opt_.json && !opt_.model && opt_.fast && o.timestamp.size() < 256 && fast_text(ev, kind, o, d, out)) {
+        ++packets_;
+        converse(kind, is_request, b);
+        return;
+    }
     prefix(o, d, out);
     auto it = fmt::appender(out);
     const bool json = opt_.json;
@@ -617,8 +735,11 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
         }
     }
     put(out, json ? ",\"checksum\":\"ok\"}\n" : " checksum=ok\n");
+    converse(kind, is_request, b);
+}
 
-    // The conversation: a reply consumes what was expected, a request sets it.
+// The conversation: a reply consumes what was expected, a request sets it.
+void Printer::converse(Kind kind, bool is_request, std::span<const uint8_t> b) {
     if (is_request) {
         remember_request(kind, b);
     } else if (expected_len_ > 0 && expected_[expected_head_] == b[2]) {
@@ -628,6 +749,152 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
     } else {
         expected_head_ = expected_len_ = 0;
     }
+}
+
+// Text lines of the common packets without a model, written with plain stores (Raw): the same
+// characters as the general path (tests/unit/capture_test.cpp compares the two). False for the
+// packets it does not handle.
+bool Printer::fast_text(const stream::Event& ev, Kind kind, const Origin& o, Direction d,
+                        Buf& out) {
+    const auto b = ev.bytes;
+    // Longest line here: a 250-byte SYNC_WRITE of 1-byte entries, under 60 characters a byte.
+    const size_t n0 = out.size();
+    out.reserve(n0 + 16384 + o.timestamp.size());
+    Raw w{out.data() + n0};
+    if (!o.timestamp.empty()) {
+        w.s(o.timestamp);
+        w.c(' ');
+    }
+    w.c('@');
+    if (o.offset > 0xFFFFFFFFu) return false;
+    w.u(unsigned(o.offset));
+    w.s(d == Direction::to_device ? " > " : d == Direction::from_device ? " < " : " ? ");
+    switch (kind) {
+        case Kind::dxl_instruction: {
+            const uint8_t code = b[4];
+            const auto params = b.subspan(5, b[3] - 2);
+            if (code == uint8_t(dxl::Instruction::sync_write)) {
+                ++kind_counts_[kSyncWrite];
+                const uint8_t addr = params[0], l = params[1];
+                w.s("dxl sync_write id=");
+                w.u(b[2]);
+                w.s(" address=");
+                w.u(addr);
+                w.s(" data_length=");
+                w.u(l);
+                for (size_t i = 2; i + l + 1 <= params.size(); i += l + 1u) {
+                    w.s(" [id=");
+                    w.u(params[i]);
+                    w.fields(addr, params.subspan(i + 1, l));
+                    w.c(']');
+                }
+            } else if (code == uint8_t(dxl::Instruction::read)) {
+                ++kind_counts_[kRead];
+                w.s("dxl read id=");
+                w.u(b[2]);
+                w.s(" address=");
+                w.u(params[0]);
+                if (const dxl::Register* r = dxl::register_at(params[0])) {
+                    w.s(" (");
+                    w.s(r->name);
+                    w.c(')');
+                }
+                w.s(" length=");
+                w.u(params[1]);
+            } else {
+                return false;
+            }
+            break;
+        }
+        case Kind::dxl_status: {
+            const uint8_t err = b[4];
+            const auto params = b.subspan(5, b[3] - 2);
+            ++kind_counts_[kDxlStatus];
+            for (int bit = 0; bit < 8; ++bit)
+                if (err & (1u << bit)) ++dxl_error_bits_[bit];
+            w.s("dxl status id=");
+            w.u(b[2]);
+            w.s(" error=");
+            w.errors(err, false);
+            if (!params.empty()) {
+                if (read_id_ == b[2] && read_length_ == params.size()) {
+                    w.fields(read_address_, params);
+                } else {
+                    w.s(" params=");
+                    w.hex(params);
+                }
+            }
+            break;
+        }
+        case Kind::dc_request: {
+            const bool wr = b[4] == 0x00;
+            ++kind_counts_[wr ? kDcWrite : kDcRead];
+            w.s(wr ? "dc joint_write id=" : "dc joint_read id=");
+            w.u(b[2]);
+            if (wr) {
+                const unsigned pos = unsigned(b[7] | (b[8] << 8));
+                w.s(" en=");
+                w.u(b[5]);
+                w.s(" speed=");
+                w.u(b[6]);
+                w.s(" position=");
+                w.u(pos);
+                w.s(" (");
+                w.tenths((long(pos) - dc::kPositionZero) * 5, true);
+                w.s(" deg)");
+            }
+            break;
+        }
+        case Kind::dc_status: {
+            const uint8_t err = b[4];
+            ++kind_counts_[kDcStatus];
+            for (int bit = 0; bit < 8; ++bit)
+                if (err & (1u << bit)) ++dc_error_bits_[bit];
+            w.s("dc status id=");
+            w.u(b[2]);
+            w.s(" error=");
+            w.errors(err, true);
+            if (b[3] == 4) {
+                const unsigned pos = unsigned(b[5] | (b[6] << 8));
+                w.s(" position=");
+                w.u(pos);
+                w.s(" (");
+                w.tenths((long(pos) - dc::kPositionZero) * 5, true);
+                w.s(" deg)");
+            }
+            break;
+        }
+        case Kind::dc_arm: {
+            ++kind_counts_[kDcArm];
+            w.s("dc arm arm=");
+            w.u(b[1]);
+            w.s(" n=");
+            w.u(b[2]);
+            for (size_t i = 0; i < b[2]; ++i) {
+                const uint8_t* e = &b[3 + 6 * i];
+                w.s(" [id=");
+                w.u(e[0]);
+                if (e[1] == 0) {
+                    const unsigned pos = unsigned(e[4] | (e[5] << 8));
+                    w.s(" write en=");
+                    w.u(e[2]);
+                    w.s(" speed=");
+                    w.u(e[3]);
+                    w.s(" position=");
+                    w.u(pos);
+                    w.s(" (");
+                    w.tenths((long(pos) - dc::kPositionZero) * 5, true);
+                    w.s(" deg)]");
+                } else {
+                    w.s(" read]");
+                }
+            }
+            break;
+        }
+    }
+    w.s(" checksum=ok\n");
+    out.resize(size_t(w.p - out.data()));
+    return true;
 }
 
 void Printer::junk(const stream::Event& ev, const Origin& o, Buf& out) {

@@ -126,3 +126,72 @@ TEST(Capture, JsonLinesHaveSameContent) {
     EXPECT_NE(out.find("{\"offset\":0,\"direction\":\"to_device\",\"protocol\":\"dxl\",\"type\":\"instruction\",\"instruction\":\"ping\",\"id\":1,\"checksum\":\"ok\"}"), std::string::npos) << out;
     EXPECT_NE(out.find("\"type\":\"junk\",\"size\":1"), std::string::npos) << out;
 }
+
+#include <random>
+
+#include "arm/dc_protocol.hpp"
+
+// The printer's fast text path writes the same characters as the general one, for random
+// traffic of every packet kind with conversations (READ + reply), junk and bad checksums.
+TEST(Capture, FastTextPathSameAsGeneral) {
+    std::mt19937 rng(31);
+    std::uniform_int_distribution<int> byte(0, 255);
+    std::vector<uint8_t> s;
+    for (int k = 0; k < 3000; ++k) {
+        const uint8_t id = uint8_t(byte(rng) % 12 + 1);
+        std::vector<uint8_t> p;
+        switch (byte(rng) % 9) {
+            case 0: {
+                std::vector<dxl::SyncWriteEntry> e;
+                const uint8_t l = uint8_t(1 + byte(rng) % 4);
+                for (int i = 0; i <= byte(rng) % 7; ++i) {
+                    std::vector<uint8_t> d(l);
+                    for (auto& x : d) x = uint8_t(byte(rng));
+                    e.push_back({uint8_t(byte(rng) % 254), d});
+                }
+                p = dxl::sync_write(uint8_t(byte(rng) % 52), l, e);
+                break;
+            }
+            case 1: {
+                const uint8_t a = uint8_t(byte(rng) % 50), l = uint8_t(1 + byte(rng) % 6);
+                p = dxl::read(id, a, l);
+                std::vector<uint8_t> d(l);
+                for (auto& x : d) x = uint8_t(byte(rng));
+                auto r = dxl::status(id, uint8_t(byte(rng) & 0x7F), d);
+                p.insert(p.end(), r.begin(), r.end());
+                break;
+            }
+            case 2: p = dxl::status(id, uint8_t(byte(rng) & 0x7F), {}); break;
+            case 3: p = dc::joint_write(id, uint8_t(byte(rng) % 2), uint8_t(byte(rng) % 128), uint16_t(byte(rng) * 2)); break;
+            case 4: p = dc::joint_read(id); break;
+            case 5: p = dc::status({id, uint8_t(byte(rng) & 0x7F), uint16_t(byte(rng) * 2)}); break;
+            case 6: {
+                dc::ArmPacket a;
+                a.arm = 1;
+                a.count = uint8_t(1 + byte(rng) % 6);
+                for (int i = 0; i < a.count; ++i)
+                    a.joints[i] = {uint8_t(i + 1), byte(rng) % 2 ? dc::Instr::write : dc::Instr::read, 1,
+                                   uint8_t(byte(rng) % 128), uint16_t(byte(rng) * 2)};
+                p = dc::arm_packet(a);
+                break;
+            }
+            case 7: p = dxl::write(id, 30, dxl::le_bytes(uint16_t(byte(rng) * 4))); break;
+            default: p = {uint8_t(byte(rng)), 0xFF, 0xFF, uint8_t(byte(rng))}; break;
+        }
+        s.insert(s.end(), p.begin(), p.end());
+    }
+    auto run = [&](bool fast) {
+        text::Options o;
+        o.fast = fast;
+        capture::Decoder d(Format::binary, stream::Protocols::both, o);
+        fmt::memory_buffer out;
+        for (size_t i = 0; i < s.size(); i += 777)
+            d.feed(std::span(s).subspan(i, std::min<size_t>(777, s.size() - i)), out);
+        d.finish(out);
+        d.stats(out);
+        return std::string(out.data(), out.size());
+    };
+    const std::string general = run(false), fast = run(true);
+    EXPECT_GT(general.size(), 100000u);
+    EXPECT_EQ(fast, general);
+}

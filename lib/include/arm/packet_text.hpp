@@ -26,6 +26,9 @@ struct Options {
     bool rad = false;       //!< joint angles in radians
     int precision = 3;      //!< decimals of joint angles (cli.md default)
     const Model* model = nullptr;  //!< ids as joints, positions as joint angles
+    //! Common packets' text lines through a faster writer (same characters); false = always the
+    //! general path (the tests compare the two).
+    bool fast = true;
 };
 
 //! Where a packet was seen: its stream offset, the capture's direction and timestamp if any.
@@ -54,6 +57,9 @@ private:
     enum class Kind : uint8_t { dxl_instruction, dxl_status, dc_request, dc_status, dc_arm };
     Kind classify(const stream::Event& ev, Direction known);
     void remember_request(Kind kind, std::span<const uint8_t> b);
+    void converse(Kind kind, bool is_request, std::span<const uint8_t> b);
+    bool fast_text(const stream::Event& ev, Kind kind, const Origin& o, Direction d,
+                   fmt::memory_buffer& out);
     void frame(const stream::Event& ev, const Origin& o, fmt::memory_buffer& out);
     void junk(const stream::Event& ev, const Origin& o, fmt::memory_buffer& out);
     void prefix(const Origin& o, Direction d, fmt::memory_buffer& out) const;
