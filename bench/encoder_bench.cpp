@@ -51,7 +51,7 @@ void BM_WithSampledDecoder(benchmark::State& state) {
     for (auto _ : state) {
         arm::DecoderBank bank(d, 446667.0);
         edges += arm::generate_edges(m, d, {}, 1e-3, [&](const arm::Edge& e) { bank.on_edge(e); });
-        bank.finish(m.duration_s, 0);
+        bank.finish(m.duration_s);
         benchmark::DoNotOptimize(bank.sampled().count);
     }
     state.counters["edges_per_s"] = benchmark::Counter(static_cast<double>(edges), benchmark::Counter::kIsRate);

@@ -167,22 +167,26 @@ QuadState start_state(const Motion& m, const EncoderDrive& d, const Impairments&
     return s;
 }
 
+void DecoderBank::take_sample() {
+    // One sample of the present levels, compared with the previous sample.
+    const int g0 = gray(sa_, sb_), g1 = gray(a_, b_);
+    const int step = (g1 - g0 + 4) % 4;
+    if (step == 1) {
+        ++sampled_.count;
+    } else if (step == 3) {
+        --sampled_.count;
+    } else if (step == 2) {
+        ++sampled_.illegal;  // both changed: direction unknown, two counts lost
+    }
+    sa_ = a_;
+    sb_ = b_;
+}
+
 void DecoderBank::sample_until(double t) {
     if (sampled_.sample_rate_hz <= 0) return;
     const double period = 1.0 / sampled_.sample_rate_hz;
     while (next_sample_ < t) {
-        // One sample of the present levels; compare with the previous sample.
-        const int g0 = gray(sa_, sb_), g1 = gray(a_, b_);
-        const int step = (g1 - g0 + 4) % 4;
-        if (step == 1) {
-            ++sampled_.count;
-        } else if (step == 3) {
-            --sampled_.count;
-        } else if (step == 2) {
-            ++sampled_.illegal;  // both changed: direction unknown, two counts lost
-        }
-        sa_ = a_;
-        sb_ = b_;
+        take_sample();
         ++sampled_.samples;
         next_sample_ = static_cast<double>(sampled_.samples) * period;
     }
@@ -223,9 +227,10 @@ void DecoderBank::on_edge(const Edge& e) {
     if (e.channel < 2) level_change(e.channel, e.level, e.t);
 }
 
-void DecoderBank::finish(double t_end, int64_t true_x4) {
+void DecoderBank::finish(double t_end) {
     sample_until(t_end + 1e-12);
-    const int64_t diff = true_x4 - sampled_.count;
+    if (sampled_.sample_rate_hz > 0) take_sample();  // the levels at the end, after the last edge
+    const int64_t diff = ideal_.x4 - sampled_.count;
     sampled_.missed = static_cast<uint64_t>(diff < 0 ? -diff : diff);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "arm/encoder.hpp"
 
@@ -31,7 +32,7 @@ Run run(const arm::Motion& m, const arm::EncoderDrive& d, double sample_rate, co
     Run r;
     r.edges = arm::generate_edges(m, d, imp, step, [&](const arm::Edge& e) { bank.on_edge(e); });
     r.true_x4 = arm::edge_index_at(d, m.angle_deg(m.duration_s)) - arm::edge_index_at(d, m.angle_deg(0));
-    bank.finish(m.duration_s, r.true_x4);
+    bank.finish(m.duration_s);
     r.ideal = bank.ideal();
     r.thesis = bank.thesis();
     r.sampled = bank.sampled();
@@ -121,10 +122,14 @@ TEST(Encoder, BackwardMotionCountsDownAndUsesTheCcwCounter) {
 }
 
 TEST(Encoder, GlitchesCancelInTheIdealAndThesisCounts) {
+    // A glitch XORed onto one channel toggles it twice: the counters step forth and back. (A glitch
+    // that straddles an edge of the other channel makes a real miscount; 1 ns glitches at
+    // 1,000 rpm make that unlikely: 1000 glitches x 1 ns x 16,700 edges/s = 0.02 expected.)
     auto d = shoulder_pitch();
     auto m = arm::constant_rpm(1000, 415, 0.05);
     arm::Impairments imp;
     imp.glitch_rate_hz = 20000;
+    imp.glitch_width_s = 1e-9;
     imp.seed = 7;
     auto clean = run(m, d, 0, {}, 1e-4);
     auto noisy = run(m, d, 0, imp, 1e-4);
@@ -137,14 +142,44 @@ TEST(Encoder, GlitchesCancelInTheIdealAndThesisCounts) {
 TEST(Encoder, PhaseErrorShrinksTheMarginOfASampledDecoder) {
     auto d = shoulder_pitch();
     auto m = arm::constant_rpm(6700, 415, 0.05);
+    // At about 1.4 x the mean edge rate a sample period is 2/3 of the edge spacing: enough for clean
+    // quadrature. With B 45 electrical degrees off, edges alternate 0.5 and 1.5 spacings apart,
+    // so two edges sometimes fall between two samples.
+    auto clean = run(m, d, 1.37 * 223333.334, {}, 1e-3);
+    EXPECT_EQ(clean.sampled.illegal, 0u);
+    EXPECT_EQ(clean.sampled.missed, 0u);
     arm::Impairments imp;
-    imp.phase_error_deg = 45;  // B edges 45 deg early or late: adjacent edges 45 electrical deg apart
-    // At 2x the mean edge rate the closest edge pairs (half the mean spacing) get caught together.
-    auto r = run(m, d, 2.0 * 223333.334, imp, 1e-3);
+    imp.phase_error_deg = 45;
+    // (1.37, not 1.5: at 1.5 the sample period is commensurate with the edge pattern, 6 samples
+    // per 4 edges, and the samples always fall between the close pairs.)
+    auto r = run(m, d, 1.37 * 223333.334, imp, 1e-3);
     EXPECT_GT(r.sampled.illegal, 0u);
-    auto r4 = run(m, d, 4.5 * 223333.334, imp, 1e-3);
-    EXPECT_EQ(r4.sampled.missed, 0u);
-    EXPECT_EQ(r4.ideal.x4, r4.true_x4);
+    EXPECT_GT(r.sampled.missed, 0u);
+    // Sampling faster than the closest pair (0.5 spacing) decodes it again.
+    auto r3 = run(m, d, 2.5 * 223333.334, imp, 1e-3);
+    EXPECT_EQ(r3.sampled.illegal, 0u);
+    EXPECT_EQ(r3.sampled.missed, 0u);
+    // B's edges moved by half a count: the last one may fall on the other side of the end.
+    EXPECT_LE(std::llabs(r3.ideal.x4 - clean.ideal.x4), 1);
+}
+
+TEST(Encoder, GlitchEdgesComeInTimeOrder) {
+    auto d = shoulder_pitch();
+    auto m = arm::constant_rpm(6700, 415, 0.02);
+    arm::Impairments imp;
+    imp.glitch_rate_hz = 100000;
+    imp.glitch_width_s = 2e-6;  // wide enough to straddle regular edges and step ends
+    double last = -1;
+    bool ordered = true;
+    arm::generate_edges(m, d, imp, 1e-4, [&](const arm::Edge& e) {
+        ordered &= e.t >= last;
+        last = e.t;
+    });
+    EXPECT_TRUE(ordered);
+    // Such wide glitches straddle edges of the other channel and really do miscount.
+    auto clean = run(m, d, 0, {}, 1e-4);
+    auto noisy = run(m, d, 0, imp, 1e-4);
+    EXPECT_NE(noisy.ideal.x4, clean.ideal.x4);
 }
 
 TEST(Encoder, ProfileMotionInterpolatesLinearly) {

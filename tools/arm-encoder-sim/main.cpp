@@ -237,7 +237,6 @@ int main(int argc, char** argv) {
         if (!o.vcd.empty() && !(files.vcd = open_out(o.vcd, rep))) return armcli::kExitIo;
         if (!o.edges.empty() && !(files.edges = open_out(o.edges, rep))) return armcli::kExitIo;
     }
-    const int64_t k0 = arm::edge_index_at(*drive, m.angle_deg(0));
     const arm::QuadState s0 = arm::start_state(m, *drive, imp);
     std::unique_ptr<Vcd> vcd;
     if (files.vcd) vcd = std::make_unique<Vcd>(files.vcd, s0);
@@ -267,8 +266,7 @@ int main(int argc, char** argv) {
     });
     csv_until(m.duration_s + 1e-12);
     if (vcd) vcd->finish(m.duration_s);
-    const int64_t true_x4 = arm::edge_index_at(*drive, m.angle_deg(m.duration_s)) - k0;
-    bank.finish(m.duration_s, true_x4);
+    bank.finish(m.duration_s);
 
     // The summary.
     auto has = [&](const char* d) { return ("," + o.decoders + ",").find(std::string(",") + d + ",") != std::string::npos; };
@@ -296,7 +294,6 @@ int main(int argc, char** argv) {
     kv.emplace_back("full_speed_edge_rate_hz", num(sum.full_speed_edge_rate_hz));
     kv.emplace_back("wrap16_time_s", num(sum.wrap_time_s));
     kv.emplace_back("edges", std::to_string(n));
-    kv.emplace_back("true_x4", std::to_string(true_x4));
     if (has("x1")) kv.emplace_back("x1", std::to_string(id.x1));
     if (has("x2")) kv.emplace_back("x2", std::to_string(id.x2));
     if (has("x4")) kv.emplace_back("x4", std::to_string(id.x4));

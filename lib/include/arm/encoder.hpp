@@ -71,7 +71,7 @@ Motion constant_rpm(double motor_rpm, double gear_ratio, double duration_s);
 
 //! Signal imperfections.
 struct Impairments {
-    double glitch_rate_hz = 0;   //!< random short pulses per second on A or B (each toggles twice)
+    double glitch_rate_hz = 0;   //!< random short pulses per second on A or B, XORed onto the signal
     double glitch_width_s = 50e-9;  //!< width of one glitch [s]
     double phase_error_deg = 0;  //!< B's deviation from 90 electrical degrees behind A [deg]
     uint64_t seed = 1;
@@ -119,7 +119,7 @@ struct SampledDecoder {
     int64_t count = 0;         //!< decoded x4 count
     uint64_t samples = 0;
     uint64_t illegal = 0;      //!< both channels changed between two samples (2 counts lost)
-    uint64_t missed = 0;       //!< |true x4 count - decoded| at the end (filled by finish)
+    uint64_t missed = 0;       //!< |ideal x4 count - decoded| at the end (filled by finish)
 };
 
 //! The state of all decoders while edges stream through them.
@@ -128,13 +128,16 @@ public:
     DecoderBank(const EncoderDrive& d, double sample_rate_hz);
     void start(const QuadState& s);   //!< the levels before the first edge (default all low)
     void on_edge(const Edge& e);      //!< feed one edge (in time order)
-    void finish(double t_end, int64_t true_x4);  //!< flush the sampled decoder to t_end
+    //! Flush the sampled decoder to t_end and compare it with the ideal x4 count, which is exact:
+    //! it sees every edge of the signal.
+    void finish(double t_end);
     const IdealCounts& ideal() const { return ideal_; }
     const ThesisCounters& thesis() const { return thesis_; }
     const SampledDecoder& sampled() const { return sampled_; }
 
 private:
     void sample_until(double t);
+    void take_sample();
     void level_change(uint8_t ch, uint8_t level, double t);
     EncoderDrive drive_;
     uint8_t a_ = 0, b_ = 0;       // present levels
@@ -184,8 +187,9 @@ uint64_t generate_edges(const Motion& m, const EncoderDrive& d, const Impairment
     std::mt19937_64 rng(imp.seed);
     std::exponential_distribution<double> gap(imp.glitch_rate_hz > 0 ? imp.glitch_rate_hz : 1.0);
     double next_glitch = imp.glitch_rate_hz > 0 ? gap(rng) : 1e300;
-    std::vector<Edge> buf;
+    std::vector<Edge> buf, carry;  // carry: glitch ends that fall after the step
     uint64_t n = 0;
+    const bool xor_mode = imp.glitch_rate_hz > 0;
     double t0 = 0;
     double p0 = m.angle_deg(0) * epd;
     // Present levels (for glitches, which toggle a channel and back).
@@ -196,6 +200,7 @@ uint64_t generate_edges(const Motion& m, const EncoderDrive& d, const Impairment
         const double t1 = std::min(m.duration_s, s * step_s);
         const double p1 = m.angle_deg(t1) * epd;
         buf.clear();
+        buf.swap(carry);
         if (p1 != p0) {
             const bool fwd = p1 > p0;
             const double lo = std::min(p0, p1), hi = std::max(p0, p1);
@@ -231,7 +236,7 @@ uint64_t generate_edges(const Motion& m, const EncoderDrive& d, const Impairment
                 for (int64_t k = k_last; k >= k_first; --k) emit(k);
             }
         }
-        bool glitched = false;
+        bool glitched = !buf.empty() && xor_mode;
         while (next_glitch <= t1) {
             const uint8_t ch = static_cast<uint8_t>(rng() & 1);
             buf.push_back({next_glitch, ch, 2});  // level filled in below, in time order
@@ -243,11 +248,14 @@ uint64_t generate_edges(const Motion& m, const EncoderDrive& d, const Impairment
             std::stable_sort(buf.begin(), buf.end(), [](const Edge& a, const Edge& b) { return a.t < b.t; });
         }
         for (Edge& e : buf) {
+            if (e.t > t1 && s < steps) {
+                carry.push_back(e);  // emitted in time order with the next step's edges
+                continue;
+            }
             if (e.channel < 2) {
-                if (e.level >= 2) {
-                    e.level = static_cast<uint8_t>(lv[e.channel] ^ 1);  // a glitch toggles what is there
-                }
-                if (e.level == lv[e.channel]) continue;  // a regular edge cancelled by a glitch
+                // With glitches the observed signal is the ideal one XOR the glitch pulses: every
+                // edge, regular or glitch, toggles what is there.
+                if (xor_mode) e.level = static_cast<uint8_t>(lv[e.channel] ^ 1);
                 lv[e.channel] = e.level;
                 ++n;
             }
