@@ -73,9 +73,13 @@ const Register* find_register(std::string_view name) {
 }
 
 const Register* register_at(uint8_t address) {
-    for (const auto& r : kTable)
-        if (r.address == address) return &r;
-    return nullptr;
+    // A table by address: the decoder looks up every register field of every packet.
+    static const std::array<const Register*, 256> by_address = [] {
+        std::array<const Register*, 256> t{};
+        for (const auto& r : kTable) t[r.address] = &r;
+        return t;
+    }();
+    return by_address[address];
 }
 
 const Register* register_covering(uint8_t address) {

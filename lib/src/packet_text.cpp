@@ -155,20 +155,52 @@ bool put_unit(Buf& out, const dxl::Register& r, int v) {
 struct Raw {
     char* p;
     void s(std::string_view v) {
-        std::memcpy(p, v.data(), v.size());
-        p += v.size();
+        // Names and literals are short: overlapping fixed-size copies instead of a memcpy call
+        // (never reads outside `v`).
+        const char* q = v.data();
+        const size_t n = v.size();
+        if (n >= 8 && n <= 16) {
+            uint64_t a, b;
+            std::memcpy(&a, q, 8);
+            std::memcpy(&b, q + n - 8, 8);
+            std::memcpy(p, &a, 8);
+            std::memcpy(p + n - 8, &b, 8);
+        } else if (n >= 4 && n < 8) {
+            uint32_t a, b;
+            std::memcpy(&a, q, 4);
+            std::memcpy(&b, q + n - 4, 4);
+            std::memcpy(p, &a, 4);
+            std::memcpy(p + n - 4, &b, 4);
+        } else if (n < 4) {
+            for (size_t i = 0; i < n; ++i) p[i] = q[i];
+        } else {
+            std::memcpy(p, q, n);
+        }
+        p += n;
     }
     void c(char ch) { *p++ = ch; }
     void u(unsigned v) {
-        char tmp[12];
-        char* e = tmp + sizeof tmp;
-        char* q = e;
-        do {
-            *--q = char('0' + v % 10);
-            v /= 10;
-        } while (v);
-        std::memcpy(p, q, size_t(e - q));
-        p += e - q;
+        if (v < 10) {
+            *p++ = char('0' + v);
+            return;
+        }
+        if (v < 100) {
+            p[0] = char('0' + v / 10);
+            p[1] = char('0' + v % 10);
+            p += 2;
+            return;
+        }
+        if (v < 1000) {
+            p[0] = char('0' + v / 100);
+            p[1] = char('0' + v / 10 % 10);
+            p[2] = char('0' + v % 10);
+            p += 3;
+            return;
+        }
+        int n = 0;
+        for (unsigned t = v; t; t /= 10) ++n;
+        for (int i = n - 1; i >= 0; --i, v /= 10) p[i] = char('0' + v % 10);
+        p += n;
     }
     void tenths(long t, bool plus) {
         if (t < 0) {
