@@ -14,6 +14,8 @@
 #include <cmath>
 #include <limits>
 
+#include "fast_trig.hpp"
+
 namespace arm {
 
 namespace {
@@ -31,33 +33,7 @@ constexpr double kReachSlack = 1e-6;
 using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
-// atan2 to within a few ulps, about three times faster than libm's (the position search calls
-// it some 60 times a point). Reduces y/x to [0, 1], then to |u| <= tan(π/48) around the nearest
-// of tan(kπ/24), k = 0..6, where six terms of the Taylor series of atan leave < 3e-17.
-double fast_atan2(double y, double x) {
-    struct Table {
-        double tan_k[7], mid[6];
-        Table() {
-            for (int k = 0; k < 7; ++k) tan_k[k] = std::tan(k * kPi / 24);
-            for (int k = 0; k < 6; ++k) mid[k] = std::tan((k + 0.5) * kPi / 24);
-        }
-    };
-    static const Table tab;
-    const double ax = std::abs(x), ay = std::abs(y);
-    const bool swap = ay > ax;
-    const double num = swap ? ax : ay, den = swap ? ay : ax;
-    if (!(den > 0)) return std::atan2(y, x);  // zeros, NaN
-    const double t = num / den;
-    int k = 0;
-    for (int i = 0; i < 6; ++i) k += t > tab.mid[i];
-    const double tk = tab.tan_k[k];
-    const double u = (t - tk) / (1 + t * tk), u2 = u * u;
-    double a = u * (1 + u2 * (-1.0 / 3 + u2 * (1.0 / 5 + u2 * (-1.0 / 7 + u2 * (1.0 / 9 + u2 * (-1.0 / 11))))));
-    a += k * (kPi / 24);
-    if (swap) a = kPi / 2 - a;
-    if (std::signbit(x)) a = kPi - a;
-    return std::signbit(y) ? -a : a;
-}
+inline double fast_atan2(double y, double x) { return fast::atan2(y, x); }
 
 double wrap_pi(double x) {
     x = std::remainder(x, kTwoPi);  // [-π, π]
@@ -89,7 +65,7 @@ inline bool nearest_rep(double v, double s, double lo, double hi, double& out) {
     lo -= kLimitSlack;
     hi += kLimitSlack;
     // Usually the representative nearest the seed is inside.
-    const double x = v + kTwoPi * std::nearbyint((s - v) * (1 / kTwoPi));
+    const double x = v + kTwoPi * fast::round_int((s - v) * (1 / kTwoPi));
     if (x >= lo && x <= hi) {
         out = x;
         return true;
@@ -101,7 +77,7 @@ inline bool nearest_rep(double v, double s, double lo, double hi, double& out) {
         out = lo - below <= above - hi ? lo : hi;
         return false;
     }
-    const double k = std::clamp(std::nearbyint((s - v) / kTwoPi), kmin, kmax);
+    const double k = std::clamp(fast::round_int((s - v) / kTwoPi), kmin, kmax);
     out = v + kTwoPi * k;
     return true;
 }
@@ -114,7 +90,7 @@ inline double clamp_to(double s, double lo, double hi) { return std::clamp(s, lo
 bool split_aligned(double c, double eps, double si, double sj, double loi, double hii, double loj,
                    double hij, double& ti, double& tj) {
     double best = kInf;
-    const double k0 = std::nearbyint((sj - eps * si - c) / kTwoPi);
+    const double k0 = fast::round_int((sj - eps * si - c) / kTwoPi);
     for (double k = k0 - 1; k <= k0 + 1; ++k) {
         const double cc = c + kTwoPi * k;
         // θj = cc + ε θi inside [loj, hij] bounds θi.
@@ -192,6 +168,38 @@ double swivel_of(const SwivelFrame& f, const Vec3& u) { return std::atan2(u.dot(
 // ---------------------------------------------------------------------------------------------
 // Pose IK (thesis Table 3.2 with notes items 1-6).
 
+namespace {
+
+// Sorts the solutions nearest the seed first.
+void sort_by_seed(std::array<JointVector, 4>& solutions, int n, const JointVector& seed) {
+    std::array<double, 4> d;
+    for (int k = 0; k < n; ++k) d[k] = sq_distance(solutions[k], seed);
+    for (int i = 1; i < n; ++i)
+        for (int j = i; j > 0 && d[j] < d[j - 1]; --j) {
+            std::swap(d[j], d[j - 1]);
+            std::swap(solutions[j], solutions[j - 1]);
+        }
+}
+
+// Joint values from DH angles: each the representative inside the limits nearest the seed,
+// else in (-π, π]. True when every joint is inside.
+bool to_joints(const Chain& lim, const double (&th)[kJointCount],
+               const std::array<double, kJointCount>& s, JointVector& q) {
+    bool inside = true;
+    for (int i = 0; i < kJointCount; ++i) {
+        double v;
+        if (nearest_rep(th[i], s[i], lim.lo[i], lim.hi[i], v)) {
+            q[i] = v - lim.off[i];
+        } else {
+            q[i] = wrap_pi(th[i] - lim.off[i]);
+            inside = false;
+        }
+    }
+    return inside;
+}
+
+}  // namespace
+
 int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed,
                 std::array<JointVector, 4>& solutions) {
     const Chain lim = chain_of(model, true);
@@ -206,6 +214,39 @@ int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const Joint
     for (int i = 0; i < kJointCount; ++i) s[i] = seed[i] + lim.off[i];
 
     int n = 0;
+    {
+        // The usual case, neither s2 nor s4 zero: five atan2 give all four solutions, because
+        // the branches are (θ1, θ2, θ3, θ4, θ5), (θ1, θ2, θ3+π, -θ4, θ5+π), (θ1+π, -θ2, θ3+π,
+        // θ4, θ5) and (θ1+π, -θ2, θ3, -θ4, θ5+π): the same elbow point, the same R03 or R03·Rz(π).
+        const double r = std::sqrt(u.x() * u.x() + u.y() * u.y());
+        if (r > kAligned) {
+            const double c1 = u.x() / r, s1 = u.y() / r, c2 = u.z(), s2 = r;
+            const double wx = c1 * a.x() + s1 * a.y(), wy = -s1 * a.x() + c1 * a.y();
+            const double a2x = c2 * wx - s2 * a.z(), a2y = wy, a2z = s2 * wx + c2 * a.z();
+            const double h = std::sqrt(a2x * a2x + a2y * a2y);
+            if (h > kAligned) {
+                const double t1 = fast_atan2(u.y(), u.x()), t2 = fast_atan2(r, u.z());
+                const double t3 = fast_atan2(a2y, a2x), t4 = fast_atan2(h, a2z);
+                const double c3 = a2x / h, s3 = a2y / h, c4 = a2z, s4 = h;
+                // Columns x and y of R04 = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4); Rz(θ5) = R04ᵀ R.
+                auto up = [&](double vx, double vy, double vz) {  // Rz(θ1) Ry(θ2) v
+                    const double x = c2 * vx + s2 * vz, z = -s2 * vx + c2 * vz;
+                    return Vec3(c1 * x - s1 * vy, s1 * x + c1 * vy, z);
+                };
+                const Vec3 x04 = up(c3 * c4, s3 * c4, -s4), y04 = up(-s3, c3, 0.0);
+                const Vec3 xt = R.col(0);
+                const double t5 = fast_atan2(y04.dot(xt), x04.dot(xt));
+                const double th[4][kJointCount] = {{t1, t2, t3, t4, t5},
+                                                   {t1, t2, t3 + kPi, -t4, t5 + kPi},
+                                                   {t1 + kPi, -t2, t3 + kPi, t4, t5},
+                                                   {t1 + kPi, -t2, t3, -t4, t5 + kPi}};
+                for (int k = 0; k < 4; ++k) to_joints(lim, th[k], s, solutions[k]);
+                sort_by_seed(solutions, 4, seed);
+                return 4;
+            }
+        }
+    }
+
     // One solution from θ1, θ2 and the sign of s4; `t3_fixed` when a singular rule chose θ3.
     auto solve_rest = [&](double t1, double t2, int s4, const double* t3_fixed) {
         // The approach in frame 2: a2 = Ry(-θ2) Rz(-θ1) a = (c3 s4, s3 s4, c4), eq. (3.43).
@@ -232,14 +273,7 @@ int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const Joint
         }
         const double t5 = solve_theta5(R, t1, t2, t3, t4);
         const double th[kJointCount] = {t1, t2, t3, t4, t5};
-        JointVector q;
-        for (int i = 0; i < kJointCount; ++i) {
-            double v;
-            // The representative inside the limits nearest the seed, else in (-π, π].
-            q[i] = nearest_rep(th[i], s[i], lim.lo[i], lim.hi[i], v) ? v - lim.off[i]
-                                                                       : wrap_pi(th[i] - lim.off[i]);
-        }
-        solutions[n++] = q;
+        to_joints(lim, th, s, solutions[n++]);
     };
 
     const double r = std::hypot(u.x(), u.y());
@@ -272,10 +306,7 @@ int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const Joint
             }
         }
     }
-    // Nearest the seed first.
-    std::sort(solutions.begin(), solutions.begin() + n, [&](const JointVector& x, const JointVector& y) {
-        return sq_distance(x, seed) < sq_distance(y, seed);
-    });
+    sort_by_seed(solutions, n, seed);
     return n;
 }
 
@@ -310,12 +341,12 @@ IkResult ik_pose(const Model& model, const Eigen::Isometry3d& target, const Join
                                   fmt_point(target.translation()), limit_message(model, sols[0]));
         return res;
     }
-    // Report the swivel and whether a singular rule chose a joint.
-    const JointVector th = res.q + Eigen::Map<const JointVector>(lim.off.data());
-    const Vec3 u(std::cos(th[0]) * std::sin(th[1]), std::sin(th[0]) * std::sin(th[1]),
-                 std::cos(th[1]));
+    // Every solution has the same elbow point: its swivel, and whether a singular rule chose
+    // a joint (the upper arm on the base axis, or the forearm along the upper arm).
+    const Vec3 a = target.linear().col(2).normalized();
+    const Vec3 u = (target.translation() - lim.d5 * a).normalized();
     res.swivel = swivel_of(swivel_frame(target.translation()), u);
-    res.singular = std::abs(std::sin(th[1])) <= kAligned || std::abs(std::sin(th[3])) <= kAligned;
+    res.singular = std::hypot(u.x(), u.y()) <= kAligned || u.cross(a).norm() <= kAligned;
     return res;
 }
 
@@ -432,7 +463,11 @@ Base eval_base(const Family& F, double psi, double c, double s) {
     b.d3 = (X * dY - Y * dX) / (X * X + Y * Y);
     return b;
 }
-Base eval_base(const Family& F, double psi) { return eval_base(F, psi, std::cos(psi), std::sin(psi)); }
+Base eval_base(const Family& F, double psi) {
+    double s, c;
+    fast::sincos(psi, s, c);
+    return eval_base(F, psi, c, s);
+}
 
 // One family member: branch br (bit 0: θ2 < 0, bit 1: θ4 < 0) at a swivel.
 struct Member {

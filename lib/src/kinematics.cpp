@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fast_trig.hpp"
+
 namespace arm {
 
 namespace {
@@ -23,21 +25,66 @@ inline void dh_step(Eigen::Matrix3d& R, Eigen::Vector3d& p, const DhRow& row, do
     R.col(2) = -y * sa + z * ca;
 }
 
+// The thesis's structure (Table 3.1: twists -90, 90, -90, 90, 0, every a = 0, d1 = d2 = d4 = 0),
+// which every validated model has. Then Rot(x, -90°) Rot(z, θ) Rot(x, 90°) = Rot(y, θ) and the
+// chain is R = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4) Rz(θ5), p = d3 u + d5 a (docs/kinematics.md).
+bool thesis_structure(const Model& m) {
+    constexpr double kHalfPi = kPi / 2;
+    const double alpha[kJointCount] = {-kHalfPi, kHalfPi, -kHalfPi, kHalfPi, 0};
+    for (int i = 0; i < kJointCount; ++i) {
+        const DhRow& r = m.joints[i].dh;
+        if (std::abs(r.alpha - alpha[i]) > 1e-15 || r.a != 0) return false;
+        if ((i == 0 || i == 1 || i == 3) && r.d != 0) return false;
+    }
+    return true;
+}
+
+struct Trig {
+    double c[kJointCount], s[kJointCount];
+};
+inline Trig trig(const Model& m, const JointVector& q, int n) {
+    Trig t;
+    for (int i = 0; i < n; ++i) fast::sincos(q[i] + m.joints[i].dh.theta_offset, t.s[i], t.c[i]);
+    return t;
+}
+
+// Rz(θ1) Ry(θ2) v.
+inline Eigen::Vector3d shoulder(const Trig& t, double vx, double vy, double vz) {
+    const double x = t.c[1] * vx + t.s[1] * vz, z = -t.s[1] * vx + t.c[1] * vz;
+    return {t.c[0] * x - t.s[0] * vy, t.s[0] * x + t.c[0] * vy, z};
+}
+
 }  // namespace
 
 Eigen::Isometry3d forward_kinematics(const Model& model, const JointVector& q) {
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    if (thesis_structure(model)) {
+        const Trig t = trig(model, q, kJointCount);
+        const double c3 = t.c[2], s3 = t.s[2], c4 = t.c[3], s4 = t.s[3], c5 = t.c[4], s5 = t.s[4];
+        // Columns of Rz(θ3) Ry(θ4) Rz(θ5), then turned by the shoulder.
+        const double x0 = c4 * c5, x1 = s5, y0 = -c4 * s5, y1 = c5;
+        T.linear().col(0) = shoulder(t, c3 * x0 - s3 * x1, s3 * x0 + c3 * x1, -s4 * c5);
+        T.linear().col(1) = shoulder(t, c3 * y0 - s3 * y1, s3 * y0 + c3 * y1, s4 * s5);
+        const Eigen::Vector3d a = shoulder(t, c3 * s4, s3 * s4, c4);
+        T.linear().col(2) = a;
+        T.translation() = model.joints[2].dh.d * shoulder(t, 0, 0, 1) + model.joints[4].dh.d * a;
+        return T;
+    }
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int i = 0; i < kJointCount; ++i) dh_step(R, p, model.joints[i].dh, q[i]);
-    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     T.linear() = R;
     T.translation() = p;
     return T;
 }
 
 Eigen::Vector3d fk_position(const Model& model, const JointVector& q) {
-    // The last joint's rotation does not move the tool origin (it lies on joint 5's axis only
-    // when a5 = 0; keep the general step so models with a5 != 0 stay correct).
+    if (thesis_structure(model)) {
+        // θ5 turns the tool about its own origin: four angles suffice.
+        const Trig t = trig(model, q, 4);
+        const Eigen::Vector3d a = shoulder(t, t.c[2] * t.s[3], t.s[2] * t.s[3], t.c[3]);
+        return model.joints[2].dh.d * shoulder(t, 0, 0, 1) + model.joints[4].dh.d * a;
+    }
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
     Eigen::Vector3d p = Eigen::Vector3d::Zero();
     for (int i = 0; i < kJointCount; ++i) dh_step(R, p, model.joints[i].dh, q[i]);

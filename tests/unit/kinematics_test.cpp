@@ -110,3 +110,33 @@ TEST(Kinematics, LimitCheckNamesTheFirstJointOutside) {
 
 }  // namespace
 }  // namespace arm
+
+// The inlined sincos and atan2 of the hot paths against libm (lib/src/fast_trig.hpp).
+#include "fast_trig.hpp"
+
+namespace arm {
+namespace {
+
+TEST(FastTrig, AgreesWithLibmToAFewUlps) {
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> wide(-40, 40), unit(-1, 1), decade(-6, 6);
+    double worst_sc = 0, worst_at = 0;
+    for (int k = 0; k < 1000000; ++k) {
+        const double x = wide(rng);
+        double s, c;
+        fast::sincos(x, s, c);
+        worst_sc = std::max({worst_sc, std::abs(s - std::sin(x)), std::abs(c - std::cos(x))});
+        const double y = unit(rng) * std::pow(10, decade(rng)), z = unit(rng) * std::pow(10, decade(rng));
+        worst_at = std::max(worst_at, std::abs(fast::atan2(y, z) - std::atan2(y, z)));
+    }
+    EXPECT_LT(worst_sc, 1e-15);
+    EXPECT_LT(worst_at, 1e-15);
+    // Signs of zero and the axes, as libm.
+    EXPECT_EQ(fast::atan2(0.0, -1.0), kPi);
+    EXPECT_EQ(fast::atan2(-0.0, -1.0), -kPi);
+    EXPECT_EQ(fast::atan2(1.0, 0.0), kPi / 2);
+    EXPECT_EQ(fast::atan2(0.0, 0.0), 0.0);
+}
+
+}  // namespace
+}  // namespace arm

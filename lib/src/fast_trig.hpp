@@ -1,0 +1,67 @@
+// sincos and atan2 for the kinematics' hot paths, accurate to a few ulps (checked against libm in
+// tests/unit/kinematics_test.cpp), inlined and branch-light: FK and the IK search call them
+// millions of times a second. Internal to the library.
+#pragma once
+
+#include <cmath>
+
+namespace arm::fast {
+
+inline constexpr double kPi = 3.14159265358979323846;
+
+//! x rounded to the nearest integer (halves away from zero), for |x| < 2^62: a conversion
+//! instruction, where std::nearbyint is a library call on baseline x86-64.
+inline double round_int(double x) { return static_cast<double>(static_cast<long long>(x + (x >= 0 ? 0.5 : -0.5))); }
+
+//! sin and cos of x (|x| up to ~1e6 rad; joint angles are within ±4π). Cody-Waite reduction by
+//! π/2 in three parts (30 + 30 bits + rest, so n·P1 and n·P2 are exact), then Taylor series on
+//! |r| <= π/4 to r^17 and r^16, which leave < 2e-18.
+inline void sincos(double x, double& s, double& c) {
+    constexpr double kTwoOverPi = 0.6366197723675814;
+    constexpr double P1 = 1.5707963276654482, P2 = -8.705515692000731e-10, P3 = -3.50343439808993e-19;
+    const double n = round_int(x * kTwoOverPi);
+    const double r = ((x - n * P1) - n * P2) - n * P3;
+    // Estrin's scheme (pairs, then powers of r²) keeps the dependency chains short.
+    constexpr double s1 = -1.0 / 6, s2 = 1.0 / 120, s3 = -1.0 / 5040, s4 = 1.0 / 362880,
+                     s5 = -1.0 / 39916800, s6 = 1.0 / 6227020800, s7 = -1.0 / 1307674368000,
+                     s8 = 1.0 / 355687428096000;
+    constexpr double c1 = -0.5, c2 = 1.0 / 24, c3 = -1.0 / 720, c4 = 1.0 / 40320,
+                     c5 = -1.0 / 3628800, c6 = 1.0 / 479001600, c7 = -1.0 / 87178291200,
+                     c8 = 1.0 / 20922789888000;
+    const double z = r * r, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    const double sr = r * ((1 + s1 * z) + z2 * (s2 + s3 * z) +
+                           z4 * ((s4 + s5 * z) + z2 * (s6 + s7 * z)) + z8 * s8);
+    const double cr = (1 + c1 * z) + z2 * (c2 + c3 * z) + z4 * ((c4 + c5 * z) + z2 * (c6 + c7 * z)) +
+                      z8 * c8;
+    switch (static_cast<long long>(n) & 3) {
+        case 0: s = sr, c = cr; break;
+        case 1: s = cr, c = -sr; break;
+        case 2: s = -sr, c = -cr; break;
+        default: s = -cr, c = sr; break;
+    }
+}
+
+//! atan2(y, x) to within a few ulps. Reduces y/x to [0, 1], then to |u| <= tan(π/48) about the
+//! nearest tan(kπ/24), k = 0..6, where six Taylor terms of atan leave less than 3e-17.
+inline double atan2(double y, double x) {
+    constexpr double kTanK[7] = {0.0, 0.13165249758739583, 0.2679491924311227, 0.41421356237309503,
+                                 0.5773502691896257, 0.7673269879789604, 0.9999999999999999};
+    constexpr double kTanMid[6] = {0.06554346281523822, 0.198912367379658, 0.3394542588633758,
+                                   0.49314542603130407, 0.6681786379192989, 0.8769764629927568};
+    const double ax = std::abs(x), ay = std::abs(y);
+    const bool swap = ay > ax;
+    const double num = swap ? ax : ay, den = swap ? ay : ax;
+    if (!(den > 0)) return std::atan2(y, x);  // both zero, or NaN
+    const double t = num / den;
+    const int k = (t > kTanMid[0]) + (t > kTanMid[1]) + (t > kTanMid[2]) + (t > kTanMid[3]) +
+                  (t > kTanMid[4]) + (t > kTanMid[5]);
+    const double tk = kTanK[k];
+    const double u = (t - tk) / (1 + t * tk), u2 = u * u;
+    double a = u * (1 + u2 * (-1.0 / 3 + u2 * (1.0 / 5 + u2 * (-1.0 / 7 + u2 * (1.0 / 9 + u2 * (-1.0 / 11))))));
+    a += k * (kPi / 24);
+    if (swap) a = kPi / 2 - a;
+    if (std::signbit(x)) a = kPi - a;
+    return std::signbit(y) ? -a : a;
+}
+
+}  // namespace arm::fast
