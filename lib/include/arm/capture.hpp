@@ -69,6 +69,7 @@ public:
     //! The --stats summary.
     void stats(fmt::memory_buffer& out) const;
     Format format() const { return format_; }  //!< after auto-detection: the detected one
+    stream::Protocols protocols() const { return protocols_; }
     long bad_lines() const { return bad_lines_; }
 
 private:
