@@ -23,6 +23,12 @@ void dc_parser_init(FW_DATA dc_parser *p)
 #define DC_BAD 1u   /* can never become a valid frame: drop buf[0] and rescan */
 #define DC_DONE 2u  /* a complete frame of n bytes */
 
+/* Arm-packet geometry as tables, not arithmetic: SDCC's pic16 port turns `% 6` and `6 * n` into
+ * 16-bit library calls (about 300 cycles a byte), more than a byte time at 115200 baud. */
+static const uint8_t dc_arm_len[DC_ARM_MAX_JOINTS + 1u] = {0, 10, 16, 22, 28, 34, 40}; /* 4 + 6 N */
+static const uint8_t dc_is_jid[DC_FRAME_MAX] = {0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0,
+                                                0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0};
+
 /* Only the newest byte is new information, so each call checks just what it adds: O(1) per byte,
  * plus one checksum pass when the frame completes. */
 static uint8_t dc_check_last(const FW_DATA uint8_t *b, uint8_t n)
@@ -54,10 +60,10 @@ static uint8_t dc_check_last(const FW_DATA uint8_t *b, uint8_t n)
             return (v >= 1u && v <= DC_ARM_MAX_JOINTS) ? DC_NEED : DC_BAD;
         }
         entries = b[2];
-        if (n == (uint8_t)(4u + 6u * entries)) {
+        if (n == dc_arm_len[entries]) {
             return dc_checksum(b + 1, (uint8_t)(n - 2u)) == v ? DC_DONE : DC_BAD;
         }
-        if ((uint8_t)(i - 3u) % 6u == 0u) {
+        if (dc_is_jid[i]) {
             /* A JID: inside this arm (1-6 or 7-12) and not named before. */
             uint8_t lo = b[1] == 1u ? 1u : 7u;
             uint8_t k;

@@ -19,8 +19,10 @@ uint8_t fw_app_init(FW_DATA fw_joint *j)
 
 void fw_app_poll(FW_DATA fw_joint *j)
 {
-    while (hal_uart_rx_count()) {
+    uint8_t budget = 8; /* bytes per pass, so a long packet cannot starve the control tick */
+    while (budget != 0u && hal_uart_rx_count()) {
         fw_uart_rx_byte(j, hal_uart_rx_pop());
+        budget--;
     }
     if (fw_uart_tx_pending(j)) {
         if (hal_uart_tx_ready()) {

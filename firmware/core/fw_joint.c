@@ -342,7 +342,7 @@ static void fw_handle_arm(FW_DATA fw_joint *j, const FW_DATA uint8_t *b)
     uint8_t k;
     j->arm.active = 0;
     for (k = 0; k < n; ++k) {
-        const FW_DATA uint8_t *e = b + 3 + 6u * k;
+        const FW_DATA uint8_t *e = b + 3u + (uint8_t)((uint8_t)(k << 2) + (uint8_t)(k << 1)); /* 6k, no multiply */
         j->arm.order[k] = e[0];
         if (e[0] == j->cfg.id) {
             uint8_t err = 0;

@@ -31,7 +31,7 @@
 
 /* The RX ring lives here, not in the core: the ISR must not share non-reentrant functions with
  * the main loop, so it writes the ring inline. Power-of-two size, one slot kept free. */
-#define RX_SIZE 32u
+#define RX_SIZE 64u /* a 40-byte arm packet plus the backlog of parsing it during ticks */
 #define RX_MASK (RX_SIZE - 1u)
 static volatile uint8_t rx_buf[RX_SIZE];
 static volatile uint8_t rx_head; /* written by the ISR only */
