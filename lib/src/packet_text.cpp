@@ -500,7 +500,14 @@ void Printer::remember_request(Kind kind, std::span<const uint8_t> b) {
     expected_head_ = expected_len_ = 0;
     read_id_ = -1;
     if (kind == Kind::dxl_instruction) {
-        auto p = dxl::parse_frame(b).packet;
+        // The framer has validated the frame: view it without summing the checksum again.
+        dxl::PacketView p;
+        p.id = b[2];
+        p.length = b[3];
+        p.code = b[4];
+        p.params = b.subspan(5, size_t(b[3]) - 2);
+        p.checksum = b[b.size() - 1];
+        p.bytes = b;
         expected_dc_ = false;
         if (p.code == uint8_t(dxl::Instruction::bulk_read)) {
             auto v = dxl::bulk_read_view(p);

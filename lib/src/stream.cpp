@@ -61,17 +61,29 @@ inline __attribute__((always_inline)) Candidate evaluate_ff(std::span<const uint
         return c;
     }
     uint8_t readings = 0;
-    const auto packet = b.first(total);
-    if (dxl) {
-        dxl::PacketView v;
-        v.id = b[2];
-        v.length = len;
-        v.code = b[4];
-        v.params = packet.subspan(5, len - 2);
-        v.checksum = b[total - 1];
-        v.bytes = packet;
-        if (dxl::check_instruction(v) == dxl::ParseStatus::ok) readings |= kDxlInstruction;
-        if (dxl::check_status(v) == dxl::ParseStatus::ok) readings |= kDxlStatus;
+    if (dxl && len >= dxl::kMinLength && len <= dxl::kMaxLength) {
+        // The rules of dxl::check_instruction / check_status, inline (they are out of line in
+        // dxl.cpp and this runs for every packet); keep them equal to those.
+        const uint8_t id = b[2], code = b[4];
+        const size_t n = size_t(len) - 2;  // parameter bytes
+        bool ins = false;
+        switch (code) {
+            case 0x01: case 0x05: case 0x06: ins = n == 0; break;    // PING, ACTION, RESET
+            case 0x02: ins = n == 2 && b[6] > 0; break;               // READ
+            case 0x03: case 0x04: ins = n >= 2; break;                // WRITE, REG_WRITE
+            case 0x83: {                                              // SYNC_WRITE
+                if (id != dxl::kBroadcastId || n < 2) break;
+                const size_t l = b[6], rest = n - 2;
+                ins = l != 0 && rest != 0 && rest % (l + 1) == 0;
+                break;
+            }
+            case 0x92:                                                // BULK_READ
+                ins = id == dxl::kBroadcastId && n >= 4 && b[5] == 0x00 && (n - 1) % 3 == 0;
+                break;
+            default: break;
+        }
+        if (ins) readings |= kDxlInstruction;
+        if (!(code & 0x80) && id != dxl::kBroadcastId) readings |= kDxlStatus;
     }
     if (dc && len <= 6) {
         // The field rules of dc::decode_joint_request / decode_status, inline: the checksum is
