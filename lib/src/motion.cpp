@@ -750,7 +750,8 @@ TargetsResult targets_of_packet(const Model& model, std::span<const uint8_t> pac
                                         d.ok() ? "trailing bytes" : dc::to_string(d.error));
             return col.res;
         }
-        const Model& m = model_for_side(model, d.value.arm == 1 ? Side::right : Side::left);
+        col.res.targets.side = d.value.arm == 1 ? Side::right : Side::left;
+        const Model& m = model_for_side(model, col.res.targets.side);
         for (const auto& c : d.value.entries()) col.dc_command(m, c);
         return col.res;
     }
@@ -761,7 +762,8 @@ TargetsResult targets_of_packet(const Model& model, std::span<const uint8_t> pac
         return col.res;
     }
     const int arm = dc::arm_of_id(d.value.id);
-    const Model& m = arm == 0 ? model : model_for_side(model, arm == 1 ? Side::right : Side::left);
+    if (arm != 0) col.res.targets.side = arm == 1 ? Side::right : Side::left;
+    const Model& m = arm == 0 ? model : model_for_side(model, col.res.targets.side);
     col.dc_command(m, d.value);
     return col.res;
 }

@@ -454,17 +454,25 @@ private:
         std::array<std::optional<double>, arm::kJointCount + 1> goals;
         for (int j = 0; j < arm::kJointCount; ++j) goals[j] = t.q[j];
         goals[arm::kJointCount] = t.gripper;
-        return settle_goals(goals, fmt::format("packet {} ({})", count_, desc), true);
+        // A DC packet for the other arm on the same link (arm=left with --model dc-arm) is
+        // polled on that arm's controllers, through that arm's model.
+        return settle_goals(goals, fmt::format("packet {} ({})", count_, desc), true,
+                            arm::motion::model_for_side(model_, t.side));
     }
 
     int settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals, const std::string& what,
                      bool report) {
-        const auto s = arm::wait_until_settled(*master_, model_, goals, arm::deg_to_rad(opt_.tolerance_deg),
+        return settle_goals(goals, what, report, model_);
+    }
+
+    int settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals, const std::string& what,
+                     bool report, const arm::Model& model) {
+        const auto s = arm::wait_until_settled(*master_, model, goals, arm::deg_to_rad(opt_.tolerance_deg),
                                                static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9), 20'000'000);
         if (s.status == arm::SettleResult::Status::bus_error) return bus_failure(s.transaction, what);
         if (s.status == arm::SettleResult::Status::timeout) {
             const std::string joint = s.joint < arm::kJointCount
-                                          ? fmt::format("joint {} ({})", s.joint + 1, model_.joints[s.joint].name)
+                                          ? fmt::format("joint {} ({})", s.joint + 1, model.joints[s.joint].name)
                                           : std::string("the gripper");
             error(fmt::format("{}: {}: {} did not settle within {:g} s (at {:.2f} deg, goal {:.2f} deg, tolerance {:g} deg)",
                               port(), what, joint, opt_.settle_timeout_s, arm::rad_to_deg(s.angle),

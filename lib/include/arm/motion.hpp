@@ -93,6 +93,9 @@ struct Targets {
     //! Motor enable (torque_enable / DC EN) per joint 0..4, gripper at 5.
     std::array<std::optional<bool>, kJointCount + 1> enable;
     std::vector<int> unknown_ids;  //!< device ids the packet writes that the model does not have
+    //! DC: the arm the packet addresses (its ARM field or its controller ids), whose model
+    //! (model_for_side) maps the targets back to raw positions; unspecified for Dynamixel.
+    Side side = Side::unspecified;
     bool moves() const;            //!< any q or gripper target
 };
 
