@@ -108,12 +108,14 @@ void parse_socat_line(std::string_view l, Line& out) {
     }
     out.type = Line::Type::data;
     out.direction = text::Direction::unknown;  // the block's, from its header
-    // -x: " ff ff 01 ..." (hex in columns 1..48; with -v an ASCII column follows at 50).
+    // -x: " ff ff 01 ..." — the whole chunk on one line (socat 1.7.4 measured: a 40-byte read is
+    // one line of 40 pairs). With -v the hex is cut into rows of 16, padded to column 48, and an
+    // ASCII column follows after two spaces; the pair scan stops at that gap (column 49 is a
+    // space), so ASCII that looks like hex is never read as bytes.
     if (l.size() >= 3 && l[0] == ' ' && is_hex_pair_at(l, 1)) {
-        const std::string_view hex = l.substr(0, std::min<size_t>(l.size(), 49));
-        for (size_t i = 1; i + 1 < hex.size(); i += 3) {
-            if (!is_hex_pair_at(hex, i)) break;
-            out.bytes.push_back(uint8_t(hex_digit(hex[i]) << 4 | hex_digit(hex[i + 1])));
+        for (size_t i = 1; i + 1 < l.size() && l[i - 1] == ' '; i += 3) {
+            if (!is_hex_pair_at(l, i)) break;
+            out.bytes.push_back(uint8_t(hex_digit(l[i]) << 4 | hex_digit(l[i + 1])));
         }
         return;
     }

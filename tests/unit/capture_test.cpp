@@ -65,6 +65,18 @@ TEST(Capture, SocatLines) {
     EXPECT_EQ(l.bytes, (std::vector<uint8_t>{1, 2}));
     capture::parse_socat_line("--", l);
     EXPECT_EQ(l.type, Line::Type::skip);
+    // -x without -v puts the whole chunk on one line (socat 1.7.4 here, a 40-byte read).
+    const std::string one_line =
+        " a0 4b 49 44 b1 46 b2 7a 8b ec e5 fd 63 00 87 bc 4a 16 b8 82 a0 09 38 79 35 64 ff 92 c9 4a"
+        " 44 3c 82 08 c1 f1 89 c9 88 c9";
+    capture::parse_socat_line(one_line, l);
+    ASSERT_EQ(l.bytes.size(), 40u);
+    EXPECT_EQ(l.bytes[16], 0x4a);
+    EXPECT_EQ(l.bytes[39], 0xc9);
+    // The same bytes as -x -v prints them: rows of 16 with the ASCII column after them.
+    capture::parse_socat_line(" 4a 16 b8 82 a0 09 38 79 35 64 ff 92 c9 4a 44 3c  J.....8y5d...JD<", l);
+    ASSERT_EQ(l.bytes.size(), 16u);
+    EXPECT_EQ(l.bytes[15], 0x3c);
 }
 
 TEST(Capture, Interceptty) {
