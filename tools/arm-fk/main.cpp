@@ -1,8 +1,8 @@
 // arm-fk: joint records in, tool positions (or poses, or every frame origin) out.
-#include <unistd.h>
 
 #include "arm/kinematics.hpp"
 #include "cli.hpp"
+#include "record_loop.hpp"
 #include "records.hpp"
 
 namespace {
@@ -149,32 +149,7 @@ int main(int argc, char** argv) {
     armcli::Reporter report("arm-fk");
     armcli::Output out;
     std::vector<double> values;
-    std::string error;
-    if (!opt.record.empty()) {
-        std::string line = armcli::join_args(opt.record);
-        if (!answer(*model, opt, line, values, out.buf(), error)) report.bad_record(1, error);
-    } else {
-        out.set_line_buffered(isatty(STDIN_FILENO));
-        armcli::LineReader reader(stdin);
-        std::string_view line;
-        while (reader.next(line)) {
-            std::string_view record = armcli::strip_comment(line);
-            if (record.empty()) continue;
-            if (!answer(*model, opt, record, values, out.buf(), error))
-                report.bad_record(reader.line_number(), error);
-            if (!out.end_record()) {
-                report.error("cannot write to standard output");
-                return armcli::kExitIo;
-            }
-        }
-        if (reader.failed()) {
-            report.error("error reading standard input");
-            return armcli::kExitIo;
-        }
-    }
-    if (!out.flush()) {
-        report.error("cannot write to standard output");
-        return armcli::kExitIo;
-    }
-    return report.rejected() ? armcli::kExitBadRecord : armcli::kExitOk;
+    return armcli::answer_records(report, out, opt.record, [&](std::string_view record, std::string& error) {
+        return answer(*model, opt, record, values, out.buf(), error);
+    });
 }

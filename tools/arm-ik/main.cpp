@@ -1,11 +1,11 @@
 // arm-ik: position, approach or pose records in, joint records out (docs/kinematics.md).
-#include <unistd.h>
 
 #include <cmath>
 
 #include "arm/ik.hpp"
 #include "arm/kinematics.hpp"
 #include "cli.hpp"
+#include "record_loop.hpp"
 #include "records.hpp"
 
 namespace {
@@ -221,32 +221,7 @@ int main(int argc, char** argv) {
     armcli::Reporter report("arm-ik");
     armcli::Output out;
     std::vector<double> values;
-    std::string error;
-    if (!opt.record.empty()) {
-        if (!answer(ctx, armcli::join_args(opt.record), values, seed, out.buf(), error))
-            report.bad_record(1, error);
-    } else {
-        out.set_line_buffered(isatty(STDIN_FILENO));
-        armcli::LineReader reader(stdin);
-        std::string_view line;
-        while (reader.next(line)) {
-            std::string_view record = armcli::strip_comment(line);
-            if (record.empty()) continue;
-            if (!answer(ctx, record, values, seed, out.buf(), error))
-                report.bad_record(reader.line_number(), error);
-            if (!out.end_record()) {
-                report.error("cannot write to standard output");
-                return armcli::kExitIo;
-            }
-        }
-        if (reader.failed()) {
-            report.error("error reading standard input");
-            return armcli::kExitIo;
-        }
-    }
-    if (!out.flush()) {
-        report.error("cannot write to standard output");
-        return armcli::kExitIo;
-    }
-    return report.rejected() ? armcli::kExitBadRecord : armcli::kExitOk;
+    return armcli::answer_records(report, out, opt.record, [&](std::string_view record, std::string& error) {
+        return answer(ctx, record, values, seed, out.buf(), error);
+    });
 }
