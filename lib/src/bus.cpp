@@ -288,9 +288,14 @@ JointReadResult read_joint(BusMaster& master, const Model& model, int index) {
     return r;
 }
 
-SettleResult wait_until_settled(BusMaster& master, const Model& model,
-                                const std::array<std::optional<double>, kJointCount + 1>& goals,
-                                double tolerance, Nanos timeout_ns, Nanos poll_ns) {
+namespace {
+
+// Polls the joints marked in `polled` (0..4, gripper 5) until none moves and each with a goal is
+// within `tolerance` [rad] of it, or `timeout_ns` passes. The first joint still off reports.
+SettleResult poll_until_still(BusMaster& master, const Model& model,
+                              const std::array<bool, kJointCount + 1>& polled,
+                              const std::array<std::optional<double>, kJointCount + 1>& goals,
+                              double tolerance, Nanos timeout_ns, Nanos poll_ns) {
     SettleResult res;
     Transport& tr = master.transport();
     const Nanos start = tr.now();
@@ -298,7 +303,7 @@ SettleResult wait_until_settled(BusMaster& master, const Model& model,
     for (;;) {
         bool all = true;
         for (int i = 0; i <= kJointCount; ++i) {
-            if (!goals[i]) continue;
+            if (!polled[i]) continue;
             JointReadResult rd = read_joint(master, model, i);
             if (!rd.ok()) {
                 res.status = SettleResult::Status::bus_error;
@@ -311,12 +316,12 @@ SettleResult wait_until_settled(BusMaster& master, const Model& model,
             bool moving = rd.reading.moving;
             if (model.protocol == Protocol::dc) moving = !last_raw[i] || *last_raw[i] != rd.reading.raw;
             last_raw[i] = rd.reading.raw;
-            const bool at_goal = std::abs(rd.reading.angle - *goals[i]) <= tolerance;
+            const bool at_goal = !goals[i] || std::abs(rd.reading.angle - *goals[i]) <= tolerance;
             if (!at_goal || moving) {
                 if (all) {
                     res.joint = i;
                     res.angle = rd.reading.angle;
-                    res.goal = *goals[i];
+                    if (goals[i]) res.goal = *goals[i];
                 }
                 all = false;
             }
@@ -335,43 +340,20 @@ SettleResult wait_until_settled(BusMaster& master, const Model& model,
     }
 }
 
+}  // namespace
+
+SettleResult wait_until_settled(BusMaster& master, const Model& model,
+                                const std::array<std::optional<double>, kJointCount + 1>& goals,
+                                double tolerance, Nanos timeout_ns, Nanos poll_ns) {
+    std::array<bool, kJointCount + 1> polled{};
+    for (int i = 0; i <= kJointCount; ++i) polled[i] = goals[i].has_value();
+    return poll_until_still(master, model, polled, goals, tolerance, timeout_ns, poll_ns);
+}
+
 SettleResult wait_until_stopped(BusMaster& master, const Model& model, Nanos timeout_ns, Nanos poll_ns) {
-    SettleResult res;
-    Transport& tr = master.transport();
-    const Nanos start = tr.now();
-    std::array<std::optional<int>, kJointCount> last_raw;
-    for (;;) {
-        bool still = true;
-        for (int i = 0; i < kJointCount; ++i) {
-            JointReadResult rd = read_joint(master, model, i);
-            if (!rd.ok()) {
-                res.status = SettleResult::Status::bus_error;
-                res.transaction = std::move(rd.transaction);
-                res.joint = i;
-                return res;
-            }
-            const bool moving = model.protocol == Protocol::dc
-                                    ? (!last_raw[i] || *last_raw[i] != rd.reading.raw)
-                                    : rd.reading.moving;
-            last_raw[i] = rd.reading.raw;
-            if (moving && still) {
-                still = false;
-                res.joint = i;
-                res.angle = rd.reading.angle;
-            }
-        }
-        res.elapsed_ns = tr.now() - start;
-        if (still) {
-            res.status = SettleResult::Status::settled;
-            res.joint = -1;
-            return res;
-        }
-        if (res.elapsed_ns >= timeout_ns) {
-            res.status = SettleResult::Status::timeout;
-            return res;
-        }
-        tr.pause(poll_ns);
-    }
+    std::array<bool, kJointCount + 1> polled{};
+    for (int i = 0; i < kJointCount; ++i) polled[i] = true;  // the joints, not the gripper
+    return poll_until_still(master, model, polled, {}, 0.0, timeout_ns, poll_ns);
 }
 
 }  // namespace arm
