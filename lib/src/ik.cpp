@@ -584,19 +584,12 @@ Family make_family(const Chain& lim, const JointVector& seed, const Vec3& p, dou
 // A pole (the upper arm on the base axis) splits the family: these swivels stand beside it.
 constexpr double kBesidePole = 1e-7;  // [rad]
 
-// Every swivel where some joint turns, meets its seed value (or its opposite) or meets a limit,
-// sorted in [0, 2π).
-void collect_breaks(const Family& F, Breaks& br) {
-    const double rho = F.rho;
-    atan2_turning_points(F.ux, F.uy, 1.0, br);
-    atan2_turning_points(F.x3, F.y3, rho, br);
-    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, br);  // uz' = 0: θ2 turns
-    auto levels1 = [&](double lambda) { atan2_level_points(F.ux, F.uy, lambda, 1.0, br); };
-    auto levels3 = [&](double lambda) { atan2_level_points(F.x3, F.y3, lambda, rho, br); };
-    auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
-        if (std::isfinite(lambda))
-            solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, br);
-    };
+// The swivels where joints 1-3 meet their seed values or their limits (through the caller's
+// level functions, which may filter them), the poles, and two points when nothing broke the
+// circle. Shared by the full collection and the staged search.
+template <class Levels1, class Levels2, class Levels3>
+inline void add_level_and_pole_breaks(const Family& F, Levels1&& levels1, Levels2&& levels2,
+                                      Levels3&& levels3, Breaks& br) {
     levels1(F.s[0]);
     levels2(F.s[1]);
     levels3(F.s[2]);
@@ -620,6 +613,22 @@ void collect_breaks(const Family& F, Breaks& br) {
         br.add(0);
         br.add(kPi);
     }
+}
+
+// Every swivel where some joint turns, meets its seed value (or its opposite) or meets a limit,
+// sorted in [0, 2π).
+void collect_breaks(const Family& F, Breaks& br) {
+    const double rho = F.rho;
+    atan2_turning_points(F.ux, F.uy, 1.0, br);
+    atan2_turning_points(F.x3, F.y3, rho, br);
+    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, br);  // uz' = 0: θ2 turns
+    auto levels1 = [&](double lambda) { atan2_level_points(F.ux, F.uy, lambda, 1.0, br); };
+    auto levels3 = [&](double lambda) { atan2_level_points(F.x3, F.y3, lambda, rho, br); };
+    auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
+        if (std::isfinite(lambda))
+            solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, br);
+    };
+    add_level_and_pole_breaks(F, levels1, levels2, levels3, br);
     for (int i = 0; i < br.n; ++i) {
         double x = std::fmod(br.v[i], kTwoPi);
         if (x < 0) x += kTwoPi;
@@ -776,29 +785,7 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
         if (a >= a2_lo - 1e-9 && a <= a2_hi + 1e-9)
             solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, brk);
     };
-    levels1(F.s[0]);
-    levels2(F.s[1]);
-    levels3(F.s[2]);
-    if (F.lim.hi[1] - F.lim.lo[1] > kTwoPi) levels2(F.s[1] + kPi);
-    levels1(F.lim.lo[0]);
-    levels1(F.lim.hi[0]);
-    levels2(F.lim.lo[1]);
-    levels2(F.lim.hi[1]);
-    levels3(F.lim.lo[2]);
-    levels3(F.lim.hi[2]);
-    // The poles can only be where uz is extreme: ψ = 0 or π (e2 is horizontal).
-    for (double psi : {0.0, kPi}) {
-        const double c = std::cos(psi);
-        if (std::hypot(F.ux.at(c, 0), F.uy.at(c, 0)) <= kAligned) {
-            brk.add(psi);
-            brk.add(psi - kBesidePole);
-            brk.add(psi + kBesidePole);
-        }
-    }
-    if (brk.n < 2) {
-        brk.add(0);
-        brk.add(kPi);
-    }
+    add_level_and_pole_breaks(F, levels1, levels2, levels3, brk);
     for (int k = nt; k < brk.n; ++k) {
         bases[k] = eval_base(F, brk.v[k], brk.c[k], brk.s[k]);
         offer_all(bases[k], &mem[k]);
