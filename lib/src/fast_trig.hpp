@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 
 namespace arm::fast {
 
@@ -62,6 +63,121 @@ inline double atan2(double y, double x) {
     if (swap) a = kPi / 2 - a;
     if (std::signbit(x)) a = kPi - a;
     return std::signbit(y) ? -a : a;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The same two functions over several angles at once, in GCC vector types: FK needs five sincos
+// and pose IK five atan2 whose arguments are all known before the first is needed, so one pass
+// over lanes replaces five dependent calls, and there is no branch on the quadrant or the sector
+// to mispredict. The code is portable (the compiler lowers a vector to SSE2 pairs on baseline
+// x86-64, to AVX registers where the function is compiled for them); lane results equal the
+// scalar functions' to within their stated accuracy (tested in tests/unit/kinematics_test.cpp).
+
+// GCC notes that passing these vectors by value has another ABI where AVX is enabled; the
+// functions below are always inlined and internal to the library, so no call crosses that ABI.
+#pragma GCC diagnostic ignored "-Wpsabi"
+
+using Vec4 = double __attribute__((vector_size(32)));
+using Mask4 = std::int64_t __attribute__((vector_size(32)));
+using Vec8 = double __attribute__((vector_size(64)));
+using Mask8 = std::int64_t __attribute__((vector_size(64)));
+
+template <class V>
+struct MaskOf;
+template <>
+struct MaskOf<Vec4> {
+    using type = Mask4;
+};
+template <>
+struct MaskOf<Vec8> {
+    using type = Mask8;
+};
+
+//! Lane-wise nearest integer (ties to even), for |x| < 2^51: adding and removing 1.5·2^52 leaves
+//! no fraction bits.
+template <class V>
+inline __attribute__((always_inline)) V round_lanes(const V& x) {
+    constexpr double kShift = 6755399441055744.0;
+    return (x + kShift) - kShift;
+}
+
+//! Lane-wise sin and cos; the method of the scalar sincos, with the quadrant applied by bit
+//! operations. |x| < 2^50 rad.
+template <class V>
+inline __attribute__((always_inline)) void sincos_lanes(const V& x, V& s, V& c) {
+    using M = typename MaskOf<V>::type;
+    constexpr double kTwoOverPi = 0.6366197723675814;
+    constexpr double P1 = 1.5707963276654482, P2 = -8.705515692000731e-10,
+                     P3 = -3.50343439808993e-19;
+    // Adding 1.5·2^52 rounds x·2/π to an integer and leaves it, two's complement, in the low
+    // bits of the mantissa: the quadrant without a conversion instruction.
+    constexpr double kShift = 6755399441055744.0;
+    const V shifted = x * kTwoOverPi + kShift;
+    const V n = shifted - kShift;
+    const M quadrant = __builtin_bit_cast(M, shifted);
+    const V r = ((x - n * P1) - n * P2) - n * P3;
+    constexpr double s1 = -1.0 / 6, s2 = 1.0 / 120, s3 = -1.0 / 5040, s4 = 1.0 / 362880,
+                     s5 = -1.0 / 39916800, s6 = 1.0 / 6227020800, s7 = -1.0 / 1307674368000,
+                     s8 = 1.0 / 355687428096000;
+    constexpr double c1 = -0.5, c2 = 1.0 / 24, c3 = -1.0 / 720, c4 = 1.0 / 40320,
+                     c5 = -1.0 / 3628800, c6 = 1.0 / 479001600, c7 = -1.0 / 87178291200,
+                     c8 = 1.0 / 20922789888000;
+    const V z = r * r, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
+    const V sr = r * ((1 + s1 * z) + z2 * (s2 + s3 * z) +
+                      z4 * ((s4 + s5 * z) + z2 * (s6 + s7 * z)) + z8 * s8);
+    const V cr =
+        (1 + c1 * z) + z2 * (c2 + c3 * z) + z4 * ((c4 + c5 * z) + z2 * (c6 + c7 * z)) + z8 * c8;
+    // Quadrant n: odd swaps sin and cos; sin is negated when bit 1 of n is set, cos when bit 1
+    // of n + 1 is.
+    const M odd = -(quadrant & 1);
+    const M sr_bits = __builtin_bit_cast(M, sr), cr_bits = __builtin_bit_cast(M, cr);
+    const M s_bits = ((odd & cr_bits) | (~odd & sr_bits)) ^ ((quadrant & 2) << 62);
+    const M c_bits = ((odd & sr_bits) | (~odd & cr_bits)) ^ (((quadrant + 1) & 2) << 62);
+    s = __builtin_bit_cast(V, s_bits);
+    c = __builtin_bit_cast(V, c_bits);
+}
+
+//! Lane-wise atan2(y, x), the method of the scalar atan2 with one division: the sector test
+//! t > m becomes num > m·den, and u = (t - tk) / (1 + t·tk) = (num - tk·den) / (den + tk·num).
+//! Lanes where x and y are both zero (or NaN) are finished by std::atan2, so signed zeros and
+//! the axes come out as libm's.
+template <class V>
+inline __attribute__((always_inline)) V atan2_lanes(const V& y, const V& x) {
+    using M = typename MaskOf<V>::type;
+    constexpr int kLanes = sizeof(V) / sizeof(double);
+    constexpr double kTanK[7] = {0.0,
+                                 0.13165249758739583,
+                                 0.2679491924311227,
+                                 0.41421356237309503,
+                                 0.5773502691896257,
+                                 0.7673269879789604,
+                                 0.9999999999999999};
+    constexpr double kTanMid[6] = {0.06554346281523822, 0.198912367379658,  0.3394542588633758,
+                                   0.49314542603130407, 0.6681786379192989, 0.8769764629927568};
+    constexpr std::int64_t kSign = INT64_MIN;
+    const M x_bits = __builtin_bit_cast(M, x), y_bits = __builtin_bit_cast(M, y);
+    const M ax_bits = x_bits & ~kSign, ay_bits = y_bits & ~kSign;
+    const V ax = __builtin_bit_cast(V, ax_bits), ay = __builtin_bit_cast(V, ay_bits);
+    const M swap = ay > ax;
+    const V num = swap ? ax : ay, den = swap ? ay : ax;
+    V tk = num * 0, base = num * 0;
+    for (int k = 0; k < 6; ++k) {
+        const M beyond = num > kTanMid[k] * den;  // masks grow monotonically with k
+        tk = beyond ? V{} + kTanK[k + 1] : tk;
+        base = beyond ? V{} + (k + 1) * (kPi / 24) : base;
+    }
+    const V u = (num - tk * den) / (den + tk * num), u2 = u * u;
+    V a = u * (1 + u2 * (-1.0 / 3 +
+                         u2 * (1.0 / 5 + u2 * (-1.0 / 7 + u2 * (1.0 / 9 + u2 * (-1.0 / 11))))));
+    a += base;
+    a = swap ? kPi / 2 - a : a;
+    a = (x_bits < 0) ? kPi - a : a;  // the sign bit of x, so -0 counts as negative, as in libm
+    const M a_bits = __builtin_bit_cast(M, a) ^ (y_bits & kSign);
+    V out = __builtin_bit_cast(V, a_bits);
+    const M degenerate = ~(den > 0);
+    for (int i = 0; i < kLanes; ++i)
+        if (degenerate[i]) out[i] = std::atan2(y[i], x[i]);
+    return out;
 }
 
 }  // namespace arm::fast

@@ -15,6 +15,7 @@
 #include <limits>
 
 #include "fast_trig.hpp"
+#include "multiversion.hpp"
 
 namespace arm {
 
@@ -46,7 +47,7 @@ struct Chain {
     std::array<double, kJointCount> off{}, lo{}, hi{};
 };
 
-Chain chain_of(const Model& m, bool limited) {
+ARM_INLINE Chain chain_of(const Model& m, bool limited) {
     Chain c;
     c.d3 = m.joints[2].dh.d;
     c.d5 = m.joints[4].dh.d;
@@ -61,7 +62,7 @@ Chain chain_of(const Model& m, bool limited) {
 // The value v + 2πk inside [lo, hi] nearest to s; false when no k puts v inside.
 // (The limits get kLimitSlack.) On failure `out` is the representative nearest the limits,
 // clamped onto them: a lower bound of the distance near a limit.
-inline bool nearest_rep(double v, double s, double lo, double hi, double& out) {
+ARM_INLINE bool nearest_rep(double v, double s, double lo, double hi, double& out) {
     lo -= kLimitSlack;
     hi += kLimitSlack;
     // Usually the representative nearest the seed is inside.
@@ -183,8 +184,8 @@ void sort_by_seed(std::array<JointVector, 4>& solutions, int n, const JointVecto
 
 // Joint values from DH angles: each the representative inside the limits nearest the seed,
 // else in (-π, π]. True when every joint is inside.
-bool to_joints(const Chain& lim, const double (&th)[kJointCount],
-               const std::array<double, kJointCount>& s, JointVector& q) {
+ARM_INLINE bool to_joints(const Chain& lim, const double (&th)[kJointCount],
+                          const std::array<double, kJointCount>& s, JointVector& q) {
     bool inside = true;
     for (int i = 0; i < kJointCount; ++i) {
         double v;
@@ -200,53 +201,136 @@ bool to_joints(const Chain& lim, const double (&th)[kJointCount],
 
 }  // namespace
 
-int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed,
-                std::array<JointVector, 4>& solutions) {
-    const Chain lim = chain_of(model, true);
-    const Mat3 R = target.linear();
-    const Vec3 p = target.translation();
-    const Vec3 a = R.col(2).normalized();
-    const Vec3 e = p - lim.d5 * a;  // the elbow point (Q, N, M) of eq. (3.37)
-    const double ne = e.norm();
-    if (!(std::abs(ne - lim.d3) <= kPoseSlack) || ne == 0) return 0;
-    const Vec3 u = e / ne;
-    std::array<double, kJointCount> s;
-    for (int i = 0; i < kJointCount; ++i) s[i] = seed[i] + lim.off[i];
+namespace {
 
-    int n = 0;
-    {
-        // The usual case, neither s2 nor s4 zero: five atan2 give all four solutions, because
-        // the branches are (θ1, θ2, θ3, θ4, θ5), (θ1, θ2, θ3+π, -θ4, θ5+π), (θ1+π, -θ2, θ3+π,
-        // θ4, θ5) and (θ1+π, -θ2, θ3, -θ4, θ5+π): the same elbow point, the same R03 or R03·Rz(π).
-        const double r = std::sqrt(u.x() * u.x() + u.y() * u.y());
-        if (r > kAligned) {
-            const double c1 = u.x() / r, s1 = u.y() / r, c2 = u.z(), s2 = r;
-            const double wx = c1 * a.x() + s1 * a.y(), wy = -s1 * a.x() + c1 * a.y();
-            const double a2x = c2 * wx - s2 * a.z(), a2y = wy, a2z = s2 * wx + c2 * a.z();
-            const double h = std::sqrt(a2x * a2x + a2y * a2y);
-            if (h > kAligned) {
-                const double t1 = fast_atan2(u.y(), u.x()), t2 = fast_atan2(r, u.z());
-                const double t3 = fast_atan2(a2y, a2x), t4 = fast_atan2(h, a2z);
-                const double c3 = a2x / h, s3 = a2y / h, c4 = a2z, s4 = h;
-                // Columns x and y of R04 = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4); Rz(θ5) = R04ᵀ R.
-                auto up = [&](double vx, double vy, double vz) {  // Rz(θ1) Ry(θ2) v
-                    const double x = c2 * vx + s2 * vz, z = -s2 * vx + c2 * vz;
-                    return Vec3(c1 * x - s1 * vy, s1 * x + c1 * vy, z);
-                };
-                const Vec3 x04 = up(c3 * c4, s3 * c4, -s4), y04 = up(-s3, c3, 0.0);
-                const Vec3 xt = R.col(0);
-                const double t5 = fast_atan2(y04.dot(xt), x04.dot(xt));
-                const double th[4][kJointCount] = {{t1, t2, t3, t4, t5},
-                                                   {t1, t2, t3 + kPi, -t4, t5 + kPi},
-                                                   {t1 + kPi, -t2, t3 + kPi, t4, t5},
-                                                   {t1 + kPi, -t2, t3, -t4, t5 + kPi}};
-                for (int k = 0; k < 4; ++k) to_joints(lim, th[k], s, solutions[k]);
-                sort_by_seed(solutions, 4, seed);
-                return 4;
-            }
-        }
+// The elbow point's direction swivel (swivel_of(swivel_frame(p), u)) as the two arguments of
+// its atan2, unnormalised: atan2 does not need e1 and e2 to be unit vectors, only to keep their
+// directions, and |p|² ez - pz p is e1 scaled by a positive factor. False in the rare cases where
+// swivel_frame takes another axis (the target on or near the base axis, or at the origin).
+ARM_INLINE bool swivel_args(const Vec3& p, const Vec3& u, double& y, double& x) {
+    const double pp = p.squaredNorm();
+    const Vec3 up = Vec3(-p.z() * p.x(), -p.z() * p.y(), pp - p.z() * p.z());
+    // swivel_frame's test |ez - p̂z p̂| < 1e-9, scaled by |p|².
+    if (!(pp > 0) || !(up.squaredNorm() >= 1e-18 * pp * pp)) return false;
+    x = u.dot(up);
+    y = u.dot(p.cross(up));
+    return true;
+}
+
+// Everything the pose solvers need of one target.
+struct PoseSetup {
+    Mat3 R;
+    Vec3 p, a;  // position, approach (unit)
+    Vec3 e;     // the elbow point, |e| = ne (= d3 within kPoseSlack)
+    double ne;
+    Vec3 u;                             // e / ne: the upper arm's direction
+    std::array<double, kJointCount> s;  // the seed in DH angles
+};
+
+// The DH angles of one solution when neither s2 nor s4 is zero (the usual case, no singular
+// rule), in lanes 0-4 of t, from five atan2 computed together; with `swivel`, the elbow's swivel
+// in the same pass. False when singular. The other three solutions follow (pose_branches).
+ARM_INLINE bool regular_pose_angles(const PoseSetup& P, fast::Vec8& t, double* swivel) {
+    // atan2 needs its two arguments only up to a common positive factor, so every quantity
+    // below is the unit one times a known positive scale, and no division is needed:
+    // with ρ = |e_xy|, (cos θ1, sin θ1) = (ex, ey) / ρ and (cos θ2, sin θ2) = (ez, ρ) / ne.
+    const Vec3& e = P.e;
+    const Vec3& a = P.a;
+    const double ne = P.ne, rho = std::sqrt(e.x() * e.x() + e.y() * e.y());
+    if (!(rho > kAligned * ne)) return false;  // s2 = ρ / ne = 0: the upper arm on the base axis
+    // The approach in frame 2, a2 = Ry(-θ2) Rz(-θ1) a = (c3 s4, s3 s4, c4) (eq. 3.43), times k.
+    const double k = ne * rho;
+    const double wx = e.x() * a.x() + e.y() * a.y(), wy = -e.y() * a.x() + e.x() * a.y();  // ρ w
+    const double a2x = e.z() * wx - rho * rho * a.z(), a2y = ne * wy,
+                 a2z = rho * (wx + e.z() * a.z());
+    const double h = std::sqrt(a2x * a2x + a2y * a2y);  // k s4
+    if (!(h > kAligned * k)) return false;              // s4 = 0: the forearm along the upper arm
+    // Columns x and y of R04 = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4), both times k² h, for
+    // Rz(θ5) = R04ᵀ R: x04 = Rz(θ1) Ry(θ2) (c3 c4, s3 c4, -s4), y04 = Rz(θ1) Ry(θ2) (-s3, c3, 0).
+    auto up = [&](double vx, double vy, double vz) {  // ne ρ Rz(θ1) Ry(θ2) v
+        const double x = e.z() * vx + rho * vz, z = -rho * vx + e.z() * vz;
+        return Vec3(e.x() * x - ne * e.y() * vy, e.y() * x + ne * e.x() * vy, rho * z);
+    };
+    const Vec3 x04 = up(a2x * a2z, a2y * a2z, -h * h), y04 = up(-k * a2y, k * a2x, 0.0);
+    const Vec3 xt = P.R.col(0);
+    fast::Vec8 Y = {e.y(), rho, a2y, h, y04.dot(xt), 0, 0, 0};
+    fast::Vec8 X = {e.x(), e.z(), a2x, a2z, x04.dot(xt), 1, 1, 1};
+    const bool swivel_in_lanes = swivel && swivel_args(P.p, e, Y[5], X[5]);
+    t = fast::atan2_lanes(Y, X);
+    if (swivel) *swivel = swivel_in_lanes ? t[5] : swivel_of(swivel_frame(P.p), P.u);
+    return true;
+}
+
+// The four solutions of a regular pose as lanes, one lane per branch: the branches are
+// (θ1, θ2, θ3, θ4, θ5), (θ1, θ2, θ3+π, -θ4, θ5+π), (θ1+π, -θ2, θ3+π, θ4, θ5) and
+// (θ1+π, -θ2, θ3, -θ4, θ5+π), because they share the elbow point and R03 or R03·Rz(π). Each joint
+// takes its representative nearest the seed (nearest_rep's first test); `inside` marks the
+// branches where that is inside the limits for every joint, `dist` their squared distance from the
+// seed. The other branches are finished by to_joints (branch_joints).
+struct PoseBranches {
+    fast::Vec4 th[kJointCount];   // DH angles as computed, per joint
+    fast::Vec4 rep[kJointCount];  // the representatives nearest the seed
+    fast::Mask4 inside;
+    fast::Vec4 dist;
+};
+ARM_INLINE PoseBranches pose_branches(const Chain& lim, const PoseSetup& P, const fast::Vec8& t) {
+    using fast::Vec4;
+    static constexpr Vec4 kSign[kJointCount] = {
+        {1, 1, 1, 1}, {1, 1, -1, -1}, {1, 1, 1, 1}, {1, -1, 1, -1}, {1, 1, 1, 1}};
+    static constexpr Vec4 kShift[kJointCount] = {
+        {0, 0, kPi, kPi}, {0, 0, 0, 0}, {0, kPi, kPi, 0}, {0, 0, 0, 0}, {0, kPi, 0, kPi}};
+    PoseBranches B;
+    B.inside = ~fast::Mask4{};
+    B.dist = Vec4{};
+    for (int i = 0; i < kJointCount; ++i) {
+        const Vec4 v = kSign[i] * t[i] + kShift[i];
+        const Vec4 x = v + kTwoPi * fast::round_lanes((P.s[i] - v) * (1 / kTwoPi));
+        B.inside &= (x >= lim.lo[i] - kLimitSlack) & (x <= lim.hi[i] + kLimitSlack);
+        const Vec4 d = x - P.s[i];
+        B.dist += d * d;
+        B.th[i] = v, B.rep[i] = x;
     }
+    return B;
+}
 
+// Solution k of a regular pose as joint values; true when inside the limits.
+ARM_INLINE bool branch_joints(const Chain& lim, const PoseSetup& P, const PoseBranches& B, int k,
+                              JointVector& q) {
+    if (B.inside[k]) {
+        for (int i = 0; i < kJointCount; ++i) q[i] = B.rep[i][k] - lim.off[i];
+        return true;
+    }
+    const double th[kJointCount] = {B.th[0][k], B.th[1][k], B.th[2][k], B.th[3][k], B.th[4][k]};
+    return to_joints(lim, th, P.s, q);
+}
+
+// The target's approach, elbow direction and the seed in DH angles; false when out of reach.
+ARM_INLINE bool pose_setup(const Chain& lim, const Eigen::Isometry3d& target,
+                           const JointVector& seed, PoseSetup& P) {
+    P.R = target.linear();
+    P.p = target.translation();
+    // The approach is normally a unit vector to rounding: then one Newton step for 1/|a| (error
+    // (3/8)(|a|² - 1)², below 4e-15 here) saves a square root and a division on the critical path.
+    const Vec3 z = P.R.col(2);
+    const double zz = z.squaredNorm();
+    P.a = std::abs(zz - 1) < 1e-7 ? Vec3(z * (1.5 - 0.5 * zz)) : Vec3(z / std::sqrt(zz));
+    P.e = P.p - lim.d5 * P.a;  // the elbow point (Q, N, M) of eq. (3.37)
+    P.ne = P.e.norm();
+    if (!(std::abs(P.ne - lim.d3) <= kPoseSlack) || P.ne == 0) return false;
+    P.u = P.e / P.ne;
+    for (int i = 0; i < kJointCount; ++i) P.s[i] = seed[i] + lim.off[i];
+    return true;
+}
+
+// The solutions when s2 = 0 or s4 = 0 (two joints on one axis): a singular rule fixes one joint
+// of each aligned pair (docs/kinematics.md). Sorted nearest the seed first.
+int singular_pose_solutions(const Chain& lim, const PoseSetup& P, const JointVector& seed,
+                            std::array<JointVector, 4>& solutions) {
+    const Mat3& R = P.R;
+    const Vec3& a = P.a;
+    const Vec3& u = P.u;
+    const std::array<double, kJointCount>& s = P.s;
+    int n = 0;
     // One solution from θ1, θ2 and the sign of s4; `t3_fixed` when a singular rule chose θ3.
     auto solve_rest = [&](double t1, double t2, int s4, const double* t3_fixed) {
         // The approach in frame 2: a2 = Ry(-θ2) Rz(-θ1) a = (c3 s4, s3 s4, c4), eq. (3.43).
@@ -310,43 +394,85 @@ int ik_pose_all(const Model& model, const Eigen::Isometry3d& target, const Joint
     return n;
 }
 
-IkResult ik_pose(const Model& model, const Eigen::Isometry3d& target, const JointVector& seed) {
-    IkResult res;
-    std::array<JointVector, 4> sols;
-    const int n = ik_pose_all(model, target, seed, sols);
+}  // namespace
+
+ARM_HOT_CLONES int ik_pose_all(const Model& model, const Eigen::Isometry3d& target,
+                               const JointVector& seed, std::array<JointVector, 4>& solutions) {
     const Chain lim = chain_of(model, true);
-    if (n == 0) {
-        const Vec3 p = target.translation();
-        const Vec3 e = p - lim.d5 * target.linear().col(2).normalized();
+    PoseSetup P;
+    if (!pose_setup(lim, target, seed, P)) return 0;
+    fast::Vec8 t;
+    if (regular_pose_angles(P, t, nullptr)) {
+        const PoseBranches B = pose_branches(lim, P, t);
+        for (int k = 0; k < 4; ++k) branch_joints(lim, P, B, k, solutions[k]);
+        sort_by_seed(solutions, 4, seed);
+        return 4;
+    }
+    return singular_pose_solutions(lim, P, seed, solutions);
+}
+
+ARM_HOT_CLONES IkResult ik_pose(const Model& model, const Eigen::Isometry3d& target,
+                                const JointVector& seed) {
+    IkResult res;
+    const Chain lim = chain_of(model, true);
+    PoseSetup P;
+    if (!pose_setup(lim, target, seed, P)) {
+        const Vec3 e = P.p - lim.d5 * P.a;
         res.status = IkStatus::out_of_reach;
         res.message = fmt::format(
             "pose at {} is out of reach: its elbow point (position - d5 * approach) is {:.1f} mm "
             "from the shoulder, the upper arm is {:.1f} mm long",
-            fmt_point(p), e.norm(), lim.d3);
+            fmt_point(P.p), e.norm(), lim.d3);
         return res;
     }
-    double best = kInf;
-    for (int k = 0; k < n; ++k) {
-        if (first_joint_outside_limits(model, sols[k])) continue;
-        const double d = sq_distance(sols[k], seed);
-        if (d < best) {
-            best = d;
-            res.q = sols[k];
+    // Every solution has the same elbow point, so one swivel; a singular rule chose a joint when
+    // the upper arm is on the base axis or the forearm along the upper arm.
+    std::array<JointVector, 4> sols;
+    int n = 4;
+    fast::Vec8 t;
+    if (regular_pose_angles(P, t, &res.swivel)) {
+        const PoseBranches B = pose_branches(lim, P, t);
+        double best = kInf;
+        int best_k = -1;
+        for (int k = 0; k < 4; ++k) {
+            double d = B.dist[k];
+            if (!B.inside[k]) {
+                // to_joints' slack is 1e-10 rad; the limits test's tolerance is wider.
+                if (!branch_joints(lim, P, B, k, sols[k]) &&
+                    first_joint_outside_limits(model, sols[k]))
+                    continue;
+                d = sq_distance(sols[k], seed);
+            }
+            if (d < best) best = d, best_k = k;
         }
+        if (best_k >= 0) {
+            branch_joints(lim, P, B, best_k, res.q);
+            return res;
+        }
+        for (int k = 0; k < 4; ++k) branch_joints(lim, P, B, k, sols[k]);
+    } else {
+        n = singular_pose_solutions(lim, P, seed, sols);
+        res.swivel = swivel_of(swivel_frame(P.p), P.u);
+        res.singular = true;
+        if (n == 0) {
+            res.status = IkStatus::out_of_reach;
+            res.message = fmt::format("pose at {} has no solution", fmt_point(P.p));
+            return res;
+        }
+        double best = kInf;
+        for (int k = 0; k < n; ++k) {
+            if (first_joint_outside_limits(model, sols[k])) continue;
+            const double d = sq_distance(sols[k], seed);
+            if (d < best) best = d, res.q = sols[k];
+        }
+        if (best < kInf) return res;
     }
-    if (best == kInf) {
-        res.status = IkStatus::outside_limits;
-        res.q = sols[0];
-        res.message = fmt::format("pose at {} is reachable only outside the joint limits: {}",
-                                  fmt_point(target.translation()), limit_message(model, sols[0]));
-        return res;
-    }
-    // Every solution has the same elbow point: its swivel, and whether a singular rule chose
-    // a joint (the upper arm on the base axis, or the forearm along the upper arm).
-    const Vec3 a = target.linear().col(2).normalized();
-    const Vec3 u = (target.translation() - lim.d5 * a).normalized();
-    res.swivel = swivel_of(swivel_frame(target.translation()), u);
-    res.singular = std::hypot(u.x(), u.y()) <= kAligned || u.cross(a).norm() <= kAligned;
+    // Reachable only outside the limits: report the solution nearest the seed.
+    sort_by_seed(sols, n, seed);
+    res.status = IkStatus::outside_limits;
+    res.q = sols[0];
+    res.message = fmt::format("pose at {} is reachable only outside the joint limits: {}",
+                              fmt_point(P.p), limit_message(model, sols[0]));
     return res;
 }
 

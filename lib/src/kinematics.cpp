@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "fast_trig.hpp"
+#include "multiversion.hpp"
 
 namespace arm {
 
@@ -28,7 +29,7 @@ inline void dh_step(Eigen::Matrix3d& R, Eigen::Vector3d& p, const DhRow& row, do
 // The thesis's structure (Table 3.1: twists -90, 90, -90, 90, 0, every a = 0, d1 = d2 = d4 = 0),
 // which every validated model has. Then Rot(x, -90°) Rot(z, θ) Rot(x, 90°) = Rot(y, θ) and the
 // chain is R = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4) Rz(θ5), p = d3 u + d5 a (docs/kinematics.md).
-bool thesis_structure(const Model& m) {
+ARM_INLINE bool thesis_structure(const Model& m) {
     constexpr double kHalfPi = kPi / 2;
     const double alpha[kJointCount] = {-kHalfPi, kHalfPi, -kHalfPi, kHalfPi, 0};
     for (int i = 0; i < kJointCount; ++i) {
@@ -42,24 +43,30 @@ bool thesis_structure(const Model& m) {
 struct Trig {
     double c[kJointCount], s[kJointCount];
 };
-inline Trig trig(const Model& m, const JointVector& q, int n) {
+// The sines and cosines of the first n DH angles (n <= the lanes of V), in one pass over the
+// lanes; the rest of t is left unset.
+template <class V>
+ARM_INLINE Trig trig(const Model& m, const JointVector& q, int n) {
+    V th{}, s, c;
+    for (int i = 0; i < n; ++i) th[i] = q[i] + m.joints[i].dh.theta_offset;
+    fast::sincos_lanes(th, s, c);
     Trig t;
-    for (int i = 0; i < n; ++i) fast::sincos(q[i] + m.joints[i].dh.theta_offset, t.s[i], t.c[i]);
+    for (int i = 0; i < n; ++i) t.s[i] = s[i], t.c[i] = c[i];
     return t;
 }
 
 // Rz(θ1) Ry(θ2) v.
-inline Eigen::Vector3d shoulder(const Trig& t, double vx, double vy, double vz) {
+ARM_INLINE Eigen::Vector3d shoulder(const Trig& t, double vx, double vy, double vz) {
     const double x = t.c[1] * vx + t.s[1] * vz, z = -t.s[1] * vx + t.c[1] * vz;
     return {t.c[0] * x - t.s[0] * vy, t.s[0] * x + t.c[0] * vy, z};
 }
 
 }  // namespace
 
-Eigen::Isometry3d forward_kinematics(const Model& model, const JointVector& q) {
+ARM_HOT_CLONES Eigen::Isometry3d forward_kinematics(const Model& model, const JointVector& q) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     if (thesis_structure(model)) {
-        const Trig t = trig(model, q, kJointCount);
+        const Trig t = trig<fast::Vec8>(model, q, kJointCount);
         const double c3 = t.c[2], s3 = t.s[2], c4 = t.c[3], s4 = t.s[3], c5 = t.c[4], s5 = t.s[4];
         // Columns of Rz(θ3) Ry(θ4) Rz(θ5), then turned by the shoulder.
         const double x0 = c4 * c5, x1 = s5, y0 = -c4 * s5, y1 = c5;
@@ -78,10 +85,10 @@ Eigen::Isometry3d forward_kinematics(const Model& model, const JointVector& q) {
     return T;
 }
 
-Eigen::Vector3d fk_position(const Model& model, const JointVector& q) {
+ARM_HOT_CLONES Eigen::Vector3d fk_position(const Model& model, const JointVector& q) {
     if (thesis_structure(model)) {
         // θ5 turns the tool about its own origin: four angles suffice.
-        const Trig t = trig(model, q, 4);
+        const Trig t = trig<fast::Vec4>(model, q, 4);
         const Eigen::Vector3d a = shoulder(t, t.c[2] * t.s[3], t.s[2] * t.s[3], t.c[3]);
         return model.joints[2].dh.d * shoulder(t, 0, 0, 1) + model.joints[4].dh.d * a;
     }
