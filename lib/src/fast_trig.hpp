@@ -14,26 +14,35 @@ inline constexpr double kPi = 3.14159265358979323846;
 //! instruction, where std::nearbyint is a library call on baseline x86-64.
 inline double round_int(double x) { return static_cast<double>(static_cast<long long>(x + (x >= 0 ? 0.5 : -0.5))); }
 
+//! sin r and cos r for |r| <= π/4, in double or over vector lanes: r + r z S(z) and
+//! 1 - z/2 + z² C(z), z = r², with S and C of degree 5. Their coefficients are the Chebyshev fit
+//! of (sin r / r - 1) / z and (cos r - 1 + z/2) / z² on [0, (π/4)²] (scripts/fit-trig-coefficients,
+//! mpmath): within 2e-17 and 1.3e-18 of those functions; evaluated in double, within 1.2e-16.
+//! Estrin's scheme (pairs, then powers of z) keeps the dependency chains short.
+template <class T>
+inline __attribute__((always_inline)) void sincos_kernel(const T& r, T& sr, T& cr) {
+    constexpr double S0 = -0.16666666666666666, S1 = 0.008333333333330948,
+                     S2 = -0.00019841269836758574, S3 = 2.755731610255244e-06,
+                     S4 = -2.5051131845003624e-08, S5 = 1.5918129294866608e-10;
+    constexpr double C0 = 0.041666666666666664, C1 = -0.0013888888888887398,
+                     C2 = 2.480158729876569e-05, C3 = -2.7557317271729793e-07,
+                     C4 = 2.08761462684032e-09, C5 = -1.1382632425521717e-11;
+    const T z = r * r, z2 = z * z, z4 = z2 * z2;
+    const T ps = (S0 + S1 * z) + z2 * (S2 + S3 * z) + z4 * (S4 + S5 * z);
+    const T pc = (C0 + C1 * z) + z2 * (C2 + C3 * z) + z4 * (C4 + C5 * z);
+    sr = r + (r * z) * ps;
+    cr = (1 - 0.5 * z) + z2 * pc;
+}
+
 //! sin and cos of x (|x| up to ~1e6 rad; joint angles are within ±4π). Cody-Waite reduction by
-//! π/2 in three parts (30 + 30 bits + rest, so n·P1 and n·P2 are exact), then Taylor series on
-//! |r| <= π/4 to r^17 and r^16, which leave < 2e-18.
+//! π/2 in three parts (30 + 30 bits + rest, so n·P1 and n·P2 are exact), then sincos_kernel.
 inline void sincos(double x, double& s, double& c) {
     constexpr double kTwoOverPi = 0.6366197723675814;
     constexpr double P1 = 1.5707963276654482, P2 = -8.705515692000731e-10, P3 = -3.50343439808993e-19;
     const double n = round_int(x * kTwoOverPi);
     const double r = ((x - n * P1) - n * P2) - n * P3;
-    // Estrin's scheme (pairs, then powers of r²) keeps the dependency chains short.
-    constexpr double s1 = -1.0 / 6, s2 = 1.0 / 120, s3 = -1.0 / 5040, s4 = 1.0 / 362880,
-                     s5 = -1.0 / 39916800, s6 = 1.0 / 6227020800, s7 = -1.0 / 1307674368000,
-                     s8 = 1.0 / 355687428096000;
-    constexpr double c1 = -0.5, c2 = 1.0 / 24, c3 = -1.0 / 720, c4 = 1.0 / 40320,
-                     c5 = -1.0 / 3628800, c6 = 1.0 / 479001600, c7 = -1.0 / 87178291200,
-                     c8 = 1.0 / 20922789888000;
-    const double z = r * r, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    const double sr = r * ((1 + s1 * z) + z2 * (s2 + s3 * z) +
-                           z4 * ((s4 + s5 * z) + z2 * (s6 + s7 * z)) + z8 * s8);
-    const double cr = (1 + c1 * z) + z2 * (c2 + c3 * z) + z4 * ((c4 + c5 * z) + z2 * (c6 + c7 * z)) +
-                      z8 * c8;
+    double sr, cr;
+    sincos_kernel(r, sr, cr);
     switch (static_cast<long long>(n) & 3) {
         case 0: s = sr, c = cr; break;
         case 1: s = cr, c = -sr; break;
@@ -116,17 +125,8 @@ inline __attribute__((always_inline)) void sincos_lanes(const V& x, V& s, V& c) 
     const V n = shifted - kShift;
     const M quadrant = __builtin_bit_cast(M, shifted);
     const V r = ((x - n * P1) - n * P2) - n * P3;
-    constexpr double s1 = -1.0 / 6, s2 = 1.0 / 120, s3 = -1.0 / 5040, s4 = 1.0 / 362880,
-                     s5 = -1.0 / 39916800, s6 = 1.0 / 6227020800, s7 = -1.0 / 1307674368000,
-                     s8 = 1.0 / 355687428096000;
-    constexpr double c1 = -0.5, c2 = 1.0 / 24, c3 = -1.0 / 720, c4 = 1.0 / 40320,
-                     c5 = -1.0 / 3628800, c6 = 1.0 / 479001600, c7 = -1.0 / 87178291200,
-                     c8 = 1.0 / 20922789888000;
-    const V z = r * r, z2 = z * z, z4 = z2 * z2, z8 = z4 * z4;
-    const V sr = r * ((1 + s1 * z) + z2 * (s2 + s3 * z) +
-                      z4 * ((s4 + s5 * z) + z2 * (s6 + s7 * z)) + z8 * s8);
-    const V cr =
-        (1 + c1 * z) + z2 * (c2 + c3 * z) + z4 * ((c4 + c5 * z) + z2 * (c6 + c7 * z)) + z8 * c8;
+    V sr, cr;
+    sincos_kernel(r, sr, cr);
     // Quadrant n: odd swaps sin and cos; sin is negated when bit 1 of n is set, cos when bit 1
     // of n + 1 is.
     const M odd = -(quadrant & 1);

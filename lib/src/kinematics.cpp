@@ -1,6 +1,8 @@
 #include "arm/kinematics.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 #include "fast_trig.hpp"
 #include "multiversion.hpp"
@@ -32,12 +34,18 @@ inline void dh_step(Eigen::Matrix3d& R, Eigen::Vector3d& p, const DhRow& row, do
 ARM_INLINE bool thesis_structure(const Model& m) {
     constexpr double kHalfPi = kPi / 2;
     const double alpha[kJointCount] = {-kHalfPi, kHalfPi, -kHalfPi, kHalfPi, 0};
+    // Branch-free, since FK runs it on every call (ten compare-and-jumps before): `off` collects
+    // every failed test, and zero lengths are tested on the bits without the sign (-0 is zero).
+    // A NaN twist fails.
+    bool off = false;
+    std::uint64_t length_bits = 0;
     for (int i = 0; i < kJointCount; ++i) {
         const DhRow& r = m.joints[i].dh;
-        if (std::abs(r.alpha - alpha[i]) > 1e-15 || r.a != 0) return false;
-        if ((i == 0 || i == 1 || i == 3) && r.d != 0) return false;
+        off |= !(std::abs(r.alpha - alpha[i]) <= 1e-15);
+        length_bits |= std::bit_cast<std::uint64_t>(r.a) << 1;
+        if (i == 0 || i == 1 || i == 3) length_bits |= std::bit_cast<std::uint64_t>(r.d) << 1;
     }
-    return true;
+    return !off && length_bits == 0;
 }
 
 struct Trig {
