@@ -29,6 +29,7 @@ if(ARM_BUILD_TESTS)
   file(GLOB ARMFW_HOST_TESTS CONFIGURE_DEPENDS ${ARMFW_TEST_DIR}/*_test.cpp)
   add_executable(armfw_host_tests ${ARMFW_HOST_TESTS} ${ARMFW_TEST_DIR}/fake_hal.cpp)
   target_link_libraries(armfw_host_tests PRIVATE armfw_app armfw_core GTest::gtest GTest::gtest_main)
+  target_include_directories(armfw_host_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/vectors)
   target_compile_definitions(armfw_host_tests PRIVATE
     ARMFW_VECTORS="${CMAKE_SOURCE_DIR}/tests/vectors/dc-protocol.txt")
   gtest_discover_tests(armfw_host_tests TEST_PREFIX "firmware.host." DISCOVERY_TIMEOUT 60)

@@ -210,9 +210,7 @@ TEST(FwJointVectors, ArmPacketsExecuteEachEntryAndTheFirstNamedRepliesAtOnce) {
     for (auto& v : vectors()) {
         if (v.kind != "arm") continue;
         std::vector<std::vector<int>> entries;
-        std::istringstream es(v.fields.at("j"));
-        std::string e;
-        while (std::getline(es, e, ';')) {
+        for (const std::string& e : v.all("j")) {
             std::vector<int> f;
             std::istringstream fs(e);
             std::string x;

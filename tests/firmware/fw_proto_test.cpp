@@ -141,7 +141,7 @@ TEST(DcProto, EncodeStatusMatchesTheIndependentEncoder) {
     // And the vectors' status lines are what the encoder produces from their fields.
     for (auto& v : vectors()) {
         if (v.kind != "status") continue;
-        int pos = v.fields.count("pos") ? v.field("pos") : -1;
+        int pos = v.has("pos") ? v.field("pos") : -1;
         uint8_t n = dc_encode_status(b, static_cast<uint8_t>(v.field("id")), static_cast<uint8_t>(v.field("err")),
                                      pos >= 0, static_cast<uint16_t>(pos < 0 ? 0 : pos));
         EXPECT_EQ(std::vector<uint8_t>(b, b + n), v.bytes) << "line " << v.line;

@@ -9,58 +9,18 @@
 
 #include "arm/dc_protocol.hpp"
 #include "arm/stream.hpp"
+#include "dc_vectors.hpp"
 
 using namespace arm::dc;
 
 namespace {
 
-struct Vector {
-    int line = 0;
-    std::string kind;
-    Bytes bytes;
-    std::multimap<std::string, std::string> fields;
-    std::string text;
-    int field(const std::string& k) const {
-        auto it = fields.find(k);
-        if (it == fields.end()) throw std::runtime_error("missing field " + k);
-        return k == "err" ? std::stoi(it->second, nullptr, 16) : std::stoi(it->second);
-    }
-};
+using Vector = dcvectors::Vector;
 
 std::vector<Vector> load_vectors() {
     const char* src = std::getenv("ARM_SRC");
-    std::string root = src ? src : ARM_SOURCE_DIR;
-    std::ifstream in(root + "/tests/vectors/dc-protocol.txt");
-    EXPECT_TRUE(in) << "cannot open tests/vectors/dc-protocol.txt";
-    std::vector<Vector> out;
-    std::string line;
-    int n = 0;
-    while (std::getline(in, line)) {
-        ++n;
-        if (line.empty() || line[0] == '#') continue;
-        Vector v;
-        v.line = n;
-        auto hash = line.find(" # ");
-        if (hash != std::string::npos) {
-            v.text = line.substr(hash + 3);
-            line = line.substr(0, hash);
-        }
-        std::istringstream ss(line);
-        ss >> v.kind;
-        std::string tok;
-        while (ss >> tok) {
-            auto eq = tok.find('=');
-            if (eq != std::string::npos) {
-                v.fields.emplace(tok.substr(0, eq), tok.substr(eq + 1));
-            } else {
-                EXPECT_EQ(tok.size(), 2u) << "line " << n;
-                EXPECT_TRUE(v.fields.empty()) << "line " << n << ": hex after a field";
-                v.bytes.push_back(static_cast<uint8_t>(std::stoi(tok, nullptr, 16)));
-            }
-        }
-        out.push_back(std::move(v));
-    }
-    return out;
+    const std::string root = src ? src : ARM_SOURCE_DIR;
+    return dcvectors::read(root + "/tests/vectors/dc-protocol.txt");
 }
 
 // j=JID/INSTR/EN/SPEED/POS
@@ -106,7 +66,7 @@ TEST(DcProtocol, SharedVectors) {
     ASSERT_GT(vectors.size(), 40u);
     std::map<std::string, int> kinds;
     for (const auto& v : vectors) {
-        SCOPED_TRACE("dc-protocol.txt line " + std::to_string(v.line) + ": " + v.text);
+        SCOPED_TRACE("dc-protocol.txt line " + std::to_string(v.line) + ": " + v.description);
         ++kinds[v.kind];
         if (v.kind == "joint-write") {
             JointCommand c{uint8_t(v.field("id")), Instr::write, uint8_t(v.field("en")),
@@ -124,7 +84,7 @@ TEST(DcProtocol, SharedVectors) {
             EXPECT_EQ(d.value.id, v.field("id"));
         } else if (v.kind == "status") {
             JointStatus s{uint8_t(v.field("id")), uint8_t(v.field("err")), std::nullopt};
-            if (v.fields.count("pos")) s.position = uint16_t(v.field("pos"));
+            if (v.has("pos")) s.position = uint16_t(v.field("pos"));
             EXPECT_EQ(status(s), v.bytes);
             auto d = decode_status(v.bytes);
             ASSERT_TRUE(d.ok()) << to_string(d.error);
@@ -132,8 +92,7 @@ TEST(DcProtocol, SharedVectors) {
         } else if (v.kind == "arm") {
             ArmPacket p;
             p.arm = uint8_t(v.field("arm"));
-            auto [b, e] = v.fields.equal_range("j");
-            for (auto it = b; it != e; ++it) p.joints[p.count++] = parse_j(it->second);
+            for (const std::string& j : v.all("j")) p.joints[p.count++] = parse_j(j);
             EXPECT_EQ(p.count, v.field("n"));
             EXPECT_EQ(arm_packet(p), v.bytes);
             auto d = decode_arm_packet(v.bytes);
