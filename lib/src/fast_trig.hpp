@@ -9,6 +9,16 @@
 namespace arm::fast {
 
 inline constexpr double kPi = 3.14159265358979323846;
+inline constexpr double kTwoOverPi = 0.6366197723675814;
+//! π/2 in three parts for Cody-Waite reduction: 30 + 30 bits + the rest, so n·part is exact for
+//! the first two (|n| < 2^23).
+inline constexpr double kPiOver2[3] = {1.5707963276654482, -8.705515692000731e-10, -3.50343439808993e-19};
+//! atan2's reduction: tan(kπ/24), k = 0..6 (the last is 1 rounded down), and the midpoints
+//! tan((2k+1)π/48) between them.
+inline constexpr double kTanK[7] = {0.0, 0.13165249758739583, 0.2679491924311227, 0.41421356237309503,
+                                    0.5773502691896257, 0.7673269879789604, 0.9999999999999999};
+inline constexpr double kTanMid[6] = {0.06554346281523822, 0.198912367379658, 0.3394542588633758,
+                                      0.49314542603130407, 0.6681786379192989, 0.8769764629927568};
 
 //! x rounded to the nearest integer (halves away from zero), for |x| < 2^62: a conversion
 //! instruction, where std::nearbyint is a library call on baseline x86-64.
@@ -37,10 +47,8 @@ inline __attribute__((always_inline)) void sincos_kernel(const T& r, T& sr, T& c
 //! sin and cos of x (|x| up to ~1e6 rad; joint angles are within ±4π). Cody-Waite reduction by
 //! π/2 in three parts (30 + 30 bits + rest, so n·P1 and n·P2 are exact), then sincos_kernel.
 inline void sincos(double x, double& s, double& c) {
-    constexpr double kTwoOverPi = 0.6366197723675814;
-    constexpr double P1 = 1.5707963276654482, P2 = -8.705515692000731e-10, P3 = -3.50343439808993e-19;
     const double n = round_int(x * kTwoOverPi);
-    const double r = ((x - n * P1) - n * P2) - n * P3;
+    const double r = ((x - n * kPiOver2[0]) - n * kPiOver2[1]) - n * kPiOver2[2];
     double sr, cr;
     sincos_kernel(r, sr, cr);
     switch (static_cast<long long>(n) & 3) {
@@ -54,10 +62,6 @@ inline void sincos(double x, double& s, double& c) {
 //! atan2(y, x) to within a few ulps. Reduces y/x to [0, 1], then to |u| <= tan(π/48) about the
 //! nearest tan(kπ/24), k = 0..6, where six Taylor terms of atan leave less than 3e-17.
 inline double atan2(double y, double x) {
-    constexpr double kTanK[7] = {0.0, 0.13165249758739583, 0.2679491924311227, 0.41421356237309503,
-                                 0.5773502691896257, 0.7673269879789604, 0.9999999999999999};
-    constexpr double kTanMid[6] = {0.06554346281523822, 0.198912367379658, 0.3394542588633758,
-                                   0.49314542603130407, 0.6681786379192989, 0.8769764629927568};
     const double ax = std::abs(x), ay = std::abs(y);
     const bool swap = ay > ax;
     const double num = swap ? ax : ay, den = swap ? ay : ax;
@@ -115,16 +119,13 @@ inline __attribute__((always_inline)) V round_lanes(const V& x) {
 template <class V>
 inline __attribute__((always_inline)) void sincos_lanes(const V& x, V& s, V& c) {
     using M = typename MaskOf<V>::type;
-    constexpr double kTwoOverPi = 0.6366197723675814;
-    constexpr double P1 = 1.5707963276654482, P2 = -8.705515692000731e-10,
-                     P3 = -3.50343439808993e-19;
     // Adding 1.5·2^52 rounds x·2/π to an integer and leaves it, two's complement, in the low
     // bits of the mantissa: the quadrant without a conversion instruction.
     constexpr double kShift = 6755399441055744.0;
     const V shifted = x * kTwoOverPi + kShift;
     const V n = shifted - kShift;
     const M quadrant = __builtin_bit_cast(M, shifted);
-    const V r = ((x - n * P1) - n * P2) - n * P3;
+    const V r = ((x - n * kPiOver2[0]) - n * kPiOver2[1]) - n * kPiOver2[2];
     V sr, cr;
     sincos_kernel(r, sr, cr);
     // Quadrant n: odd swaps sin and cos; sin is negated when bit 1 of n is set, cos when bit 1
@@ -145,15 +146,6 @@ template <class V>
 inline __attribute__((always_inline)) V atan2_lanes(const V& y, const V& x) {
     using M = typename MaskOf<V>::type;
     constexpr int kLanes = sizeof(V) / sizeof(double);
-    constexpr double kTanK[7] = {0.0,
-                                 0.13165249758739583,
-                                 0.2679491924311227,
-                                 0.41421356237309503,
-                                 0.5773502691896257,
-                                 0.7673269879789604,
-                                 0.9999999999999999};
-    constexpr double kTanMid[6] = {0.06554346281523822, 0.198912367379658,  0.3394542588633758,
-                                   0.49314542603130407, 0.6681786379192989, 0.8769764629927568};
     constexpr std::int64_t kSign = INT64_MIN;
     const M x_bits = __builtin_bit_cast(M, x), y_bits = __builtin_bit_cast(M, y);
     const M ax_bits = x_bits & ~kSign, ay_bits = y_bits & ~kSign;
