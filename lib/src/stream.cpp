@@ -160,6 +160,7 @@ void Framer::feed(std::span<const uint8_t> chunk) {
     pos_ = 0;
     chunk_offset_ = fed_;
     fed_ += chunk.size();
+    carry_from_chunk_ = 0;  // what is carried now came from earlier chunks
 }
 
 void Framer::finish() { finished_ = true; }
@@ -236,6 +237,14 @@ bool Framer::step(Event& ev) {
     for (;;) {
         // Slow path: bytes carried over from an earlier chunk come first.
         while (carry_len_ > 0) {
+            if (carry_len_ <= carry_from_chunk_) {
+                // Every byte still carried is also in the current chunk, right before pos_:
+                // go back to reading the chunk in place (the fast path) instead of carrying.
+                pos_ -= carry_len_;
+                carry_len_ = 0;
+                carry_from_chunk_ = 0;
+                break;
+            }
             // Top up from the chunk so that the longest packet fits.
             const size_t room = kMaxFrame - std::min(carry_len_, kMaxFrame);
             const size_t take = std::min(room, chunk_len_ - pos_);
@@ -243,6 +252,7 @@ bool Framer::step(Event& ev) {
                 std::memcpy(carry_.data() + carry_len_, chunk_ + pos_, take);
                 carry_len_ += take;
                 pos_ += take;
+                carry_from_chunk_ += take;
             }
             std::span<const uint8_t> w(carry_.data(), carry_len_);
             Candidate c = header_byte_[w[0]] ? evaluate(w, protocols_, finished_ && pos_ == chunk_len_)
@@ -282,6 +292,7 @@ bool Framer::step(Event& ev) {
                 // Carry the tail (shorter than the candidate, so at most kMaxFrame bytes).
                 std::memcpy(carry_.data(), w.data(), w.size());
                 carry_len_ = w.size();
+                carry_from_chunk_ = 0;  // these bytes stay carried until the next chunk
                 carry_offset_ = chunk_offset_ + pos_;
                 pos_ = chunk_len_;
                 break;

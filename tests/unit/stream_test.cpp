@@ -313,3 +313,33 @@ TEST(StreamProperty, SingleBitFlipsDetected) {
     EXPECT_GT(flips, 10000u);
     (void)different;
 }
+
+// A packet cut by a chunk boundary is reassembled in the carry buffer, but the frames after it
+// are read in place again: their bytes point into the chunk given, not into a copy. (Before,
+// the framer stayed on the carrying path for the rest of the stream once anything straddled.)
+TEST(Stream, AfterAStraddlingPacketFramesAreReadInPlace) {
+    std::vector<uint8_t> s;
+    for (int i = 0; i < 40; ++i) append(s, dc::joint_write(uint8_t(1 + i % 12), 1, 64, uint16_t(10 * i)));
+    const size_t chunk = 23;  // prime to the 10-byte packets: most boundaries cut a packet
+    stream::Framer f;
+    Event e;
+    size_t frames = 0, in_place = 0, straddling = 0;
+    for (size_t i = 0; i < s.size(); i += chunk) {
+        const auto c = std::span(s).subspan(i, std::min(chunk, s.size() - i));
+        f.feed(c);
+        while (f.next(e)) {
+            ASSERT_EQ(e.type, Event::Type::frame);
+            ++frames;
+            const bool inside = e.bytes.data() >= c.data() && e.bytes.data() + e.size <= c.data() + c.size();
+            const bool straddles = e.offset < i || e.offset + e.size > i + c.size();
+            EXPECT_EQ(inside, !straddles) << "frame at " << e.offset;
+            in_place += inside;
+            straddling += straddles;
+        }
+    }
+    f.finish();
+    EXPECT_FALSE(f.next(e));
+    EXPECT_EQ(frames, 40u);
+    EXPECT_GT(straddling, 10u);
+    EXPECT_GT(in_place, 20u);
+}

@@ -102,6 +102,9 @@ private:
     std::array<uint8_t, kMaxFrame + 8> carry_{};
     size_t carry_len_ = 0;
     uint64_t carry_offset_ = 0;  //!< stream offset of carry_[0]
+    // How many of the carried bytes (at its end) were copied from the current chunk: once only
+    // those are left, the framer reads them in place again (chunk_[pos_ - carry_len_ ...]).
+    size_t carry_from_chunk_ = 0;
     const uint8_t* chunk_ = nullptr;
     size_t chunk_len_ = 0, pos_ = 0;
     uint64_t chunk_offset_ = 0;  //!< stream offset of chunk_[0]
