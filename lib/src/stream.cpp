@@ -110,23 +110,42 @@ inline __attribute__((always_inline)) Candidate evaluate_ff(std::span<const uint
     return c;
 }
 
-Candidate evaluate_arm(std::span<const uint8_t> b, bool at_end) {
-    // The field checks of decode_arm_packet on what is there so far: ARM and N reject early so
-    // that a lone 05 in line noise does not hold up the stream for 40 bytes.
+inline __attribute__((always_inline)) Candidate evaluate_arm(std::span<const uint8_t> b,
+                                                             bool at_end) {
+    // ARM and N reject early so that a lone 05 in line noise does not hold up the stream for
+    // 40 bytes.
     if (b.size() < 2) return need_more_or_truncated(at_end);
-    if (b[1] != 1 && b[1] != 2) return reject(Reject::none);
+    const uint8_t arm = b[1];
+    if (arm != 1 && arm != 2) return reject(Reject::none);
     if (b.size() < 3) return need_more_or_truncated(at_end);
-    if (b[2] < 1 || b[2] > dc::kMaxJoints) return reject(Reject::none);
-    const size_t total = 4 + 6 * size_t(b[2]);
+    const uint8_t n = b[2];
+    if (n < 1 || n > dc::kMaxJoints) return reject(Reject::none);
+    const size_t total = 4 + 6 * size_t(n);
     if (b.size() < total) return need_more_or_truncated(at_end);
-    auto d = dc::decode_arm_packet(b.first(total));
-    if (d.error == dc::Error::bad_checksum) {
+    unsigned sum = 0;
+    for (size_t i = 1; i + 1 < total; ++i) sum += b[i];
+    const uint8_t expected = uint8_t(~sum & 0xFF);
+    if (expected != b[total - 1]) {
         Candidate c = reject(Reject::bad_checksum, total);
         c.checksum = b[total - 1];
-        c.expected = d.expected_checksum;
+        c.expected = expected;
         return c;
     }
-    if (!d.ok()) return reject(Reject::bad_fields, total);
+    // The field rules of dc::decode_arm_packet, inline (it is out of line and fills a whole
+    // ArmPacket; this runs for every arm packet of a capture); keep them equal to those
+    // (StreamArm.VerdictEqualsDecoder checks it). Which rule fails does not matter here.
+    const unsigned first_id = arm == 1 ? 1 : 7;  // arm 1 holds JIDs 1-6, arm 2 holds 7-12
+    unsigned seen = 0;                            // bit JID: named already
+    bool ok = true;
+    for (size_t i = 0; i < n; ++i) {
+        const uint8_t* e = b.data() + 3 + 6 * i;
+        const unsigned id = e[0], bit = 1u << (id & 15);
+        ok &= id - first_id < 6 && !(seen & bit) && e[1] <= 1;
+        seen |= bit;
+        if (e[1] == 0)  // WRITE: EN, SPEED, POS must hold (a READ's are ignored)
+            ok &= e[2] <= 1 && e[3] <= dc::kSpeedMax && (e[4] | (e[5] << 8)) <= dc::kPositionMax;
+    }
+    if (!ok) return reject(Reject::bad_fields, total);
     Candidate c;
     c.verdict = Candidate::Verdict::accept;
     c.size = total;

@@ -1,6 +1,8 @@
 // The streaming framer: offsets, junk spans, chunking, resynchronisation (dc-protocol.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "arm/dc_protocol.hpp"
 #include "arm/dxl.hpp"
 #include "arm/stream.hpp"
@@ -342,4 +344,53 @@ TEST(Stream, AfterAStraddlingPacketFramesAreReadInPlace) {
     EXPECT_EQ(frames, 40u);
     EXPECT_GT(straddling, 10u);
     EXPECT_GT(in_place, 20u);
+}
+
+// The framer checks arm-packet fields inline; its verdict must equal dc::decode_arm_packet's on
+// arm packets whose fields are drawn around the limits (JIDs of both arms and beyond, repeats,
+// INSTR 0-2, EN 0-2, SPEED near 127, POS near 720), with the checksum right or wrong.
+TEST(StreamArm, VerdictEqualsDecoder) {
+    std::mt19937 rng(515);
+    std::uniform_int_distribution<int> pick(0, 255);
+    auto near = [&](int limit) { return std::clamp(limit - 2 + pick(rng) % 5, 0, 255); };
+    size_t accepted = 0, fields = 0, checksums = 0;
+    for (int round = 0; round < 100000; ++round) {
+        const uint8_t arm = uint8_t(1 + pick(rng) % 2), n = uint8_t(1 + pick(rng) % 6);
+        std::vector<uint8_t> p = {dc::kStartCode, arm, n};
+        for (int i = 0; i < n; ++i) {
+            const int r = pick(rng);
+            // Mostly the proper JID in order, sometimes a repeat, another arm's or out of range.
+            const int jid = r < 200 ? (arm - 1) * 6 + 1 + i : r < 220 ? (arm - 1) * 6 + 1 : r < 240 ? 7 - (arm - 1) * 6 + i : pick(rng) % 16;
+            const bool odd = pick(rng) < 40;  // this entry tests a limit
+            const uint8_t instr = uint8_t(odd && pick(rng) % 3 == 0 ? 2 : pick(rng) % 2);
+            const uint8_t en = uint8_t(odd ? pick(rng) % 3 : pick(rng) % 2);
+            const uint8_t speed = uint8_t(odd ? near(dc::kSpeedMax) : pick(rng) % 128);
+            const uint16_t pos = uint16_t(odd ? near(dc::kPositionMax / 4) * 4 + pick(rng) % 4 : pick(rng) * 2);
+            p.insert(p.end(), {uint8_t(jid), instr, en, speed, uint8_t(pos & 0xFF), uint8_t(pos >> 8)});
+        }
+        unsigned sum = 0;
+        for (size_t i = 1; i < p.size(); ++i) sum += p[i];
+        p.push_back(uint8_t(~sum & 0xFF));
+        if (pick(rng) < 10) p.back() ^= uint8_t(1 + pick(rng) % 255);
+        const auto d = dc::decode_arm_packet(p);
+        const auto c = stream::evaluate(p, stream::Protocols::both, true);
+        ASSERT_EQ(c.verdict == stream::Candidate::Verdict::accept, d.ok()) << "round " << round;
+        if (d.ok()) {
+            ++accepted;
+            EXPECT_EQ(c.size, p.size());
+            EXPECT_EQ(c.readings, stream::kDcArm);
+        } else if (d.error == dc::Error::bad_checksum) {
+            ++checksums;
+            EXPECT_EQ(c.reason, stream::Reject::bad_checksum);
+            EXPECT_EQ(c.expected, d.expected_checksum);
+            EXPECT_EQ(c.checksum, p.back());
+        } else {
+            ++fields;
+            EXPECT_EQ(c.reason, stream::Reject::bad_fields) << "round " << round;
+        }
+    }
+    // Each outcome was drawn often enough to mean something.
+    EXPECT_GT(accepted, 10000u);
+    EXPECT_GT(fields, 10000u);
+    EXPECT_GT(checksums, 1000u);
 }
