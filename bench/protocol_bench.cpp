@@ -72,22 +72,43 @@ const std::vector<uint8_t>& traffic() {
     return t;
 }
 
+// The framer alone on 16 MiB of the mixed traffic in 64 KiB chunks (arm-packet-decode's read
+// size). Every event is consumed as a caller would: its type, size and first byte are read.
+// The events must tile the input (frame + junk bytes = input bytes) and hold the frames that
+// a one-chunk pass finds, or the run is an error, so a framer that skips work cannot look fast.
 void BM_Framer(benchmark::State& state) {
     const auto& t = traffic();
     const size_t chunk = 1 << 16;
-    uint64_t frames = 0;
-    for (auto _ : state) {
+    auto run = [&](size_t chunk_size, uint64_t& frames, uint64_t& bytes, uint64_t& first) {
         stream::Framer f(stream::Protocols::both);
         stream::Event ev;
-        for (size_t i = 0; i < t.size(); i += chunk) {
-            f.feed(std::span(t).subspan(i, std::min(chunk, t.size() - i)));
-            while (f.next(ev)) frames += ev.type == stream::Event::Type::frame;
+        auto take = [&] {
+            frames += ev.type == stream::Event::Type::frame;
+            bytes += ev.size;
+            first += ev.bytes[0];
+        };
+        for (size_t i = 0; i < t.size(); i += chunk_size) {
+            f.feed(std::span(t).subspan(i, std::min(chunk_size, t.size() - i)));
+            while (f.next(ev)) take();
         }
         f.finish();
-        while (f.next(ev)) ++frames;
+        while (f.next(ev)) take();
+    };
+    uint64_t want_frames = 0, want_bytes = 0, want_first = 0;
+    run(t.size(), want_frames, want_bytes, want_first);
+    uint64_t frames = 0, bytes = 0, first = 0;
+    for (auto _ : state) {
+        frames = bytes = first = 0;
+        run(chunk, frames, bytes, first);
         benchmark::DoNotOptimize(frames);
+        benchmark::DoNotOptimize(bytes);
+        benchmark::DoNotOptimize(first);
     }
+    if (bytes != t.size() || want_bytes != t.size() || frames != want_frames || first != want_first)
+        state.SkipWithError("the events do not tile the input or differ from a one-chunk pass");
+    state.counters["frames"] = double(frames);
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(t.size()));
+    state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(frames));
 }
 BENCHMARK(BM_Framer)->Unit(benchmark::kMillisecond);
 
