@@ -182,7 +182,12 @@ void Framer::feed(std::span<const uint8_t> chunk) {
     carry_from_chunk_ = 0;  // what is carried now came from earlier chunks
 }
 
-void Framer::finish() { finished_ = true; }
+void Framer::finish() {
+    finished_ = true;
+    // The last chunk may be gone now (it is valid only until next() returned false): what is
+    // carried stays carried, never read back from it.
+    carry_from_chunk_ = 0;
+}
 
 void Framer::add_junk(const uint8_t* p, size_t n, uint64_t offset) {
     if (n == 0) return;

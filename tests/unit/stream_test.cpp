@@ -394,3 +394,36 @@ TEST(StreamArm, VerdictEqualsDecoder) {
     EXPECT_GT(fields, 10000u);
     EXPECT_GT(checksums, 1000u);
 }
+
+// A chunk is valid only until next() returns false: a caller may reuse its buffer. Every chunk
+// here is copied into one buffer that is overwritten with FF (a header byte) once drained, and
+// at the end too, so a framer that read a drained chunk again would differ from the reference.
+TEST(StreamProperty, DrainedChunksMayBeOverwritten) {
+    std::mt19937 rng(17);
+    std::uniform_int_distribution<int> byte(0, 255), chunk(1, 48);
+    for (int round = 0; round < 200; ++round) {
+        std::vector<uint8_t> s;
+        for (int k = 0; k < 20; ++k) {
+            for (int g = byte(rng) % 6; g > 0; --g) s.push_back(byte(rng) < 60 ? 0xFF : uint8_t(byte(rng)));
+            if (byte(rng) % 4) append(s, random_packet(rng));
+        }
+        if (byte(rng) % 2) s.resize(s.size() - 1 - size_t(byte(rng)) % 4);  // a cut packet at the end
+        const auto ref = reference(s);
+        const size_t n = size_t(chunk(rng));
+        stream::Framer f;
+        std::vector<uint8_t> buffer(n);
+        std::vector<Out> out;
+        Event e;
+        auto take = [&] { out.push_back({e.type, e.offset, e.size, {e.bytes.begin(), e.bytes.end()}, stream::Reject::none}); };
+        for (size_t i = 0; i < s.size(); i += n) {
+            const size_t m = std::min(n, s.size() - i);
+            std::copy_n(s.begin() + long(i), m, buffer.begin());
+            f.feed(std::span(buffer).first(m));
+            while (f.next(e)) take();
+            std::fill(buffer.begin(), buffer.end(), uint8_t(0xFF));
+        }
+        f.finish();
+        while (f.next(e)) take();
+        EXPECT_EQ(out, ref) << "round " << round << " chunk " << n;
+    }
+}

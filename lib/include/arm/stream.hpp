@@ -104,6 +104,7 @@ private:
     uint64_t carry_offset_ = 0;  //!< stream offset of carry_[0]
     // How many of the carried bytes (at its end) were copied from the current chunk: once only
     // those are left, the framer reads them in place again (chunk_[pos_ - carry_len_ ...]).
+    // 0 after feed() and finish(): the previous chunk may no longer exist.
     size_t carry_from_chunk_ = 0;
     const uint8_t* chunk_ = nullptr;
     size_t chunk_len_ = 0, pos_ = 0;
