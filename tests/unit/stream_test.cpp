@@ -1,6 +1,8 @@
 // The streaming framer: offsets, junk spans, chunking, resynchronisation (dc-protocol.md).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "arm/dc_protocol.hpp"
 #include "arm/dxl.hpp"
 #include "arm/stream.hpp"
@@ -312,4 +314,116 @@ TEST(StreamProperty, SingleBitFlipsDetected) {
     }
     EXPECT_GT(flips, 10000u);
     (void)different;
+}
+
+// A packet cut by a chunk boundary is reassembled in the carry buffer, but the frames after it
+// are read in place again: their bytes point into the chunk given, not into a copy. (Before,
+// the framer stayed on the carrying path for the rest of the stream once anything straddled.)
+TEST(Stream, AfterAStraddlingPacketFramesAreReadInPlace) {
+    std::vector<uint8_t> s;
+    for (int i = 0; i < 40; ++i) append(s, dc::joint_write(uint8_t(1 + i % 12), 1, 64, uint16_t(10 * i)));
+    const size_t chunk = 23;  // prime to the 10-byte packets: most boundaries cut a packet
+    stream::Framer f;
+    Event e;
+    size_t frames = 0, in_place = 0, straddling = 0;
+    for (size_t i = 0; i < s.size(); i += chunk) {
+        const auto c = std::span(s).subspan(i, std::min(chunk, s.size() - i));
+        f.feed(c);
+        while (f.next(e)) {
+            ASSERT_EQ(e.type, Event::Type::frame);
+            ++frames;
+            const bool inside = e.bytes.data() >= c.data() && e.bytes.data() + e.size <= c.data() + c.size();
+            const bool straddles = e.offset < i || e.offset + e.size > i + c.size();
+            EXPECT_EQ(inside, !straddles) << "frame at " << e.offset;
+            in_place += inside;
+            straddling += straddles;
+        }
+    }
+    f.finish();
+    EXPECT_FALSE(f.next(e));
+    EXPECT_EQ(frames, 40u);
+    EXPECT_GT(straddling, 10u);
+    EXPECT_GT(in_place, 20u);
+}
+
+// The framer checks arm-packet fields inline; its verdict must equal dc::decode_arm_packet's on
+// arm packets whose fields are drawn around the limits (JIDs of both arms and beyond, repeats,
+// INSTR 0-2, EN 0-2, SPEED near 127, POS near 720), with the checksum right or wrong.
+TEST(StreamArm, VerdictEqualsDecoder) {
+    std::mt19937 rng(515);
+    std::uniform_int_distribution<int> pick(0, 255);
+    auto near = [&](int limit) { return std::clamp(limit - 2 + pick(rng) % 5, 0, 255); };
+    size_t accepted = 0, fields = 0, checksums = 0;
+    for (int round = 0; round < 100000; ++round) {
+        const uint8_t arm = uint8_t(1 + pick(rng) % 2), n = uint8_t(1 + pick(rng) % 6);
+        std::vector<uint8_t> p = {dc::kStartCode, arm, n};
+        for (int i = 0; i < n; ++i) {
+            const int r = pick(rng);
+            // Mostly the proper JID in order, sometimes a repeat, another arm's or out of range.
+            const int jid = r < 200 ? (arm - 1) * 6 + 1 + i : r < 220 ? (arm - 1) * 6 + 1 : r < 240 ? 7 - (arm - 1) * 6 + i : pick(rng) % 16;
+            const bool odd = pick(rng) < 40;  // this entry tests a limit
+            const uint8_t instr = uint8_t(odd && pick(rng) % 3 == 0 ? 2 : pick(rng) % 2);
+            const uint8_t en = uint8_t(odd ? pick(rng) % 3 : pick(rng) % 2);
+            const uint8_t speed = uint8_t(odd ? near(dc::kSpeedMax) : pick(rng) % 128);
+            const uint16_t pos = uint16_t(odd ? near(dc::kPositionMax / 4) * 4 + pick(rng) % 4 : pick(rng) * 2);
+            p.insert(p.end(), {uint8_t(jid), instr, en, speed, uint8_t(pos & 0xFF), uint8_t(pos >> 8)});
+        }
+        unsigned sum = 0;
+        for (size_t i = 1; i < p.size(); ++i) sum += p[i];
+        p.push_back(uint8_t(~sum & 0xFF));
+        if (pick(rng) < 10) p.back() ^= uint8_t(1 + pick(rng) % 255);
+        const auto d = dc::decode_arm_packet(p);
+        const auto c = stream::evaluate(p, stream::Protocols::both, true);
+        ASSERT_EQ(c.verdict == stream::Candidate::Verdict::accept, d.ok()) << "round " << round;
+        if (d.ok()) {
+            ++accepted;
+            EXPECT_EQ(c.size, p.size());
+            EXPECT_EQ(c.readings, stream::kDcArm);
+        } else if (d.error == dc::Error::bad_checksum) {
+            ++checksums;
+            EXPECT_EQ(c.reason, stream::Reject::bad_checksum);
+            EXPECT_EQ(c.expected, d.expected_checksum);
+            EXPECT_EQ(c.checksum, p.back());
+        } else {
+            ++fields;
+            EXPECT_EQ(c.reason, stream::Reject::bad_fields) << "round " << round;
+        }
+    }
+    // Each outcome was drawn often enough to mean something.
+    EXPECT_GT(accepted, 10000u);
+    EXPECT_GT(fields, 10000u);
+    EXPECT_GT(checksums, 1000u);
+}
+
+// A chunk is valid only until next() returns false: a caller may reuse its buffer. Every chunk
+// here is copied into one buffer that is overwritten with FF (a header byte) once drained, and
+// at the end too, so a framer that read a drained chunk again would differ from the reference.
+TEST(StreamProperty, DrainedChunksMayBeOverwritten) {
+    std::mt19937 rng(17);
+    std::uniform_int_distribution<int> byte(0, 255), chunk(1, 48);
+    for (int round = 0; round < 200; ++round) {
+        std::vector<uint8_t> s;
+        for (int k = 0; k < 20; ++k) {
+            for (int g = byte(rng) % 6; g > 0; --g) s.push_back(byte(rng) < 60 ? 0xFF : uint8_t(byte(rng)));
+            if (byte(rng) % 4) append(s, random_packet(rng));
+        }
+        if (byte(rng) % 2) s.resize(s.size() - 1 - size_t(byte(rng)) % 4);  // a cut packet at the end
+        const auto ref = reference(s);
+        const size_t n = size_t(chunk(rng));
+        stream::Framer f;
+        std::vector<uint8_t> buffer(n);
+        std::vector<Out> out;
+        Event e;
+        auto take = [&] { out.push_back({e.type, e.offset, e.size, {e.bytes.begin(), e.bytes.end()}, stream::Reject::none}); };
+        for (size_t i = 0; i < s.size(); i += n) {
+            const size_t m = std::min(n, s.size() - i);
+            std::copy_n(s.begin() + long(i), m, buffer.begin());
+            f.feed(std::span(buffer).first(m));
+            while (f.next(e)) take();
+            std::fill(buffer.begin(), buffer.end(), uint8_t(0xFF));
+        }
+        f.finish();
+        while (f.next(e)) take();
+        EXPECT_EQ(out, ref) << "round " << round << " chunk " << n;
+    }
 }
