@@ -376,7 +376,6 @@ struct Sinusoid {
     double at(double c, double s) const { return c0 + c1 * c + c2 * s; }
 };
 
-// Roots ψ of k1 cos ψ + k2 sin ψ = k, appended to out (at most two).
 // Swivels, each with its cosine and sine (computed without trigonometry where they come from a
 // root, and reused by eval_base).
 struct Breaks {
@@ -386,33 +385,36 @@ struct Breaks {
     void add(double psi, double cp, double sp) {
         if (n < static_cast<int>(v.size())) v[n] = psi, c[n] = cp, s[n] = sp, ++n;
     }
+    void add_root(double cp, double sp) { add(fast_atan2(sp, cp), cp, sp); }
 };
 
-void solve_sinusoid(double k1, double k2, double k, double scale, Breaks& out) {
-    const double R = std::hypot(k1, k2);
+// Roots ψ of k1 cos ψ + k2 sin ψ = k (at most two), passed to out.add_root(cos ψ, sin ψ).
+template <class Out>
+void solve_sinusoid(double k1, double k2, double k, double scale, Out& out) {
+    // The coefficients are at most ~1e6 (mm²), so the plain root of the squares cannot overflow.
+    const double R = std::sqrt(k1 * k1 + k2 * k2);
     if (!(R > 1e-14 * scale)) return;  // constant: no isolated roots
     const double x = k / R;
     if (!(x >= -1 && x <= 1)) return;
     // ψ = φ ± δ with (cos φ, sin φ) = (k1, k2) / R and cos δ = x.
     const double cf = k1 / R, sf = k2 / R, y = std::sqrt(std::max(0.0, 1 - x * x));
-    const double c1 = cf * x - sf * y, s1 = sf * x + cf * y;
-    out.add(fast_atan2(s1, c1), c1, s1);
-    if (y > 0) {
-        const double c2 = cf * x + sf * y, s2 = sf * x - cf * y;
-        out.add(fast_atan2(s2, c2), c2, s2);
-    }
+    out.add_root(cf * x - sf * y, sf * x + cf * y);
+    if (y > 0) out.add_root(cf * x + sf * y, sf * x - cf * y);
 }
 
 // An angle atan2(Y(ψ), X(ψ)) of two sinusoids: where it turns, and where it equals λ (mod π).
-void atan2_turning_points(const Sinusoid& X, const Sinusoid& Y, double scale, Breaks& out) {
+template <class Out>
+void atan2_turning_points(const Sinusoid& X, const Sinusoid& Y, double scale, Out& out) {
     // X Y' - Y X' = (X1 Y2 - X2 Y1) + (X0 Y2 - X2 Y0) cos ψ + (X1 Y0 - X0 Y1) sin ψ
     solve_sinusoid(X.c0 * Y.c2 - X.c2 * Y.c0, X.c1 * Y.c0 - X.c0 * Y.c1,
                    -(X.c1 * Y.c2 - X.c2 * Y.c1), scale * scale, out);
 }
+template <class Out>
 void atan2_level_points(const Sinusoid& X, const Sinusoid& Y, double lambda, double scale,
-                        Breaks& out) {
+                        Out& out) {
     if (!std::isfinite(lambda)) return;
-    const double cl = std::cos(lambda), sl = std::sin(lambda);
+    double sl, cl;
+    fast::sincos(lambda, sl, cl);
     // Y cos λ - X sin λ = 0 (also holds at λ + π: those points are needed too, where the nearest
     // representative of the joint switches).
     solve_sinusoid(Y.c1 * cl - X.c1 * sl, Y.c2 * cl - X.c2 * sl, -(Y.c0 * cl - X.c0 * sl), scale,
@@ -431,16 +433,17 @@ struct Family {
 };
 
 // The branch-independent angles at one swivel, and their rates dα/dψ.
+// (No member initialisers: the search keeps arrays of these, and eval_base value-initialises.)
 struct Base {
-    double psi = 0;
-    double a1 = 0, a2 = 0, a3 = 0;
-    double d1 = 0, d2 = 0, d3 = 0;
-    int pole = 0;    // +1 / -1: the upper arm points straight up / down (s2 = 0)
-    double lam = 0;  // at a pole: the azimuth of the approach
+    double psi;
+    double a1, a2, a3;
+    double d1, d2, d3;
+    int pole;    // +1 / -1: the upper arm points straight up / down (s2 = 0)
+    double lam;  // at a pole: the azimuth of the approach
 };
 
 Base eval_base(const Family& F, double psi, double c, double s) {
-    Base b;
+    Base b{};
     b.psi = psi;
     const double ux = F.ux.at(c, s), uy = F.uy.at(c, s), uz = F.uz.at(c, s);
     const double r2 = ux * ux + uy * uy, r = std::sqrt(r2);
@@ -587,9 +590,9 @@ constexpr double kBesidePole = 1e-7;  // [rad]
 // The swivels where joints 1-3 meet their seed values or their limits (through the caller's
 // level functions, which may filter them), the poles, and two points when nothing broke the
 // circle. Shared by the full collection and the staged search.
-template <class Levels1, class Levels2, class Levels3>
+template <class Levels1, class Levels2, class Levels3, class Out>
 inline void add_level_and_pole_breaks(const Family& F, Levels1&& levels1, Levels2&& levels2,
-                                      Levels3&& levels3, Breaks& br) {
+                                      Levels3&& levels3, Out& br) {
     levels1(F.s[0]);
     levels2(F.s[1]);
     levels3(F.s[2]);
@@ -705,35 +708,114 @@ Arc arc_between(double a, double b) {
     return d <= kPi ? Arc{a, d} : Arc{b, kTwoPi - d};
 }
 
+// ---- The staged search's points and windows ------------------------------------------------
+
+// A swivel where the family breaks, or where a window of the search ends, kept as its cosine
+// and sine: the angle is computed only for the points the search uses.
+struct Point {
+    double c, s;
+    double psi;    // [0, 2π); NaN until needed
+    int base;      // its Base in the search's cache; -1 until evaluated
+    int br, con;   // a window's edge: the branch and the window's constraint zero here (else -1)
+    bool leaving;  // ... and the window ends here, ψ increasing
+};
+
+// At most 6 turning points, 34 level, pole and fill points and 4 x 12 window edges.
+struct Points {
+    std::array<Point, 96> p;  // (no initialisers: add fills each one used)
+    int n = 0;
+    Point* add_root(double c, double s) {
+        if (n >= static_cast<int>(p.size())) return nullptr;
+        p[n] = {c, s, std::numeric_limits<double>::quiet_NaN(), -1, -1, -1, false};
+        return &p[n++];
+    }
+    void add(double psi) {  // the poles and the fill points of add_level_and_pole_breaks
+        if (Point* q = add_root(std::cos(psi), std::sin(psi))) {
+            const double x = std::fmod(psi, kTwoPi);
+            q->psi = x < 0 ? x + kTwoPi : x;
+        }
+    }
+};
+
+// Where a branch could still hold a member nearer the seed than the member the search starts
+// from (squared distance D0): there every joint is within r = √(D0 - (θ4 - s4)²) of its seed
+// value modulo 2π, since a joint's term is at least that distance squared. Each joint's
+// condition is two sinusoids in ψ being positive (r < π/2), so the window is an intersection of
+// arcs, whose ends are roots of those sinusoids. Outside it no piece needs to be searched, nor
+// any break computed.
+struct Window {
+    std::array<Sinusoid, 6> g;  // inside where every g > 0
+    std::array<double, 6> tol;  // rounding allowance of each g [its units]
+    int n = 0;
+    bool empty = false;
+    // c0 + c1 cos ψ + c2 sin ψ > 0. One that holds everywhere to rounding adds nothing.
+    void require(double c0, double c1, double c2) {
+        const double R = std::sqrt(c1 * c1 + c2 * c2), t = 1e-12 * (R + std::abs(c0));
+        if (c0 - R >= -t) return;
+        if (c0 + R < -t) {
+            empty = true;
+            return;
+        }
+        g[n] = {c0, c1, c2};
+        tol[n] = t;
+        ++n;
+    }
+    // |atan2(Y, X) - t| < r (mod 2π) for r < π/2, with (ct, st) = (cos t, sin t) and (cr, sr) =
+    // (cos r, sin r): with P + iQ = (X + iY) e^{-it} = ρ e^{iβ}, P sin r ± Q cos r = ρ sin(r ± β)
+    // are both positive exactly when |β| < r.
+    void require_angle_near(const Sinusoid& X, const Sinusoid& Y, double ct, double st, double cr,
+                            double sr) {
+        const Sinusoid P{X.c0 * ct + Y.c0 * st, X.c1 * ct + Y.c1 * st, X.c2 * ct + Y.c2 * st};
+        const Sinusoid Q{Y.c0 * ct - X.c0 * st, Y.c1 * ct - X.c1 * st, Y.c2 * ct - X.c2 * st};
+        require(P.c0 * sr + Q.c0 * cr, P.c1 * sr + Q.c1 * cr, P.c2 * sr + Q.c2 * cr);
+        require(P.c0 * sr - Q.c0 * cr, P.c1 * sr - Q.c1 * cr, P.c2 * sr - Q.c2 * cr);
+    }
+    // Whether a point of branch br's list lies in the window (its own constraint, if it is an
+    // edge, is zero there by construction and not tested).
+    bool has(const Point& q, int br) const {
+        for (int j = 0; j < n; ++j) {
+            if (q.br == br && q.con == j) continue;
+            if (g[j].at(q.c, q.s) < -tol[j]) return false;
+        }
+        return true;
+    }
+};
+
+// Below this window radius [rad] the joint conditions are arcs (r < π/2); above it a branch is
+// searched over the whole circle.
+constexpr double kWindowMax = 1.5;
+
 // The nearest member over the whole family (or at a pinned swivel).
 //
-// The breaks are found in three steps so that most need not be computed: first the member at
-// the seed's own swivel bounds the answer (in a stream it is nearly the answer) and rules out
-// branches whose θ4 and θ2 ranges alone are farther; then the turning points give each joint's
-// range over the family; a joint's seed value or limit that lies outside that range (in every
-// live branch) cannot be met inside, and its breaks are not computed.
+// The breaks are found in stages so that most need not be computed or evaluated: first the
+// member at the seed's own swivel bounds the answer (in a stream it is nearly the answer) and
+// rules out branches whose θ4 and θ2 ranges alone are farther; that bound also gives each
+// branch its window (above), and only breaks inside a window are used, a seed level or limit
+// farther from the seed than the window's radius not even computed. Where the bound is loose
+// (a branch's radius above kWindowMax, or the family passes near a pole) the branch's window
+// is the whole circle: then the turning points give each joint's range over the family, and a
+// joint's seed value or limit outside that range cannot be met, and its breaks are not computed.
 Best search_family(const Family& F, const std::optional<double>& swivel) {
     Best best;
     std::array<bool, 4> live;
     for (int br = 0; br < 4; ++br) live[br] = std::isfinite(F.f4[br]);
-    auto offer_all = [&](const Base& b, std::array<Member, 4>* out) {
+    auto offer_all = [&](const Base& b) {
         for (int br = 0; br < 4; ++br) {
             if (!live[br]) continue;
             Member m;
             eval_member(F, b, br, m);
             best.offer(b, br, m);
-            if (out) (*out)[br] = m;
         }
     };
     if (swivel) {
-        offer_all(eval_base(F, *swivel), nullptr);
+        offer_all(eval_base(F, *swivel));
         return best;
     }
     // 1. The seed's swivel: the seed's elbow direction seen about the shoulder-target axis.
     {
         const double t1 = F.s[0], t2 = F.s[1];
         const Vec3 us(std::cos(t1) * std::sin(t2), std::sin(t1) * std::sin(t2), std::cos(t2));
-        offer_all(eval_base(F, swivel_of(F.frame, us)), nullptr);
+        offer_all(eval_base(F, swivel_of(F.frame, us)));
     }
     // θ2 ranges over the family (uz is a sinusoid): with θ4, a lower bound per branch.
     const double zr = std::hypot(F.uz.c1, F.uz.c2);
@@ -752,85 +834,192 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     }
     if (!(live[0] || live[1] || live[2] || live[3])) return best;
 
-    // 2. Turning points, and the arcs α1 and α3 sweep.
-    Breaks brk;
-    atan2_turning_points(F.ux, F.uy, 1.0, brk);
-    const int n1 = brk.n;
-    atan2_turning_points(F.x3, F.y3, F.rho, brk);
-    const int n3 = brk.n;
-    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, brk);  // uz' = 0: θ2 turns
-    const int nt = brk.n;
-    std::array<Base, 40> bases;
-    std::array<std::array<Member, 4>, 40> mem;
-    for (int k = 0; k < nt; ++k) {
-        bases[k] = eval_base(F, brk.v[k], brk.c[k], brk.s[k]);
-        offer_all(bases[k], &mem[k]);
+    // 2. The windows. Near a pole θ1 and θ3 turn fast and the pole's own member stands apart:
+    // there every window is the whole circle.
+    bool near_pole = false;
+    for (double c : {1.0, -1.0})
+        near_pole = near_pole || std::hypot(F.ux.c0 + c * F.ux.c1, F.uy.c0 + c * F.uy.c1) <= 1e-9;
+    std::array<Window, 4> win;
+    bool whole = false;  // some live branch's window is the whole circle
+    double r_max = 0;    // the largest radius of the other windows [rad]
+    std::array<double, 3> cs, ss;
+    for (int i = 0; i < 3; ++i) fast::sincos(F.s[i], ss[i], cs[i]);
+    for (int br = 0; br < 4; ++br) {
+        if (!live[br]) continue;
+        // A relative allowance keeps the window a superset under rounding.
+        const double r = std::sqrt(std::max(0.0, best.D - F.f4[br])) * (1 + 1e-6) + 1e-9;
+        if (near_pole || !(r < kWindowMax)) {
+            whole = true;
+            continue;
+        }
+        r_max = std::max(r_max, r);
+        double sr, cr;
+        fast::sincos(r, sr, cr);
+        Window& w = win[br];
+        const bool neg2 = br & 1, neg4 = br & 2;
+        // θ1 = α1 (+ π when θ2 < 0), θ3 = α3 (+ π when the signs of θ2 and θ4 differ).
+        const double k1 = neg2 ? -1.0 : 1.0, k3 = neg2 != neg4 ? -1.0 : 1.0;
+        w.require_angle_near(F.ux, F.uy, k1 * cs[0], k1 * ss[0], cr, sr);
+        w.require_angle_near(F.x3, F.y3, k3 * cs[2], k3 * ss[2], cr, sr);
+        // θ2 = ±a with a = acos(uz) in [0, π]: a within r of t = ±s2 (mod 2π) is one interval
+        // (L, H) of [0, π] (r < π/2), so uz in (cos H, cos L).
+        const double t = wrap_pi(neg2 ? -F.s[1] : F.s[1]), st = neg2 ? -ss[1] : ss[1];
+        const double cos_minus = cs[1] * cr + st * sr, cos_plus = cs[1] * cr - st * sr;  // cos(t ∓ r)
+        if (t + r > 0 && t - r < kPi) {
+            if (t - r > 0) w.require(cos_minus - F.uz.c0, -F.uz.c1, -F.uz.c2);  // uz < cos(t - r)
+            if (t + r < kPi) w.require(F.uz.c0 - cos_plus, F.uz.c1, F.uz.c2);   // uz > cos(t + r)
+        } else if (t < r - kPi) {
+            w.require(cos_minus - F.uz.c0, -F.uz.c1, -F.uz.c2);  // a > t + 2π - r
+        } else {
+            w.empty = true;
+        }
+        if (w.empty) live[br] = false;
     }
-    auto arc_of = [&](int from, int to, double Base::*angle) {
-        if (to - from != 2 || bases[from].pole || bases[from + 1].pole) return Arc{};
-        return arc_between(bases[from].*angle, bases[from + 1].*angle);
+    if (!(live[0] || live[1] || live[2] || live[3])) return best;
+
+    // 3. The breaks: turning points, the windows' edges, then the levels that can lie in a
+    // window (or in a joint's range, for a whole-circle window).
+    Points pts;
+    atan2_turning_points(F.ux, F.uy, 1.0, pts);
+    const int n1 = pts.n;
+    atan2_turning_points(F.x3, F.y3, F.rho, pts);
+    const int n3 = pts.n;
+    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, pts);  // uz' = 0: θ2 turns
+    struct Edges {  // the roots of one window constraint, marked as its edges
+        Points& pts;
+        const Sinusoid& g;
+        int br, con;
+        void add_root(double c, double s) {
+            if (Point* q = pts.add_root(c, s)) {
+                q->br = br, q->con = con;
+                q->leaving = g.c2 * c - g.c1 * s < 0;  // g' < 0: g falls through zero
+            }
+        }
     };
-    const Arc arc1 = arc_of(0, n1, &Base::a1), arc3 = arc_of(n1, n3, &Base::a3);
-    // 3. The points where a joint meets its seed value (or the opposite, where the nearest
-    // representative switches) or a limit, when that value is inside its range.
+    for (int br = 0; br < 4; ++br) {
+        if (!live[br]) continue;
+        const Window& w = win[br];
+        for (int j = 0; j < w.n; ++j) {
+            Edges e{pts, w.g[j], br, j};
+            solve_sinusoid(w.g[j].c1, w.g[j].c2, -w.g[j].c0, std::abs(w.g[j].c0) + 1, e);
+        }
+    }
+    // The arcs α1 and α3 sweep (for whole-circle windows): from their two turning points.
+    auto arc_of = [&](int from, int to, const Sinusoid& X, const Sinusoid& Y) {
+        if (!whole || to - from != 2) return Arc{};
+        double a[2];
+        for (int k = 0; k < 2; ++k) {
+            const Point& q = pts.p[from + k];
+            if (std::hypot(F.ux.at(q.c, q.s), F.uy.at(q.c, q.s)) <= kAligned) return Arc{};  // a pole
+            a[k] = fast_atan2(Y.at(q.c, q.s), X.at(q.c, q.s));
+        }
+        return arc_between(a[0], a[1]);
+    };
+    const Arc arc1 = arc_of(0, n1, F.ux, F.uy), arc3 = arc_of(n1, n3, F.x3, F.y3);
+    // A level λ of joint i is needed when it can lie in some window: in a joint's range (whole
+    // circle), or within r_max of the seed value.
+    auto wanted = [&](int i, double lambda, bool in_range) {
+        return std::isfinite(lambda) &&
+               ((whole && in_range) || std::abs(wrap_pi(lambda - F.s[i])) < r_max);
+    };
     auto levels1 = [&](double lambda) {
-        if (std::isfinite(lambda) && arc1.has_mod_pi(lambda)) atan2_level_points(F.ux, F.uy, lambda, 1.0, brk);
+        if (wanted(0, lambda, arc1.has_mod_pi(lambda))) atan2_level_points(F.ux, F.uy, lambda, 1.0, pts);
     };
     auto levels3 = [&](double lambda) {
-        if (std::isfinite(lambda) && arc3.has_mod_pi(lambda)) atan2_level_points(F.x3, F.y3, lambda, F.rho, brk);
+        if (wanted(2, lambda, arc3.has_mod_pi(lambda))) atan2_level_points(F.x3, F.y3, lambda, F.rho, pts);
     };
     auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
         if (!std::isfinite(lambda)) return;
         const double a = std::abs(wrap_pi(lambda));
-        if (a >= a2_lo - 1e-9 && a <= a2_hi + 1e-9)
-            solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, brk);
+        if (wanted(1, lambda, a >= a2_lo - 1e-9 && a <= a2_hi + 1e-9)) {
+            double sl, cl;
+            fast::sincos(lambda, sl, cl);
+            solve_sinusoid(F.uz.c1, F.uz.c2, cl - F.uz.c0, 1.0, pts);
+        }
     };
-    add_level_and_pole_breaks(F, levels1, levels2, levels3, brk);
-    for (int k = nt; k < brk.n; ++k) {
-        bases[k] = eval_base(F, brk.v[k], brk.c[k], brk.s[k]);
-        offer_all(bases[k], &mem[k]);
-    }
-    // Sorted by swivel in [0, 2π).
-    const int n = brk.n;
-    std::array<int, 40> order;
-    std::array<double, 40> at;
-    for (int k = 0; k < n; ++k) {
-        order[k] = k;
-        double x = std::fmod(brk.v[k], kTwoPi);
-        at[k] = x < 0 ? x + kTwoPi : x;
-    }
-    std::sort(order.begin(), order.begin() + n, [&](int x, int y) { return at[x] < at[y]; });
+    add_level_and_pole_breaks(F, levels1, levels2, levels3, pts);
 
-    // Pieces that may hold a smaller distance inside, by their lower bound.
+    // 4. Each live branch's points in its window, sorted by swivel in [0, 2π), evaluated.
+    auto psi_of = [&](int k) {
+        Point& q = pts.p[k];
+        if (std::isnan(q.psi)) {
+            const double x = fast_atan2(q.s, q.c);
+            q.psi = x < 0 ? x + kTwoPi : x;
+        }
+        return q.psi;
+    };
+    std::array<Base, 96> bases;
+    int nb = 0;
+    auto base_of = [&](int k) -> const Base& {
+        Point& q = pts.p[k];
+        if (q.base < 0) {
+            q.base = nb;
+            bases[nb++] = eval_base(F, psi_of(k), q.c, q.s);
+        }
+        return bases[q.base];
+    };
+    std::array<std::array<int, 96>, 4> list;
+    std::array<std::array<Member, 96>, 4> mem;  // mem[br][j]: at list[br][j]
+    std::array<int, 4> len{};
+    for (int br = 0; br < 4; ++br) {
+        if (!live[br]) continue;
+        int m = 0;
+        for (int k = 0; k < pts.n; ++k) {
+            const Point& q = pts.p[k];
+            if ((q.br < 0 || q.br == br) && win[br].has(q, br)) list[br][m++] = k;
+        }
+        if (m < 2) {
+            // Nothing broke a whole-circle window: two points split it. (A window with a
+            // constraint has both its edges, or is a sliver no member can be in.)
+            if (win[br].n > 0) continue;
+            for (double psi : {0.0, kPi}) {
+                pts.add(psi);
+                list[br][m++] = pts.n - 1;
+            }
+        }
+        for (int j = 0; j < m; ++j) psi_of(list[br][j]);
+        std::sort(list[br].begin(), list[br].begin() + m,
+                  [&](int x, int y) { return pts.p[x].psi < pts.p[y].psi; });
+        for (int j = 0; j < m; ++j) {
+            const Base& b = base_of(list[br][j]);
+            eval_member(F, b, br, mem[br][j]);
+            best.offer(b, br, mem[br][j]);
+        }
+        len[br] = m;
+    }
+
+    // 5. Pieces that may hold a smaller distance inside, by their lower bound.
     struct Candidate {
         double bound;
-        int k, br;
+        int br, j;
     };
-    std::array<Candidate, 160> cand;
+    std::array<Candidate, 4 * 96> cand;
     int nc = 0;
-    for (int j = 0; j < n; ++j) {
-        const int k = order[j], k2 = order[j + 1 < n ? j + 1 : 0];
-        const double lo = at[k], hi = j + 1 < n ? at[k2] : at[k2] + kTwoPi;
-        if (!(hi - lo > 1e-12) || bases[k].pole || bases[k2].pole) continue;
-        for (int br = 0; br < 4; ++br) {
-            if (!live[br]) continue;
-            const Member& A = mem[k][br];
-            const Member& B = mem[k2][br];
+    for (int br = 0; br < 4; ++br) {
+        const int m = len[br];
+        for (int j = 0; j < m; ++j) {
+            const int j2 = j + 1 < m ? j + 1 : 0;
+            const Point &q = pts.p[list[br][j]], &q2 = pts.p[list[br][j2]];
+            if (q.br == br && q.leaving) continue;  // outside the window up to the next point
+            const double lo = q.psi, hi = j + 1 < m ? q2.psi : q2.psi + kTwoPi;
+            if (!(hi - lo > 1e-12) || bases[q.base].pole || bases[q2.base].pole) continue;
+            const Member& A = mem[br][j];
+            const Member& B = mem[br][j2];
             // Limits hold throughout a piece or nowhere in it (its ends include every limit
-            // crossing), so a piece with an end outside is outside.
+            // crossing in the window), so a piece with an end outside is outside.
             if (!std::isfinite(A.D) || !std::isfinite(B.D)) continue;
             const double bound = piece_bound(F, br, A, B);
-            if (bound < best.D) cand[nc++] = {bound, j, br};
+            if (bound < best.D) cand[nc++] = {bound, br, j};
         }
     }
     std::sort(cand.begin(), cand.begin() + nc,
               [](const Candidate& x, const Candidate& y) { return x.bound < y.bound; });
     for (int c = 0; c < nc; ++c) {
         if (!(cand[c].bound < best.D)) break;
-        const int j = cand[c].k, br = cand[c].br;
-        const int k = order[j], k2 = order[j + 1 < n ? j + 1 : 0];
-        const double lo = at[k], hi = j + 1 < n ? at[k2] : at[k2] + kTwoPi;
-        search_piece(F, br, {lo, mem[k][br]}, {hi, mem[k2][br]}, best);
+        const int br = cand[c].br, j = cand[c].j, m = len[br], j2 = j + 1 < m ? j + 1 : 0;
+        const double lo = pts.p[list[br][j]].psi,
+                     hi = pts.p[list[br][j2]].psi + (j + 1 < m ? 0.0 : kTwoPi);
+        search_piece(F, br, {lo, mem[br][j]}, {hi, mem[br][j2]}, best);
     }
     return best;
 }

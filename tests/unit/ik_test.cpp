@@ -323,6 +323,65 @@ TEST(IkPosition, NoScannedSolutionIsNearerTheSeed) {
     EXPECT_GT(compared, 1400);
 }
 
+// Seeds near an answer, as in a stream, where the solver searches only the swivels at which
+// every joint stays within the seed member's distance (its windows): the scan still finds
+// nothing nearer. Scales from 1e-4 to 0.3 rad, and configurations with a joint near a limit, so
+// that limit crossings fall inside the windows.
+TEST(IkPosition, NearSeedsNoScannedSolutionIsNearer) {
+    std::mt19937_64 rng(314);
+    const Model models[] = {model("ai-arm"), model("dc-arm"), offset_model()};
+    const double scales[] = {1e-4, 1e-3, 0.01, 0.05, 0.3};
+    int compared = 0;
+    for (int k = 0; k < 1500; ++k) {
+        const Model& m = models[k % 3];
+        JointVector q = random_inside(m, rng);
+        if (k % 2) {
+            const int i = (k / 2) % 3;  // joint 1, 2 or 3 just inside a limit
+            const double in = std::uniform_real_distribution<double>(0, 0.05)(rng);
+            q[i] = (k / 6) % 2 ? m.joints[i].max - in : m.joints[i].min + in;
+        }
+        const double scale = scales[k % 5];
+        JointVector seed = q;
+        for (int i = 0; i < kJointCount; ++i)
+            seed[i] += std::uniform_real_distribution<double>(-scale, scale)(rng);
+        const Eigen::Vector3d p = fk_position(m, q);
+        const IkResult r = ik_position(m, p, seed);
+        ASSERT_EQ(r.status, IkStatus::ok);
+        EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
+        const Scan scan = brute_force(m, p, seed, 3000);
+        if (scan.best == INFINITY) continue;
+        ++compared;
+        ASSERT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10)
+            << m.name << " point " << p.transpose() << "\nseed " << seed.transpose()
+            << "\nsolver " << r.q.transpose() << "\nscan " << scan.q.transpose();
+    }
+    EXPECT_GT(compared, 1400);
+}
+
+// A stream (each seed the previous answer) along a closed path, every 7th answer checked
+// against the scan.
+TEST(IkPosition, StreamNoScannedSolutionIsNearer) {
+    const Model m = model("dc-arm");
+    JointVector seed = JointVector::Zero();
+    int compared = 0;
+    for (int k = 0; k < 2100; ++k) {
+        const double t = 2 * kPi * k / 700.0;
+        const Eigen::Vector3d p(350 * std::cos(t), 250 * std::sin(2 * t) + 100, 150 * std::sin(3 * t));
+        const IkResult r = ik_position(m, p, seed);
+        ASSERT_EQ(r.status, IkStatus::ok) << p.transpose();
+        if (k % 7 == 0) {
+            const Scan scan = brute_force(m, p, seed, 3000);
+            ASSERT_LT(scan.best, INFINITY);
+            ++compared;
+            ASSERT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10)
+                << "point " << p.transpose() << "\nseed " << seed.transpose() << "\nsolver "
+                << r.q.transpose() << "\nscan " << scan.q.transpose();
+        }
+        seed = r.q;
+    }
+    EXPECT_EQ(compared, 300);
+}
+
 TEST(IkPosition, SingularTargetsGiveValidAnswers) {
     const Model m = model("ai-arm");
     const JointVector seed = deg(10, 20, 30, 40, 50);
