@@ -39,6 +39,9 @@ double wrap_pi(double x) {
     x = std::remainder(x, kTwoPi);  // [-π, π]
     return x <= -kPi ? x + kTwoPi : x;
 }
+// x - 2πk nearest zero, to rounding (a few ulps of π beyond ±π): for the search's filters,
+// which have slack, where std::remainder (a library call) would cost more than they save.
+inline double wrap_pi_approx(double x) { return x - kTwoPi * fast::round_int(x * (1 / kTwoPi)); }
 
 // The model's link lengths, offsets and limits in θ space.
 struct Chain {
@@ -432,12 +435,13 @@ struct Family {
     std::array<double, 4> t4{}, f4{};  // θ4 of each branch and its term (inf: outside limits)
 };
 
-// The branch-independent angles at one swivel, and their rates dα/dψ.
+// The branch-independent angles at one swivel, their rates dα/dψ and d²α/dψ².
 // (No member initialisers: the search keeps arrays of these, and eval_base value-initialises.)
 struct Base {
     double psi;
     double a1, a2, a3;
     double d1, d2, d3;
+    double e1, e2, e3;
     int pole;    // +1 / -1: the upper arm points straight up / down (s2 = 0)
     double lam;  // at a pole: the azimuth of the approach
 };
@@ -456,14 +460,21 @@ Base eval_base(const Family& F, double psi, double c, double s) {
     }
     const double dux = F.ux.c2 * c - F.ux.c1 * s, duy = F.uy.c2 * c - F.uy.c1 * s,
                  duz = F.uz.c2 * c - F.uz.c1 * s;
+    // α = atan2(Y, X) of sinusoids: α' = N / M with N = X Y' - Y X', M = X² + Y², and as
+    // X'' = X0 - X (likewise Y), N' = Y X0 - X Y0, so α'' = (N' - α' M') / M.
     b.a1 = fast_atan2(uy, ux);
     b.d1 = (ux * duy - uy * dux) / r2;
+    b.e1 = (uy * F.ux.c0 - ux * F.uy.c0 - b.d1 * 2 * (ux * dux + uy * duy)) / r2;
     b.a2 = fast_atan2(r, uz);
     b.d2 = (uz * (ux * dux + uy * duy) / r - r * duz) / (r2 + uz * uz);
+    // |u| = 1: θ2 = acos uz, θ2' = -uz' / r, θ2'' = -uz'' / r - uz'² uz / r³ (uz'' = uz0 - uz).
+    b.e2 = -((F.uz.c0 - uz) + duz * duz * uz / r2) / r;
     const double X = F.x3.at(c, s), Y = F.y3.at(c, s);
     const double dX = F.x3.c2 * c - F.x3.c1 * s, dY = F.y3.c2 * c - F.y3.c1 * s;
+    const double M3 = X * X + Y * Y;
     b.a3 = fast_atan2(Y, X);
-    b.d3 = (X * dY - Y * dX) / (X * X + Y * Y);
+    b.d3 = (X * dY - Y * dX) / M3;
+    b.e3 = (Y * F.x3.c0 - X * F.y3.c0 - b.d3 * 2 * (X * dX + Y * dY)) / M3;
     return b;
 }
 Base eval_base(const Family& F, double psi) {
@@ -477,7 +488,7 @@ struct Member {
     std::array<double, 4> th;  // θ1..θ4 [rad], the representatives nearest the seed
     std::array<double, 3> f;   // (θi - si)² for i = 1..3 (outside the limits: at the limit)
     double D;                  // squared distance to the seed over θ1..θ4, inf outside
-    double dD;                 // dD/dψ
+    double dD, ddD;            // dD/dψ, d²D/dψ²
 };
 
 void eval_member(const Family& F, const Base& b, int br, Member& m) {
@@ -499,9 +510,11 @@ void eval_member(const Family& F, const Base& b, int br, Member& m) {
         t[2] = b.a3 + (neg2 != neg4 ? kPi : 0.0);
     }
     const double rate[3] = {b.d1, neg2 ? -b.d2 : b.d2, b.d3};
+    const double accel[3] = {b.e1, neg2 ? -b.e2 : b.e2, b.e3};
     m.D = F.f4[br];
     m.th[3] = F.t4[br];
     m.dD = 0;
+    m.ddD = 0;
     for (int i = 0; i < 3; ++i) {
         double v;
         const bool inside = nearest_rep(t[i], F.s[i], F.lim.lo[i], F.lim.hi[i], v);
@@ -509,6 +522,7 @@ void eval_member(const Family& F, const Base& b, int br, Member& m) {
         m.f[i] = (v - F.s[i]) * (v - F.s[i]);  // outside: at the nearer limit (a lower bound)
         m.D += inside ? m.f[i] : kInf;
         m.dD += 2 * (v - F.s[i]) * rate[i];
+        m.ddD += 2 * (rate[i] * rate[i] + (v - F.s[i]) * accel[i]);
     }
 }
 
@@ -530,12 +544,12 @@ struct Best {
 };
 
 // The minimum of branch br's distance inside (a, b), where dD/dψ goes from negative to positive:
-// the root of dD/dψ by regula falsi with the Illinois step (superlinear, never leaves the bracket).
+// the root of dD/dψ by Newton's method (d²D/dψ² is known), kept inside the shrinking bracket:
+// a step that would leave it, or that does not halve the one before, is a bisection instead.
 void refine_piece(const Family& F, int br, double a, double ga, double b, double gb, Best& best) {
-    int side = 0;
-    double x_prev = a;
-    for (int it = 0; it < 40; ++it) {
-        double x = (a * gb - b * ga) / (gb - ga);
+    double x = (a * gb - b * ga) / (gb - ga);  // the secant's root to start
+    double last_step = b - a;
+    for (int it = 0; it < 60; ++it) {
         if (!(x > a && x < b)) x = 0.5 * (a + b);
         const Base bx = eval_base(F, x);
         Member mx;
@@ -543,18 +557,26 @@ void refine_piece(const Family& F, int br, double a, double ga, double b, double
         best.offer(bx, br, mx);
         const double gx = mx.dD;
         if (!std::isfinite(mx.D) || bx.pole || gx == 0) return;
-        if (gx < 0) {
-            a = x, ga = gx;
-            if (side < 0) gb *= 0.5;
-            side = -1;
+        if (gx < 0)
+            a = x;
+        else
+            b = x;
+        if (b - a < 1e-14) return;
+        const double newton = x - gx / mx.ddD;
+        double next;
+        if (mx.ddD > 0 && newton > a && newton < b && std::abs(newton - x) < 0.5 * last_step) {
+            // Newton's step would lower D by about gx² / (2 D''): done when that is at D's
+            // rounding, or the step at ψ's. (Near a pole D'' reaches ~1e9, so a tolerance in ψ
+            // alone would leave D ~1e-12 above the minimum.)
+            if (gx * gx / (2 * mx.ddD) <= 1e-16 * mx.D + 1e-24 ||
+                std::abs(newton - x) <= 4e-16 * (1 + std::abs(x)))
+                return;
+            next = newton;
         } else {
-            b = x, gb = gx;
-            if (side > 0) ga *= 0.5;
-            side = 1;
+            next = 0.5 * (a + b);
         }
-        // ψ to 1e-10 rad leaves the distance within 1e-19 of the minimum.
-        if (std::abs(x - x_prev) < 1e-10 || b - a < 1e-10) return;
-        x_prev = x;
+        last_step = std::abs(next - x);
+        x = next;
     }
 }
 
@@ -660,7 +682,10 @@ struct End {
 constexpr double kPart = 0.15;  // [rad] of swivel
 
 void search_piece(const Family& F, int br, const End& a, const End& b, Best& best) {
-    std::array<std::pair<End, End>, 64> stack;
+    struct Part {
+        End x, y;
+    };
+    std::array<Part, 64> stack;  // (uninitialised: only pushed parts are read)
     int top = 0;
     stack[top++] = {a, b};
     while (top > 0) {
@@ -744,7 +769,11 @@ struct Points {
 // arcs, whose ends are roots of those sinusoids. Outside it no piece needs to be searched, nor
 // any break computed.
 struct Window {
-    std::array<Sinusoid, 6> g;  // inside where every g > 0
+    struct Term {  // c0 + c1 cos ψ + c2 sin ψ (Sinusoid without initialisers)
+        double c0, c1, c2;
+        double at(double c, double s) const { return c0 + c1 * c + c2 * s; }
+    };
+    std::array<Term, 6> g;      // inside where every g > 0
     std::array<double, 6> tol;  // rounding allowance of each g [its units]
     int n = 0;
     bool empty = false;
@@ -863,7 +892,7 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
         w.require_angle_near(F.x3, F.y3, k3 * cs[2], k3 * ss[2], cr, sr);
         // θ2 = ±a with a = acos(uz) in [0, π]: a within r of t = ±s2 (mod 2π) is one interval
         // (L, H) of [0, π] (r < π/2), so uz in (cos H, cos L).
-        const double t = wrap_pi(neg2 ? -F.s[1] : F.s[1]), st = neg2 ? -ss[1] : ss[1];
+        const double t = wrap_pi_approx(neg2 ? -F.s[1] : F.s[1]), st = neg2 ? -ss[1] : ss[1];
         const double cos_minus = cs[1] * cr + st * sr, cos_plus = cs[1] * cr - st * sr;  // cos(t ∓ r)
         if (t + r > 0 && t - r < kPi) {
             if (t - r > 0) w.require(cos_minus - F.uz.c0, -F.uz.c1, -F.uz.c2);  // uz < cos(t - r)
@@ -887,7 +916,7 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, pts);  // uz' = 0: θ2 turns
     struct Edges {  // the roots of one window constraint, marked as its edges
         Points& pts;
-        const Sinusoid& g;
+        const Window::Term& g;
         int br, con;
         void add_root(double c, double s) {
             if (Point* q = pts.add_root(c, s)) {
@@ -920,7 +949,7 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     // circle), or within r_max of the seed value.
     auto wanted = [&](int i, double lambda, bool in_range) {
         return std::isfinite(lambda) &&
-               ((whole && in_range) || std::abs(wrap_pi(lambda - F.s[i])) < r_max);
+               ((whole && in_range) || std::abs(wrap_pi_approx(lambda - F.s[i])) < r_max);
     };
     auto levels1 = [&](double lambda) {
         if (wanted(0, lambda, arc1.has_mod_pi(lambda))) atan2_level_points(F.ux, F.uy, lambda, 1.0, pts);
@@ -930,7 +959,7 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     };
     auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
         if (!std::isfinite(lambda)) return;
-        const double a = std::abs(wrap_pi(lambda));
+        const double a = std::abs(wrap_pi_approx(lambda));
         if (wanted(1, lambda, a >= a2_lo - 1e-9 && a <= a2_hi + 1e-9)) {
             double sl, cl;
             fast::sincos(lambda, sl, cl);
