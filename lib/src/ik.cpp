@@ -42,6 +42,7 @@ double wrap_pi(double x) {
 // x - 2πk nearest zero, to rounding (a few ulps of π beyond ±π): for the search's filters,
 // which have slack, where std::remainder (a library call) would cost more than they save.
 inline double wrap_pi_approx(double x) { return x - kTwoPi * fast::round_int(x * (1 / kTwoPi)); }
+inline double sq(double x) { return x * x; }
 
 // The model's link lengths, offsets and limits in θ space.
 struct Chain {
@@ -461,10 +462,10 @@ Base eval_base(const Family& F, double psi, double c, double s) {
     const double dux = F.ux.c2 * c - F.ux.c1 * s, duy = F.uy.c2 * c - F.uy.c1 * s,
                  duz = F.uz.c2 * c - F.uz.c1 * s;
     // α = atan2(Y, X) of sinusoids: α' = N / M with N = X Y' - Y X', M = X² + Y², and as
-    // X'' = X0 - X (likewise Y), N' = Y X0 - X Y0, so α'' = (N' - α' M') / M.
+    // X'' = X0 - X (likewise Y), N' = X Y'' - Y X'' = X Y0 - Y X0, so α'' = (N' - α' M') / M.
     b.a1 = fast_atan2(uy, ux);
     b.d1 = (ux * duy - uy * dux) / r2;
-    b.e1 = (uy * F.ux.c0 - ux * F.uy.c0 - b.d1 * 2 * (ux * dux + uy * duy)) / r2;
+    b.e1 = (ux * F.uy.c0 - uy * F.ux.c0 - b.d1 * 2 * (ux * dux + uy * duy)) / r2;
     b.a2 = fast_atan2(r, uz);
     b.d2 = (uz * (ux * dux + uy * duy) / r - r * duz) / (r2 + uz * uz);
     // |u| = 1: θ2 = acos uz, θ2' = -uz' / r, θ2'' = -uz'' / r - uz'² uz / r³ (uz'' = uz0 - uz).
@@ -474,7 +475,7 @@ Base eval_base(const Family& F, double psi, double c, double s) {
     const double M3 = X * X + Y * Y;
     b.a3 = fast_atan2(Y, X);
     b.d3 = (X * dY - Y * dX) / M3;
-    b.e3 = (Y * F.x3.c0 - X * F.y3.c0 - b.d3 * 2 * (X * dX + Y * dY)) / M3;
+    b.e3 = (X * F.y3.c0 - Y * F.x3.c0 - b.d3 * 2 * (X * dX + Y * dY)) / M3;
     return b;
 }
 Base eval_base(const Family& F, double psi) {
@@ -543,13 +544,36 @@ struct Best {
     }
 };
 
+// Where the cubic through dD/dψ's values g and slopes h at both ends of [a, b] crosses zero
+// (ga < 0 < gb): a start for Newton's method that costs no evaluation. Newton's method on the
+// cubic itself, kept in its sign bracket; the secant's root if anything is not finite.
+double hermite_root(double a, double ga, double ha, double b, double gb, double hb) {
+    const double w = b - a, secant = ga / (ga - gb);
+    double lo = 0, hi = 1, t = secant;
+    for (int it = 0; it < 8; ++it) {
+        const double t2 = t * t, t3 = t2 * t;
+        const double p = (2 * t3 - 3 * t2 + 1) * ga + w * (t3 - 2 * t2 + t) * ha +
+                         (3 * t2 - 2 * t3) * gb + w * (t3 - t2) * hb;
+        const double dp = 6 * (t2 - t) * (ga - gb) + w * ((3 * t2 - 4 * t + 1) * ha + (3 * t2 - 2 * t) * hb);
+        if (!std::isfinite(p)) return a + w * secant;
+        (p < 0 ? lo : hi) = t;
+        double next = t - p / dp;
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        const bool done = std::abs(next - t) < 1e-13;
+        t = next;
+        if (done) break;
+    }
+    return a + w * t;
+}
+
 // The minimum of branch br's distance inside (a, b), where dD/dψ goes from negative to positive:
 // the root of dD/dψ by Newton's method (d²D/dψ² is known), kept inside the shrinking bracket:
-// a step that would leave it, or that does not halve the one before, is a bisection instead.
-void refine_piece(const Family& F, int br, double a, double ga, double b, double gb, Best& best) {
-    double x = (a * gb - b * ga) / (gb - ga);  // the secant's root to start
-    double last_step = b - a;
-    for (int it = 0; it < 60; ++it) {
+// a step that would leave it (or D'' <= 0) is a bisection instead, and so is every step after
+// the 12th (against cycling; Newton from the cubic's root takes one or two).
+void refine_piece(const Family& F, int br, double a, double ga, double ha, double b, double gb,
+                  double hb, Best& best) {
+    double x = hermite_root(a, ga, ha, b, gb, hb);
+    for (int it = 0; it < 70; ++it) {
         if (!(x > a && x < b)) x = 0.5 * (a + b);
         const Base bx = eval_base(F, x);
         Member mx;
@@ -562,21 +586,14 @@ void refine_piece(const Family& F, int br, double a, double ga, double b, double
         else
             b = x;
         if (b - a < 1e-14) return;
-        const double newton = x - gx / mx.ddD;
-        double next;
-        if (mx.ddD > 0 && newton > a && newton < b && std::abs(newton - x) < 0.5 * last_step) {
-            // Newton's step would lower D by about gx² / (2 D''): done when that is at D's
-            // rounding, or the step at ψ's. (Near a pole D'' reaches ~1e9, so a tolerance in ψ
-            // alone would leave D ~1e-12 above the minimum.)
-            if (gx * gx / (2 * mx.ddD) <= 1e-16 * mx.D + 1e-24 ||
-                std::abs(newton - x) <= 4e-16 * (1 + std::abs(x)))
-                return;
-            next = newton;
-        } else {
-            next = 0.5 * (a + b);
-        }
-        last_step = std::abs(next - x);
-        x = next;
+        const double h = mx.ddD, step = gx / h;
+        // Newton's step would lower D by about gx² / (2 D''): done when that is at D's
+        // rounding, or the step at ψ's. (Near a pole D'' reaches ~1e9, so a tolerance in ψ
+        // alone would leave D ~1e-12 above the minimum.)
+        if (h > 0 && (gx * step <= 2e-16 * mx.D + 2e-24 || std::abs(step) <= 4e-16 * (1 + std::abs(x))))
+            return;
+        const double newton = x - step;
+        x = h > 0 && newton > a && newton < b && it < 12 ? newton : 0.5 * (a + b);
     }
 }
 
@@ -709,7 +726,7 @@ void search_piece(const Family& F, int br, const End& a, const End& b, Best& bes
             }
             continue;
         }
-        if (x.m.dD < 0 && y.m.dD > 0) refine_piece(F, br, x.psi, x.m.dD, y.psi, y.m.dD, best);
+        if (x.m.dD < 0 && y.m.dD > 0) refine_piece(F, br, x.psi, x.m.dD, x.m.ddD, y.psi, y.m.dD, y.m.ddD, best);
     }
 }
 
@@ -841,15 +858,31 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
         return best;
     }
     // 1. The seed's swivel: the seed's elbow direction seen about the shoulder-target axis.
+    // First the seed's own branch (the signs of its θ2 and θ4): its member bounds the answer,
+    // and with each branch's θ2 range and θ4 that rules out most others before they are
+    // evaluated there.
+    std::array<double, 3> cs, ss;  // cos and sin of θ1..θ3 of the seed
+    for (int i = 0; i < 3; ++i) fast::sincos(F.s[i], ss[i], cs[i]);
+    Base seed_base;
     {
-        const double t1 = F.s[0], t2 = F.s[1];
-        const Vec3 us(std::cos(t1) * std::sin(t2), std::sin(t1) * std::sin(t2), std::cos(t2));
-        offer_all(eval_base(F, swivel_of(F.frame, us)));
+        const Vec3 us(cs[0] * ss[1], ss[0] * ss[1], cs[1]);
+        const double psi = fast_atan2(us.dot(F.frame.e2), us.dot(F.frame.e1));  // swivel_of
+        seed_base = eval_base(F, psi);
+    }
+    const int seed_br = (wrap_pi_approx(F.s[1]) < 0 ? 1 : 0) | (wrap_pi_approx(F.s[3]) < 0 ? 2 : 0);
+    if (live[seed_br]) {
+        Member m;
+        eval_member(F, seed_base, seed_br, m);
+        best.offer(seed_base, seed_br, m);
     }
     // θ2 ranges over the family (uz is a sinusoid): with θ4, a lower bound per branch.
-    const double zr = std::hypot(F.uz.c1, F.uz.c2);
-    const double a2_lo = std::acos(std::clamp(F.uz.c0 + zr, -1.0, 1.0)),
-                 a2_hi = std::acos(std::clamp(F.uz.c0 - zr, -1.0, 1.0));
+    // (acos x as atan2(√((1 - x)(1 + x)), x), accurate near ±1.)
+    auto acos_of = [](double x) {
+        x = std::clamp(x, -1.0, 1.0);
+        return fast_atan2(std::sqrt((1 - x) * (1 + x)), x);
+    };
+    const double zr = std::sqrt(F.uz.c1 * F.uz.c1 + F.uz.c2 * F.uz.c2);
+    const double a2_lo = acos_of(F.uz.c0 + zr), a2_hi = acos_of(F.uz.c0 - zr);
     for (int br = 0; br < 4; ++br) {
         if (!live[br]) continue;
         const double lo = (br & 1) ? -a2_hi : a2_lo, hi = (br & 1) ? -a2_lo : a2_hi;
@@ -860,6 +893,11 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
             d2 = std::min(d2, gap * gap);
         }
         live[br] = F.f4[br] + d2 < best.D;
+        if (live[br] && br != seed_br) {
+            Member m;
+            eval_member(F, seed_base, br, m);
+            best.offer(seed_base, br, m);
+        }
     }
     if (!(live[0] || live[1] || live[2] || live[3])) return best;
 
@@ -867,12 +905,10 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     // there every window is the whole circle.
     bool near_pole = false;
     for (double c : {1.0, -1.0})
-        near_pole = near_pole || std::hypot(F.ux.c0 + c * F.ux.c1, F.uy.c0 + c * F.uy.c1) <= 1e-9;
+        near_pole = near_pole || std::sqrt(sq(F.ux.c0 + c * F.ux.c1) + sq(F.uy.c0 + c * F.uy.c1)) <= 1e-9;
     std::array<Window, 4> win;
     bool whole = false;  // some live branch's window is the whole circle
     double r_max = 0;    // the largest radius of the other windows [rad]
-    std::array<double, 3> cs, ss;
-    for (int i = 0; i < 3; ++i) fast::sincos(F.s[i], ss[i], cs[i]);
     for (int br = 0; br < 4; ++br) {
         if (!live[br]) continue;
         // A relative allowance keeps the window a superset under rounding.
