@@ -370,8 +370,11 @@ IkResult ik_pose(const Model& model, const Eigen::Isometry3d& target, const Join
 // Between consecutive such points every joint is monotone, inside or outside its limits
 // throughout, and every term (θi - si)² of the distance is monotone. The distance's minimum over
 // such a piece is at an end unless the terms pull in opposite directions; only then is the piece
-// searched (Brent), and only if the terms' separate minima (a lower bound) could beat the best
-// answer so far. This is the whole family, to machine precision, in a fixed number of steps.
+// searched (Newton on dD/dψ inside its bracket), and only if the terms' separate minima (a lower
+// bound) could beat the best answer so far. Only swivels where every joint is within the first
+// member's distance of its seed value (a window: arcs between roots of sinusoids) can beat it,
+// so in a stream only the few breaks inside that window are evaluated. This is the whole family,
+// to machine precision, in a fixed number of steps.
 
 namespace {
 
@@ -645,7 +648,7 @@ inline void add_level_and_pole_breaks(const Family& F, Levels1&& levels1, Levels
     // The poles can only be where uz is extreme: ψ = 0 or π (e2 is horizontal).
     for (double psi : {0.0, kPi}) {
         const double c = std::cos(psi);
-        if (std::hypot(F.ux.at(c, 0), F.uy.at(c, 0)) <= kAligned) {
+        if (std::sqrt(sq(F.ux.at(c, 0)) + sq(F.uy.at(c, 0))) <= kAligned) {  // unit scale: no overflow
             br.add(psi);
             br.add(psi - kBesidePole);
             br.add(psi + kBesidePole);
@@ -762,7 +765,9 @@ struct Point {
     bool leaving;  // ... and the window ends here, ψ increasing
 };
 
-// At most 6 turning points, 34 level, pole and fill points and 4 x 12 window edges.
+// At most 6 turning points, 20 level points (joint 1: 3 levels x 2 roots, joint 2: 4 x 2, joint
+// 3: 3 x 2), 6 pole points, 2 + 4 x 2 fill points and 4 branches x 6 constraints x 2 window
+// edges: 90.
 struct Points {
     std::array<Point, 96> p;  // (no initialisers: add fills each one used)
     int n = 0;
