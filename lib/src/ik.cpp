@@ -401,10 +401,10 @@ void solve_sinusoid(double k1, double k2, double k, double scale, Out& out) {
     // The coefficients are at most ~1e6 (mm²), so the plain root of the squares cannot overflow.
     const double R = std::sqrt(k1 * k1 + k2 * k2);
     if (!(R > 1e-14 * scale)) return;  // constant: no isolated roots
-    const double x = k / R;
+    const double inv = 1 / R, x = k * inv;
     if (!(x >= -1 && x <= 1)) return;
     // ψ = φ ± δ with (cos φ, sin φ) = (k1, k2) / R and cos δ = x.
-    const double cf = k1 / R, sf = k2 / R, y = std::sqrt(std::max(0.0, 1 - x * x));
+    const double cf = k1 * inv, sf = k2 * inv, y = std::sqrt(std::max(0.0, 1 - x * x));
     out.add_root(cf * x - sf * y, sf * x + cf * y);
     if (y > 0) out.add_root(cf * x + sf * y, sf * x - cf * y);
 }
@@ -987,7 +987,8 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     };
     const Arc arc1 = arc_of(0, n1, F.ux, F.uy), arc3 = arc_of(n1, n3, F.x3, F.y3);
     // A level λ of joint i is needed when it can lie in some window: in a joint's range (whole
-    // circle), or within r_max of the seed value.
+    // circle), or within r_max of the seed value. (The seed levels are needed in a window too:
+    // they keep every term monotone on a piece, which the search of a piece relies on.)
     auto wanted = [&](int i, double lambda, bool in_range) {
         return std::isfinite(lambda) &&
                ((whole && in_range) || std::abs(wrap_pi_approx(lambda - F.s[i])) < r_max);
@@ -1123,7 +1124,7 @@ std::optional<std::string> reach(const Chain& lim, const Vec3& target, Reach& r)
     }
     const double c4 = std::clamp((r.rho * r.rho - lim.d3 * lim.d3 - lim.d5 * lim.d5) /
                                      (2 * lim.d3 * lim.d5), -1.0, 1.0);
-    r.gamma = std::acos(c4);
+    r.gamma = fast_atan2(std::sqrt((1 - c4) * (1 + c4)), c4);  // acos, accurate near ±1
     r.cb = r.rho > 0 ? std::clamp((lim.d3 * lim.d3 + r.rho * r.rho - lim.d5 * lim.d5) /
                                       (2 * lim.d3 * r.rho), -1.0, 1.0)
                      : 1.0;
@@ -1187,7 +1188,9 @@ IkResult finish_position(const Model& model, const Chain& lim, const Family& F, 
     IkResult res;
     res.q = to_q(lim, b.m.th, q5);
     res.swivel = wrap_pi(b.psi);
-    res.singular = b.pole || std::abs(std::sin(b.m.th[3])) <= kAligned;
+    double s4, c4;
+    fast::sincos(b.m.th[3], s4, c4);
+    res.singular = b.pole || std::abs(s4) <= kAligned;
     (void)model;
     (void)F;
     return res;
