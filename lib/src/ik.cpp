@@ -557,7 +557,8 @@ double hermite_root(double a, double ga, double ha, double b, double gb, double 
         const double t2 = t * t, t3 = t2 * t;
         const double p = (2 * t3 - 3 * t2 + 1) * ga + w * (t3 - 2 * t2 + t) * ha +
                          (3 * t2 - 2 * t3) * gb + w * (t3 - t2) * hb;
-        const double dp = 6 * (t2 - t) * (ga - gb) + w * ((3 * t2 - 4 * t + 1) * ha + (3 * t2 - 2 * t) * hb);
+        const double dp = 6 * (t2 - t) * (ga - gb) +
+                          w * ((3 * t2 - 4 * t + 1) * ha + (3 * t2 - 2 * t) * hb);
         if (!std::isfinite(p)) return a + w * secant;
         (p < 0 ? lo : hi) = t;
         double next = t - p / dp;
@@ -593,7 +594,8 @@ void refine_piece(const Family& F, int br, double a, double ga, double ha, doubl
         // Newton's step would lower D by about gx² / (2 D''): done when that is at D's
         // rounding, or the step at ψ's. (Near a pole D'' reaches ~1e9, so a tolerance in ψ
         // alone would leave D ~1e-12 above the minimum.)
-        if (h > 0 && (gx * step <= 2e-16 * mx.D + 2e-24 || std::abs(step) <= 4e-16 * (1 + std::abs(x))))
+        if (h > 0 &&
+            (gx * step <= 2e-16 * mx.D + 2e-24 || std::abs(step) <= 4e-16 * (1 + std::abs(x))))
             return;
         const double newton = x - step;
         x = h > 0 && newton > a && newton < b && it < 12 ? newton : 0.5 * (a + b);
@@ -648,7 +650,7 @@ inline void add_level_and_pole_breaks(const Family& F, Levels1&& levels1, Levels
     // The poles can only be where uz is extreme: ψ = 0 or π (e2 is horizontal).
     for (double psi : {0.0, kPi}) {
         const double c = std::cos(psi);
-        if (std::sqrt(sq(F.ux.at(c, 0)) + sq(F.uy.at(c, 0))) <= kAligned) {  // unit scale: no overflow
+        if (std::sqrt(sq(F.ux.at(c, 0)) + sq(F.uy.at(c, 0))) <= kAligned) {  // unit scale
             br.add(psi);
             br.add(psi - kBesidePole);
             br.add(psi + kBesidePole);
@@ -729,7 +731,8 @@ void search_piece(const Family& F, int br, const End& a, const End& b, Best& bes
             }
             continue;
         }
-        if (x.m.dD < 0 && y.m.dD > 0) refine_piece(F, br, x.psi, x.m.dD, x.m.ddD, y.psi, y.m.dD, y.m.ddD, best);
+        if (x.m.dD < 0 && y.m.dD > 0)
+            refine_piece(F, br, x.psi, x.m.dD, x.m.ddD, y.psi, y.m.dD, y.m.ddD, best);
     }
 }
 
@@ -789,7 +792,7 @@ struct Points {
 // value modulo 2π, since a joint's term is at least that distance squared. Each joint's
 // condition is two sinusoids in ψ being positive (r < π/2), so the window is an intersection of
 // arcs, whose ends are roots of those sinusoids. Outside it no piece needs to be searched, nor
-// any break computed.
+// any break evaluated.
 struct Window {
     struct Term {  // c0 + c1 cos ψ + c2 sin ψ (Sinusoid without initialisers)
         double c0, c1, c2;
@@ -910,7 +913,8 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
     // there every window is the whole circle.
     bool near_pole = false;
     for (double c : {1.0, -1.0})
-        near_pole = near_pole || std::sqrt(sq(F.ux.c0 + c * F.ux.c1) + sq(F.uy.c0 + c * F.uy.c1)) <= 1e-9;
+        near_pole = near_pole ||
+                    std::sqrt(sq(F.ux.c0 + c * F.ux.c1) + sq(F.uy.c0 + c * F.uy.c1)) <= 1e-9;
     std::array<Window, 4> win;
     bool whole = false;  // some live branch's window is the whole circle
     double r_max = 0;    // the largest radius of the other windows [rad]
@@ -980,7 +984,8 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
         double a[2];
         for (int k = 0; k < 2; ++k) {
             const Point& q = pts.p[from + k];
-            if (std::hypot(F.ux.at(q.c, q.s), F.uy.at(q.c, q.s)) <= kAligned) return Arc{};  // a pole
+            if (std::sqrt(sq(F.ux.at(q.c, q.s)) + sq(F.uy.at(q.c, q.s))) <= kAligned)
+                return Arc{};  // a pole
             a[k] = fast_atan2(Y.at(q.c, q.s), X.at(q.c, q.s));
         }
         return arc_between(a[0], a[1]);
@@ -994,10 +999,12 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
                ((whole && in_range) || std::abs(wrap_pi_approx(lambda - F.s[i])) < r_max);
     };
     auto levels1 = [&](double lambda) {
-        if (wanted(0, lambda, arc1.has_mod_pi(lambda))) atan2_level_points(F.ux, F.uy, lambda, 1.0, pts);
+        if (wanted(0, lambda, arc1.has_mod_pi(lambda)))
+            atan2_level_points(F.ux, F.uy, lambda, 1.0, pts);
     };
     auto levels3 = [&](double lambda) {
-        if (wanted(2, lambda, arc3.has_mod_pi(lambda))) atan2_level_points(F.x3, F.y3, lambda, F.rho, pts);
+        if (wanted(2, lambda, arc3.has_mod_pi(lambda)))
+            atan2_level_points(F.x3, F.y3, lambda, F.rho, pts);
     };
     auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
         if (!std::isfinite(lambda)) return;

@@ -366,7 +366,8 @@ TEST(IkPosition, StreamNoScannedSolutionIsNearer) {
     int compared = 0;
     for (int k = 0; k < 2100; ++k) {
         const double t = 2 * kPi * k / 700.0;
-        const Eigen::Vector3d p(350 * std::cos(t), 250 * std::sin(2 * t) + 100, 150 * std::sin(3 * t));
+        const Eigen::Vector3d p(350 * std::cos(t), 250 * std::sin(2 * t) + 100,
+                                150 * std::sin(3 * t));
         const IkResult r = ik_position(m, p, seed);
         ASSERT_EQ(r.status, IkStatus::ok) << p.transpose();
         if (k % 7 == 0) {
