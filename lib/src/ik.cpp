@@ -40,6 +40,10 @@ double wrap_pi(double x) {
     x = std::remainder(x, kTwoPi);  // [-π, π]
     return x <= -kPi ? x + kTwoPi : x;
 }
+// x - 2πk nearest zero, to rounding (a few ulps of π beyond ±π): for the search's filters,
+// which have slack, where std::remainder (a library call) would cost more than they save.
+inline double wrap_pi_approx(double x) { return x - kTwoPi * fast::round_int(x * (1 / kTwoPi)); }
+inline double sq(double x) { return x * x; }
 
 // The model's link lengths, offsets and limits in θ space.
 struct Chain {
@@ -492,8 +496,11 @@ ARM_HOT_CLONES IkResult ik_pose(const Model& model, const Eigen::Isometry3d& tar
 // Between consecutive such points every joint is monotone, inside or outside its limits
 // throughout, and every term (θi - si)² of the distance is monotone. The distance's minimum over
 // such a piece is at an end unless the terms pull in opposite directions; only then is the piece
-// searched (Brent), and only if the terms' separate minima (a lower bound) could beat the best
-// answer so far. This is the whole family, to machine precision, in a fixed number of steps.
+// searched (Newton on dD/dψ inside its bracket), and only if the terms' separate minima (a lower
+// bound) could beat the best answer so far. Only swivels where every joint is within the first
+// member's distance of its seed value (a window: arcs between roots of sinusoids) can beat it,
+// so in a stream only the few breaks inside that window are evaluated. This is the whole family,
+// to machine precision, in a fixed number of steps.
 
 namespace {
 
@@ -502,7 +509,6 @@ struct Sinusoid {
     double at(double c, double s) const { return c0 + c1 * c + c2 * s; }
 };
 
-// Roots ψ of k1 cos ψ + k2 sin ψ = k, appended to out (at most two).
 // Swivels, each with its cosine and sine (computed without trigonometry where they come from a
 // root, and reused by eval_base).
 struct Breaks {
@@ -512,33 +518,36 @@ struct Breaks {
     void add(double psi, double cp, double sp) {
         if (n < static_cast<int>(v.size())) v[n] = psi, c[n] = cp, s[n] = sp, ++n;
     }
+    void add_root(double cp, double sp) { add(fast_atan2(sp, cp), cp, sp); }
 };
 
-void solve_sinusoid(double k1, double k2, double k, double scale, Breaks& out) {
-    const double R = std::hypot(k1, k2);
+// Roots ψ of k1 cos ψ + k2 sin ψ = k (at most two), passed to out.add_root(cos ψ, sin ψ).
+template <class Out>
+void solve_sinusoid(double k1, double k2, double k, double scale, Out& out) {
+    // The coefficients are at most ~1e6 (mm²), so the plain root of the squares cannot overflow.
+    const double R = std::sqrt(k1 * k1 + k2 * k2);
     if (!(R > 1e-14 * scale)) return;  // constant: no isolated roots
-    const double x = k / R;
+    const double inv = 1 / R, x = k * inv;
     if (!(x >= -1 && x <= 1)) return;
     // ψ = φ ± δ with (cos φ, sin φ) = (k1, k2) / R and cos δ = x.
-    const double cf = k1 / R, sf = k2 / R, y = std::sqrt(std::max(0.0, 1 - x * x));
-    const double c1 = cf * x - sf * y, s1 = sf * x + cf * y;
-    out.add(fast_atan2(s1, c1), c1, s1);
-    if (y > 0) {
-        const double c2 = cf * x + sf * y, s2 = sf * x - cf * y;
-        out.add(fast_atan2(s2, c2), c2, s2);
-    }
+    const double cf = k1 * inv, sf = k2 * inv, y = std::sqrt(std::max(0.0, 1 - x * x));
+    out.add_root(cf * x - sf * y, sf * x + cf * y);
+    if (y > 0) out.add_root(cf * x + sf * y, sf * x - cf * y);
 }
 
 // An angle atan2(Y(ψ), X(ψ)) of two sinusoids: where it turns, and where it equals λ (mod π).
-void atan2_turning_points(const Sinusoid& X, const Sinusoid& Y, double scale, Breaks& out) {
+template <class Out>
+void atan2_turning_points(const Sinusoid& X, const Sinusoid& Y, double scale, Out& out) {
     // X Y' - Y X' = (X1 Y2 - X2 Y1) + (X0 Y2 - X2 Y0) cos ψ + (X1 Y0 - X0 Y1) sin ψ
     solve_sinusoid(X.c0 * Y.c2 - X.c2 * Y.c0, X.c1 * Y.c0 - X.c0 * Y.c1,
                    -(X.c1 * Y.c2 - X.c2 * Y.c1), scale * scale, out);
 }
+template <class Out>
 void atan2_level_points(const Sinusoid& X, const Sinusoid& Y, double lambda, double scale,
-                        Breaks& out) {
+                        Out& out) {
     if (!std::isfinite(lambda)) return;
-    const double cl = std::cos(lambda), sl = std::sin(lambda);
+    double sl, cl;
+    fast::sincos(lambda, sl, cl);
     // Y cos λ - X sin λ = 0 (also holds at λ + π: those points are needed too, where the nearest
     // representative of the joint switches).
     solve_sinusoid(Y.c1 * cl - X.c1 * sl, Y.c2 * cl - X.c2 * sl, -(Y.c0 * cl - X.c0 * sl), scale,
@@ -556,17 +565,19 @@ struct Family {
     std::array<double, 4> t4{}, f4{};  // θ4 of each branch and its term (inf: outside limits)
 };
 
-// The branch-independent angles at one swivel, and their rates dα/dψ.
+// The branch-independent angles at one swivel, their rates dα/dψ and d²α/dψ².
+// (No member initialisers: the search keeps arrays of these, and eval_base value-initialises.)
 struct Base {
-    double psi = 0;
-    double a1 = 0, a2 = 0, a3 = 0;
-    double d1 = 0, d2 = 0, d3 = 0;
-    int pole = 0;    // +1 / -1: the upper arm points straight up / down (s2 = 0)
-    double lam = 0;  // at a pole: the azimuth of the approach
+    double psi;
+    double a1, a2, a3;
+    double d1, d2, d3;
+    double e1, e2, e3;
+    int pole;    // +1 / -1: the upper arm points straight up / down (s2 = 0)
+    double lam;  // at a pole: the azimuth of the approach
 };
 
 Base eval_base(const Family& F, double psi, double c, double s) {
-    Base b;
+    Base b{};
     b.psi = psi;
     const double ux = F.ux.at(c, s), uy = F.uy.at(c, s), uz = F.uz.at(c, s);
     const double r2 = ux * ux + uy * uy, r = std::sqrt(r2);
@@ -579,14 +590,21 @@ Base eval_base(const Family& F, double psi, double c, double s) {
     }
     const double dux = F.ux.c2 * c - F.ux.c1 * s, duy = F.uy.c2 * c - F.uy.c1 * s,
                  duz = F.uz.c2 * c - F.uz.c1 * s;
+    // α = atan2(Y, X) of sinusoids: α' = N / M with N = X Y' - Y X', M = X² + Y², and as
+    // X'' = X0 - X (likewise Y), N' = X Y'' - Y X'' = X Y0 - Y X0, so α'' = (N' - α' M') / M.
     b.a1 = fast_atan2(uy, ux);
     b.d1 = (ux * duy - uy * dux) / r2;
+    b.e1 = (ux * F.uy.c0 - uy * F.ux.c0 - b.d1 * 2 * (ux * dux + uy * duy)) / r2;
     b.a2 = fast_atan2(r, uz);
     b.d2 = (uz * (ux * dux + uy * duy) / r - r * duz) / (r2 + uz * uz);
+    // |u| = 1: θ2 = acos uz, θ2' = -uz' / r, θ2'' = -uz'' / r - uz'² uz / r³ (uz'' = uz0 - uz).
+    b.e2 = -((F.uz.c0 - uz) + duz * duz * uz / r2) / r;
     const double X = F.x3.at(c, s), Y = F.y3.at(c, s);
     const double dX = F.x3.c2 * c - F.x3.c1 * s, dY = F.y3.c2 * c - F.y3.c1 * s;
+    const double M3 = X * X + Y * Y;
     b.a3 = fast_atan2(Y, X);
-    b.d3 = (X * dY - Y * dX) / (X * X + Y * Y);
+    b.d3 = (X * dY - Y * dX) / M3;
+    b.e3 = (X * F.y3.c0 - Y * F.x3.c0 - b.d3 * 2 * (X * dX + Y * dY)) / M3;
     return b;
 }
 Base eval_base(const Family& F, double psi) {
@@ -600,7 +618,7 @@ struct Member {
     std::array<double, 4> th;  // θ1..θ4 [rad], the representatives nearest the seed
     std::array<double, 3> f;   // (θi - si)² for i = 1..3 (outside the limits: at the limit)
     double D;                  // squared distance to the seed over θ1..θ4, inf outside
-    double dD;                 // dD/dψ
+    double dD, ddD;            // dD/dψ, d²D/dψ²
 };
 
 void eval_member(const Family& F, const Base& b, int br, Member& m) {
@@ -622,9 +640,11 @@ void eval_member(const Family& F, const Base& b, int br, Member& m) {
         t[2] = b.a3 + (neg2 != neg4 ? kPi : 0.0);
     }
     const double rate[3] = {b.d1, neg2 ? -b.d2 : b.d2, b.d3};
+    const double accel[3] = {b.e1, neg2 ? -b.e2 : b.e2, b.e3};
     m.D = F.f4[br];
     m.th[3] = F.t4[br];
     m.dD = 0;
+    m.ddD = 0;
     for (int i = 0; i < 3; ++i) {
         double v;
         const bool inside = nearest_rep(t[i], F.s[i], F.lim.lo[i], F.lim.hi[i], v);
@@ -632,6 +652,7 @@ void eval_member(const Family& F, const Base& b, int br, Member& m) {
         m.f[i] = (v - F.s[i]) * (v - F.s[i]);  // outside: at the nearer limit (a lower bound)
         m.D += inside ? m.f[i] : kInf;
         m.dD += 2 * (v - F.s[i]) * rate[i];
+        m.ddD += 2 * (rate[i] * rate[i] + (v - F.s[i]) * accel[i]);
     }
 }
 
@@ -652,13 +673,37 @@ struct Best {
     }
 };
 
+// Where the cubic through dD/dψ's values g and slopes h at both ends of [a, b] crosses zero
+// (ga < 0 < gb): a start for Newton's method that costs no evaluation. Newton's method on the
+// cubic itself, kept in its sign bracket; the secant's root if anything is not finite.
+double hermite_root(double a, double ga, double ha, double b, double gb, double hb) {
+    const double w = b - a, secant = ga / (ga - gb);
+    double lo = 0, hi = 1, t = secant;
+    for (int it = 0; it < 8; ++it) {
+        const double t2 = t * t, t3 = t2 * t;
+        const double p = (2 * t3 - 3 * t2 + 1) * ga + w * (t3 - 2 * t2 + t) * ha +
+                         (3 * t2 - 2 * t3) * gb + w * (t3 - t2) * hb;
+        const double dp = 6 * (t2 - t) * (ga - gb) +
+                          w * ((3 * t2 - 4 * t + 1) * ha + (3 * t2 - 2 * t) * hb);
+        if (!std::isfinite(p)) return a + w * secant;
+        (p < 0 ? lo : hi) = t;
+        double next = t - p / dp;
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+        const bool done = std::abs(next - t) < 1e-13;
+        t = next;
+        if (done) break;
+    }
+    return a + w * t;
+}
+
 // The minimum of branch br's distance inside (a, b), where dD/dψ goes from negative to positive:
-// the root of dD/dψ by regula falsi with the Illinois step (superlinear, never leaves the bracket).
-void refine_piece(const Family& F, int br, double a, double ga, double b, double gb, Best& best) {
-    int side = 0;
-    double x_prev = a;
-    for (int it = 0; it < 40; ++it) {
-        double x = (a * gb - b * ga) / (gb - ga);
+// the root of dD/dψ by Newton's method (d²D/dψ² is known), kept inside the shrinking bracket:
+// a step that would leave it (or D'' <= 0) is a bisection instead, and so is every step after
+// the 12th (against cycling; Newton from the cubic's root takes one or two).
+void refine_piece(const Family& F, int br, double a, double ga, double ha, double b, double gb,
+                  double hb, Best& best) {
+    double x = hermite_root(a, ga, ha, b, gb, hb);
+    for (int it = 0; it < 70; ++it) {
         if (!(x > a && x < b)) x = 0.5 * (a + b);
         const Base bx = eval_base(F, x);
         Member mx;
@@ -666,18 +711,20 @@ void refine_piece(const Family& F, int br, double a, double ga, double b, double
         best.offer(bx, br, mx);
         const double gx = mx.dD;
         if (!std::isfinite(mx.D) || bx.pole || gx == 0) return;
-        if (gx < 0) {
-            a = x, ga = gx;
-            if (side < 0) gb *= 0.5;
-            side = -1;
-        } else {
-            b = x, gb = gx;
-            if (side > 0) ga *= 0.5;
-            side = 1;
-        }
-        // ψ to 1e-10 rad leaves the distance within 1e-19 of the minimum.
-        if (std::abs(x - x_prev) < 1e-10 || b - a < 1e-10) return;
-        x_prev = x;
+        if (gx < 0)
+            a = x;
+        else
+            b = x;
+        if (b - a < 1e-14) return;
+        const double h = mx.ddD, step = gx / h;
+        // Newton's step would lower D by about gx² / (2 D''): done when that is at D's
+        // rounding, or the step at ψ's. (Near a pole D'' reaches ~1e9, so a tolerance in ψ
+        // alone would leave D ~1e-12 above the minimum.)
+        if (h > 0 &&
+            (gx * step <= 2e-16 * mx.D + 2e-24 || std::abs(step) <= 4e-16 * (1 + std::abs(x))))
+            return;
+        const double newton = x - step;
+        x = h > 0 && newton > a && newton < b && it < 12 ? newton : 0.5 * (a + b);
     }
 }
 
@@ -713,9 +760,9 @@ constexpr double kBesidePole = 1e-7;  // [rad]
 // The swivels where joints 1-3 meet their seed values or their limits (through the caller's
 // level functions, which may filter them), the poles, and two points when nothing broke the
 // circle. Shared by the full collection and the staged search.
-template <class Levels1, class Levels2, class Levels3>
+template <class Levels1, class Levels2, class Levels3, class Out>
 inline void add_level_and_pole_breaks(const Family& F, Levels1&& levels1, Levels2&& levels2,
-                                      Levels3&& levels3, Breaks& br) {
+                                      Levels3&& levels3, Out& br) {
     levels1(F.s[0]);
     levels2(F.s[1]);
     levels3(F.s[2]);
@@ -729,7 +776,7 @@ inline void add_level_and_pole_breaks(const Family& F, Levels1&& levels1, Levels
     // The poles can only be where uz is extreme: ψ = 0 or π (e2 is horizontal).
     for (double psi : {0.0, kPi}) {
         const double c = std::cos(psi);
-        if (std::hypot(F.ux.at(c, 0), F.uy.at(c, 0)) <= kAligned) {
+        if (std::sqrt(sq(F.ux.at(c, 0)) + sq(F.uy.at(c, 0))) <= kAligned) {  // unit scale
             br.add(psi);
             br.add(psi - kBesidePole);
             br.add(psi + kBesidePole);
@@ -783,7 +830,10 @@ struct End {
 constexpr double kPart = 0.15;  // [rad] of swivel
 
 void search_piece(const Family& F, int br, const End& a, const End& b, Best& best) {
-    std::array<std::pair<End, End>, 64> stack;
+    struct Part {
+        End x, y;
+    };
+    std::array<Part, 64> stack;  // (uninitialised: only pushed parts are read)
     int top = 0;
     stack[top++] = {a, b};
     while (top > 0) {
@@ -807,7 +857,8 @@ void search_piece(const Family& F, int br, const End& a, const End& b, Best& bes
             }
             continue;
         }
-        if (x.m.dD < 0 && y.m.dD > 0) refine_piece(F, br, x.psi, x.m.dD, y.psi, y.m.dD, best);
+        if (x.m.dD < 0 && y.m.dD > 0)
+            refine_piece(F, br, x.psi, x.m.dD, x.m.ddD, y.psi, y.m.dD, y.m.ddD, best);
     }
 }
 
@@ -831,40 +882,141 @@ Arc arc_between(double a, double b) {
     return d <= kPi ? Arc{a, d} : Arc{b, kTwoPi - d};
 }
 
+// ---- The staged search's points and windows ------------------------------------------------
+
+// A swivel where the family breaks, or where a window of the search ends, kept as its cosine
+// and sine: the angle is computed only for the points the search uses.
+struct Point {
+    double c, s;
+    double psi;    // [0, 2π); NaN until needed
+    int base;      // its Base in the search's cache; -1 until evaluated
+    int br, con;   // a window's edge: the branch and the window's constraint zero here (else -1)
+    bool leaving;  // ... and the window ends here, ψ increasing
+};
+
+// At most 6 turning points, 20 level points (joint 1: 3 levels x 2 roots, joint 2: 4 x 2, joint
+// 3: 3 x 2), 6 pole points, 2 + 4 x 2 fill points and 4 branches x 6 constraints x 2 window
+// edges: 90.
+struct Points {
+    std::array<Point, 96> p;  // (no initialisers: add fills each one used)
+    int n = 0;
+    Point* add_root(double c, double s) {
+        if (n >= static_cast<int>(p.size())) return nullptr;
+        p[n] = {c, s, std::numeric_limits<double>::quiet_NaN(), -1, -1, -1, false};
+        return &p[n++];
+    }
+    void add(double psi) {  // the poles and the fill points of add_level_and_pole_breaks
+        if (Point* q = add_root(std::cos(psi), std::sin(psi))) {
+            const double x = std::fmod(psi, kTwoPi);
+            q->psi = x < 0 ? x + kTwoPi : x;
+        }
+    }
+};
+
+// Where a branch could still hold a member nearer the seed than the member the search starts
+// from (squared distance D0): there every joint is within r = √(D0 - (θ4 - s4)²) of its seed
+// value modulo 2π, since a joint's term is at least that distance squared. Each joint's
+// condition is two sinusoids in ψ being positive (r < π/2), so the window is an intersection of
+// arcs, whose ends are roots of those sinusoids. Outside it no piece needs to be searched, nor
+// any break evaluated.
+struct Window {
+    struct Term {  // c0 + c1 cos ψ + c2 sin ψ (Sinusoid without initialisers)
+        double c0, c1, c2;
+        double at(double c, double s) const { return c0 + c1 * c + c2 * s; }
+    };
+    std::array<Term, 6> g;      // inside where every g > 0
+    std::array<double, 6> tol;  // rounding allowance of each g [its units]
+    int n = 0;
+    bool empty = false;
+    // c0 + c1 cos ψ + c2 sin ψ > 0. One that holds everywhere to rounding adds nothing.
+    void require(double c0, double c1, double c2) {
+        const double R = std::sqrt(c1 * c1 + c2 * c2), t = 1e-12 * (R + std::abs(c0));
+        if (c0 - R >= -t) return;
+        if (c0 + R < -t) {
+            empty = true;
+            return;
+        }
+        g[n] = {c0, c1, c2};
+        tol[n] = t;
+        ++n;
+    }
+    // |atan2(Y, X) - t| < r (mod 2π) for r < π/2, with (ct, st) = (cos t, sin t) and (cr, sr) =
+    // (cos r, sin r): with P + iQ = (X + iY) e^{-it} = ρ e^{iβ}, P sin r ± Q cos r = ρ sin(r ± β)
+    // are both positive exactly when |β| < r.
+    void require_angle_near(const Sinusoid& X, const Sinusoid& Y, double ct, double st, double cr,
+                            double sr) {
+        const Sinusoid P{X.c0 * ct + Y.c0 * st, X.c1 * ct + Y.c1 * st, X.c2 * ct + Y.c2 * st};
+        const Sinusoid Q{Y.c0 * ct - X.c0 * st, Y.c1 * ct - X.c1 * st, Y.c2 * ct - X.c2 * st};
+        require(P.c0 * sr + Q.c0 * cr, P.c1 * sr + Q.c1 * cr, P.c2 * sr + Q.c2 * cr);
+        require(P.c0 * sr - Q.c0 * cr, P.c1 * sr - Q.c1 * cr, P.c2 * sr - Q.c2 * cr);
+    }
+    // Whether a point of branch br's list lies in the window (its own constraint, if it is an
+    // edge, is zero there by construction and not tested).
+    bool has(const Point& q, int br) const {
+        for (int j = 0; j < n; ++j) {
+            if (q.br == br && q.con == j) continue;
+            if (g[j].at(q.c, q.s) < -tol[j]) return false;
+        }
+        return true;
+    }
+};
+
+// Below this window radius [rad] the joint conditions are arcs (r < π/2); above it a branch is
+// searched over the whole circle.
+constexpr double kWindowMax = 1.5;
+
 // The nearest member over the whole family (or at a pinned swivel).
 //
-// The breaks are found in three steps so that most need not be computed: first the member at
-// the seed's own swivel bounds the answer (in a stream it is nearly the answer) and rules out
-// branches whose θ4 and θ2 ranges alone are farther; then the turning points give each joint's
-// range over the family; a joint's seed value or limit that lies outside that range (in every
-// live branch) cannot be met inside, and its breaks are not computed.
+// The breaks are found in stages so that most need not be computed or evaluated: first the
+// member at the seed's own swivel bounds the answer (in a stream it is nearly the answer) and
+// rules out branches whose θ4 and θ2 ranges alone are farther; that bound also gives each
+// branch its window (above), and only breaks inside a window are used, a seed level or limit
+// farther from the seed than the window's radius not even computed. Where the bound is loose
+// (a branch's radius above kWindowMax, or the family passes near a pole) the branch's window
+// is the whole circle: then the turning points give each joint's range over the family, and a
+// joint's seed value or limit outside that range cannot be met, and its breaks are not computed.
 Best search_family(const Family& F, const std::optional<double>& swivel) {
     Best best;
     std::array<bool, 4> live;
     for (int br = 0; br < 4; ++br) live[br] = std::isfinite(F.f4[br]);
-    auto offer_all = [&](const Base& b, std::array<Member, 4>* out) {
+    auto offer_all = [&](const Base& b) {
         for (int br = 0; br < 4; ++br) {
             if (!live[br]) continue;
             Member m;
             eval_member(F, b, br, m);
             best.offer(b, br, m);
-            if (out) (*out)[br] = m;
         }
     };
     if (swivel) {
-        offer_all(eval_base(F, *swivel), nullptr);
+        offer_all(eval_base(F, *swivel));
         return best;
     }
     // 1. The seed's swivel: the seed's elbow direction seen about the shoulder-target axis.
+    // First the seed's own branch (the signs of its θ2 and θ4): its member bounds the answer,
+    // and with each branch's θ2 range and θ4 that rules out most others before they are
+    // evaluated there.
+    std::array<double, 3> cs, ss;  // cos and sin of θ1..θ3 of the seed
+    for (int i = 0; i < 3; ++i) fast::sincos(F.s[i], ss[i], cs[i]);
+    Base seed_base;
     {
-        const double t1 = F.s[0], t2 = F.s[1];
-        const Vec3 us(std::cos(t1) * std::sin(t2), std::sin(t1) * std::sin(t2), std::cos(t2));
-        offer_all(eval_base(F, swivel_of(F.frame, us)), nullptr);
+        const Vec3 us(cs[0] * ss[1], ss[0] * ss[1], cs[1]);
+        const double psi = fast_atan2(us.dot(F.frame.e2), us.dot(F.frame.e1));  // swivel_of
+        seed_base = eval_base(F, psi);
+    }
+    const int seed_br = (wrap_pi_approx(F.s[1]) < 0 ? 1 : 0) | (wrap_pi_approx(F.s[3]) < 0 ? 2 : 0);
+    if (live[seed_br]) {
+        Member m;
+        eval_member(F, seed_base, seed_br, m);
+        best.offer(seed_base, seed_br, m);
     }
     // θ2 ranges over the family (uz is a sinusoid): with θ4, a lower bound per branch.
-    const double zr = std::hypot(F.uz.c1, F.uz.c2);
-    const double a2_lo = std::acos(std::clamp(F.uz.c0 + zr, -1.0, 1.0)),
-                 a2_hi = std::acos(std::clamp(F.uz.c0 - zr, -1.0, 1.0));
+    // (acos x as atan2(√((1 - x)(1 + x)), x), accurate near ±1.)
+    auto acos_of = [](double x) {
+        x = std::clamp(x, -1.0, 1.0);
+        return fast_atan2(std::sqrt((1 - x) * (1 + x)), x);
+    };
+    const double zr = std::sqrt(F.uz.c1 * F.uz.c1 + F.uz.c2 * F.uz.c2);
+    const double a2_lo = acos_of(F.uz.c0 + zr), a2_hi = acos_of(F.uz.c0 - zr);
     for (int br = 0; br < 4; ++br) {
         if (!live[br]) continue;
         const double lo = (br & 1) ? -a2_hi : a2_lo, hi = (br & 1) ? -a2_lo : a2_hi;
@@ -875,88 +1027,203 @@ Best search_family(const Family& F, const std::optional<double>& swivel) {
             d2 = std::min(d2, gap * gap);
         }
         live[br] = F.f4[br] + d2 < best.D;
+        if (live[br] && br != seed_br) {
+            Member m;
+            eval_member(F, seed_base, br, m);
+            best.offer(seed_base, br, m);
+        }
     }
     if (!(live[0] || live[1] || live[2] || live[3])) return best;
 
-    // 2. Turning points, and the arcs α1 and α3 sweep.
-    Breaks brk;
-    atan2_turning_points(F.ux, F.uy, 1.0, brk);
-    const int n1 = brk.n;
-    atan2_turning_points(F.x3, F.y3, F.rho, brk);
-    const int n3 = brk.n;
-    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, brk);  // uz' = 0: θ2 turns
-    const int nt = brk.n;
-    std::array<Base, 40> bases;
-    std::array<std::array<Member, 4>, 40> mem;
-    for (int k = 0; k < nt; ++k) {
-        bases[k] = eval_base(F, brk.v[k], brk.c[k], brk.s[k]);
-        offer_all(bases[k], &mem[k]);
+    // 2. The windows. Near a pole θ1 and θ3 turn fast and the pole's own member stands apart:
+    // there every window is the whole circle.
+    bool near_pole = false;
+    for (double c : {1.0, -1.0})
+        near_pole = near_pole ||
+                    std::sqrt(sq(F.ux.c0 + c * F.ux.c1) + sq(F.uy.c0 + c * F.uy.c1)) <= 1e-9;
+    std::array<Window, 4> win;
+    bool whole = false;  // some live branch's window is the whole circle
+    double r_max = 0;    // the largest radius of the other windows [rad]
+    for (int br = 0; br < 4; ++br) {
+        if (!live[br]) continue;
+        // A relative allowance keeps the window a superset under rounding.
+        const double r = std::sqrt(std::max(0.0, best.D - F.f4[br])) * (1 + 1e-6) + 1e-9;
+        if (near_pole || !(r < kWindowMax)) {
+            whole = true;
+            continue;
+        }
+        r_max = std::max(r_max, r);
+        double sr, cr;
+        fast::sincos(r, sr, cr);
+        Window& w = win[br];
+        const bool neg2 = br & 1, neg4 = br & 2;
+        // θ1 = α1 (+ π when θ2 < 0), θ3 = α3 (+ π when the signs of θ2 and θ4 differ).
+        const double k1 = neg2 ? -1.0 : 1.0, k3 = neg2 != neg4 ? -1.0 : 1.0;
+        w.require_angle_near(F.ux, F.uy, k1 * cs[0], k1 * ss[0], cr, sr);
+        w.require_angle_near(F.x3, F.y3, k3 * cs[2], k3 * ss[2], cr, sr);
+        // θ2 = ±a with a = acos(uz) in [0, π]: a within r of t = ±s2 (mod 2π) is one interval
+        // (L, H) of [0, π] (r < π/2), so uz in (cos H, cos L).
+        const double t = wrap_pi_approx(neg2 ? -F.s[1] : F.s[1]), st = neg2 ? -ss[1] : ss[1];
+        const double cos_minus = cs[1] * cr + st * sr, cos_plus = cs[1] * cr - st * sr;  // cos(t ∓ r)
+        if (t + r > 0 && t - r < kPi) {
+            if (t - r > 0) w.require(cos_minus - F.uz.c0, -F.uz.c1, -F.uz.c2);  // uz < cos(t - r)
+            if (t + r < kPi) w.require(F.uz.c0 - cos_plus, F.uz.c1, F.uz.c2);   // uz > cos(t + r)
+        } else if (t < r - kPi) {
+            w.require(cos_minus - F.uz.c0, -F.uz.c1, -F.uz.c2);  // a > t + 2π - r
+        } else {
+            w.empty = true;
+        }
+        if (w.empty) live[br] = false;
     }
-    auto arc_of = [&](int from, int to, double Base::*angle) {
-        if (to - from != 2 || bases[from].pole || bases[from + 1].pole) return Arc{};
-        return arc_between(bases[from].*angle, bases[from + 1].*angle);
+    if (!(live[0] || live[1] || live[2] || live[3])) return best;
+
+    // 3. The breaks: turning points, the windows' edges, then the levels that can lie in a
+    // window (or in a joint's range, for a whole-circle window).
+    Points pts;
+    atan2_turning_points(F.ux, F.uy, 1.0, pts);
+    const int n1 = pts.n;
+    atan2_turning_points(F.x3, F.y3, F.rho, pts);
+    const int n3 = pts.n;
+    solve_sinusoid(F.uz.c2, -F.uz.c1, 0.0, 1.0, pts);  // uz' = 0: θ2 turns
+    struct Edges {  // the roots of one window constraint, marked as its edges
+        Points& pts;
+        const Window::Term& g;
+        int br, con;
+        void add_root(double c, double s) {
+            if (Point* q = pts.add_root(c, s)) {
+                q->br = br, q->con = con;
+                q->leaving = g.c2 * c - g.c1 * s < 0;  // g' < 0: g falls through zero
+            }
+        }
     };
-    const Arc arc1 = arc_of(0, n1, &Base::a1), arc3 = arc_of(n1, n3, &Base::a3);
-    // 3. The points where a joint meets its seed value (or the opposite, where the nearest
-    // representative switches) or a limit, when that value is inside its range.
+    for (int br = 0; br < 4; ++br) {
+        if (!live[br]) continue;
+        const Window& w = win[br];
+        for (int j = 0; j < w.n; ++j) {
+            Edges e{pts, w.g[j], br, j};
+            solve_sinusoid(w.g[j].c1, w.g[j].c2, -w.g[j].c0, std::abs(w.g[j].c0) + 1, e);
+        }
+    }
+    // The arcs α1 and α3 sweep (for whole-circle windows): from their two turning points.
+    auto arc_of = [&](int from, int to, const Sinusoid& X, const Sinusoid& Y) {
+        if (!whole || to - from != 2) return Arc{};
+        double a[2];
+        for (int k = 0; k < 2; ++k) {
+            const Point& q = pts.p[from + k];
+            if (std::sqrt(sq(F.ux.at(q.c, q.s)) + sq(F.uy.at(q.c, q.s))) <= kAligned)
+                return Arc{};  // a pole
+            a[k] = fast_atan2(Y.at(q.c, q.s), X.at(q.c, q.s));
+        }
+        return arc_between(a[0], a[1]);
+    };
+    const Arc arc1 = arc_of(0, n1, F.ux, F.uy), arc3 = arc_of(n1, n3, F.x3, F.y3);
+    // A level λ of joint i is needed when it can lie in some window: in a joint's range (whole
+    // circle), or within r_max of the seed value. (The seed levels are needed in a window too:
+    // they keep every term monotone on a piece, which the search of a piece relies on.)
+    auto wanted = [&](int i, double lambda, bool in_range) {
+        return std::isfinite(lambda) &&
+               ((whole && in_range) || std::abs(wrap_pi_approx(lambda - F.s[i])) < r_max);
+    };
     auto levels1 = [&](double lambda) {
-        if (std::isfinite(lambda) && arc1.has_mod_pi(lambda)) atan2_level_points(F.ux, F.uy, lambda, 1.0, brk);
+        if (wanted(0, lambda, arc1.has_mod_pi(lambda)))
+            atan2_level_points(F.ux, F.uy, lambda, 1.0, pts);
     };
     auto levels3 = [&](double lambda) {
-        if (std::isfinite(lambda) && arc3.has_mod_pi(lambda)) atan2_level_points(F.x3, F.y3, lambda, F.rho, brk);
+        if (wanted(2, lambda, arc3.has_mod_pi(lambda)))
+            atan2_level_points(F.x3, F.y3, lambda, F.rho, pts);
     };
     auto levels2 = [&](double lambda) {  // |θ2| = λ: uz = cos λ
         if (!std::isfinite(lambda)) return;
-        const double a = std::abs(wrap_pi(lambda));
-        if (a >= a2_lo - 1e-9 && a <= a2_hi + 1e-9)
-            solve_sinusoid(F.uz.c1, F.uz.c2, std::cos(lambda) - F.uz.c0, 1.0, brk);
+        const double a = std::abs(wrap_pi_approx(lambda));
+        if (wanted(1, lambda, a >= a2_lo - 1e-9 && a <= a2_hi + 1e-9)) {
+            double sl, cl;
+            fast::sincos(lambda, sl, cl);
+            solve_sinusoid(F.uz.c1, F.uz.c2, cl - F.uz.c0, 1.0, pts);
+        }
     };
-    add_level_and_pole_breaks(F, levels1, levels2, levels3, brk);
-    for (int k = nt; k < brk.n; ++k) {
-        bases[k] = eval_base(F, brk.v[k], brk.c[k], brk.s[k]);
-        offer_all(bases[k], &mem[k]);
-    }
-    // Sorted by swivel in [0, 2π).
-    const int n = brk.n;
-    std::array<int, 40> order;
-    std::array<double, 40> at;
-    for (int k = 0; k < n; ++k) {
-        order[k] = k;
-        double x = std::fmod(brk.v[k], kTwoPi);
-        at[k] = x < 0 ? x + kTwoPi : x;
-    }
-    std::sort(order.begin(), order.begin() + n, [&](int x, int y) { return at[x] < at[y]; });
+    add_level_and_pole_breaks(F, levels1, levels2, levels3, pts);
 
-    // Pieces that may hold a smaller distance inside, by their lower bound.
+    // 4. Each live branch's points in its window, sorted by swivel in [0, 2π), evaluated.
+    auto psi_of = [&](int k) {
+        Point& q = pts.p[k];
+        if (std::isnan(q.psi)) {
+            const double x = fast_atan2(q.s, q.c);
+            q.psi = x < 0 ? x + kTwoPi : x;
+        }
+        return q.psi;
+    };
+    std::array<Base, 96> bases;
+    int nb = 0;
+    auto base_of = [&](int k) -> const Base& {
+        Point& q = pts.p[k];
+        if (q.base < 0) {
+            q.base = nb;
+            bases[nb++] = eval_base(F, psi_of(k), q.c, q.s);
+        }
+        return bases[q.base];
+    };
+    std::array<std::array<int, 96>, 4> list;
+    std::array<std::array<Member, 96>, 4> mem;  // mem[br][j]: at list[br][j]
+    std::array<int, 4> len{};
+    for (int br = 0; br < 4; ++br) {
+        if (!live[br]) continue;
+        int m = 0;
+        for (int k = 0; k < pts.n; ++k) {
+            const Point& q = pts.p[k];
+            if ((q.br < 0 || q.br == br) && win[br].has(q, br)) list[br][m++] = k;
+        }
+        if (m < 2) {
+            // Nothing broke a whole-circle window: two points split it. (A window with a
+            // constraint has both its edges, or is a sliver no member can be in.)
+            if (win[br].n > 0) continue;
+            for (double psi : {0.0, kPi}) {
+                pts.add(psi);
+                list[br][m++] = pts.n - 1;
+            }
+        }
+        for (int j = 0; j < m; ++j) psi_of(list[br][j]);
+        std::sort(list[br].begin(), list[br].begin() + m,
+                  [&](int x, int y) { return pts.p[x].psi < pts.p[y].psi; });
+        for (int j = 0; j < m; ++j) {
+            const Base& b = base_of(list[br][j]);
+            eval_member(F, b, br, mem[br][j]);
+            best.offer(b, br, mem[br][j]);
+        }
+        len[br] = m;
+    }
+
+    // 5. Pieces that may hold a smaller distance inside, by their lower bound.
     struct Candidate {
         double bound;
-        int k, br;
+        int br, j;
     };
-    std::array<Candidate, 160> cand;
+    std::array<Candidate, 4 * 96> cand;
     int nc = 0;
-    for (int j = 0; j < n; ++j) {
-        const int k = order[j], k2 = order[j + 1 < n ? j + 1 : 0];
-        const double lo = at[k], hi = j + 1 < n ? at[k2] : at[k2] + kTwoPi;
-        if (!(hi - lo > 1e-12) || bases[k].pole || bases[k2].pole) continue;
-        for (int br = 0; br < 4; ++br) {
-            if (!live[br]) continue;
-            const Member& A = mem[k][br];
-            const Member& B = mem[k2][br];
+    for (int br = 0; br < 4; ++br) {
+        const int m = len[br];
+        for (int j = 0; j < m; ++j) {
+            const int j2 = j + 1 < m ? j + 1 : 0;
+            const Point &q = pts.p[list[br][j]], &q2 = pts.p[list[br][j2]];
+            if (q.br == br && q.leaving) continue;  // outside the window up to the next point
+            const double lo = q.psi, hi = j + 1 < m ? q2.psi : q2.psi + kTwoPi;
+            if (!(hi - lo > 1e-12) || bases[q.base].pole || bases[q2.base].pole) continue;
+            const Member& A = mem[br][j];
+            const Member& B = mem[br][j2];
             // Limits hold throughout a piece or nowhere in it (its ends include every limit
-            // crossing), so a piece with an end outside is outside.
+            // crossing in the window), so a piece with an end outside is outside.
             if (!std::isfinite(A.D) || !std::isfinite(B.D)) continue;
             const double bound = piece_bound(F, br, A, B);
-            if (bound < best.D) cand[nc++] = {bound, j, br};
+            if (bound < best.D) cand[nc++] = {bound, br, j};
         }
     }
     std::sort(cand.begin(), cand.begin() + nc,
               [](const Candidate& x, const Candidate& y) { return x.bound < y.bound; });
     for (int c = 0; c < nc; ++c) {
         if (!(cand[c].bound < best.D)) break;
-        const int j = cand[c].k, br = cand[c].br;
-        const int k = order[j], k2 = order[j + 1 < n ? j + 1 : 0];
-        const double lo = at[k], hi = j + 1 < n ? at[k2] : at[k2] + kTwoPi;
-        search_piece(F, br, {lo, mem[k][br]}, {hi, mem[k2][br]}, best);
+        const int br = cand[c].br, j = cand[c].j, m = len[br], j2 = j + 1 < m ? j + 1 : 0;
+        const double lo = pts.p[list[br][j]].psi,
+                     hi = pts.p[list[br][j2]].psi + (j + 1 < m ? 0.0 : kTwoPi);
+        search_piece(F, br, {lo, mem[br][j]}, {hi, mem[br][j2]}, best);
     }
     return best;
 }
@@ -990,7 +1257,7 @@ std::optional<std::string> reach(const Chain& lim, const Vec3& target, Reach& r)
     }
     const double c4 = std::clamp((r.rho * r.rho - lim.d3 * lim.d3 - lim.d5 * lim.d5) /
                                      (2 * lim.d3 * lim.d5), -1.0, 1.0);
-    r.gamma = std::acos(c4);
+    r.gamma = fast_atan2(std::sqrt((1 - c4) * (1 + c4)), c4);  // acos, accurate near ±1
     r.cb = r.rho > 0 ? std::clamp((lim.d3 * lim.d3 + r.rho * r.rho - lim.d5 * lim.d5) /
                                       (2 * lim.d3 * r.rho), -1.0, 1.0)
                      : 1.0;
@@ -1054,7 +1321,9 @@ IkResult finish_position(const Model& model, const Chain& lim, const Family& F, 
     IkResult res;
     res.q = to_q(lim, b.m.th, q5);
     res.swivel = wrap_pi(b.psi);
-    res.singular = b.pole || std::abs(std::sin(b.m.th[3])) <= kAligned;
+    double s4, c4;
+    fast::sincos(b.m.th[3], s4, c4);
+    res.singular = b.pole || std::abs(s4) <= kAligned;
     (void)model;
     (void)F;
     return res;
