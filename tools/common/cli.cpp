@@ -2,7 +2,9 @@
 
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
+#include <system_error>
 
 namespace armcli {
 
@@ -79,9 +81,21 @@ bool Output::flush() {
 
 void append_number(fmt::memory_buffer& buf, double value, int precision) {
     // Values that round to zero print as 0, not -0.
-    double scale = std::pow(10.0, precision);
+    static constexpr double kScale[] = {1e0, 1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,
+                                        1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17};
+    const double scale =
+        precision >= 0 && precision < 18 ? kScale[precision] : std::pow(10.0, precision);
     if (std::abs(value) * scale < 0.5) value = 0.0;
-    fmt::format_to(std::back_inserter(buf), "{:.{}f}", value, precision);
+    // std::to_chars prints the correctly rounded decimal, as fmt's "{:.Nf}" does, without parsing
+    // a format string per number (the tools print millions of them).
+    char text[400];  // fixed notation of any double: up to 309 integer digits, the fraction
+    const auto [end, ec] =
+        std::to_chars(text, text + sizeof text, value, std::chars_format::fixed, precision);
+    if (ec == std::errc()) {
+        buf.append(text, end);
+    } else {
+        fmt::format_to(std::back_inserter(buf), "{:.{}f}", value, precision);
+    }
 }
 
 void append_json_string(fmt::memory_buffer& buf, std::string_view s) {
