@@ -24,11 +24,11 @@ void Bus::add_device(std::unique_ptr<Device> device) {
 
 void Bus::schedule(std::span<const std::uint8_t> bytes, Nanos ready, int origin) {
     Nanos start = std::max(ready, line_free_);
-    for (std::uint8_t b : bytes) {
+    for (size_t i = 0; i < bytes.size(); ++i) {
         const Nanos end = start + byte_ns_;
-        line_.push_back({b, end, origin});
+        line_.push_back({bytes[i], end, origin});
         // Device bytes reach the host; so do the host's own when the adapter echoes.
-        if (origin >= 0 || options_.echo) host_rx_.push_back({b, end});
+        if (origin >= 0 || options_.echo) host_rx_.push_back({bytes[i], end, i + 1 == bytes.size()});
         start = end;
     }
     line_free_ = start;
@@ -122,6 +122,12 @@ void Bus::run_until(Nanos t) {
 }
 
 Nanos Bus::next_host_rx() const { return host_rx_.empty() ? kNever : host_rx_.front().arrival; }
+
+Nanos Bus::next_host_burst_end() const {
+    for (const HostByte& b : host_rx_)
+        if (b.ends_burst) return b.arrival;
+    return kNever;  // none pending (every transmission's last byte is marked)
+}
 
 size_t Bus::take_host_rx(Nanos t, std::vector<std::uint8_t>& out) {
     size_t n = 0;

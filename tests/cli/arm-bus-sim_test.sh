@@ -165,4 +165,43 @@ assert best >= 12 * 10 / 115200 + 500e-6, f"too fast for the wire: {best*1e6:.0f
 print(f"paced ping {best*1e6:.0f} us")
 PY
 stop_sim
+
+# --pace at 1 Mbit/s, the bus_bench pattern: no reply byte before a real line could carry it.
+# Lower bounds only (the host's clock starts before its write, so an honest simulator can only
+# be later): with return delay 0, a READ of 2 bytes takes 8 + 8 bytes = 160 µs; a READ written
+# right behind a 26-byte SYNC_WRITE queues behind it on the half-duplex line: 420 µs; and a
+# reply is whole when it comes (the simulator hands a reply over once its last byte is due).
+start_sim --model ai-arm --pace --baud 1000000
+timeout 30 python3 - "$PTY" <<'PY' || fail "--pace at 1 Mbit/s delivered early"
+import os, select, sys, time, termios
+fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
+a = termios.tcgetattr(fd); a[0] = a[1] = a[3] = 0; a[6][termios.VMIN], a[6][termios.VTIME] = 1, 0
+termios.tcsetattr(fd, termios.TCSANOW, a)
+def packet(ident, instr, params=()):
+    body = [ident, len(params) + 2, instr] + list(params)
+    return bytes([0xFF, 0xFF] + body + [(~sum(body)) & 0xFF])
+def reply(n):
+    r = b""
+    while len(r) < n:
+        assert select.select([fd], [], [], 2.0)[0], f"no reply after {r.hex()}"
+        r += os.read(fd, n - len(r))
+        assert len(r) == n, f"a reply came in pieces: {r.hex()} first"  # one write per reply
+    return r
+os.write(fd, packet(0xFE, 0x03, (5, 0)))  # return delay 0 on every servo (broadcast: no reply)
+time.sleep(0.01)
+sync = packet(0xFE, 0x83, [30, 2] + [b for i in range(1, 7) for b in (i, 0x00, 0x02)])
+assert len(sync) == 26
+read1 = packet(1, 0x02, (36, 2))
+best_read = best_pair = 1.0
+for _ in range(50):
+    t = time.perf_counter(); os.write(fd, read1); r = reply(8)
+    best_read = min(best_read, time.perf_counter() - t)
+    assert r[:5] == bytes([0xFF, 0xFF, 1, 4, 0]) and r[-1] == (~sum(r[2:-1])) & 0xFF, r.hex()
+    t = time.perf_counter(); os.write(fd, sync); os.write(fd, read1); reply(8)
+    best_pair = min(best_pair, time.perf_counter() - t)
+assert best_read >= 160e-6, f"READ in {best_read*1e6:.0f} us, its 16 bytes take 160 us on the wire"
+assert best_pair >= 420e-6, f"SYNC_WRITE + READ in {best_pair*1e6:.0f} us, their 42 bytes take 420 us"
+print(f"paced 1 Mbit/s: READ {best_read*1e6:.0f} us (>= 160), SYNC_WRITE + READ {best_pair*1e6:.0f} us (>= 420)")
+PY
+stop_sim
 echo "arm-bus-sim: ok"

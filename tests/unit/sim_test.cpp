@@ -162,6 +162,33 @@ TEST(Bus, ReturnDelayAndWireTime) {
     EXPECT_EQ(got, (Bytes{0xFF, 0xFF, 0x01, 0x02, 0x00, 0xFC}));
 }
 
+// arm-bus-sim --pace hands a transmission over when next_host_burst_end() is due: that must be
+// the last byte's arrival of each transmission in turn (the adapter's echo, then the reply).
+TEST(Bus, BurstEndIsTheLastByteOfEachTransmission) {
+    BusOptions o;
+    o.baud = 1000000;
+    o.echo = true;
+    Bus bus(o);
+    bus.add_device(std::make_unique<Rx64Servo>(1, 512, o.baud, true));
+    EXPECT_EQ(bus.next_host_burst_end(), kNever);
+    bus.host_send(hand_packet(1, 0x01, {}), 0);
+    bus.run_until(10'000'000);
+    // Echo: 6 bytes of 10 µs from t = 0; reply: 500 µs return delay after them, 6 bytes more.
+    constexpr Nanos byte = 10'000, echo_end = 6 * byte, reply_end = echo_end + 500'000 + 6 * byte;
+    EXPECT_EQ(bus.next_host_rx(), byte);
+    EXPECT_EQ(bus.next_host_burst_end(), echo_end);
+    Bytes got;
+    EXPECT_EQ(bus.take_host_rx(3 * byte, got), 3u);
+    EXPECT_EQ(bus.next_host_burst_end(), echo_end) << "a partly taken echo still ends at its last byte";
+    EXPECT_EQ(bus.take_host_rx(echo_end, got), 3u);
+    EXPECT_EQ(bus.next_host_rx(), echo_end + 500'000 + byte);
+    EXPECT_EQ(bus.next_host_burst_end(), reply_end);
+    EXPECT_EQ(bus.take_host_rx(reply_end - 1, got), 5u);
+    EXPECT_EQ(bus.take_host_rx(reply_end, got), 1u);
+    EXPECT_EQ(bus.next_host_burst_end(), kNever);
+    EXPECT_EQ(got.size(), 12u);
+}
+
 TEST(Bus, SyncWriteReachesEveryServo) {
     BusOptions o;
     Bus bus(o);

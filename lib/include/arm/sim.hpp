@@ -95,6 +95,10 @@ public:
     Nanos next_event() const;
     //! Arrival time at the host of the first byte not yet taken, kNever if none.
     Nanos next_host_rx() const;
+    //! Arrival time at the host of the last byte of the first transmission (a reply, or the
+    //! echo of one host write) not yet taken in full, kNever if none: the earliest moment the
+    //! whole of it may be handed to the host, never before its last stop bit ends.
+    Nanos next_host_burst_end() const;
     //! Moves the bytes that have arrived at the host by t into `out` (appends). Returns count.
     size_t take_host_rx(Nanos t, std::vector<std::uint8_t>& out);
     //! Wire time of one byte [ns] (0 when not timed).
@@ -114,6 +118,7 @@ private:
     struct HostByte {
         std::uint8_t byte;
         Nanos arrival;
+        bool ends_burst;  //!< the last byte of its transmission
     };
     void schedule(std::span<const std::uint8_t> bytes, Nanos ready, int origin);
     void poll_devices();

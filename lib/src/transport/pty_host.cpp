@@ -90,6 +90,35 @@ std::int64_t unix_ns() {
 // wire and an RX-64's default 500 µs return delay, short against motion (0.76° at full speed).
 constexpr Nanos kLookahead = 2'000'000;
 
+namespace {
+
+// The longest a paced delivery watches the clock instead of sleeping [ns]. Timer wake-ups later
+// than this are preemption, not timer latency, and spinning longer would take a shared core
+// from the host it serves.
+constexpr Nanos kMaxSpin = 100'000;
+
+// How late a timed ppoll wakes, learnt from the wake-ups themselves. Even with 1 ns timer slack
+// a 90 µs ppoll wakes 25-30 µs late on this project's 2-core VM (KVM's timer emulation; 75 µs
+// with the default 50 µs slack), about three byte times at 1 Mbit/s. So the pacer sleeps until
+// margin() before a delivery is due and watches the clock for the rest. Mean and mean deviation
+// are smoothed as TCP smooths round-trip times (gains 1/8 and 1/4); the margin is mean + 4 dev,
+// which covers about 90-95 % of the wake-ups measured here.
+class WakeLateness {
+public:
+    void observe(Nanos late) {
+        late = std::clamp<Nanos>(late, 0, kMaxSpin);
+        const Nanos err = late - mean_;
+        mean_ += err / 8;
+        dev_ += (std::abs(err) - dev_) / 4;
+    }
+    Nanos margin() const { return std::min<Nanos>(mean_ + 4 * dev_, kMaxSpin); }
+
+private:
+    Nanos mean_ = 0, dev_ = 0;  // [ns]
+};
+
+}  // namespace
+
 std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
     // Pacing at 1 Mbit/s schedules bytes 10 µs apart; the default 50 µs timer slack would blur it.
     prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
@@ -106,14 +135,19 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
 
     const Nanos start = detail::steady_now();
     const auto clock = [&] { return detail::steady_now() - start; };
+    const bool paced = bus.byte_time() > 0;
+    WakeLateness lateness;
     const int fd = pty.master_fd();
     std::vector<std::uint8_t> out;
     std::uint8_t buf[4096];
     std::string error;
     while (!(options.stop && *options.stop)) {
         bus.run_until(clock());
+        // A transmission (a reply, or the echo of a host write) goes to the host in one write
+        // once its last stop bit has ended: never a byte before its time, and one wake-up of the
+        // host per reply rather than one per byte. Unpaced, every byte arrives at once.
         out.clear();
-        bus.take_host_rx(clock(), out);
+        if (const Nanos now = clock(); bus.next_host_burst_end() <= now) bus.take_host_rx(now, out);
         if (!out.empty()) {
             IoResult w = detail::fd_write(fd, out, pty.path());
             if (options.log) options.log->record(false, out, unix_ns());
@@ -123,9 +157,9 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             }
         }
         // Paced: simulate ahead (at most kLookahead) until the next byte for the host is
-        // scheduled, so that the loop wakes once per reply, at the time its byte is due, and
+        // scheduled, so that the loop wakes once per reply, when its last byte is due, and
         // not once per byte the devices hear; a late wake-up then delays only the delivery.
-        if (bus.byte_time() > 0) {
+        if (paced) {
             const Nanos horizon = clock() + kLookahead;
             while (bus.next_host_rx() == kNever) {
                 const Nanos e = bus.next_event();
@@ -133,11 +167,26 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 bus.run_until(e);
             }
         }
-        const Nanos next = bus.next_host_rx() != kNever ? bus.next_host_rx() : bus.next_event();
+        const Nanos deliver = bus.next_host_burst_end();
+        Nanos wake = deliver != kNever ? deliver : bus.next_event();
+        if (paced && deliver != kNever) {
+            // Within the margin of a delivery: watch the clock (at most kMaxSpin) rather than
+            // sleep past it. Host bytes arriving meanwhile are read right after, stamped later
+            // than they came: later on the simulated line, never earlier.
+            if (deliver - clock() <= lateness.margin()) {
+                while (clock() < deliver) {
+#if defined(__x86_64__) || defined(__i386__)
+                    __builtin_ia32_pause();
+#endif
+                }
+                continue;
+            }
+            wake = deliver - lateness.margin();
+        }
         timespec ts{};
         timespec* tsp = nullptr;
-        if (next != kNever) {
-            const Nanos left = std::max<Nanos>(next - clock(), 0);
+        if (wake != kNever) {
+            const Nanos left = std::max<Nanos>(wake - clock(), 0);
             ts = {static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
             tsp = &ts;
         }
@@ -148,6 +197,7 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             error = fmt::format("{}: poll failed: {}", pty.path(), std::strerror(errno));
             break;
         }
+        if (n == 0 && paced && deliver != kNever) lateness.observe(clock() - wake);
         if (n == 0 || !(p.revents & POLLIN)) continue;
         const ssize_t got = ::read(fd, buf, sizeof buf);
         if (got > 0) {
