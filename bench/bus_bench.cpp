@@ -3,11 +3,15 @@
 //  - with --pace at 1 Mbit/s, a 5-joint SYNC_WRITE plus five READs of present position,
 //    against the time its bytes take on the wire (target: within 10 %).
 // The bus master is the library's, over the termios backend, exactly as arm-send runs it.
+// The peer of the PING figure: an 8-byte round trip through a pty to a bare echo process (no
+// library code on either side), what a pty round trip costs on the machine in the same run.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -99,6 +103,65 @@ void BM_PtyPingRoundTrip(benchmark::State& state) {
     state.counters["p99_us"] = percentile(us, 0.99);
 }
 BENCHMARK(BM_PtyPingRoundTrip)->Iterations(10000)->Unit(benchmark::kMicrosecond);
+
+// The PING's peer: 8 bytes to a forked process that echoes them back through a raw pty, each
+// side blocking in poll as the library's do; the difference to BM_PtyPingRoundTrip is what the
+// bus master and the simulator add. (Not a floor for the paced figure: there the simulator is
+// awake just before each reply, and a core that is not idle takes a wake-up much faster on
+// this project's VM than an idle one.)
+void BM_PtyEchoFloor(benchmark::State& state) {
+    int pty = posix_openpt(O_RDWR | O_NOCTTY);
+    if (pty < 0 || grantpt(pty) != 0 || unlockpt(pty) != 0) {
+        state.SkipWithError("cannot create a pty");
+        return;
+    }
+    const int line = open(ptsname(pty), O_RDWR | O_NOCTTY);
+    termios t{};
+    tcgetattr(line, &t);
+    cfmakeraw(&t);
+    tcsetattr(line, TCSANOW, &t);
+    const pid_t echo = fork();
+    if (echo == 0) {
+        close(line);
+        std::uint8_t b[64];
+        for (;;) {
+            pollfd p{pty, POLLIN, 0};
+            if (poll(&p, 1, -1) < 0) _exit(1);
+            const ssize_t n = read(pty, b, sizeof b);
+            if (n <= 0 || write(pty, b, static_cast<size_t>(n)) != n) _exit(0);
+        }
+    }
+    close(pty);
+    const std::uint8_t request[8] = {0xFF, 0xFF, 1, 4, 2, 36, 2, 0xD2};
+    std::uint8_t b[64];
+    std::vector<double> us;
+    us.reserve(10000);
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        if (write(line, request, sizeof request) != sizeof request) {
+            state.SkipWithError("write failed");
+            break;
+        }
+        for (size_t got = 0; got < sizeof request;) {
+            pollfd p{line, POLLIN, 0};
+            poll(&p, 1, -1);
+            const ssize_t n = read(line, b, sizeof b);
+            if (n <= 0) {
+                state.SkipWithError("the echo process is gone");
+                break;
+            }
+            got += static_cast<size_t>(n);
+        }
+        const auto t1 = std::chrono::steady_clock::now();
+        us.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+    }
+    close(line);  // the echo process reads EIO and exits
+    waitpid(echo, nullptr, 0);
+    if (us.empty()) return;
+    state.counters["median_us"] = percentile(us, 0.5);
+    state.counters["p90_us"] = percentile(us, 0.9);
+}
+BENCHMARK(BM_PtyEchoFloor)->Iterations(10000)->Unit(benchmark::kMicrosecond);
 
 void BM_PacedSyncWriteAndReads(benchmark::State& state) {
     const arm::Model model = *arm::builtin_model("ai-arm");

@@ -59,27 +59,25 @@ int wait_fd(int fd, short events, Nanos deadline) {
 
 IoResult fd_read(int fd, std::span<std::uint8_t> buf, Nanos timeout_ns, const std::string& what) {
     const Nanos deadline = steady_now() + (timeout_ns > 0 ? timeout_ns : 0);
-    bool readable = false;  // poll said POLLIN before this read
+    // Poll first, read after: a bus master reads right after writing a request or after taking
+    // the bytes that were there, so the line is almost always empty when it asks, and a read that
+    // fails with EAGAIN would be one more system call (about 1.3 µs on this project's VM) before
+    // the wait, on the path of every reply. A poll with nothing left of the timeout still
+    // returns what is there.
     for (;;) {
-        ssize_t n = ::read(fd, buf.data(), buf.size());
-        if (n > 0) return {IoStatus::ok, static_cast<size_t>(n), {}};
-        if (n == 0) {
-            // With VMIN = 0 (libserialport's setting) an empty tty reads 0; after POLLIN it is
-            // end of file: the other side hung up.
-            if (readable)
-                return {IoStatus::gone, 0, fmt::format("{}: read returned end of file (device gone)", what)};
-        } else if (errno == EINTR) {
-            continue;
-        } else if (errno != EAGAIN && errno != EWOULDBLOCK) {
-            return errno_result(errno, what, "read");
-        }
         int rev = wait_fd(fd, POLLIN, deadline);
         if (rev < 0) return errno_result(errno, what, "poll");
         if (rev == 0) return {IoStatus::timeout, 0, {}};
         if ((rev & POLLIN) == 0 && (rev & (POLLHUP | POLLERR | POLLNVAL)))
             return {IoStatus::gone, 0, fmt::format("{}: hung up (device gone)", what)};
         // POLLIN (possibly with POLLHUP: read what is left first, the next read reports EIO).
-        readable = true;
+        ssize_t n = ::read(fd, buf.data(), buf.size());
+        if (n > 0) return {IoStatus::ok, static_cast<size_t>(n), {}};
+        // With VMIN = 0 (libserialport's setting) an empty tty reads 0; after POLLIN it is end
+        // of file: the other side hung up.
+        if (n == 0) return {IoStatus::gone, 0, fmt::format("{}: read returned end of file (device gone)", what)};
+        if (errno != EINTR && errno != EAGAIN && errno != EWOULDBLOCK) return errno_result(errno, what, "read");
+        // EINTR, or EAGAIN after a POLLIN another reader took: wait again until the deadline.
     }
 }
 

@@ -199,9 +199,11 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
         }
         if (n == 0 && paced && deliver != kNever) lateness.observe(clock() - wake);
         if (n == 0 || !(p.revents & POLLIN)) continue;
+        // The bytes were there when ppoll returned: their time on the simulated line starts
+        // then (still after the client wrote them), not a read system call later.
+        const Nanos t = clock();
         const ssize_t got = ::read(fd, buf, sizeof buf);
         if (got > 0) {
-            const Nanos t = clock();
             if (options.log) options.log->record(true, std::span(buf, static_cast<size_t>(got)), unix_ns());
             bus.host_send(std::span(buf, static_cast<size_t>(got)), t);
         } else if (got < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
