@@ -168,9 +168,10 @@ stop_sim
 
 # --pace at 1 Mbit/s, the bus_bench pattern: no reply byte before a real line could carry it.
 # Lower bounds only (the host's clock starts before its write, so an honest simulator can only
-# be later): with return delay 0, a READ of 2 bytes takes 8 + 8 bytes = 160 µs; a READ written
-# right behind a 26-byte SYNC_WRITE queues behind it on the half-duplex line: 420 µs; and a
-# reply is whole when it comes (the simulator hands a reply over once its last byte is due).
+# be later): with return delay 0, a READ of 2 bytes takes 8 + 8 bytes = 160 µs, and a READ
+# written right behind a 26-byte SYNC_WRITE queues behind it on the half-duplex line: 420 µs.
+# The simulator hands replies over in one or two writes (it learns which is faster): both ways
+# are among the 100 measured, and the minimum must hold for each.
 start_sim --model ai-arm --pace --baud 1000000
 timeout 30 python3 - "$PTY" <<'PY' || fail "--pace at 1 Mbit/s delivered early"
 import os, select, sys, time, termios
@@ -185,7 +186,6 @@ def reply(n):
     while len(r) < n:
         assert select.select([fd], [], [], 2.0)[0], f"no reply after {r.hex()}"
         r += os.read(fd, n - len(r))
-        assert len(r) == n, f"a reply came in pieces: {r.hex()} first"  # one write per reply
     return r
 os.write(fd, packet(0xFE, 0x03, (5, 0)))  # return delay 0 on every servo (broadcast: no reply)
 time.sleep(0.01)

@@ -250,10 +250,12 @@ struct ServeOptions {
 };
 
 //! Serves `bus` on the pty on the wall clock until *stop is set: host bytes are read as they
-//! come (ppoll, no busy-wait) and each transmission of the devices is written whole when its
-//! last byte arrives on the simulated line (immediately when the bus is untimed, at the nominal
-//! baud when timed; then the last stretch before a delivery, at most 100 µs, is spent watching
-//! the clock, since a timed ppoll can wake tens of µs late). Returns "" or what failed.
+//! come (ppoll, no busy-wait) and devices' bytes are written when they have arrived on the
+//! simulated line, never before (immediately when the bus is untimed; at the nominal baud when
+//! timed, each transmission whole when its last byte is due or in two pieces, whichever the
+//! client answers sooner, with the last stretch before a delivery, at most 100 µs, spent watching
+//! the clock, since a timed ppoll can wake tens of µs late: transport/pacing.hpp). Returns ""
+//! or what failed.
 std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options);
 
 }  // namespace arm::sim

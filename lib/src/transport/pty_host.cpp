@@ -17,6 +17,7 @@
 
 #include "arm/sim.hpp"
 #include "transport/fd_io.hpp"
+#include "transport/pacing.hpp"
 
 namespace arm::sim {
 
@@ -90,35 +91,6 @@ std::int64_t unix_ns() {
 // wire and an RX-64's default 500 µs return delay, short against motion (0.76° at full speed).
 constexpr Nanos kLookahead = 2'000'000;
 
-namespace {
-
-// The longest a paced delivery watches the clock instead of sleeping [ns]. Timer wake-ups later
-// than this are preemption, not timer latency, and spinning longer would take a shared core
-// from the host it serves.
-constexpr Nanos kMaxSpin = 100'000;
-
-// How late a timed ppoll wakes, learnt from the wake-ups themselves. Even with 1 ns timer slack
-// a 90 µs ppoll wakes 25-30 µs late on this project's 2-core VM (KVM's timer emulation; 75 µs
-// with the default 50 µs slack), about three byte times at 1 Mbit/s. So the pacer sleeps until
-// margin() before a delivery is due and watches the clock for the rest. Mean and mean deviation
-// are smoothed as TCP smooths round-trip times (gains 1/8 and 1/4); the margin is mean + 4 dev,
-// which covers about 90-95 % of the wake-ups measured here.
-class WakeLateness {
-public:
-    void observe(Nanos late) {
-        late = std::clamp<Nanos>(late, 0, kMaxSpin);
-        const Nanos err = late - mean_;
-        mean_ += err / 8;
-        dev_ += (std::abs(err) - dev_) / 4;
-    }
-    Nanos margin() const { return std::min<Nanos>(mean_ + 4 * dev_, kMaxSpin); }
-
-private:
-    Nanos mean_ = 0, dev_ = 0;  // [ns]
-};
-
-}  // namespace
-
 std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
     // Pacing at 1 Mbit/s schedules bytes 10 µs apart; the default 50 µs timer slack would blur it.
     prctl(PR_SET_TIMERSLACK, 1UL, 0, 0, 0);
@@ -136,18 +108,41 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
     const Nanos start = detail::steady_now();
     const auto clock = [&] { return detail::steady_now() - start; };
     const bool paced = bus.byte_time() > 0;
-    WakeLateness lateness;
+    detail::WakeLateness lateness;
+    detail::DeliveryChooser chooser;
+    bool chosen = false;      // a way is picked for the transmission now pending (paced)
+    bool early = false;       // ... and it is the early one
+    bool piece_sent = false;  // ... whose early piece went out
+    Nanos turnaround_from = kNever;  // due time of the last reply, until the client answers it
+    bool turnaround_early = false;
+    const auto choose = [&] {
+        if (paced && !chosen && bus.next_host_burst_end() != kNever) {
+            early = chooser.pick();
+            chosen = true;
+            piece_sent = false;
+        }
+    };
     const int fd = pty.master_fd();
     std::vector<std::uint8_t> out;
     std::uint8_t buf[4096];
     std::string error;
     while (!(options.stop && *options.stop)) {
         bus.run_until(clock());
-        // A transmission (a reply, or the echo of a host write) goes to the host in one write
-        // once its last stop bit has ended: never a byte before its time, and one wake-up of the
-        // host per reply rather than one per byte. Unpaced, every byte arrives at once.
+        // No byte goes to the host before its stop bit has ended on the simulated line. Unpaced,
+        // every byte arrives at once; paced, a transmission (a reply, or the echo of a host
+        // write) goes whole once its last byte is due, or, the early way, in two writes: what has
+        // arrived when its first byte is due, and the rest when the last one is.
         out.clear();
-        if (const Nanos now = clock(); bus.next_host_burst_end() <= now) bus.take_host_rx(now, out);
+        choose();
+        const Nanos now = clock();
+        const Nanos end = bus.next_host_burst_end();
+        const bool completes = end <= now;
+        if (completes) {
+            bus.take_host_rx(now, out);
+        } else if (chosen && early && !piece_sent && bus.next_host_rx() <= now) {
+            bus.take_host_rx(now, out);
+            piece_sent = true;
+        }
         if (!out.empty()) {
             IoResult w = detail::fd_write(fd, out, pty.path());
             if (options.log) options.log->record(false, out, unix_ns());
@@ -156,9 +151,17 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 break;
             }
         }
+        if (completes && chosen) {
+            chosen = false;
+            // A reply with nothing after it: the client's next bytes answer it.
+            if (bus.next_host_rx() == kNever) {
+                turnaround_from = end;
+                turnaround_early = early;
+            }
+        }
         // Paced: simulate ahead (at most kLookahead) until the next byte for the host is
-        // scheduled, so that the loop wakes once per reply, when its last byte is due, and
-        // not once per byte the devices hear; a late wake-up then delays only the delivery.
+        // scheduled, so that the loop wakes for replies, when their bytes are due, and not once
+        // per byte the devices hear; a late wake-up then delays only the delivery.
         if (paced) {
             const Nanos horizon = clock() + kLookahead;
             while (bus.next_host_rx() == kNever) {
@@ -167,8 +170,10 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 bus.run_until(e);
             }
         }
+        choose();
         const Nanos deliver = bus.next_host_burst_end();
         Nanos wake = deliver != kNever ? deliver : bus.next_event();
+        bool wake_for_delivery = false;
         if (paced && deliver != kNever) {
             // Within the margin of a delivery: watch the clock (at most kMaxSpin) rather than
             // sleep past it. Host bytes arriving meanwhile are read right after, stamped later
@@ -182,6 +187,12 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 continue;
             }
             wake = deliver - lateness.margin();
+            wake_for_delivery = true;
+            // The early piece needs no precision: it only wakes the client's core ahead.
+            if (early && !piece_sent && bus.next_host_rx() < wake) {
+                wake = bus.next_host_rx();
+                wake_for_delivery = false;
+            }
         }
         timespec ts{};
         timespec* tsp = nullptr;
@@ -197,13 +208,17 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             error = fmt::format("{}: poll failed: {}", pty.path(), std::strerror(errno));
             break;
         }
-        if (n == 0 && paced && deliver != kNever) lateness.observe(clock() - wake);
+        if (n == 0 && wake_for_delivery) lateness.observe(clock() - wake);
         if (n == 0 || !(p.revents & POLLIN)) continue;
         // The bytes were there when ppoll returned: their time on the simulated line starts
         // then (still after the client wrote them), not a read system call later.
         const Nanos t = clock();
         const ssize_t got = ::read(fd, buf, sizeof buf);
         if (got > 0) {
+            if (turnaround_from != kNever) {
+                chooser.observe(turnaround_early, t - turnaround_from);
+                turnaround_from = kNever;
+            }
             if (options.log) options.log->record(true, std::span(buf, static_cast<size_t>(got)), unix_ns());
             bus.host_send(std::span(buf, static_cast<size_t>(got)), t);
         } else if (got < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
