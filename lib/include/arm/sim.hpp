@@ -95,6 +95,10 @@ public:
     Nanos next_event() const;
     //! Arrival time at the host of the first byte not yet taken, kNever if none.
     Nanos next_host_rx() const;
+    //! Arrival time at the host of the last byte of the first transmission (a reply, or the
+    //! echo of one host write) not yet taken in full, kNever if none: the earliest moment the
+    //! whole of it may be handed to the host, never before its last stop bit ends.
+    Nanos next_host_burst_end() const;
     //! Moves the bytes that have arrived at the host by t into `out` (appends). Returns count.
     size_t take_host_rx(Nanos t, std::vector<std::uint8_t>& out);
     //! Wire time of one byte [ns] (0 when not timed).
@@ -114,6 +118,7 @@ private:
     struct HostByte {
         std::uint8_t byte;
         Nanos arrival;
+        bool ends_burst;  //!< the last byte of its transmission
     };
     void schedule(std::span<const std::uint8_t> bytes, Nanos ready, int origin);
     void poll_devices();
@@ -245,9 +250,12 @@ struct ServeOptions {
 };
 
 //! Serves `bus` on the pty on the wall clock until *stop is set: host bytes are read as they
-//! come (ppoll, no busy-wait) and devices' bytes are written when they arrive on the simulated
-//! line (immediately when the bus is untimed, at the nominal baud when timed). Returns "" or
-//! what failed.
+//! come (ppoll, no busy-wait) and devices' bytes are written when they have arrived on the
+//! simulated line, never before (immediately when the bus is untimed; at the nominal baud when
+//! timed, each transmission whole when its last byte is due or in two pieces, whichever the
+//! client answers sooner, with the last stretch before a delivery, at most 100 µs, spent watching
+//! the clock, since a timed ppoll can wake tens of µs late: transport/pacing.hpp). Returns ""
+//! or what failed.
 std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options);
 
 }  // namespace arm::sim

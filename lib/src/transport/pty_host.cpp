@@ -17,6 +17,7 @@
 
 #include "arm/sim.hpp"
 #include "transport/fd_io.hpp"
+#include "transport/pacing.hpp"
 
 namespace arm::sim {
 
@@ -106,14 +107,42 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
 
     const Nanos start = detail::steady_now();
     const auto clock = [&] { return detail::steady_now() - start; };
+    const bool paced = bus.byte_time() > 0;
+    detail::WakeLateness lateness;
+    detail::DeliveryChooser chooser;
+    bool chosen = false;      // a way is picked for the transmission now pending (paced)
+    bool early = false;       // ... and it is the early one
+    bool piece_sent = false;  // ... whose early piece went out
+    Nanos turnaround_from = kNever;  // due time of the last reply, until the client answers it
+    bool turnaround_early = false;
+    const auto choose = [&] {
+        if (paced && !chosen && bus.next_host_burst_end() != kNever) {
+            early = chooser.pick();
+            chosen = true;
+            piece_sent = false;
+        }
+    };
     const int fd = pty.master_fd();
     std::vector<std::uint8_t> out;
     std::uint8_t buf[4096];
     std::string error;
     while (!(options.stop && *options.stop)) {
         bus.run_until(clock());
+        // No byte goes to the host before its stop bit has ended on the simulated line. Unpaced,
+        // every byte arrives at once; paced, a transmission (a reply, or the echo of a host
+        // write) goes whole once its last byte is due, or, the early way, in two writes: what has
+        // arrived when its first byte is due, and the rest when the last one is.
         out.clear();
-        bus.take_host_rx(clock(), out);
+        choose();
+        const Nanos now = clock();
+        const Nanos end = bus.next_host_burst_end();
+        const bool completes = end <= now;
+        if (completes) {
+            bus.take_host_rx(now, out);
+        } else if (chosen && early && !piece_sent && bus.next_host_rx() <= now) {
+            bus.take_host_rx(now, out);
+            piece_sent = true;
+        }
         if (!out.empty()) {
             IoResult w = detail::fd_write(fd, out, pty.path());
             if (options.log) options.log->record(false, out, unix_ns());
@@ -122,10 +151,18 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 break;
             }
         }
+        if (completes && chosen) {
+            chosen = false;
+            // A reply with nothing after it: the client's next bytes answer it.
+            if (bus.next_host_rx() == kNever) {
+                turnaround_from = end;
+                turnaround_early = early;
+            }
+        }
         // Paced: simulate ahead (at most kLookahead) until the next byte for the host is
-        // scheduled, so that the loop wakes once per reply, at the time its byte is due, and
-        // not once per byte the devices hear; a late wake-up then delays only the delivery.
-        if (bus.byte_time() > 0) {
+        // scheduled, so that the loop wakes for replies, when their bytes are due, and not once
+        // per byte the devices hear; a late wake-up then delays only the delivery.
+        if (paced) {
             const Nanos horizon = clock() + kLookahead;
             while (bus.next_host_rx() == kNever) {
                 const Nanos e = bus.next_event();
@@ -133,11 +170,34 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 bus.run_until(e);
             }
         }
-        const Nanos next = bus.next_host_rx() != kNever ? bus.next_host_rx() : bus.next_event();
+        choose();
+        const Nanos deliver = bus.next_host_burst_end();
+        Nanos wake = deliver != kNever ? deliver : bus.next_event();
+        bool wake_for_delivery = false;
+        if (paced && deliver != kNever) {
+            // Within the margin of a delivery: watch the clock (at most kMaxSpin) rather than
+            // sleep past it. Host bytes arriving meanwhile are read right after, stamped later
+            // than they came: later on the simulated line, never earlier.
+            if (deliver - clock() <= lateness.margin()) {
+                while (clock() < deliver) {
+#if defined(__x86_64__) || defined(__i386__)
+                    __builtin_ia32_pause();
+#endif
+                }
+                continue;
+            }
+            wake = deliver - lateness.margin();
+            wake_for_delivery = true;
+            // The early piece needs no precision: it only wakes the client's core ahead.
+            if (early && !piece_sent && bus.next_host_rx() < wake) {
+                wake = bus.next_host_rx();
+                wake_for_delivery = false;
+            }
+        }
         timespec ts{};
         timespec* tsp = nullptr;
-        if (next != kNever) {
-            const Nanos left = std::max<Nanos>(next - clock(), 0);
+        if (wake != kNever) {
+            const Nanos left = std::max<Nanos>(wake - clock(), 0);
             ts = {static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
             tsp = &ts;
         }
@@ -148,10 +208,17 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             error = fmt::format("{}: poll failed: {}", pty.path(), std::strerror(errno));
             break;
         }
+        if (n == 0 && wake_for_delivery) lateness.observe(clock() - wake);
         if (n == 0 || !(p.revents & POLLIN)) continue;
+        // The bytes were there when ppoll returned: their time on the simulated line starts
+        // then (still after the client wrote them), not a read system call later.
+        const Nanos t = clock();
         const ssize_t got = ::read(fd, buf, sizeof buf);
         if (got > 0) {
-            const Nanos t = clock();
+            if (turnaround_from != kNever) {
+                chooser.observe(turnaround_early, t - turnaround_from);
+                turnaround_from = kNever;
+            }
             if (options.log) options.log->record(true, std::span(buf, static_cast<size_t>(got)), unix_ns());
             bus.host_send(std::span(buf, static_cast<size_t>(got)), t);
         } else if (got < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
