@@ -1,7 +1,11 @@
-// What arm-bus-sim --pace learns (transport/pacing.hpp): the wake-up margin and the choice of
-// how to hand a reply over. Neither decides when a byte may arrive (sim_test.cpp and
-// tests/cli/arm-bus-sim_test.sh check that no byte comes early); these check the learning.
+// What arm-bus-sim --pace learns (transport/pacing.hpp): the wake-up margin, the choice of how
+// to hand a reply over, and the latency credit's arithmetic. The first two do not decide when a
+// byte may arrive; the credit shifts it by exactly h (checked here against a schedule worked by
+// hand); tests/cli/arm-bus-sim_test.sh checks from an independent client that no byte comes
+// earlier than a real wire would deliver it, with the credit on.
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 #include "transport/pacing.hpp"
 
@@ -61,5 +65,80 @@ TEST(DeliveryChooser, IgnoresTurnaroundsThatMeasureNothing) {
     EXPECT_TRUE(c.pick());
 }
 
+TEST(LatencyCredit, ZeroIsTheScheduleWithoutIt) {
+    const LatencyCredit none;
+    EXPECT_EQ(none.h(), 0);
+    EXPECT_EQ(none.request_start(700'000, 100'000), 700'000) << "the request starts when seen";
+    EXPECT_EQ(none.request_start(700'000, 700'000), 700'000);
+    EXPECT_EQ(none.write_time(900'000), 900'000) << "written when its last byte is due";
+    EXPECT_EQ(none.write_time(sim::kNever), sim::kNever);
+}
+
+TEST(LatencyCredit, ShiftsByExactlyHButNeverBeforeTheWait) {
+    const LatencyCredit c(8'000);
+    EXPECT_EQ(c.h(), 8'000);
+    // Seen 300 µs into a wait: the bytes came at least one hop (8 µs) after the host wrote them.
+    EXPECT_EQ(c.request_start(700'000, 400'000), 692'000);
+    // Seen 3 µs into a wait: they may have been there before it began, or come without waking
+    // a sleeper; they start when the wait began, never earlier.
+    EXPECT_EQ(c.request_start(700'000, 697'000), 697'000);
+    EXPECT_EQ(c.request_start(700'000, 700'000), 700'000) << "there at once: no credit";
+    EXPECT_EQ(c.request_start(700'000, 750'000), 700'000) << "never later than seen";
+    EXPECT_EQ(c.write_time(900'000), 892'000);
+    EXPECT_EQ(c.write_time(sim::kNever), sim::kNever) << "nothing pending stays nothing pending";
+    // The credit is a bound of the pty's latency, never a loaded machine's.
+    EXPECT_EQ(LatencyCredit(10'000'000).h(), kMaxLatencyCredit);
+    EXPECT_EQ(LatencyCredit(-5).h(), 0);
+}
+
+// The bench's round trip through the simulated line, worked by hand: a READ of 2 bytes (8 bytes)
+// to an RX-64 with return delay 0 answers 8 bytes; at 1 Mbit/s each byte takes 10 µs.
+TEST(LatencyCredit, AReadIsAnsweredExactlyTwoHopsSooner) {
+    constexpr Nanos byte = 10'000, seen = 1'000'000, waiting_since = 200'000;
+    const std::vector<std::uint8_t> zero_delay = {0xFF, 0xFF, 0x01, 0x04, 0x03, 0x05, 0x00, 0xF2};
+    const std::vector<std::uint8_t> read = {0xFF, 0xFF, 0x01, 0x04, 0x02, 0x24, 0x02, 0xD2};
+    // When the host holds the reply's last byte, for a credit h [ns].
+    const auto handed_over = [&](Nanos h) {
+        sim::BusOptions o;
+        o.baud = 1'000'000;
+        sim::Bus bus(o);
+        bus.add_device(std::make_unique<sim::Rx64Servo>(1, 512, o.baud, true));
+        bus.host_send(zero_delay, 0);  // WRITE return delay 0, answered at 8 + 6 bytes
+        bus.run_until(seen - 100'000);
+        std::vector<std::uint8_t> status;
+        bus.take_host_rx(seen - 100'000, status);
+        EXPECT_EQ(status.size(), 6u);
+        const LatencyCredit c(h);
+        bus.host_send(read, c.request_start(seen, waiting_since));
+        bus.run_until(seen + 1'000'000);
+        const Nanos written = c.write_time(bus.next_host_burst_end());
+        // Written no earlier than the request was seen: a reply cannot precede its request.
+        EXPECT_GE(written, seen);
+        return written;
+    };
+    EXPECT_EQ(handed_over(0), seen + 16 * byte);
+    EXPECT_EQ(handed_over(12'000), seen + 16 * byte - 2 * 12'000);
+    EXPECT_EQ(handed_over(kMaxLatencyCredit), seen + 16 * byte - 2 * kMaxLatencyCredit);
+}
+
 }  // namespace
 }  // namespace arm::detail
+
+namespace arm::sim {
+namespace {
+
+// The self-test's bookkeeping, not its timing (no timed assertions): every hop counted, the
+// shortest no longer than the median, and a hop always takes some time.
+TEST(PtyLatency, CountsEveryHopOfEveryPlacement) {
+    std::string error;
+    const PtyLatency l = measure_pty_latency(10, error);
+    ASSERT_GT(l.hops, 0) << error;
+    EXPECT_EQ(l.hops % 20, 0) << "two hops per round trip, 10 round trips per placement";
+    EXPECT_GE(l.hops, 20);
+    EXPECT_LE(l.hops, 60) << "at most three placements";
+    EXPECT_GT(l.shortest, 0);
+    EXPECT_LE(l.shortest, l.median);
+}
+
+}  // namespace
+}  // namespace arm::sim

@@ -2,6 +2,7 @@
 // Prints the pty's path on the first line of stdout, serves until SIGINT or SIGTERM.
 #include <signal.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -18,6 +19,7 @@ struct Options {
     std::string link, log;
     bool pace = false, echo = false, quiet = false;
     int baud = 0;
+    double latency_credit_us = 50;
     double drop = 0, corrupt = 0, delay_ms = 0;
     std::vector<int> dead;
     std::uint32_t seed = 1;
@@ -43,6 +45,13 @@ int main(int argc, char** argv) {
     app.add_flag("--pace", opt.pace,
                  "Deliver bytes at the nominal baud rate and honour the servos' return delay "
                  "(default: replies at once, as fast as the pty allows)");
+    app.add_option("--pace-latency-credit", opt.latency_credit_us,
+                   "With --pace, credit the pty's own one-way latency, measured at startup as the "
+                   "shortest of 600 hops on a spare pty, but at most US: each request starts on the "
+                   "simulated line that much before the simulator saw it, and each reply is written "
+                   "that much before its last byte is due, so that the client gets bytes when a real "
+                   "wire would deliver them, no sooner; 0 turns the credit off")
+        ->check(CLI::Range(0.0, 50.0))->type_name("US")->capture_default_str();
     app.add_option("--baud", opt.baud, "Line rate for --pace [bit/s] (default: the model's)")
         ->check(CLI::Range(300, 4000000));
     app.add_option("--drop", opt.drop, "Lose each reply with probability P")->check(CLI::Range(0.0, 1.0))->type_name("P");
@@ -109,6 +118,23 @@ int main(int argc, char** argv) {
     arm::sim::ServeOptions so;
     so.log = log_file ? &log : nullptr;
     so.stop = &g_stop;
+    if (opt.pace && opt.latency_credit_us > 0) {
+        // 100 round trips per placement (one core, two cores, any): 600 hops, about 10 ms.
+        const arm::sim::PtyLatency lat = arm::sim::measure_pty_latency(100, error);
+        if (lat.hops == 0) {
+            fmt::print(stderr, "arm-bus-sim: {} (pacing without a latency credit)\n", error);
+        } else {
+            so.latency_credit =
+                std::min<arm::Nanos>(lat.shortest, static_cast<arm::Nanos>(std::llround(opt.latency_credit_us * 1e3)));
+            if (!opt.quiet)
+                fmt::print(stderr,
+                           "arm-bus-sim: --pace: pty latency credit {:.1f} us (shortest of {} hops on a spare "
+                           "pty; median {:.1f} us; at most {:g} us)\n",
+                           so.latency_credit * 1e-3, lat.hops, lat.median * 1e-3, opt.latency_credit_us);
+        }
+    } else if (opt.pace && !opt.quiet) {
+        fmt::print(stderr, "arm-bus-sim: --pace: no pty latency credit\n");
+    }
     error = arm::sim::serve_pty(*bus, *pty, so);
     if (log_file) std::fclose(log_file);
     if (!opt.quiet) {

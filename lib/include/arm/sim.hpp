@@ -244,9 +244,24 @@ private:
     std::string path_, link_;
 };
 
+//! One-way hops through a spare pty on this machine, measured as the bus master waits: the
+//! writer stamps the clock just before write(), the reader on the other end wakes from ppoll and
+//! stamps it again; two threads answer each other, both directions, with the threads on one
+//! core, on two cores (when the process may use two) and where the scheduler puts them.
+struct PtyLatency {
+    Nanos shortest = 0;  //!< the shortest hop [ns]
+    Nanos median = 0;    //!< [ns]
+    int hops = 0;        //!< hops measured
+};
+//! `round_trips` round trips (two hops each) per placement; hops = 0 with `error` set on failure.
+PtyLatency measure_pty_latency(int round_trips, std::string& error);
+
 struct ServeOptions {
     SocatLog* log = nullptr;                      //!< traffic log, or none
     const volatile int* stop = nullptr;           //!< set by a signal handler: stop serving
+    //! Paced: the pty's minimum one-way latency to credit [ns] (transport/pacing.hpp,
+    //! LatencyCredit; capped at 50 µs; 0 = none).
+    Nanos latency_credit = 0;
 };
 
 //! Serves `bus` on the pty on the wall clock until *stop is set: host bytes are read as they
@@ -254,8 +269,9 @@ struct ServeOptions {
 //! simulated line, never before (immediately when the bus is untimed; at the nominal baud when
 //! timed, each transmission whole when its last byte is due or in two pieces, whichever the
 //! client answers sooner, with the last stretch before a delivery, at most 100 µs, spent watching
-//! the clock, since a timed ppoll can wake tens of µs late: transport/pacing.hpp). Returns ""
-//! or what failed.
+//! the clock, since a timed ppoll can wake tens of µs late; both the request's start on the line
+//! and the delivery shifted by options.latency_credit, the pty's own minimum latency:
+//! transport/pacing.hpp). Returns "" or what failed.
 std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options);
 
 }  // namespace arm::sim

@@ -1,12 +1,14 @@
 // What arm-bus-sim --pace learns about the machine it runs on (pty_host.cpp, serve_pty): how late
-// its timed waits wake, and which way of handing a reply over gets the client's next request
-// back sooner. Neither changes when a byte may reach the client (never before its stop bit ends
-// on the simulated line); they only decide how close to that moment it gets there.
+// its timed waits wake, which way of handing a reply over gets the client's next request back
+// sooner, and how long a pty hop takes at least (the latency credit). None of them lets a byte
+// reach the client before its stop bit ends on the simulated line; they only decide how close to
+// that moment it gets there.
 #pragma once
 
 #include <algorithm>
 #include <cstdlib>
 
+#include "arm/sim.hpp"
 #include "arm/transport.hpp"
 
 namespace arm::detail {
@@ -73,6 +75,38 @@ private:
     Nanos avg_[2] = {0, 0};  // [ns], smoothed with gain 1/8
     bool seen_[2] = {false, false};
     unsigned count_ = 0;
+};
+
+//! The most of the pty's own latency the pacer credits [ns]: a hop measured longer than this is
+//! a loaded machine, whose hops are too uneven to bound from below.
+inline constexpr Nanos kMaxLatencyCredit = 50'000;
+
+//! The pty's minimum one-way latency, h [ns], credited so that pacing matches a real wire, where
+//! a request's bytes start leaving at the host's write and a reply's last byte is in the host's
+//! hands when its stop bit ends. Through the pty the simulator sees a request at least h after
+//! the host wrote it, and the host sees a reply at least h after the simulator wrote it. So
+//! (1) a request's time on the simulated line starts h before the simulator saw it, but never
+//! before the simulator began the wait in which it saw it (bytes already there when it began
+//! waiting were written before that, and without a wake-up a hop can be faster than h); and
+//! (2) a transmission is written h before its last byte is due on the line. h must be a lower
+//! bound of the hop (measure_pty_latency, the shortest of hundreds of hops between threads that
+//! wait in ppoll as the bus master does), and the client must wait for replies in poll, select or
+//! a blocking read: a client spinning on non-blocking reads skips the wake-up and could see a
+//! reply up to h early. h = 0 is the schedule without the credit.
+class LatencyCredit {
+public:
+    LatencyCredit() = default;
+    explicit LatencyCredit(Nanos h) : h_(std::clamp<Nanos>(h, 0, kMaxLatencyCredit)) {}
+    Nanos h() const { return h_; }
+    //! Where a request seen at `seen`, in a wait begun at `waiting_since`, starts on the line.
+    Nanos request_start(Nanos seen, Nanos waiting_since) const {
+        return std::min(seen, std::max(seen - h_, waiting_since));
+    }
+    //! When bytes whose last one is due on the line at `due` may be written to the pty.
+    Nanos write_time(Nanos due) const { return due == sim::kNever ? sim::kNever : due - h_; }
+
+private:
+    Nanos h_ = 0;  // [ns]
 };
 
 }  // namespace arm::detail

@@ -3,6 +3,8 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/stat.h>
@@ -10,10 +12,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <thread>
 
 #include "arm/sim.hpp"
 #include "transport/fd_io.hpp"
@@ -85,7 +89,101 @@ std::int64_t unix_ns() {
     return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
+// Pins the calling thread to `cpu` (-1: leaves it where the scheduler puts it).
+void pin_this_thread(int cpu) {
+    if (cpu < 0) return;
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(cpu, &set);
+    pthread_setaffinity_np(pthread_self(), sizeof set, &set);
+}
+
+// Round trips through a pty between two threads on the given CPUs (-1: any); appends each
+// one-way hop [ns]. Each thread waits in ppoll as the bus master and serve_pty do, so each hop
+// includes waking a sleeping reader: the cost the latency credit stands for.
+bool pty_round_trips(int round_trips, int cpu_master, int cpu_slave, std::vector<Nanos>& hops,
+                     std::string& error) {
+    auto pty = PtyHost::open(error);
+    if (!pty) return false;
+    const int m = pty->master_fd();
+    const int s = ::open(pty->path().c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+    if (s < 0) {
+        error = fmt::format("{}: cannot open: {}", pty->path(), std::strerror(errno));
+        return false;
+    }
+    std::atomic<Nanos> written{0};  // steady_now() just before the last write [ns]
+    std::atomic<bool> failed{false};
+    std::vector<Nanos> hops_m, hops_s;
+    // Writes first if `starts`; then, per round trip, waits for the other end's byte (1 s at
+    // most), stamps the hop, and answers.
+    const auto run = [&](int fd, int cpu, bool starts, std::vector<Nanos>& out) {
+        pin_this_thread(cpu);
+        const std::uint8_t byte = 0x55;
+        std::uint8_t got[16];
+        const auto send = [&] {
+            written.store(detail::steady_now());
+            if (::write(fd, &byte, 1) != 1) failed = true;
+        };
+        if (starts) send();
+        for (int i = 0; i < round_trips && !failed; ++i) {
+            pollfd p{fd, POLLIN, 0};
+            const timespec limit{1, 0};
+            if (ppoll(&p, 1, &limit, nullptr) != 1) {
+                failed = true;
+                break;
+            }
+            const Nanos t = detail::steady_now();
+            if (::read(fd, got, sizeof got) < 1) {
+                failed = true;
+                break;
+            }
+            out.push_back(t - written.load());
+            // The starter's last read ends the exchange.
+            if (!starts || i + 1 < round_trips) send();
+        }
+    };
+    std::thread a(run, m, cpu_master, true, std::ref(hops_m));
+    std::thread b(run, s, cpu_slave, false, std::ref(hops_s));
+    a.join();
+    b.join();
+    ::close(s);
+    if (failed) {
+        error = fmt::format("{}: the latency self-test got no answer", pty->path());
+        return false;
+    }
+    hops.insert(hops.end(), hops_m.begin(), hops_m.end());
+    hops.insert(hops.end(), hops_s.begin(), hops_s.end());
+    return true;
+}
+
 }  // namespace
+
+PtyLatency measure_pty_latency(int round_trips, std::string& error) {
+    // Placements: one core (the client shares the simulator's), two cores (it runs beside it),
+    // and the scheduler's choice; the credit is the shortest hop of all, so whichever way the
+    // client runs, its hops were measured no shorter.
+    cpu_set_t allowed;
+    CPU_ZERO(&allowed);
+    std::vector<int> cpus;
+    if (sched_getaffinity(0, sizeof allowed, &allowed) == 0)
+        for (int c = 0; c < CPU_SETSIZE && cpus.size() < 2; ++c)
+            if (CPU_ISSET(c, &allowed)) cpus.push_back(c);
+    std::vector<std::pair<int, int>> placements;
+    if (!cpus.empty()) placements.emplace_back(cpus[0], cpus[0]);
+    if (cpus.size() > 1) placements.emplace_back(cpus[0], cpus[1]);
+    placements.emplace_back(-1, -1);
+    std::vector<Nanos> hops;
+    for (const auto& [cm, cs] : placements)
+        if (!pty_round_trips(round_trips, cm, cs, hops, error)) return {};
+    std::sort(hops.begin(), hops.end());
+    PtyLatency r;
+    r.hops = static_cast<int>(hops.size());
+    if (!hops.empty()) {
+        r.shortest = std::max<Nanos>(hops.front(), 0);
+        r.median = hops[hops.size() / 2];
+    }
+    return r;
+}
 
 // How far a paced bus may be simulated ahead of the wall clock: enough for a request on the
 // wire and an RX-64's default 500 µs return delay, short against motion (0.76° at full speed).
@@ -108,6 +206,7 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
     const Nanos start = detail::steady_now();
     const auto clock = [&] { return detail::steady_now() - start; };
     const bool paced = bus.byte_time() > 0;
+    const detail::LatencyCredit credit(paced ? options.latency_credit : 0);
     detail::WakeLateness lateness;
     detail::DeliveryChooser chooser;
     bool chosen = false;      // a way is picked for the transmission now pending (paced)
@@ -134,13 +233,15 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
         // arrived when its first byte is due, and the rest when the last one is.
         out.clear();
         choose();
+        // With the latency credit, "due" is h before the byte's time on the line: the host
+        // holds it no sooner than that time.
         const Nanos now = clock();
         const Nanos end = bus.next_host_burst_end();
-        const bool completes = end <= now;
+        const bool completes = credit.write_time(end) <= now;
         if (completes) {
-            bus.take_host_rx(now, out);
-        } else if (chosen && early && !piece_sent && bus.next_host_rx() <= now) {
-            bus.take_host_rx(now, out);
+            bus.take_host_rx(now + credit.h(), out);
+        } else if (chosen && early && !piece_sent && credit.write_time(bus.next_host_rx()) <= now) {
+            bus.take_host_rx(now + credit.h(), out);
             piece_sent = true;
         }
         if (!out.empty()) {
@@ -171,7 +272,7 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             }
         }
         choose();
-        const Nanos deliver = bus.next_host_burst_end();
+        const Nanos deliver = credit.write_time(bus.next_host_burst_end());
         Nanos wake = deliver != kNever ? deliver : bus.next_event();
         bool wake_for_delivery = false;
         if (paced && deliver != kNever) {
@@ -189,8 +290,8 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             wake = deliver - lateness.margin();
             wake_for_delivery = true;
             // The early piece needs no precision: it only wakes the client's core ahead.
-            if (early && !piece_sent && bus.next_host_rx() < wake) {
-                wake = bus.next_host_rx();
+            if (early && !piece_sent && credit.write_time(bus.next_host_rx()) < wake) {
+                wake = credit.write_time(bus.next_host_rx());
                 wake_for_delivery = false;
             }
         }
@@ -202,6 +303,7 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             tsp = &ts;
         }
         pollfd p{fd, POLLIN, 0};
+        const Nanos waiting_since = clock();
         const int n = ppoll(&p, 1, tsp, &during);
         if (n < 0) {
             if (errno == EINTR) continue;
@@ -211,7 +313,8 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
         if (n == 0 && wake_for_delivery) lateness.observe(clock() - wake);
         if (n == 0 || !(p.revents & POLLIN)) continue;
         // The bytes were there when ppoll returned: their time on the simulated line starts
-        // then (still after the client wrote them), not a read system call later.
+        // then (still after the client wrote them), not a read system call later; with the
+        // latency credit, one pty hop before then, but not before this wait began.
         const Nanos t = clock();
         const ssize_t got = ::read(fd, buf, sizeof buf);
         if (got > 0) {
@@ -220,7 +323,7 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 turnaround_from = kNever;
             }
             if (options.log) options.log->record(true, std::span(buf, static_cast<size_t>(got)), unix_ns());
-            bus.host_send(std::span(buf, static_cast<size_t>(got)), t);
+            bus.host_send(std::span(buf, static_cast<size_t>(got)), credit.request_start(t, waiting_since));
         } else if (got < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
             error = fmt::format("{}: read failed: {}", pty.path(), std::strerror(errno));
             break;
