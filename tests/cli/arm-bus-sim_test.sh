@@ -23,6 +23,7 @@ start_sim() {
 stop_sim() { kill -TERM "$SIM_PID"; wait "$SIM_PID" || fail "arm-bus-sim exited $? on SIGTERM"; SIM_PID=""; }
 
 timeout 10 "$B/arm-bus-sim" --help | grep -q -- "--pace" || fail "--help does not list --pace"
+timeout 10 "$B/arm-bus-sim" --help | grep -q -- "--pace-latency-credit" || fail "--help does not list --pace-latency-credit"
 man -l "${ARM_SRC:?}/man/arm-bus-sim.1" >/dev/null 2>&1 || fail "man/arm-bus-sim.1 does not render"
 
 start_sim --model ai-arm --link "$T/arm0" --log "$T/traffic.log"
@@ -171,8 +172,15 @@ stop_sim
 # be later): with return delay 0, a READ of 2 bytes takes 8 + 8 bytes = 160 µs, and a READ
 # written right behind a 26-byte SYNC_WRITE queues behind it on the half-duplex line: 420 µs.
 # The simulator hands replies over in one or two writes (it learns which is faster): both ways
-# are among the 100 measured, and the minimum must hold for each.
+# are among the 100 measured, and the minimum must hold for each. The pty latency credit is on
+# (the default): the simulator starts each request h before it saw it and writes each reply h
+# before it is due, h the shortest pty hop it measured at startup; these bounds are the proof
+# that h is no more than this client's hops, i.e. that nothing arrives early.
 start_sim --model ai-arm --pace --baud 1000000
+CREDIT=$(sed -n 's/.*pty latency credit \([0-9.]*\) us.*/\1/p' "$T/sim.err")
+[ -n "$CREDIT" ] && awk -v h="$CREDIT" 'BEGIN { exit !(h > 0 && h <= 50) }' \
+    || fail "--pace reports no latency credit in 0-50 us: $(cat "$T/sim.err")"
+echo "pty latency credit $CREDIT us"
 timeout 30 python3 - "$PTY" <<'PY' || fail "--pace at 1 Mbit/s delivered early"
 import os, select, sys, time, termios
 fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
@@ -203,5 +211,10 @@ assert best_read >= 160e-6, f"READ in {best_read*1e6:.0f} us, its 16 bytes take 
 assert best_pair >= 420e-6, f"SYNC_WRITE + READ in {best_pair*1e6:.0f} us, their 42 bytes take 420 us"
 print(f"paced 1 Mbit/s: READ {best_read*1e6:.0f} us (>= 160), SYNC_WRITE + READ {best_pair*1e6:.0f} us (>= 420)")
 PY
+stop_sim
+
+# --pace-latency-credit 0 turns the credit off, and says so.
+start_sim --model ai-arm --pace --pace-latency-credit 0
+grep -q "no pty latency credit" "$T/sim.err" || fail "--pace-latency-credit 0: $(cat "$T/sim.err")"
 stop_sim
 echo "arm-bus-sim: ok"

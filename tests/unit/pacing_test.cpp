@@ -133,9 +133,9 @@ TEST(PtyLatency, CountsEveryHopOfEveryPlacement) {
     std::string error;
     const PtyLatency l = measure_pty_latency(10, error);
     ASSERT_GT(l.hops, 0) << error;
-    EXPECT_EQ(l.hops % 20, 0) << "two hops per round trip, 10 round trips per placement";
-    EXPECT_GE(l.hops, 20);
-    EXPECT_LE(l.hops, 60) << "at most three placements";
+    EXPECT_EQ(l.hops % 60, 0) << "two hops per round trip, 10 round trips per placement, 3 rounds";
+    EXPECT_GE(l.hops, 60) << "at least the scheduler's placement";
+    EXPECT_LE(l.hops, 240) << "at most four placements";
     EXPECT_GT(l.shortest, 0);
     EXPECT_LE(l.shortest, l.median);
 }

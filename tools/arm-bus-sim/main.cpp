@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
                  "(default: replies at once, as fast as the pty allows)");
     app.add_option("--pace-latency-credit", opt.latency_credit_us,
                    "With --pace, credit the pty's own one-way latency, measured at startup as the "
-                   "shortest of 600 hops on a spare pty, but at most US: each request starts on the "
+                   "shortest of hundreds of hops on a spare pty, but at most US: each request starts on the "
                    "simulated line that much before the simulator saw it, and each reply is written "
                    "that much before its last byte is due, so that the client gets bytes when a real "
                    "wire would deliver them, no sooner; 0 turns the credit off")
@@ -111,6 +111,25 @@ int main(int argc, char** argv) {
     sigaction(SIGINT, &sa, nullptr);
     sigaction(SIGTERM, &sa, nullptr);
     signal(SIGPIPE, SIG_IGN);
+    // Measured before the path is printed, so that no client waits for it.
+    arm::Nanos latency_credit = 0;
+    if (opt.pace && opt.latency_credit_us > 0) {
+        // 40 round trips per placement and round: 960 hops on two cores, about 50 ms.
+        const arm::sim::PtyLatency lat = arm::sim::measure_pty_latency(40, error);
+        if (lat.hops == 0) {
+            fmt::print(stderr, "arm-bus-sim: {} (pacing without a latency credit)\n", error);
+        } else {
+            latency_credit =
+                std::min<arm::Nanos>(lat.shortest, static_cast<arm::Nanos>(std::llround(opt.latency_credit_us * 1e3)));
+            if (!opt.quiet)
+                fmt::print(stderr,
+                           "arm-bus-sim: --pace: pty latency credit {:.1f} us (shortest of {} hops on a spare "
+                           "pty; median {:.1f} us; at most {:g} us)\n",
+                           latency_credit * 1e-3, lat.hops, lat.median * 1e-3, opt.latency_credit_us);
+        }
+    } else if (opt.pace && !opt.quiet) {
+        fmt::print(stderr, "arm-bus-sim: --pace: no pty latency credit\n");
+    }
     // The first line is the contract: scripts read the path from it.
     fmt::print("{}\n", pty->path());
     std::fflush(stdout);
@@ -118,23 +137,7 @@ int main(int argc, char** argv) {
     arm::sim::ServeOptions so;
     so.log = log_file ? &log : nullptr;
     so.stop = &g_stop;
-    if (opt.pace && opt.latency_credit_us > 0) {
-        // 100 round trips per placement (one core, two cores, any): 600 hops, about 10 ms.
-        const arm::sim::PtyLatency lat = arm::sim::measure_pty_latency(100, error);
-        if (lat.hops == 0) {
-            fmt::print(stderr, "arm-bus-sim: {} (pacing without a latency credit)\n", error);
-        } else {
-            so.latency_credit =
-                std::min<arm::Nanos>(lat.shortest, static_cast<arm::Nanos>(std::llround(opt.latency_credit_us * 1e3)));
-            if (!opt.quiet)
-                fmt::print(stderr,
-                           "arm-bus-sim: --pace: pty latency credit {:.1f} us (shortest of {} hops on a spare "
-                           "pty; median {:.1f} us; at most {:g} us)\n",
-                           so.latency_credit * 1e-3, lat.hops, lat.median * 1e-3, opt.latency_credit_us);
-        }
-    } else if (opt.pace && !opt.quiet) {
-        fmt::print(stderr, "arm-bus-sim: --pace: no pty latency credit\n");
-    }
+    so.latency_credit = latency_credit;
     error = arm::sim::serve_pty(*bus, *pty, so);
     if (log_file) std::fclose(log_file);
     if (!opt.quiet) {

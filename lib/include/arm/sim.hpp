@@ -247,13 +247,15 @@ private:
 //! One-way hops through a spare pty on this machine, measured as the bus master waits: the
 //! writer stamps the clock just before write(), the reader on the other end wakes from ppoll and
 //! stamps it again; two threads answer each other, both directions, with the threads on one
-//! core, on two cores (when the process may use two) and where the scheduler puts them.
+//! core (each core the process may use, at most two), on two cores and where the scheduler puts
+//! them, in three rounds 5 ms apart.
 struct PtyLatency {
     Nanos shortest = 0;  //!< the shortest hop [ns]
     Nanos median = 0;    //!< [ns]
     int hops = 0;        //!< hops measured
 };
-//! `round_trips` round trips (two hops each) per placement; hops = 0 with `error` set on failure.
+//! `round_trips` round trips (two hops each) per placement and round; hops = 0 with `error` set
+//! on failure.
 PtyLatency measure_pty_latency(int round_trips, std::string& error);
 
 struct ServeOptions {

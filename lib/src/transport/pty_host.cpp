@@ -159,9 +159,14 @@ bool pty_round_trips(int round_trips, int cpu_master, int cpu_slave, std::vector
 }  // namespace
 
 PtyLatency measure_pty_latency(int round_trips, std::string& error) {
-    // Placements: one core (the client shares the simulator's), two cores (it runs beside it),
-    // and the scheduler's choice; the credit is the shortest hop of all, so whichever way the
-    // client runs, its hops were measured no shorter.
+    // Placements: both threads on one core, for each core the process may use (a client that
+    // shares the simulator's core; a hop is fastest there, unless another task holds that core),
+    // on two cores (a client beside it) and where the scheduler puts them; all of them in
+    // kRounds rounds kPause apart, so that a burst of load elsewhere cannot inflate them all.
+    // The credit is the shortest hop of all: whichever way the client runs, its hops were
+    // measured no shorter.
+    constexpr int kRounds = 3;
+    constexpr timespec kPause{0, 5'000'000};
     cpu_set_t allowed;
     CPU_ZERO(&allowed);
     std::vector<int> cpus;
@@ -169,12 +174,15 @@ PtyLatency measure_pty_latency(int round_trips, std::string& error) {
         for (int c = 0; c < CPU_SETSIZE && cpus.size() < 2; ++c)
             if (CPU_ISSET(c, &allowed)) cpus.push_back(c);
     std::vector<std::pair<int, int>> placements;
-    if (!cpus.empty()) placements.emplace_back(cpus[0], cpus[0]);
+    for (int c : cpus) placements.emplace_back(c, c);
     if (cpus.size() > 1) placements.emplace_back(cpus[0], cpus[1]);
     placements.emplace_back(-1, -1);
     std::vector<Nanos> hops;
-    for (const auto& [cm, cs] : placements)
-        if (!pty_round_trips(round_trips, cm, cs, hops, error)) return {};
+    for (int round = 0; round < kRounds; ++round) {
+        if (round > 0) nanosleep(&kPause, nullptr);
+        for (const auto& [cm, cs] : placements)
+            if (!pty_round_trips(round_trips, cm, cs, hops, error)) return {};
+    }
     std::sort(hops.begin(), hops.end());
     PtyLatency r;
     r.hops = static_cast<int>(hops.size());
