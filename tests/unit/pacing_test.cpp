@@ -135,7 +135,7 @@ TEST(PtyLatency, CountsEveryHopOfEveryPlacement) {
     ASSERT_GT(l.hops, 0) << error;
     EXPECT_EQ(l.hops % 60, 0) << "two hops per round trip, 10 round trips per placement, 3 rounds";
     EXPECT_GE(l.hops, 60) << "at least the scheduler's placement";
-    EXPECT_LE(l.hops, 240) << "at most four placements";
+    EXPECT_LE(l.hops, 360) << "at most six placements (four cores alone, two together, any)";
     EXPECT_GT(l.shortest, 0);
     EXPECT_LE(l.shortest, l.median);
 }

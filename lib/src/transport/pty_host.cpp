@@ -100,7 +100,10 @@ void pin_this_thread(int cpu) {
 
 // Round trips through a pty between two threads on the given CPUs (-1: any); appends each
 // one-way hop [ns]. Each thread waits in ppoll as the bus master and serve_pty do, so each hop
-// includes waking a sleeping reader: the cost the latency credit stands for.
+// includes waking a sleeping reader: the cost the latency credit stands for. (Real-time priority
+// would not take other load out of the measure: a pty hands the bytes to the reader through a
+// kernel worker of normal priority, which then waits behind the real-time writer as well; tried
+// on this VM, SCHED_FIFO hops measured 21 µs, normal ones 5-7 µs.)
 bool pty_round_trips(int round_trips, int cpu_master, int cpu_slave, std::vector<Nanos>& hops,
                      std::string& error) {
     auto pty = PtyHost::open(error);
@@ -159,20 +162,18 @@ bool pty_round_trips(int round_trips, int cpu_master, int cpu_slave, std::vector
 }  // namespace
 
 PtyLatency measure_pty_latency(int round_trips, std::string& error) {
-    // Placements: both threads on one core, for each core the process may use (a client that
-    // shares the simulator's core; a hop is fastest there, unless another task holds that core),
-    // on two cores (a client beside it) and where the scheduler puts them; all of them in
-    // kRounds rounds kPause apart, so that a burst of load elsewhere cannot inflate them all.
-    // The credit is the shortest hop of all: whichever way the client runs, its hops were
-    // measured no shorter.
-    constexpr int kRounds = 3;
+    // Placements: both threads on one core, for each online core (at most kMaxCpus), whether
+    // or not this process is pinned (a client that shares the simulator's core; a hop is fastest
+    // there, unless other tasks keep that core busy, which lengthens every hop measured on it:
+    // on this project's shared 2-core VM a loaded core's shortest hop measured 15-20 µs, an idle
+    // one's 5 µs, and an idle one is what a later client may find); on two cores (a client beside
+    // it); and where the scheduler puts them. All of them in kRounds rounds kPause apart, so that
+    // a burst of load elsewhere cannot inflate them all. The credit is the shortest hop of all.
+    constexpr int kRounds = 3, kMaxCpus = 4;
     constexpr timespec kPause{0, 5'000'000};
-    cpu_set_t allowed;
-    CPU_ZERO(&allowed);
     std::vector<int> cpus;
-    if (sched_getaffinity(0, sizeof allowed, &allowed) == 0)
-        for (int c = 0; c < CPU_SETSIZE && cpus.size() < 2; ++c)
-            if (CPU_ISSET(c, &allowed)) cpus.push_back(c);
+    const long online = sysconf(_SC_NPROCESSORS_ONLN);
+    for (int c = 0; c < std::min<long>(online, kMaxCpus); ++c) cpus.push_back(c);
     std::vector<std::pair<int, int>> placements;
     for (int c : cpus) placements.emplace_back(c, c);
     if (cpus.size() > 1) placements.emplace_back(cpus[0], cpus[1]);
