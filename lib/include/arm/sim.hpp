@@ -247,9 +247,9 @@ private:
 //! One-way hops through a spare pty on this machine, measured as the bus master waits: the
 //! writer stamps the clock just before write(), the reader on the other end wakes from ppoll and
 //! stamps it again; two threads answer each other, both directions, with the threads on one
-//! core (each online core, at most four, even if the process is pinned: another core may be idle
-//! where this one is loaded), on two cores and where the scheduler puts them, in three rounds
-//! 5 ms apart.
+//! core (CPU ids 0 to the online count, at most four, even if the process is pinned: another
+//! core may be idle where this one is loaded), on two cores and where the scheduler puts them,
+//! in three rounds 5 ms apart.
 struct PtyLatency {
     Nanos shortest = 0;  //!< the shortest hop [ns]
     Nanos median = 0;    //!< [ns]

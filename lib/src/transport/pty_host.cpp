@@ -89,7 +89,9 @@ std::int64_t unix_ns() {
     return std::int64_t(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-// Pins the calling thread to `cpu` (-1: leaves it where the scheduler puts it).
+// Pins the calling thread to `cpu` (-1: leaves it where the scheduler puts it). Where pinning
+// is refused (a cpuset without that CPU) the thread also stays where the scheduler puts it, so
+// that placement is measured as the unpinned one.
 void pin_this_thread(int cpu) {
     if (cpu < 0) return;
     cpu_set_t set;
@@ -162,7 +164,8 @@ bool pty_round_trips(int round_trips, int cpu_master, int cpu_slave, std::vector
 }  // namespace
 
 PtyLatency measure_pty_latency(int round_trips, std::string& error) {
-    // Placements: both threads on one core, for each online core (at most kMaxCpus), whether
+    // Placements: both threads on one core, for each CPU id below the online count (at most
+    // kMaxCpus; ids numbered from 0, as on the machines this runs on), whether
     // or not this process is pinned (a client that shares the simulator's core; a hop is fastest
     // there, unless other tasks keep that core busy, which lengthens every hop measured on it:
     // on this project's shared 2-core VM a loaded core's shortest hop measured 15-20 µs, an idle
@@ -332,7 +335,12 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
                 turnaround_from = kNever;
             }
             if (options.log) options.log->record(true, std::span(buf, static_cast<size_t>(got)), unix_ns());
-            bus.host_send(std::span(buf, static_cast<size_t>(got)), credit.request_start(t, waiting_since));
+            // Only the bytes that woke ppoll surely took a whole hop; a later write may have
+            // joined them before the read. So the first byte may not end on the line before
+            // the read returned: then no byte of this read ends before it was written.
+            const Nanos start =
+                std::max(credit.request_start(t, waiting_since), clock() - bus.byte_time());
+            bus.host_send(std::span(buf, static_cast<size_t>(got)), start);
         } else if (got < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
             error = fmt::format("{}: read failed: {}", pty.path(), std::strerror(errno));
             break;
