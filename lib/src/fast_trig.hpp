@@ -10,6 +10,7 @@ namespace arm::fast {
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kTwoOverPi = 0.6366197723675814;
+inline constexpr double kInfinity = __builtin_inf();
 //! π/2 in three parts for Cody-Waite reduction: 30 + 30 bits + the rest, so n·part is exact for
 //! the first two (|n| < 2^23).
 inline constexpr double kPiOver2[3] = {1.5707963276654482, -8.705515692000731e-10, -3.50343439808993e-19};
@@ -86,9 +87,8 @@ inline double atan2(double y, double x) {
 // x86-64, to AVX registers where the function is compiled for them); lane results equal the
 // scalar functions' to within their stated accuracy (tested in tests/unit/kinematics_test.cpp).
 
-// GCC notes that passing these vectors by value has another ABI where AVX is enabled; the
-// functions below are always inlined and internal to the library, so no call crosses that ABI.
-#pragma GCC diagnostic ignored "-Wpsabi"
+// The functions take and give vectors by reference: GCC warns (-Wpsabi) that vectors passed by
+// value have another ABI where AVX is enabled, even for calls that are always inlined.
 
 using Vec4 = double __attribute__((vector_size(32)));
 using Mask4 = std::int64_t __attribute__((vector_size(32)));
@@ -109,13 +109,13 @@ struct MaskOf<Vec8> {
 //! Lane-wise nearest integer (ties to even), for |x| < 2^51: adding and removing 1.5·2^52 leaves
 //! no fraction bits.
 template <class V>
-inline __attribute__((always_inline)) V round_lanes(const V& x) {
+inline __attribute__((always_inline)) void round_lanes(const V& x, V& out) {
     constexpr double kShift = 6755399441055744.0;
-    return (x + kShift) - kShift;
+    out = (x + kShift) - kShift;
 }
 
 //! Lane-wise sin and cos; the method of the scalar sincos, with the quadrant applied by bit
-//! operations. |x| < 2^50 rad.
+//! operations. |x| up to ~1e6 rad, as the scalar sincos (the three-part reduction).
 template <class V>
 inline __attribute__((always_inline)) void sincos_lanes(const V& x, V& s, V& c) {
     using M = typename MaskOf<V>::type;
@@ -140,10 +140,10 @@ inline __attribute__((always_inline)) void sincos_lanes(const V& x, V& s, V& c) 
 
 //! Lane-wise atan2(y, x), the method of the scalar atan2 with one division: the sector test
 //! t > m becomes num > m·den, and u = (t - tk) / (1 + t·tk) = (num - tk·den) / (den + tk·num).
-//! Lanes where x and y are both zero (or NaN) are finished by std::atan2, so signed zeros and
-//! the axes come out as libm's.
+//! Lanes where x and y are both zero, either is infinite or NaN are finished by std::atan2, so
+//! signed zeros, the axes and infinities come out as libm's.
 template <class V>
-inline __attribute__((always_inline)) V atan2_lanes(const V& y, const V& x) {
+inline __attribute__((always_inline)) void atan2_lanes(const V& y, const V& x, V& out) {
     using M = typename MaskOf<V>::type;
     constexpr int kLanes = sizeof(V) / sizeof(double);
     constexpr std::int64_t kSign = INT64_MIN;
@@ -165,11 +165,10 @@ inline __attribute__((always_inline)) V atan2_lanes(const V& y, const V& x) {
     a = swap ? kPi / 2 - a : a;
     a = (x_bits < 0) ? kPi - a : a;  // the sign bit of x, so -0 counts as negative, as in libm
     const M a_bits = __builtin_bit_cast(M, a) ^ (y_bits & kSign);
-    V out = __builtin_bit_cast(V, a_bits);
-    const M degenerate = ~(den > 0);
+    out = __builtin_bit_cast(V, a_bits);
+    const M degenerate = ~((den > 0) & (den < kInfinity));  // zeros, NaN, or an infinite argument
     for (int i = 0; i < kLanes; ++i)
         if (degenerate[i]) out[i] = std::atan2(y[i], x[i]);
-    return out;
 }
 
 }  // namespace arm::fast

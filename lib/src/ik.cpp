@@ -257,10 +257,11 @@ ARM_INLINE bool regular_pose_angles(const PoseSetup& P, fast::Vec8& t, double* s
     };
     const Vec3 x04 = up(a2x * a2z, a2y * a2z, -h * h), y04 = up(-k * a2y, k * a2x, 0.0);
     const Vec3 xt = P.R.col(0);
-    fast::Vec8 Y = {e.y(), rho, a2y, h, y04.dot(xt), 0, 0, 0};
-    fast::Vec8 X = {e.x(), e.z(), a2x, a2z, x04.dot(xt), 1, 1, 1};
-    const bool swivel_in_lanes = swivel && swivel_args(P.p, e, Y[5], X[5]);
-    t = fast::atan2_lanes(Y, X);
+    double swivel_y = 0, swivel_x = 1;  // lane 5: atan2(0, 1) = 0 when not asked for
+    const bool swivel_in_lanes = swivel && swivel_args(P.p, e, swivel_y, swivel_x);
+    const fast::Vec8 Y = {e.y(), rho, a2y, h, y04.dot(xt), swivel_y, 0, 0};
+    const fast::Vec8 X = {e.x(), e.z(), a2x, a2z, x04.dot(xt), swivel_x, 1, 1};
+    fast::atan2_lanes(Y, X, t);
     if (swivel) *swivel = swivel_in_lanes ? t[5] : swivel_of(swivel_frame(P.p), P.u);
     return true;
 }
@@ -288,7 +289,9 @@ ARM_INLINE PoseBranches pose_branches(const Chain& lim, const PoseSetup& P, cons
     B.dist = Vec4{};
     for (int i = 0; i < kJointCount; ++i) {
         const Vec4 v = kSign[i] * t[i] + kShift[i];
-        const Vec4 x = v + kTwoPi * fast::round_lanes((P.s[i] - v) * (1 / kTwoPi));
+        Vec4 turns;
+        fast::round_lanes((P.s[i] - v) * (1 / kTwoPi), turns);
+        const Vec4 x = v + kTwoPi * turns;
         B.inside &= (x >= lim.lo[i] - kLimitSlack) & (x <= lim.hi[i] + kLimitSlack);
         const Vec4 d = x - P.s[i];
         B.dist += d * d;
@@ -317,7 +320,9 @@ ARM_INLINE bool pose_setup(const Chain& lim, const Eigen::Isometry3d& target,
     // (3/8)(|a|² - 1)², below 4e-15 here) saves a square root and a division on the critical path.
     const Vec3 z = P.R.col(2);
     const double zz = z.squaredNorm();
-    P.a = std::abs(zz - 1) < 1e-7 ? Vec3(z * (1.5 - 0.5 * zz)) : Vec3(z / std::sqrt(zz));
+    // A zero column stays zero, as Eigen's normalized() leaves it (the pose is then out of reach
+    // unless |p| = d3, and the message shows finite numbers).
+    P.a = std::abs(zz - 1) < 1e-7 ? Vec3(z * (1.5 - 0.5 * zz)) : zz > 0 ? Vec3(z / std::sqrt(zz)) : z;
     P.e = P.p - lim.d5 * P.a;  // the elbow point (Q, N, M) of eq. (3.37)
     P.ne = P.e.norm();
     if (!(std::abs(P.ne - lim.d3) <= kPoseSlack) || P.ne == 0) return false;
@@ -450,7 +455,11 @@ ARM_HOT_CLONES IkResult ik_pose(const Model& model, const Eigen::Isometry3d& tar
             if (d < best) best = d, best_k = k;
         }
         if (best_k >= 0) {
-            branch_joints(lim, P, B, best_k, res.q);
+            // A branch outside the lanes' test was finished into sols[best_k] above.
+            if (B.inside[best_k])
+                branch_joints(lim, P, B, best_k, res.q);
+            else
+                res.q = sols[best_k];
             return res;
         }
         for (int k = 0; k < 4; ++k) branch_joints(lim, P, B, k, sols[k]);

@@ -8,6 +8,7 @@
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/frames.hpp>
+#include <limits>
 #include <random>
 
 #include "arm/model.hpp"
@@ -164,8 +165,9 @@ ARM_INLINE void lane_errors_into(std::mt19937_64& rng, LaneErrors& e) {
             y[i] = unit(rng) * std::pow(10, decade(rng));
             z[i] = unit(rng) * std::pow(10, decade(rng));
         }
+        V a;
         fast::sincos_lanes(x, s, c);
-        const V a = fast::atan2_lanes(y, z);
+        fast::atan2_lanes(y, z, a);
         for (int i = 0; i < kLanes; ++i) {
             e.sincos = std::max(
                 {e.sincos, std::abs(s[i] - std::sin(x[i])), std::abs(c[i] - std::cos(x[i]))});
@@ -174,17 +176,20 @@ ARM_INLINE void lane_errors_into(std::mt19937_64& rng, LaneErrors& e) {
     }
 }
 
-// Signed zeros, the axes and degenerate lanes mixed with ordinary ones in one vector.
+// Signed zeros, the axes, infinities and degenerate lanes mixed with ordinary ones in one vector.
 template <class V>
 ARM_INLINE int atan2_special_mismatches() {
     constexpr int kLanes = sizeof(V) / sizeof(double);
-    const double ys[] = {0.0, -0.0, 1.0, 0.0, -0.0, -1.0, 0.5, -2.0, 3.0, 0.0};
-    const double xs[] = {-1.0, -1.0, 0.0, 0.0, -0.0, -0.0, 0.5, -2.0, -1e-300, 2.0};
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    const double ys[] = {0.0, -0.0, 1.0, 0.0, -0.0, -1.0, 0.5, -2.0, 3.0, 0.0, 1.0, 1.0, inf, inf, -inf, -2.0};
+    const double xs[] = {-1.0, -1.0, 0.0, 0.0, -0.0, -0.0, 0.5, -2.0, -1e-300, 2.0, inf, -inf, 1.0, inf, -inf, -inf};
+    constexpr int kCases = sizeof ys / sizeof ys[0];
     int bad = 0;
-    for (int start = 0; start < 10; start += kLanes) {
+    for (int start = 0; start < kCases; start += kLanes) {
         V y, x;
-        for (int i = 0; i < kLanes; ++i) y[i] = ys[(start + i) % 10], x[i] = xs[(start + i) % 10];
-        const V a = fast::atan2_lanes(y, x);
+        for (int i = 0; i < kLanes; ++i) y[i] = ys[(start + i) % kCases], x[i] = xs[(start + i) % kCases];
+        V a;
+        fast::atan2_lanes(y, x, a);
         for (int i = 0; i < kLanes; ++i) {
             const double want = std::atan2(y[i], x[i]);
             bad += !(std::abs(a[i] - want) <= 1e-15 && std::signbit(a[i]) == std::signbit(want));
