@@ -2,21 +2,7 @@
 # arm-send: usage, safety (out-of-limit refused, --dry-run opens nothing), exit statuses,
 # SIGTERM with --torque-off-on-exit, --rate, --echo, --keep-going, --list-ports.
 set -euo pipefail
-B=${ARM_BIN:?ARM_BIN not set}
-T=$(mktemp -d)
-PIDS=()
-cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$T"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
-start_sim() {  # start_sim NAME OPTIONS...: sets PTY, SIM_PID
-    local name=$1; shift
-    timeout 120 "$B/arm-bus-sim" -q "$@" > "$T/$name.out" 2> "$T/$name.err" &
-    SIM_PID=$!
-    PIDS+=("$SIM_PID")
-    for _ in $(seq 100); do [ -s "$T/$name.out" ] && break; sleep 0.05; done
-    PTY=$(head -1 "$T/$name.out")
-    [ -n "$PTY" ] || fail "$name: arm-bus-sim printed no pty path"
-}
+source "$(dirname "${BASH_SOURCE[0]}")/sim_lib.sh"
 expect_rc() {  # expect_rc WANT COMMAND...: runs it (stdout/stderr in $T/out, $T/err)
     local want=$1; shift
     set +e

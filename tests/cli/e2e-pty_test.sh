@@ -2,23 +2,11 @@
 # End to end over a real pty: arm-bus-sim in the background, every pipeline of cli.md against
 # it, present positions read back and compared with what was commanded.
 set -euo pipefail
-B=${ARM_BIN:?ARM_BIN not set}
-T=$(mktemp -d)
-PIDS=()
-cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$T"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/sim_lib.sh"
+SIM_TIMEOUT=200  # the pipelines here run longer than the other tests
 for t in arm-ik arm-grasp arm-packet-encode arm-packet-decode arm-send arm-bus-sim arm-fk; do
     [ -x "$B/$t" ] || fail "$t is not built"
 done
-start_sim() {  # start_sim NAME OPTIONS...: sets PTY
-    local name=$1; shift
-    timeout 200 "$B/arm-bus-sim" -q "$@" > "$T/$name.out" 2> "$T/$name.err" &
-    PIDS+=("$!")
-    for _ in $(seq 100); do [ -s "$T/$name.out" ] && break; sleep 0.05; done
-    PTY=$(head -1 "$T/$name.out")
-    [ -n "$PTY" ] || fail "$name: arm-bus-sim printed no pty path"
-}
 # close A B TOL: the two records (space-separated numbers) agree to TOL each.
 close() {
     python3 - "$1" "$2" "$3" <<'PY'

@@ -3,22 +3,8 @@
 # naming it; a corrupt reply is never accepted; an error status gives exit 5 with the bits
 # named; the port disappearing mid-run (the pty's other end closed) gives exit 3.
 set -euo pipefail
-B=${ARM_BIN:?ARM_BIN not set}
-T=$(mktemp -d)
-PIDS=()
-cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$T"; }
-trap cleanup EXIT
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/sim_lib.sh"
 
-start_sim() {  # start_sim NAME OPTIONS...: sets PTY, SIM_PID
-    local name=$1; shift
-    timeout 120 "$B/arm-bus-sim" -q "$@" > "$T/$name.out" 2> "$T/$name.err" &
-    SIM_PID=$!
-    PIDS+=("$SIM_PID")
-    for _ in $(seq 100); do [ -s "$T/$name.out" ] && break; sleep 0.05; done
-    PTY=$(head -1 "$T/$name.out")
-    [ -n "$PTY" ] || fail "$name: arm-bus-sim printed no pty path"
-}
 # 40 READs of present_position: 40 lines of hex, ids 1..7 in turn.
 reads() {
     python3 - "$@" <<'PY'
