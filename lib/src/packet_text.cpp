@@ -115,6 +115,16 @@ void put_tenths(Buf& out, long tenths, bool plus = false) {
 }
 // Rounded n / d for n >= 0, d > 0.
 long div_round(long n, long d) { return (2 * n + d) / (2 * d); }
+// A DC position in tenths of a degree from the zero position (0.5° per unit: dc-protocol.md).
+inline __attribute__((always_inline)) long dc_position_tenths(unsigned position) { return (long(position) - dc::kPositionZero) * 5; }
+// " position=P (±D.D deg)", as every text line with a DC position shows it.
+inline __attribute__((always_inline)) void put_dc_position(Buf& out, unsigned position) {
+    put(out, " position=");
+    put_u(out, position);
+    put(out, " (");
+    put_tenths(out, dc_position_tenths(position), true);
+    put(out, " deg)");
+}
 
 // The unit text of a register value, as dxl::format_unit gives it, with integer arithmetic for
 // the common units; false when there is none.
@@ -212,6 +222,14 @@ struct Raw {
         u(unsigned(t / 10));
         c('.');
         c(char('0' + t % 10));
+    }
+    // put_dc_position's text.
+    __attribute__((always_inline)) void dc_position(unsigned position) {
+        s(" position=");
+        u(position);
+        s(" (");
+        tenths(dc_position_tenths(position), true);
+        s(" deg)");
     }
     void hex(std::span<const uint8_t> b) {
         static constexpr char digits[] = "0123456789ABCDEF";
@@ -677,20 +695,17 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
             }
             device(d.id, true, out);
             if (w) {
-                if (json)
+                if (json) {
                     fmt::format_to(it, ",\"en\":{},\"speed\":{},\"position\":{},\"position_deg\":",
                                    d.enable, d.speed, d.position);
-                else {
+                    put_tenths(out, dc_position_tenths(d.position));
+                } else {
                     put(out, " en=");
                     put_u(out, d.enable);
                     put(out, " speed=");
                     put_u(out, d.speed);
-                    put(out, " position=");
-                    put_u(out, d.position);
-                    put(out, " (");
+                    put_dc_position(out, d.position);
                 }
-                put_tenths(out, (long(d.position) - dc::kPositionZero) * 5, !json);
-                if (!json) put(out, " deg)");
                 targets(b, out);
             }
             break;
@@ -715,13 +730,7 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                 device(s.id, true, out);
                 put(out, " error=");
                 put_errors(out, s.error, true);
-                if (s.position) {
-                    put(out, " position=");
-                    put_u(out, *s.position);
-                    put(out, " (");
-                    put_tenths(out, (long(*s.position) - dc::kPositionZero) * 5, true);
-                    put(out, " deg)");
-                }
+                if (s.position) put_dc_position(out, *s.position);
             }
             break;
         }
@@ -758,11 +767,8 @@ void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
                         put_u(out, c.enable);
                         put(out, " speed=");
                         put_u(out, c.speed);
-                        put(out, " position=");
-                        put_u(out, c.position);
-                        put(out, " (");
-                        put_tenths(out, (long(c.position) - dc::kPositionZero) * 5, true);
-                        put(out, " deg)]");
+                        put_dc_position(out, c.position);
+                        put(out, "]");
                     } else {
                         put(out, " read]");
                     }
@@ -871,16 +877,11 @@ bool Printer::fast_text(const stream::Event& ev, Kind kind, const Origin& o, Dir
             w.s(wr ? "dc joint_write id=" : "dc joint_read id=");
             w.u(b[2]);
             if (wr) {
-                const unsigned pos = unsigned(b[7] | (b[8] << 8));
                 w.s(" en=");
                 w.u(b[5]);
                 w.s(" speed=");
                 w.u(b[6]);
-                w.s(" position=");
-                w.u(pos);
-                w.s(" (");
-                w.tenths((long(pos) - dc::kPositionZero) * 5, true);
-                w.s(" deg)");
+                w.dc_position(unsigned(b[7] | (b[8] << 8)));
             }
             break;
         }
@@ -893,14 +894,7 @@ bool Printer::fast_text(const stream::Event& ev, Kind kind, const Origin& o, Dir
             w.u(b[2]);
             w.s(" error=");
             w.errors(err, true);
-            if (b[3] == 4) {
-                const unsigned pos = unsigned(b[5] | (b[6] << 8));
-                w.s(" position=");
-                w.u(pos);
-                w.s(" (");
-                w.tenths((long(pos) - dc::kPositionZero) * 5, true);
-                w.s(" deg)");
-            }
+            if (b[3] == 4) w.dc_position(unsigned(b[5] | (b[6] << 8)));
             break;
         }
         case Kind::dc_arm: {
@@ -914,16 +908,12 @@ bool Printer::fast_text(const stream::Event& ev, Kind kind, const Origin& o, Dir
                 w.s(" [id=");
                 w.u(e[0]);
                 if (e[1] == 0) {
-                    const unsigned pos = unsigned(e[4] | (e[5] << 8));
                     w.s(" write en=");
                     w.u(e[2]);
                     w.s(" speed=");
                     w.u(e[3]);
-                    w.s(" position=");
-                    w.u(pos);
-                    w.s(" (");
-                    w.tenths((long(pos) - dc::kPositionZero) * 5, true);
-                    w.s(" deg)]");
+                    w.dc_position(unsigned(e[4] | (e[5] << 8)));
+                    w.c(']');
                 } else {
                     w.s(" read]");
                 }
