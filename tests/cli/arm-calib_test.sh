@@ -107,11 +107,7 @@ for r, w in zip(rows, want):
 # zero_units: the DC arm's 2 units per degree, direction +1, zero 360.
 assert abs(float(rows[0][4]) - (360 + 2 * 2)) < 0.1, rows[0]
 PY
-# --help and the man page agree on the options.
-{ "$C" --help; "$C" fit --help; } >"$tmp/help" || fail "--help: exit $?"
-LC_ALL=C MANWIDTH=200 man -l "$SRC/man/arm-calib.1" 2>/dev/null | col -b >"$tmp/man" || fail "man -l man/arm-calib.1 does not render"
-grep -q "arm-calib \[OPTIONS\] SUBCOMMAND" "$tmp/man" || fail "man page synopsis differs from --help's usage"
-for o in $(grep -o -- '--[a-z][a-z-]*' "$tmp/help" | sort -u); do
-  grep -q -- "$o" "$tmp/man" || fail "option $o of --help is not in man/arm-calib.1"
-done
+"$C" --help > "$tmp/help" || fail "--help: exit $?"
+grep -q "^Usage: arm-calib \[OPTIONS\] SUBCOMMAND" "$tmp/help" || fail "--help usage changed"
+# The man page against --help: tests/cli/man-pages_test.sh.
 echo "arm-calib: all passed"

@@ -112,17 +112,7 @@ if [ -w /dev/full ]; then
 fi
 "$FK" --version | grep -q "^arm-fk (armkit) " || fail "--version"
 "$FK" --help > "$tmp/help" || fail "--help: exit $?"
-
-# The man page renders and documents every option --help lists, and no other; the synopsis
-# matches --help's usage line.
-LC_ALL=C MANWIDTH=250 man -l "$SRC/man/arm-fk.1" > "$tmp/man" 2>/dev/null ||
-  fail "man -l man/arm-fk.1 does not render"
-# Options named at the start of an entry: in --help's "Options:" list and the man page's OPTIONS.
-opts() { grep -oE -- '^ +(-[a-z], ?)?--[a-z][a-z-]*' "$1" | grep -oE -- '--[a-z-]+' | sort -u; }
-sed -n '/^OPTIONS/,/^[A-Z]/p' "$tmp/man" > "$tmp/man-options"
-[ "$(opts "$tmp/help" | wc -l)" -ge 10 ] || fail "could not read the options from --help"
-[ "$(opts "$tmp/help")" = "$(opts "$tmp/man-options")" ] ||
-  fail "man page and --help list different options: $(diff <(opts "$tmp/help") <(opts "$tmp/man-options") | tr '\n' ' ')"
-grep -q "arm-fk \[OPTIONS\] \[joints...\]" "$tmp/man" || fail "man synopsis differs from --help usage"
 grep -q "Usage: arm-fk \[OPTIONS\] \[joints...\]" "$tmp/help" || fail "--help usage changed"
+[ "$(grep -cE -- '^ +(-[a-z], ?)?--[a-z]' "$tmp/help")" -ge 10 ] || fail "--help lists fewer than 10 options"
+# The man page against --help: tests/cli/man-pages_test.sh.
 echo "arm-fk: all checks passed"

@@ -162,10 +162,7 @@ printf 'point 100 50 400\ncup 1 2 3\n' | "$G" --model dc-arm >"$tmp/out" 2>"$tmp
 "$G" --bogus >/dev/null 2>&1; [ $? = 2 ] || fail "--bogus: want exit 2"
 
 # ---- --help and the man page agree on the options.
-"$G" --help >"$tmp/help" || fail "--help: exit $?"
-LC_ALL=C MANWIDTH=200 man -l "$SRC/man/arm-grasp.1" 2>/dev/null | col -b >"$tmp/man" || fail "man -l man/arm-grasp.1 does not render"
-grep -q "arm-grasp \[OPTIONS\] \[target...\]" "$tmp/man" || fail "man page synopsis differs from --help's usage"
-for o in $(grep -o -- '--[a-z][a-z-]*' "$tmp/help" | sort -u); do
-  grep -q -- "$o" "$tmp/man" || fail "option $o of --help is not in man/arm-grasp.1"
-done
+"$G" --help > "$tmp/help" || fail "--help: exit $?"
+grep -q "^Usage: arm-grasp \[OPTIONS\] \[target...\]" "$tmp/help" || fail "--help usage changed"
+# The man page against --help: tests/cli/man-pages_test.sh.
 echo "arm-grasp: all passed"

@@ -194,15 +194,7 @@ if [ -w /dev/full ]; then
 fi
 "$IK" --version | grep -q "^arm-ik (armkit) " || fail "--version"
 "$IK" --help > "$tmp/help" || fail "--help: exit $?"
-
-# The man page renders and lists the same options as --help; same synopsis.
-LC_ALL=C MANWIDTH=250 man -l "$SRC/man/arm-ik.1" > "$tmp/man" 2>/dev/null ||
-  fail "man -l man/arm-ik.1 does not render"
-opts() { grep -oE -- '^ +(-[a-z], ?)?--[a-z][a-z-]*' "$1" | grep -oE -- '--[a-z-]+' | sort -u; }
-sed -n '/^OPTIONS/,/^[A-Z]/p' "$tmp/man" > "$tmp/man-options"
-[ "$(opts "$tmp/help" | wc -l)" -ge 11 ] || fail "could not read the options from --help"
-[ "$(opts "$tmp/help")" = "$(opts "$tmp/man-options")" ] ||
-  fail "man page and --help list different options: $(diff <(opts "$tmp/help") <(opts "$tmp/man-options") | tr '\n' ' ')"
-grep -q "arm-ik \[OPTIONS\] \[target...\]" "$tmp/man" || fail "man synopsis differs from --help usage"
 grep -q "Usage: arm-ik \[OPTIONS\] \[target...\]" "$tmp/help" || fail "--help usage changed"
+[ "$(grep -cE -- '^ +(-[a-z], ?)?--[a-z]' "$tmp/help")" -ge 11 ] || fail "--help lists fewer than 11 options"
+# The man page against --help: tests/cli/man-pages_test.sh.
 echo "arm-ik: all checks passed"

@@ -95,11 +95,7 @@ python3 -c "import xml.etree.ElementTree as E; E.parse('$tmp/bad.svg')" || fail 
 "$P" --model dc-arm </dev/null >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc = 1 ] && grep -q "no poses" "$tmp/err" || fail "no records: exit $rc"
 "$P" --model dc-arm -o /no/such/dir/x.svg 1 2 3 4 5 2>/dev/null; [ $? = 3 ] || fail "unwritable -o: want exit 3"
-# --help and the man page agree on the options.
-"$P" --help >"$tmp/help" || fail "--help: exit $?"
-LC_ALL=C MANWIDTH=200 man -l "$SRC/man/arm-plot.1" 2>/dev/null | col -b >"$tmp/man" || fail "man -l man/arm-plot.1 does not render"
-grep -q "arm-plot \[OPTIONS\] \[record...\]" "$tmp/man" || fail "man page synopsis differs from --help's usage"
-for o in $(grep -o -- '--[a-z][a-z-]*' "$tmp/help" | sort -u); do
-  grep -q -- "$o" "$tmp/man" || fail "option $o of --help is not in man/arm-plot.1"
-done
+"$P" --help > "$tmp/help" || fail "--help: exit $?"
+grep -q "^Usage: arm-plot \[OPTIONS\] \[record...\]" "$tmp/help" || fail "--help usage changed"
+# The man page against --help: tests/cli/man-pages_test.sh.
 echo "arm-plot: all passed"

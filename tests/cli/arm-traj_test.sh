@@ -98,11 +98,7 @@ echo "joint 4 200" | "$T" --model dc-arm >/dev/null 2>"$tmp/err"; rc=$?
 echo "joint 9 1" | "$T" --model dc-arm >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc = 1 ] || fail "joint 9: exit $rc"
 "$T" --rate 0 </dev/null >/dev/null 2>&1; [ $? = 2 ] || fail "--rate 0: want exit 2"
-# --help and the man page agree on the options.
-"$T" --help >"$tmp/help" || fail "--help: exit $?"
-LC_ALL=C MANWIDTH=200 man -l "$SRC/man/arm-traj.1" 2>/dev/null | col -b >"$tmp/man" || fail "man -l man/arm-traj.1 does not render"
-grep -q "arm-traj \[OPTIONS\]" "$tmp/man" || fail "man page synopsis differs from --help's usage"
-for o in $(grep -o -- '--[a-z][a-z-]*' "$tmp/help" | sort -u); do
-  grep -q -- "$o" "$tmp/man" || fail "option $o of --help is not in man/arm-traj.1"
-done
+"$T" --help > "$tmp/help" || fail "--help: exit $?"
+grep -q "^Usage: arm-traj \[OPTIONS\]" "$tmp/help" || fail "--help usage changed"
+# The man page against --help: tests/cli/man-pages_test.sh.
 echo "arm-traj: all passed"

@@ -148,7 +148,8 @@ std::FILE* open_out(const std::string& path, armcli::Reporter& rep) {
 
 int main(int argc, char** argv) {
     CLI::App app{"Simulate a joint's quadrature encoder: edges, A/B/index samples, VCD, and the counts of "
-                 "ideal x1/x2/x4, the thesis's CW/CCW 16-bit counters, and a sampled software decoder."};
+                 "ideal x1/x2/x4, the thesis's CW/CCW 16-bit counters, and a sampled software decoder.",
+                 kTool};
     armcli::configure_app(app, kTool);
     Options o;
     armcli::add_model_options(app, o.model);

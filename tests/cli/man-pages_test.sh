@@ -1,0 +1,40 @@
+#!/usr/bin/env bash
+# Every tool (tools/arm-*/) has a man page that renders, whose OPTIONS section lists exactly the
+# options --help lists (with those of each subcommand), and whose synopsis is --help's usage line.
+set -euo pipefail
+B=${ARM_BIN:?ARM_BIN not set}
+SRC=${ARM_SRC:?ARM_SRC not set}
+T=$(mktemp -d)
+trap 'rm -rf "$T"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# The long options named in the entry headers of a listing: the text before the first run of two
+# spaces of each line that starts (after its indent) with '-'; descriptions are not read.
+options_of() {
+    grep -E '^ +-' "$1" | sed -E 's/^ +//; s/  .*//' | grep -oE -- '--[a-z][a-z-]*' | sort -u || true
+}
+
+tools=0
+for dir in "$SRC"/tools/arm-*/; do
+    t=$(basename "$dir")
+    [ -x "$B/$t" ] || fail "$t is not built"
+    tools=$((tools + 1))
+    "$B/$t" --help > "$T/help" || fail "$t --help: exit $?"
+    # Subcommands (arm-calib): their options belong to the same page.
+    for sub in $(sed -n '/^Subcommands:/,/^$/p' "$T/help" | awk 'NR > 1 && NF { print $1 }'); do
+        "$B/$t" "$sub" --help >> "$T/help" || fail "$t $sub --help: exit $?"
+    done
+    LC_ALL=C MANWIDTH=250 man -l "$SRC/man/$t.1" 2> "$T/man.err" | col -b > "$T/man" ||
+        fail "man -l man/$t.1 does not render: $(cat "$T/man.err")"
+    sed -n '/^OPTIONS/,/^[A-Z]/p' "$T/man" > "$T/man-options"
+    options_of "$T/help" > "$T/help.opts"
+    options_of "$T/man-options" > "$T/man.opts"
+    [ "$(wc -l < "$T/help.opts")" -ge 3 ] || fail "$t: could not read the options from --help"
+    cmp -s "$T/help.opts" "$T/man.opts" ||
+        fail "$t: man page and --help list different options: $(diff "$T/help.opts" "$T/man.opts" | grep '^[<>]' | tr '\n' ' ')"
+    usage=$(grep -m1 '^Usage: ' "$T/help" | sed -E 's/^Usage: //; s/ +$//')
+    [[ "$usage" == "$t "* || "$usage" == "$t" ]] || fail "$t --help: usage line names '$usage', not $t"
+    grep -qF "$usage" "$T/man" || fail "$t: man synopsis is not --help's usage '$usage'"
+done
+[ "$tools" -ge 11 ] || fail "found only $tools tools under tools/"
+echo "man pages: all $tools tools checked"
