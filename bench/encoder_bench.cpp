@@ -4,15 +4,14 @@
 #include <benchmark/benchmark.h>
 
 #include "arm/encoder.hpp"
+#include "arm/model.hpp"
 
 namespace {
 
+// The dc-arm's shoulder pitch drive (HEDS-5500, 415:1, 6,700 rpm), as the model holds it.
 arm::EncoderDrive shoulder_pitch() {
-    arm::EncoderDrive d;
-    d.encoder = *arm::find_encoder("HEDS-5500");
-    d.gear_ratio = 415;
-    d.motor_rpm = 6700;
-    return d;
+    static const arm::Model model = *arm::builtin_model("dc-arm");
+    return *arm::drive_of_joint(model, "shoulder-pitch");
 }
 
 // Generator + ideal and thesis counters (no sampled decoder): what --counts-only --decoder x4,thesis does.
