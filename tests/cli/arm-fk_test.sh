@@ -7,19 +7,9 @@ BIN=${ARM_BIN:?ARM_BIN not set}
 SRC=${ARM_SRC:?ARM_SRC not set}
 FK="$BIN/arm-fk"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
 [ -x "$FK" ] || fail "$FK not built"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-
-# near A B TOL: every number of A within TOL of B (same count).
-near() {
-  python3 - "$1" "$2" "$3" <<'PY' || return 1
-import sys
-a = [float(x) for x in sys.argv[1].split()]
-b = [float(x) for x in sys.argv[2].split()]
-t = float(sys.argv[3])
-sys.exit(0 if len(a) == len(b) and all(abs(x - y) <= t for x, y in zip(a, b)) else 1)
-PY
-}
 
 # Zero poses (thesis 3.3): straight up, d3 + d5.
 out=$("$FK" --model ai-arm 0 0 0 0 0) || fail "ai-arm zero pose: exit $?"

@@ -8,19 +8,10 @@ BIN=${ARM_BIN:?ARM_BIN not set}
 SRC=${ARM_SRC:?ARM_SRC not set}
 G="$BIN/arm-grasp"; FK="$BIN/arm-fk"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
 [ -x "$G" ] || fail "$G not built"
 [ -x "$FK" ] || fail "$FK not built"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-
-near() {
-  python3 - "$1" "$2" "$3" <<'PY' || return 1
-import sys
-a = [float(x) for x in sys.argv[1].split()]
-b = [float(x) for x in sys.argv[2].split()]
-t = float(sys.argv[3])
-sys.exit(0 if len(a) == len(b) and all(abs(x - y) <= t for x, y in zip(a, b)) else 1)
-PY
-}
 
 # ---- The thesis's bottle with the default (assumed) calibration.
 "$G" --model dc-arm bottle 76.35 1.62 438.5 --explain >"$tmp/bottle" 2>"$tmp/explain" \

@@ -9,19 +9,10 @@ SRC=${ARM_SRC:?ARM_SRC not set}
 IK="$BIN/arm-ik"
 FK="$BIN/arm-fk"
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
 [ -x "$IK" ] || fail "$IK not built"
 [ -x "$FK" ] || fail "$FK not built"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-
-near() {
-  python3 - "$1" "$2" "$3" <<'PY' || return 1
-import sys
-a = [float(x) for x in sys.argv[1].split('#')[0].split()]
-b = [float(x) for x in sys.argv[2].split()]
-t = float(sys.argv[3])
-sys.exit(0 if len(a) == len(b) and all(abs(x - y) <= t for x, y in zip(a, b)) else 1)
-PY
-}
 
 # --- pose records: the four exact solutions of the Table 5.2 pose -------------------------
 "$FK" --model dc-arm --pose 40 80 -110 -110 -30 | "$IK" --model dc-arm --all > "$tmp/all" ||

@@ -7,18 +7,11 @@
 set -u
 B=${ARM_BIN:?ARM_BIN not set}
 fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
 for t in arm-grasp arm-packet-encode arm-send arm-fk; do
   [ -x "$B/$t" ] || fail "$B/$t is missing: the pipeline arm-grasp | arm-packet-encode | arm-send needs it"
 done
 T=$(mktemp -d); trap 'rm -rf "$T"' EXIT
-close() {
-  python3 - "$1" "$2" "$3" <<'PY'
-import sys
-a = [float(x) for x in sys.argv[1].split()]; b = [float(x) for x in sys.argv[2].split()]
-tol = float(sys.argv[3])
-assert len(a) == len(b) and all(abs(x - y) <= tol for x, y in zip(a, b)), (a, b, tol)
-PY
-}
 # The last configuration of a plan, for one arm tag ("" for untagged records).
 last_q() {
   awk -v tag="$2" 'BEGIN { for (j = 1; j <= 5; j++) q[j] = 0 }
@@ -36,9 +29,9 @@ timeout 120 "$B/arm-send" --port sim --model dc-arm --sequential --read-back < "
 got=$(sed -n 's/^joints //p' "$T/bottle.out")
 [ -n "$got" ] || fail "bottle: arm-send printed no 'joints' read-back"
 want=$(last_q "$T/bottle" "")
-close "$got" "$want" 1.0 || fail "bottle: the simulated arm is at ($got), the plan ends at ($want)"
+near "$got" "$want" 1.0 || fail "bottle: the simulated arm is at ($got), the plan ends at ($want)"
 pos=$(echo "$got" | "$B/arm-fk" --model dc-arm)
-close "$pos" "35.6 421.8 -108.3" 3 || fail "bottle: the simulated arm's tool is at ($pos), want the lift point 50 mm above Table 5.2's destination"
+near "$pos" "35.6 421.8 -108.3" 3 || fail "bottle: the simulated arm's tool is at ($pos), want the lift point 50 mm above Table 5.2's destination"
 
 # ---- The tray with both arms.
 timeout 30 "$B/arm-grasp" --model dc-arm tray 281.1 -62.2 533 -145.8 -62.2 533 > "$T/tray" || fail "arm-grasp tray: exit $?"
@@ -52,10 +45,10 @@ for side in right left; do
     || fail "arm-send --port sim --model $model --sequential (tray, $side arm): exit $? ($(tail -3 "$T/err"))"
   got=$(sed -n 's/^joints //p' "$T/tray.$side")
   want=$(last_q "$T/tray" $side)
-  close "$got" "$want" 1.0 || fail "tray: the simulated $side arm is at ($got), its plan ends at ($want)"
+  near "$got" "$want" 1.0 || fail "tray: the simulated $side arm is at ($got), its plan ends at ($want)"
 done
 pos=$(sed -n 's/^joints //p' "$T/tray.left" | "$B/arm-fk" --model dc-arm-left)
-close "$pos" "186.55 516.3 -44.48" 3 || fail "tray: the left arm's tool is at ($pos), want 50 mm above its tray point"
+near "$pos" "186.55 516.3 -44.48" 3 || fail "tray: the left arm's tool is at ($pos), want 50 mm above its tray point"
 # The whole tray plan through one bus, as on the robot (one link, controllers 1-12): the
 # simulated dc-arm bus must answer both arms' IDs.
 timeout 30 "$B/arm-packet-encode" --model dc-arm < "$T/tray" > "$T/tray.bin" || fail "arm-packet-encode tray: exit $?"

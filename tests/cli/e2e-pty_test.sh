@@ -3,21 +3,11 @@
 # it, present positions read back and compared with what was commanded.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/sim_lib.sh"
+source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
 SIM_TIMEOUT=200  # the pipelines here run longer than the other tests
 for t in arm-ik arm-grasp arm-packet-encode arm-packet-decode arm-send arm-bus-sim arm-fk; do
     [ -x "$B/$t" ] || fail "$t is not built"
 done
-# close A B TOL: the two records (space-separated numbers) agree to TOL each.
-close() {
-    python3 - "$1" "$2" "$3" <<'PY'
-import sys
-a = [float(x) for x in sys.argv[1].split()]; b = [float(x) for x in sys.argv[2].split()]
-tol = float(sys.argv[3])
-assert len(a) == len(b), (a, b)
-bad = [(i + 1, x, y) for i, (x, y) in enumerate(zip(a, b)) if abs(x - y) > tol]
-assert not bad, f"differ by more than {tol}: {bad}"
-PY
-}
 
 # --- ai-arm: arm-ik | arm-packet-encode | arm-send --port PTY -----------------------------
 start_sim ai --model ai-arm --log "$T/capture.log"
@@ -30,9 +20,9 @@ grep -q "sync_write" "$T/ai.out" || fail "no SYNC_WRITE was sent"
 got=$(timeout 30 "$B/arm-send" --port "$AI_PTY" --read-back --quiet < /dev/null | sed -n 's/^joints //p')
 [ -n "$got" ] || fail "no read-back"
 # One RX-64 unit is 0.293 deg: rounding to it leaves at most half of that.
-close "$q" "$got" 0.15 || fail "joints reached ($got) are not the commanded ones ($q)"
+near "$q" "$got" 0.15 || fail "joints reached ($got) are not the commanded ones ($q)"
 pos=$(timeout 30 "$B/arm-send" --port "$AI_PTY" --read-back --quiet < /dev/null | sed -n 's/^position //p')
-close "$pos" "$(echo "$got" | timeout 10 "$B/arm-fk" --model ai-arm)" 0.01 || fail "read-back position is not FK of the joints"
+near "$pos" "$(echo "$got" | timeout 10 "$B/arm-fk" --model ai-arm)" 0.01 || fail "read-back position is not FK of the joints"
 # Each servo answers a raw READ of present_position with the commanded goal.
 echo "read 4 present_position" | timeout 10 "$B/arm-packet-encode" --model ai-arm |
     timeout 10 "$B/arm-send" --port "$AI_PTY" --json > "$T/read4.json" || fail "raw read over the pty"
@@ -66,7 +56,7 @@ PY
 got=$(timeout 30 "$B/arm-send" --model dc-arm --port "$DC_PTY" --read-back --quiet < /dev/null | sed -n 's/^joints //p')
 [ -n "$got" ] || fail "no dc-arm read-back"
 # DC positions are 0.5 deg units.
-close "$want" "$got" 0.5 || fail "dc-arm joints reached ($got) are not the commanded ones ($want)"
+near "$want" "$got" 0.5 || fail "dc-arm joints reached ($got) are not the commanded ones ($want)"
 
 # --- arm-packet-decode --input socat < capture.log ----------------------------------------
 kill "${PIDS[0]}"; wait "${PIDS[0]}" 2>/dev/null || true

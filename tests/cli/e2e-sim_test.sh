@@ -6,25 +6,16 @@ B=${ARM_BIN:?ARM_BIN not set}
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 fail() { echo "FAIL: $*" >&2; exit 1; }
-close() {
-    python3 - "$1" "$2" "$3" <<'PY'
-import sys
-a = [float(x) for x in sys.argv[1].split()]; b = [float(x) for x in sys.argv[2].split()]
-tol = float(sys.argv[3])
-assert len(a) == len(b), (a, b)
-bad = [(i + 1, x, y) for i, (x, y) in enumerate(zip(a, b)) if abs(x - y) > tol]
-assert not bad, f"differ by more than {tol}: {bad}"
-PY
-}
+source "$(dirname "${BASH_SOURCE[0]}")/check_lib.sh"
 
 # arm-ik | arm-packet-encode | arm-send --port sim
 q=$(timeout 20 "$B/arm-ik" --model ai-arm 221 468 90) || fail "arm-ik failed"
 timeout 20 "$B/arm-ik" --model ai-arm 221 468 90 | timeout 20 "$B/arm-packet-encode" --model ai-arm |
     timeout 30 "$B/arm-send" --port sim --read-back > "$T/ai.out" || fail "ai-arm pipeline through --port sim failed"
 got=$(sed -n 's/^joints //p' "$T/ai.out")
-close "$q" "$got" 0.15 || fail "joints reached ($got) are not the commanded ones ($q)"
+near "$q" "$got" 0.15 || fail "joints reached ($got) are not the commanded ones ($q)"
 pos=$(sed -n 's/^position //p' "$T/ai.out")
-close "$pos" "$(echo "$got" | "$B/arm-fk" --model ai-arm)" 0.01 || fail "position is not FK of the joints reached"
+near "$pos" "$(echo "$got" | "$B/arm-fk" --model ai-arm)" 0.01 || fail "position is not FK of the joints reached"
 # The simulated clock: the SYNC_WRITE needs no reply, the reads of the read-back take wire time
 # plus the 500 us return delay each: 16 bytes at 1 Mbit/s + 0.5 ms = 0.66 ms per READ of 2
 # bytes, 0.75 ms for the 11-byte read-back READ.
@@ -49,7 +40,7 @@ PY
 # sim:dc-arm names the model itself.
 echo "40 80 -110 -110 -30" | timeout 10 "$B/arm-packet-encode" --model dc-arm |
     timeout 30 "$B/arm-send" --port sim:dc-arm --read-back --quiet > "$T/dc2.out" || fail "--port sim:dc-arm failed"
-close "$(sed -n 's/^joints //p' "$T/dc2.out")" "40 80 -110 -110 -30" 0.5 || fail "sim:dc-arm joints"
+near "$(sed -n 's/^joints //p' "$T/dc2.out")" "40 80 -110 -110 -30" 0.5 || fail "sim:dc-arm joints"
 # Table 5.2 of the thesis: the DC-arm bottle pose is at (36, 422, -58) mm.
-close "$(sed -n 's/^position //p' "$T/dc2.out")" "36 422 -58" 1 || fail "sim:dc-arm position is not Table 5.2's"
+near "$(sed -n 's/^position //p' "$T/dc2.out")" "36 422 -58" 1 || fail "sim:dc-arm position is not Table 5.2's"
 echo "e2e-sim: ok"
