@@ -5,11 +5,14 @@
 // The bus master is the library's, over the termios backend, exactly as arm-send runs it.
 // The peer of the PING figure: an 8-byte round trip through a pty to a bare echo process (no
 // library code on either side), what a pty round trip costs on the machine in the same run.
+// What the paced figure is made of: one-way pty hops per placement (the measure behind
+// arm-bus-sim's latency credit) and the cost of a system call that does nothing.
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/syscall.h>
 #include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
@@ -25,6 +28,7 @@
 #include "arm/bus.hpp"
 #include "arm/dxl.hpp"
 #include "arm/motion.hpp"
+#include "arm/sim.hpp"
 #include "arm/transport.hpp"
 
 extern char** environ;
@@ -163,6 +167,45 @@ void BM_PtyEchoFloor(benchmark::State& state) {
 }
 BENCHMARK(BM_PtyEchoFloor)->Iterations(10000)->Unit(benchmark::kMicrosecond);
 
+// One-way hops through a pty between two threads that wait in ppoll, on CPUs (a, b); -1 = where
+// the scheduler puts them: the self-test behind arm-bus-sim's latency credit, one placement at a
+// time. Every paced READ takes two hops (request, reply), of which the simulator may credit at
+// most one byte time on the request side and the shortest hop on the reply side
+// (transport/pacing.hpp); the rest of each is time above the wire. (The hops inside a paced READ
+// are shorter than these ping-pong ones, the simulator being awake just before each reply;
+// BM_PacedSyncWriteAndReads's read_excess_us is their direct measure.)
+void BM_PtyHop(benchmark::State& state) {
+    const int a = static_cast<int>(state.range(0)), b = static_cast<int>(state.range(1));
+    std::vector<arm::Nanos> hops;
+    std::string error;
+    for (auto _ : state) {
+        if (!arm::sim::measure_pty_hops(1000, a, b, hops, error)) {
+            state.SkipWithError(error.c_str());
+            return;
+        }
+    }
+    std::vector<double> us(hops.begin(), hops.end());
+    for (double& u : us) u *= 1e-3;
+    state.counters["min_us"] = percentile(us, 0.0);
+    state.counters["p10_us"] = percentile(us, 0.1);
+    state.counters["median_us"] = percentile(us, 0.5);
+    state.counters["p90_us"] = percentile(us, 0.9);
+}
+BENCHMARK(BM_PtyHop)
+    ->Args({0, 0})
+    ->Args({1, 1})
+    ->Args({0, 1})
+    ->Args({-1, -1})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond);
+
+// A system call that does nothing: the unit every pty hop is paid in (a hop is a write, a
+// kernel worker and a wake-up, each several calls and context switches).
+void BM_NullSyscall(benchmark::State& state) {
+    for (auto _ : state) benchmark::DoNotOptimize(syscall(SYS_getppid));
+}
+BENCHMARK(BM_NullSyscall)->Unit(benchmark::kNanosecond);
+
 void BM_PacedSyncWriteAndReads(benchmark::State& state) {
     const arm::Model model = *arm::builtin_model("ai-arm");
     SimProcess sim({"--model", "ai-arm", "--pace", "--baud", "1000000"});
@@ -193,15 +236,27 @@ void BM_PacedSyncWriteAndReads(benchmark::State& state) {
     size_t bytes = sync.size();
     for (const auto& r : reads) bytes += r.size() + arm::dxl::kMinPacketSize + 2;
     const double wire_us = static_cast<double>(arm::wire_time_ns(bytes, 1000000)) * 1e-3;
-    std::vector<double> ratio;
+    // Where the time above the wire goes: each READ's round trip (from the bus master's write
+    // to its last read) less the READ's own bytes on the wire; the first READ also waits for the
+    // SYNC_WRITE's bytes ahead of it on the line.
+    const auto read_wire_us = [&](size_t i) {
+        const size_t reply = arm::dxl::kMinPacketSize + 2;  // status with 2 bytes of position
+        return static_cast<double>(arm::wire_time_ns(reads[i].size() + reply, 1000000)) * 1e-3;
+    };
+    const double sync_wire_us = static_cast<double>(arm::wire_time_ns(sync.size(), 1000000)) * 1e-3;
+    std::vector<double> ratio, first_excess, later_excess;
     for (auto _ : state) {
         const auto t0 = std::chrono::steady_clock::now();
         master.send(sync);
-        for (const auto& r : reads) {
-            if (master.send(r).status != arm::TransactionStatus::ok) {
+        for (size_t i = 0; i < reads.size(); ++i) {
+            const arm::TransactionResult r = master.send(reads[i]);
+            if (r.status != arm::TransactionStatus::ok) {
                 state.SkipWithError("a READ failed");
                 return;
             }
+            const double excess = static_cast<double>(r.round_trip_ns) * 1e-3 - read_wire_us(i);
+            if (i == 0) first_excess.push_back(excess - sync_wire_us);
+            else later_excess.push_back(excess);
         }
         const auto t1 = std::chrono::steady_clock::now();
         ratio.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count() / wire_us);
@@ -210,6 +265,8 @@ void BM_PacedSyncWriteAndReads(benchmark::State& state) {
     state.counters["bytes"] = static_cast<double>(bytes);
     state.counters["median_ratio"] = percentile(ratio, 0.5);
     state.counters["p90_ratio"] = percentile(ratio, 0.9);
+    state.counters["read1_excess_us"] = percentile(first_excess, 0.5);
+    state.counters["read_excess_us"] = percentile(later_excess, 0.5);
 }
 BENCHMARK(BM_PacedSyncWriteAndReads)->Iterations(2000)->Unit(benchmark::kMicrosecond);
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <vector>
 
 #include "transport/pacing.hpp"
 
@@ -138,6 +139,19 @@ TEST(PtyLatency, CountsEveryHopOfEveryPlacement) {
     EXPECT_LE(l.hops, 360) << "at most six placements (four cores alone, two together, any)";
     EXPECT_GT(l.shortest, 0);
     EXPECT_LE(l.shortest, l.median);
+}
+
+// One placement (bus_bench's BM_PtyHop): two hops per round trip, appended after what the vector
+// held, each taking some time; a CPU this machine does not have leaves the thread unpinned.
+TEST(PtyLatency, OnePlacementAppendsTwoHopsPerRoundTrip) {
+    std::string error;
+    std::vector<Nanos> hops = {-1};
+    ASSERT_TRUE(measure_pty_hops(10, -1, -1, hops, error)) << error;
+    ASSERT_EQ(hops.size(), 21u);
+    EXPECT_EQ(hops.front(), -1) << "appended, not replaced";
+    EXPECT_TRUE(std::all_of(hops.begin() + 1, hops.end(), [](Nanos h) { return h > 0; }));
+    ASSERT_TRUE(measure_pty_hops(5, 0, 4095, hops, error)) << error;
+    EXPECT_EQ(hops.size(), 31u);
 }
 
 }  // namespace

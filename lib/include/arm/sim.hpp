@@ -258,6 +258,12 @@ struct PtyLatency {
 //! `round_trips` round trips (two hops each) per placement and round; hops = 0 with `error` set
 //! on failure.
 PtyLatency measure_pty_latency(int round_trips, std::string& error);
+//! One placement of that measure: `round_trips` round trips between a thread on the pty's device
+//! end, on CPU `cpu_master`, and one on its line end, on `cpu_slave` (-1: where the scheduler
+//! puts it; so does a CPU the process may not use); appends each one-way hop [ns] to `hops`,
+//! 2 x round_trips of them. False with `error` set on failure.
+bool measure_pty_hops(int round_trips, int cpu_master, int cpu_slave, std::vector<Nanos>& hops,
+                      std::string& error);
 
 struct ServeOptions {
     SocatLog* log = nullptr;                      //!< traffic log, or none

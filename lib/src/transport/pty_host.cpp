@@ -100,14 +100,15 @@ void pin_this_thread(int cpu) {
     pthread_setaffinity_np(pthread_self(), sizeof set, &set);
 }
 
-// Round trips through a pty between two threads on the given CPUs (-1: any); appends each
-// one-way hop [ns]. Each thread waits in ppoll as the bus master and serve_pty do, so each hop
-// includes waking a sleeping reader: the cost the latency credit stands for. (Real-time priority
-// would not take other load out of the measure: a pty hands the bytes to the reader through a
-// kernel worker of normal priority, which then waits behind the real-time writer as well; tried
-// on this VM, SCHED_FIFO hops measured 21 µs, normal ones 5-7 µs.)
-bool pty_round_trips(int round_trips, int cpu_master, int cpu_slave, std::vector<Nanos>& hops,
-                     std::string& error) {
+}  // namespace
+
+// Each thread waits in ppoll as the bus master and serve_pty do, so each hop includes waking a
+// sleeping reader: the cost the latency credit stands for. (Real-time priority would not take
+// other load out of the measure: a pty hands the bytes to the reader through a kernel worker of
+// normal priority, which then waits behind the real-time writer as well; tried on this VM,
+// SCHED_FIFO hops measured 21 µs, normal ones 5-7 µs.)
+bool measure_pty_hops(int round_trips, int cpu_master, int cpu_slave, std::vector<Nanos>& hops,
+                      std::string& error) {
     auto pty = PtyHost::open(error);
     if (!pty) return false;
     const int m = pty->master_fd();
@@ -161,8 +162,6 @@ bool pty_round_trips(int round_trips, int cpu_master, int cpu_slave, std::vector
     return true;
 }
 
-}  // namespace
-
 PtyLatency measure_pty_latency(int round_trips, std::string& error) {
     // Placements: both threads on one core, for each CPU id below the online count (at most
     // kMaxCpus; ids numbered from 0, as on the machines this runs on), whether
@@ -185,7 +184,7 @@ PtyLatency measure_pty_latency(int round_trips, std::string& error) {
     for (int round = 0; round < kRounds; ++round) {
         if (round > 0) nanosleep(&kPause, nullptr);
         for (const auto& [cm, cs] : placements)
-            if (!pty_round_trips(round_trips, cm, cs, hops, error)) return {};
+            if (!measure_pty_hops(round_trips, cm, cs, hops, error)) return {};
     }
     std::sort(hops.begin(), hops.end());
     PtyLatency r;
