@@ -167,19 +167,21 @@ void BM_PtyEchoFloor(benchmark::State& state) {
 }
 BENCHMARK(BM_PtyEchoFloor)->Iterations(10000)->Unit(benchmark::kMicrosecond);
 
-// One-way hops through a pty between two threads that wait in ppoll, on CPUs (a, b); -1 = where
-// the scheduler puts them: the self-test behind arm-bus-sim's latency credit, one placement at a
-// time. Every paced READ takes two hops (request, reply), of which the simulator may credit at
-// most one byte time on the request side and the shortest hop on the reply side
-// (transport/pacing.hpp); the rest of each is time above the wire. (The hops inside a paced READ
-// are shorter than these ping-pong ones, the simulator being awake just before each reply;
+// One-way hops through a pty between two threads on CPUs (a, b), -1 = where the scheduler puts
+// them, in one of the two patterns of arm::sim::HopPattern: the self-test behind arm-bus-sim's
+// latency credit, one placement and pattern at a time. Every paced READ takes two hops (request,
+// reply), of which the simulator may credit at most one byte time on the request side and a
+// lower bound of the hop on the reply side (transport/pacing.hpp); the rest of each is time above
+// the wire. (Hops inside a paced READ are not those of any one pattern here;
 // BM_PacedSyncWriteAndReads's read_excess_us is their direct measure.)
 void BM_PtyHop(benchmark::State& state) {
     const int a = static_cast<int>(state.range(0)), b = static_cast<int>(state.range(1));
+    const auto pattern =
+        state.range(2) ? arm::sim::HopPattern::reply : arm::sim::HopPattern::ping_pong;
     std::vector<arm::Nanos> hops;
     std::string error;
     for (auto _ : state) {
-        if (!arm::sim::measure_pty_hops(1000, a, b, hops, error)) {
+        if (!arm::sim::measure_pty_hops(1000, a, b, pattern, hops, error)) {
             state.SkipWithError(error.c_str());
             return;
         }
@@ -191,11 +193,13 @@ void BM_PtyHop(benchmark::State& state) {
     state.counters["median_us"] = percentile(us, 0.5);
     state.counters["p90_us"] = percentile(us, 0.9);
 }
+// Args: CPU of the device end, of the line end, pattern (0 ping-pong, 1 reply).
 BENCHMARK(BM_PtyHop)
-    ->Args({0, 0})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Args({-1, -1})
+    ->ArgsProduct({{0}, {0, 1}, {0, 1}})
+    ->Args({1, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({-1, -1, 0})
+    ->Args({-1, -1, 1})
     ->Iterations(3)
     ->Unit(benchmark::kMillisecond);
 

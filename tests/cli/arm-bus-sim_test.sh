@@ -11,10 +11,10 @@ cleanup() { [ -n "$SIM_PID" ] && kill "$SIM_PID" 2>/dev/null; wait 2>/dev/null; 
 trap cleanup EXIT
 fail() { echo "FAIL: $*" >&2; [ -f "$T/sim.err" ] && sed 's/^/  sim: /' "$T/sim.err" >&2; exit 1; }
 
-# Starts arm-bus-sim with the given options; sets PTY and SIM_PID.
+# Starts arm-bus-sim with the given options (pinned to CPU $SIM_CPU if set); sets PTY and SIM_PID.
 start_sim() {
     : > "$T/sim.out"
-    timeout 120 "$B/arm-bus-sim" "$@" > "$T/sim.out" 2> "$T/sim.err" &
+    timeout 120 ${SIM_CPU:+taskset -c "$SIM_CPU"} "$B/arm-bus-sim" "$@" > "$T/sim.out" 2> "$T/sim.err" &
     SIM_PID=$!
     for _ in $(seq 100); do [ -s "$T/sim.out" ] && break; sleep 0.05; done
     PTY=$(head -1 "$T/sim.out")
@@ -149,23 +149,33 @@ head -1 "$T/traffic.log" | grep -Eq '^> [0-9]{4}/[0-9]{2}/[0-9]{2} [0-9:]{8}\.[0
     || fail "first log line is not socat -x format: $(head -1 "$T/traffic.log")"
 
 # --pace at 115200 baud: a PING round trip takes at least its 12 bytes on the wire (1.04 ms)
-# plus the 500 µs return delay.
-start_sim --pace --baud 115200
-timeout 20 python3 - "$PTY" <<'PY' || fail "--pace timing"
+# plus the 500 µs return delay. At this baud the latency credit is not held back by a byte time
+# (87 µs), so the bound tests it whole on both hops: once placed by the scheduler, and once with
+# simulator and client sharing one core, where replies come fastest (there a credit of the whole
+# shortest hop of the self-test once handed PINGs over up to 4 µs early: pacing.hpp).
+cat > "$T/ping115.py" <<'PY'
 import os, sys, time, termios
 fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
 a = termios.tcgetattr(fd); a[0] = a[1] = a[3] = 0; a[6][termios.VMIN], a[6][termios.VTIME] = 1, 0
 termios.tcsetattr(fd, termios.TCSANOW, a)
 best = 1.0
-for _ in range(20):
+for _ in range(40):
     t = time.perf_counter(); os.write(fd, bytes([0xFF, 0xFF, 1, 2, 1, 0xFB]))
     r = b""
     while len(r) < 6: r += os.read(fd, 6 - len(r))
     best = min(best, time.perf_counter() - t)
 assert best >= 12 * 10 / 115200 + 500e-6, f"too fast for the wire: {best*1e6:.0f} us"
-print(f"paced ping {best*1e6:.0f} us")
+print(f"paced ping {best*1e6:.0f} us ({sys.argv[2]})")
 PY
+start_sim --pace --baud 115200
+timeout 20 python3 "$T/ping115.py" "$PTY" "placed by the scheduler" || fail "--pace timing"
 stop_sim
+if command -v taskset >/dev/null; then
+    one_core=$(taskset -pc $$ | sed 's/.*: *//; s/[-,].*//')
+    SIM_CPU=$one_core start_sim --pace --baud 115200
+    timeout 20 taskset -c "$one_core" python3 "$T/ping115.py" "$PTY" "one core" || fail "--pace timing, one core"
+    stop_sim
+fi
 
 # --pace at 1 Mbit/s, the bus_bench pattern: no reply byte before a real line could carry it.
 # Lower bounds only (the host's clock starts before its write, so an honest simulator can only

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "transport/fd_io.hpp"
 #include "transport/pacing.hpp"
 
 namespace arm::detail {
@@ -129,29 +130,39 @@ namespace arm::sim {
 namespace {
 
 // The self-test's bookkeeping, not its timing (no timed assertions): every hop counted, the
-// shortest no longer than the median, and a hop always takes some time.
+// shortest no longer than the median, a hop always takes some time, and the credit stays under
+// the shortest hop.
 TEST(PtyLatency, CountsEveryHopOfEveryPlacement) {
     std::string error;
     const PtyLatency l = measure_pty_latency(10, error);
     ASSERT_GT(l.hops, 0) << error;
-    EXPECT_EQ(l.hops % 60, 0) << "two hops per round trip, 10 round trips per placement, 3 rounds";
-    EXPECT_GE(l.hops, 60) << "at least the scheduler's placement";
-    EXPECT_LE(l.hops, 360) << "at most six placements (four cores alone, two together, any)";
+    EXPECT_EQ(l.hops % 120, 0) << "two hops per round trip, 10 round trips per placement and "
+                                  "pattern, 2 patterns, 3 rounds";
+    EXPECT_GE(l.hops, 120) << "at least the scheduler's placement";
+    EXPECT_LE(l.hops, 720) << "at most six placements (four cores alone, two together, any)";
     EXPECT_GT(l.shortest, 0);
     EXPECT_LE(l.shortest, l.median);
+    EXPECT_GT(l.credit, 0);
+    EXPECT_LT(l.credit, l.shortest) << "the credit keeps a margin below the shortest hop measured";
 }
 
-// One placement (bus_bench's BM_PtyHop): two hops per round trip, appended after what the vector
-// held, each taking some time; a CPU this machine does not have leaves the thread unpinned.
+// One placement (bus_bench's BM_PtyHop), in each pattern: two hops per round trip, appended after
+// what the vector held, each taking some time; a CPU this machine does not have leaves the thread
+// unpinned. The reply pattern sleeps and watches the clock before each of its writes, so 10 of
+// its round trips take at least 10 x 150 µs (a lower bound on elapsed time: nothing timed to fail
+// on a slow machine).
 TEST(PtyLatency, OnePlacementAppendsTwoHopsPerRoundTrip) {
     std::string error;
     std::vector<Nanos> hops = {-1};
-    ASSERT_TRUE(measure_pty_hops(10, -1, -1, hops, error)) << error;
+    ASSERT_TRUE(measure_pty_hops(10, -1, -1, HopPattern::ping_pong, hops, error)) << error;
     ASSERT_EQ(hops.size(), 21u);
     EXPECT_EQ(hops.front(), -1) << "appended, not replaced";
     EXPECT_TRUE(std::all_of(hops.begin() + 1, hops.end(), [](Nanos h) { return h > 0; }));
-    ASSERT_TRUE(measure_pty_hops(5, 0, 4095, hops, error)) << error;
-    EXPECT_EQ(hops.size(), 31u);
+    const Nanos before = detail::steady_now();
+    ASSERT_TRUE(measure_pty_hops(10, 0, 4095, HopPattern::reply, hops, error)) << error;
+    EXPECT_GE(detail::steady_now() - before, 10 * 150'000) << "the device end paced its writes";
+    ASSERT_EQ(hops.size(), 41u);
+    EXPECT_TRUE(std::all_of(hops.begin() + 21, hops.end(), [](Nanos h) { return h > 0; }));
 }
 
 }  // namespace

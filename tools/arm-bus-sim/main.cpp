@@ -46,7 +46,7 @@ int main(int argc, char** argv) {
                  "Deliver bytes at the nominal baud rate and honour the servos' return delay "
                  "(default: replies at once, as fast as the pty allows)");
     app.add_option("--pace-latency-credit", opt.latency_credit_us,
-                   "With --pace, credit the pty's own one-way latency, measured at startup as the "
+                   "With --pace, credit the pty's own one-way latency, measured at startup as half the "
                    "shortest of hundreds of hops on a spare pty, but at most US: each request starts on the "
                    "simulated line that much before the simulator saw it, and each reply is written "
                    "that much before its last byte is due, so that the client gets bytes when a real "
@@ -114,18 +114,19 @@ int main(int argc, char** argv) {
     // Measured before the path is printed, so that no client waits for it.
     arm::Nanos latency_credit = 0;
     if (opt.pace && opt.latency_credit_us > 0) {
-        // 40 round trips per placement and round: 960 hops on two cores, about 50 ms.
+        // 40 round trips per placement, pattern and round: 1,920 hops on two cores, about 0.2 s.
         const arm::sim::PtyLatency lat = arm::sim::measure_pty_latency(40, error);
         if (lat.hops == 0) {
             fmt::print(stderr, "arm-bus-sim: {} (pacing without a latency credit)\n", error);
         } else {
             latency_credit =
-                std::min<arm::Nanos>(lat.shortest, static_cast<arm::Nanos>(std::llround(opt.latency_credit_us * 1e3)));
+                std::min<arm::Nanos>(lat.credit, static_cast<arm::Nanos>(std::llround(opt.latency_credit_us * 1e3)));
             if (!opt.quiet)
                 fmt::print(stderr,
-                           "arm-bus-sim: --pace: pty latency credit {:.1f} us (shortest of {} hops on a spare "
-                           "pty; median {:.1f} us; at most {:g} us)\n",
-                           latency_credit * 1e-3, lat.hops, lat.median * 1e-3, opt.latency_credit_us);
+                           "arm-bus-sim: --pace: pty latency credit {:.1f} us (half the shortest of {} hops "
+                           "on a spare pty, {:.1f} us; median {:.1f} us; at most {:g} us)\n",
+                           latency_credit * 1e-3, lat.hops, lat.shortest * 1e-3, lat.median * 1e-3,
+                           opt.latency_credit_us);
         }
     } else if (opt.pace && !opt.quiet) {
         fmt::print(stderr, "arm-bus-sim: --pace: no pty latency credit\n");

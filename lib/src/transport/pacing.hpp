@@ -81,6 +81,15 @@ private:
 //! a loaded machine, whose hops are too uneven to bound from below.
 inline constexpr Nanos kMaxLatencyCredit = 50'000;
 
+//! The credit arm-bus-sim takes from the self-test's shortest hop: half of it. The shortest of
+//! hundreds of hops sampled at startup is not a floor: on this project's VM, in minutes when it
+//! came out at 11-12 µs, a client sharing the simulator's core (a 115200-baud PING from Python,
+//! tests/cli/arm-bus-sim_test.sh) got replies over hops of 9-11 µs, so that crediting the whole
+//! of it handed PINGs over up to 4 µs before the wire would have (in 9 of 17 startups). With
+//! half, every PING of that test kept at or above its wire time in 48 startups, pinned and not,
+//! the closest 5.8 µs above (docs/performance.md, session 4).
+inline constexpr Nanos credit_from_shortest_hop(Nanos shortest) { return shortest / 2; }
+
 //! The pty's minimum one-way latency, h [ns], credited so that pacing matches a real wire, where
 //! a request's bytes start leaving at the host's write and a reply's last byte is in the host's
 //! hands when its stop bit ends. Through the pty the simulator sees a request at least h after
@@ -89,10 +98,10 @@ inline constexpr Nanos kMaxLatencyCredit = 50'000;
 //! before the simulator began the wait in which it saw it (bytes already there when it began
 //! waiting were written before that, and without a wake-up a hop can be faster than h); and
 //! (2) a transmission is written h before its last byte is due on the line. h must be a lower
-//! bound of the hop (measure_pty_latency, the shortest of hundreds of hops between threads that
-//! wait in ppoll as the bus master does), and the client must wait for replies in poll, select or
-//! a blocking read: a client spinning on non-blocking reads skips the wake-up and could see a
-//! reply up to h early. h = 0 is the schedule without the credit.
+//! bound of the hop (arm-bus-sim: credit_from_shortest_hop of measure_pty_latency's shortest),
+//! and the client must wait for replies in poll, select or a blocking read: a client spinning on
+//! non-blocking reads skips the wake-up and could see a reply up to h early. h = 0 is the
+//! schedule without the credit.
 class LatencyCredit {
 public:
     LatencyCredit() = default;

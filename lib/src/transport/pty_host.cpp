@@ -102,54 +102,86 @@ void pin_this_thread(int cpu) {
 
 }  // namespace
 
-// Each thread waits in ppoll as the bus master and serve_pty do, so each hop includes waking a
-// sleeping reader: the cost the latency credit stands for. (Real-time priority would not take
-// other load out of the measure: a pty hands the bytes to the reader through a kernel worker of
-// normal priority, which then waits behind the real-time writer as well; tried on this VM,
-// SCHED_FIFO hops measured 21 µs, normal ones 5-7 µs.)
-bool measure_pty_hops(int round_trips, int cpu_master, int cpu_slave, std::vector<Nanos>& hops,
-                      std::string& error) {
+// Both ends are threads of this process. (A client is another process, and a hop between
+// processes, which also switches address spaces, measured longer here: 8-10 µs at the shortest
+// against 5-6 µs; credited whole, that handed replies over up to 8 µs early, so the shorter
+// measure is the one taken.) Each hop includes waking a sleeping reader: the cost the latency
+// credit stands for. (Real-time priority would not take other load out of the measure: a pty hands
+// the bytes to the reader through a kernel worker of normal priority, which then waits behind
+// the real-time writer as well; tried on this VM, SCHED_FIFO hops measured 21 µs, normal ones
+// 5-7 µs.)
+bool measure_pty_hops(int round_trips, int cpu_master, int cpu_slave, HopPattern pattern,
+                      std::vector<Nanos>& hops, std::string& error) {
     auto pty = PtyHost::open(error);
     if (!pty) return false;
     const int m = pty->master_fd();
-    const int s = ::open(pty->path().c_str(), O_RDWR | O_NOCTTY | O_CLOEXEC | O_NONBLOCK);
+    const bool reply = pattern == HopPattern::reply;
+    // The line end: non-blocking for ppoll; for the blocking read, VMIN 0 and VTIME 10 (a read
+    // returns with the first byte, or with none after 1 s, so that a lost byte cannot hang it).
+    const int flags = O_RDWR | O_NOCTTY | O_CLOEXEC | (reply ? 0 : O_NONBLOCK);
+    const int s = ::open(pty->path().c_str(), flags);
     if (s < 0) {
         error = fmt::format("{}: cannot open: {}", pty->path(), std::strerror(errno));
         return false;
     }
+    if (reply) {
+        termios t{};
+        tcgetattr(s, &t);
+        t.c_cc[VMIN] = 0;
+        t.c_cc[VTIME] = 10;
+        tcsetattr(s, TCSANOW, &t);
+    }
     std::atomic<Nanos> written{0};  // steady_now() just before the last write [ns]
     std::atomic<bool> failed{false};
     std::vector<Nanos> hops_m, hops_s;
-    // Writes first if `starts`; then, per round trip, waits for the other end's byte (1 s at
-    // most), stamps the hop, and answers.
-    const auto run = [&](int fd, int cpu, bool starts, std::vector<Nanos>& out) {
+    // Writes first if `starts` (each write paced first if `pace`); then, per round trip, waits
+    // for the other end's byte (1 s at most: ppoll, or a blocking read if `blocking`), stamps
+    // the hop, and answers.
+    const auto run = [&](int fd, int cpu, bool starts, bool blocking, bool pace,
+                         std::vector<Nanos>& out) {
         pin_this_thread(cpu);
         const std::uint8_t byte = 0x55;
         std::uint8_t got[16];
         const auto send = [&] {
+            if (pace) {
+                // As serve_pty before a delivery: a timed sleep, then the clock watched.
+                constexpr timespec kSleep{0, 100'000};
+                nanosleep(&kSleep, nullptr);
+                const Nanos until = detail::steady_now() + 50'000;
+                while (detail::steady_now() < until) {
+#if defined(__x86_64__) || defined(__i386__)
+                    __builtin_ia32_pause();
+#endif
+                }
+            }
             written.store(detail::steady_now());
             if (::write(fd, &byte, 1) != 1) failed = true;
         };
         if (starts) send();
         for (int i = 0; i < round_trips && !failed; ++i) {
-            pollfd p{fd, POLLIN, 0};
-            const timespec limit{1, 0};
-            if (ppoll(&p, 1, &limit, nullptr) != 1) {
-                failed = true;
-                break;
+            if (!blocking) {
+                pollfd p{fd, POLLIN, 0};
+                const timespec limit{1, 0};
+                if (ppoll(&p, 1, &limit, nullptr) != 1) {
+                    failed = true;
+                    break;
+                }
             }
-            const Nanos t = detail::steady_now();
+            const Nanos woke = detail::steady_now();
             if (::read(fd, got, sizeof got) < 1) {
                 failed = true;
                 break;
             }
+            // A blocking read's hop ends when the read returns: the moment such a client holds
+            // the byte.
+            const Nanos t = blocking ? detail::steady_now() : woke;
             out.push_back(t - written.load());
             // The starter's last read ends the exchange.
             if (!starts || i + 1 < round_trips) send();
         }
     };
-    std::thread a(run, m, cpu_master, true, std::ref(hops_m));
-    std::thread b(run, s, cpu_slave, false, std::ref(hops_s));
+    std::thread a(run, m, cpu_master, true, false, reply, std::ref(hops_m));
+    std::thread b(run, s, cpu_slave, false, reply, false, std::ref(hops_s));
     a.join();
     b.join();
     ::close(s);
@@ -184,13 +216,15 @@ PtyLatency measure_pty_latency(int round_trips, std::string& error) {
     for (int round = 0; round < kRounds; ++round) {
         if (round > 0) nanosleep(&kPause, nullptr);
         for (const auto& [cm, cs] : placements)
-            if (!measure_pty_hops(round_trips, cm, cs, hops, error)) return {};
+            for (HopPattern pattern : {HopPattern::ping_pong, HopPattern::reply})
+                if (!measure_pty_hops(round_trips, cm, cs, pattern, hops, error)) return {};
     }
     std::sort(hops.begin(), hops.end());
     PtyLatency r;
     r.hops = static_cast<int>(hops.size());
     if (!hops.empty()) {
         r.shortest = std::max<Nanos>(hops.front(), 0);
+        r.credit = detail::credit_from_shortest_hop(r.shortest);
         r.median = hops[hops.size() / 2];
     }
     return r;
