@@ -184,7 +184,7 @@ fi
 # The simulator hands replies over in one or two writes (it learns which is faster): both ways
 # are among the 100 measured, and the minimum must hold for each. The pty latency credit is on
 # (the default): the simulator starts each request h before it saw it and writes each reply h
-# before it is due, h the shortest pty hop it measured at startup. These are lower bounds seen
+# before it is due, h half the shortest pty hop it measured at startup. These are lower bounds seen
 # by a client whose own write-to-read overhead is tens of µs: they catch a gross over-credit
 # (an 18 µs h on a loaded core once failed here), not one smaller than that overhead.
 start_sim --model ai-arm --pace --baud 1000000

@@ -1,8 +1,8 @@
 // What arm-bus-sim --pace learns about the machine it runs on (pty_host.cpp, serve_pty): how late
 // its timed waits wake, which way of handing a reply over gets the client's next request back
-// sooner, and how long a pty hop takes at least (the latency credit). None of them lets a byte
-// reach the client before its stop bit ends on the simulated line; they only decide how close to
-// that moment it gets there.
+// sooner, and how much of a pty hop it may take as given (the latency credit). None of them lets
+// a byte reach the client before its stop bit ends on the simulated line; they only decide how
+// close to that moment it gets there.
 #pragma once
 
 #include <algorithm>
