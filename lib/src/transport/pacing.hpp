@@ -13,6 +13,14 @@
 
 namespace arm::detail {
 
+//! One step of a loop that watches the clock: tells the CPU so (x86 PAUSE), which spares the
+//! sibling hyperthread and the power a bare loop would take.
+inline void cpu_relax() {
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+}
+
 //! The longest a paced delivery watches the clock instead of sleeping [ns]. Timer wake-ups later
 //! than this are preemption, not timer latency, and spinning longer would take a shared core
 //! from the client it serves.

@@ -148,11 +148,7 @@ bool measure_pty_hops(int round_trips, int cpu_master, int cpu_slave, HopPattern
                 constexpr timespec kSleep{0, 100'000};
                 nanosleep(&kSleep, nullptr);
                 const Nanos until = detail::steady_now() + 50'000;
-                while (detail::steady_now() < until) {
-#if defined(__x86_64__) || defined(__i386__)
-                    __builtin_ia32_pause();
-#endif
-                }
+                while (detail::steady_now() < until) detail::cpu_relax();
             }
             written.store(detail::steady_now());
             if (::write(fd, &byte, 1) != 1) failed = true;
@@ -325,11 +321,7 @@ std::string serve_pty(Bus& bus, PtyHost& pty, const ServeOptions& options) {
             // sleep past it. Host bytes arriving meanwhile are read right after, stamped later
             // than they came: later on the simulated line, never earlier.
             if (deliver - clock() <= lateness.margin()) {
-                while (clock() < deliver) {
-#if defined(__x86_64__) || defined(__i386__)
-                    __builtin_ia32_pause();
-#endif
-                }
+                while (clock() < deliver) detail::cpu_relax();
                 continue;
             }
             wake = deliver - lateness.margin();
