@@ -327,7 +327,8 @@ __attribute__((always_inline)) inline bool Framer::step_chunk(Event& ev) {
 // Finds the next frame; a junk run before it is reported first (the frame waits in pending_).
 bool Framer::step(Event& ev) {
     for (;;) {
-        const Step carried = step_carried(ev);
+        // The carry is empty nearly always: test it here rather than pay a call per frame.
+        const Step carried = carry_len_ > 0 ? step_carried(ev) : Step::drained;
         if (carried != Step::drained) return carried == Step::frame;
         if (step_chunk(ev)) return true;
         if (carry_len_ > 0 && finished_) continue;  // resolve the tail as truncated / junk

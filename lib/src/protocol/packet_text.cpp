@@ -927,7 +927,7 @@ void raw_dc_arm(Raw& w, std::span<const uint8_t> b) {
 // Text lines of the common packets without a model, written with plain stores (Raw): the same
 // characters as the general path (tests/unit/capture_test.cpp compares the two). False for the
 // packets it does not handle.
-bool Printer::fast_text(const stream::Event& ev, Kind kind, const Origin& o, Direction d,
+__attribute__((flatten)) bool Printer::fast_text(const stream::Event& ev, Kind kind, const Origin& o, Direction d,
                         Buf& out) {
     const auto b = ev.bytes;
     if (o.offset > 0xFFFFFFFFu) return false;

@@ -158,7 +158,8 @@ ParseResult parse_status(std::span<const uint8_t> bytes);
 
 //! Whether an instruction's parameters fit it (the rules of check_instruction over the raw
 //! fields; false for an undefined code). Inline: the framer asks it of every packet it sees.
-constexpr bool instruction_fits(uint8_t id, uint8_t code, std::span<const uint8_t> params) {
+[[gnu::always_inline]] constexpr bool instruction_fits(uint8_t id, uint8_t code,
+                                                      std::span<const uint8_t> params) {
     const size_t n = params.size();
     switch (code) {
         case uint8_t(Instruction::ping):
