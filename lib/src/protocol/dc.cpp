@@ -158,25 +158,29 @@ bool whole_and_summed(std::span<const uint8_t> b, size_t total, size_t covered_f
     return true;
 }
 
-// Framing of FF FF ID LEN ... CKS common to requests and status; fills size and checksum.
+Error error_of(protocol::FfFrame f) {
+    switch (f) {
+        case protocol::FfFrame::ok: return Error::ok;
+        case protocol::FfFrame::need_more: return Error::need_more;
+        case protocol::FfFrame::bad_header:
+        case protocol::FfFrame::bad_id: return Error::bad_start;  // no ID rule here: never given
+        case protocol::FfFrame::bad_length: return Error::bad_length;
+        case protocol::FfFrame::bad_checksum: return Error::bad_checksum;
+    }
+    return Error::bad_start;
+}
+
+// The frame shared with Dynamixel 1.0 (ff_frame.hpp); fills size and checksum. The longest DC
+// joint packet has LEN 6 (WRITE), the shortest 2 (READ: INSTR and nothing else).
 template <class T>
 bool frame(std::span<const uint8_t> b, Decoded<T>& d) {
-    if (b.empty() || b[0] != kHeader || (b.size() >= 2 && b[1] != kHeader)) {
-        d.error = Error::bad_start;
-        return false;
+    const auto f = protocol::check_ff_frame(b, {kReadLength, kWriteLength, false});
+    d.error = error_of(f.status);
+    if (f.status == protocol::FfFrame::ok || f.status == protocol::FfFrame::bad_checksum) {
+        d.size = f.size;
+        d.expected_checksum = f.expected_checksum;
     }
-    if (b.size() < 4) {
-        d.error = Error::need_more;
-        return false;
-    }
-    const uint8_t len = b[3];
-    // The longest DC joint packet has LEN 6 (WRITE); anything longer cannot be one, and a short
-    // LEN below 2 leaves no room for INSTR/ERR.
-    if (len < kReadLength || len > kWriteLength) {
-        d.error = Error::bad_length;
-        return false;
-    }
-    return whole_and_summed(b, size_t(len) + 4, 2, d);  // the sum covers ID .. last parameter
+    return d.ok();
 }
 
 uint16_t le16(const uint8_t* p) { return uint16_t(p[0] | (p[1] << 8)); }

@@ -142,44 +142,35 @@ std::string_view to_string(ParseStatus s) {
     return "?";
 }
 
+namespace {
+
+ParseStatus parse_status_of(protocol::FfFrame f) {
+    switch (f) {
+        case protocol::FfFrame::ok: return ParseStatus::ok;
+        case protocol::FfFrame::need_more: return ParseStatus::need_more;
+        case protocol::FfFrame::bad_header: return ParseStatus::bad_header;
+        case protocol::FfFrame::bad_id: return ParseStatus::bad_id;
+        case protocol::FfFrame::bad_length: return ParseStatus::bad_length;
+        case protocol::FfFrame::bad_checksum: return ParseStatus::bad_checksum;
+    }
+    return ParseStatus::bad_header;
+}
+
+}  // namespace
+
 ParseResult parse_frame(std::span<const uint8_t> b) {
     ParseResult r;
-    const size_t n = b.size();
-    if (n < 1 || b[0] != kHeader || (n >= 2 && b[1] != kHeader)) {
-        r.status = ParseStatus::bad_header;
-        return r;
-    }
-    if (n < 3) {
-        r.status = ParseStatus::need_more;
-        return r;
-    }
-    if (b[2] == kHeader) {  // no id is FF: it would read as a header byte
-        r.status = ParseStatus::bad_id;
-        return r;
-    }
-    if (n < 4) {
-        r.status = ParseStatus::need_more;
-        return r;
-    }
-    const uint8_t len = b[3];
-    if (len < kMinLength || len > kMaxLength) {
-        r.status = ParseStatus::bad_length;
-        return r;
-    }
-    const size_t total = size_t(len) + 4;
-    if (n < total) {
-        r.status = ParseStatus::need_more;
-        return r;
-    }
+    const auto f = protocol::check_ff_frame(b, {kMinLength, kMaxLength, true});
+    r.status = parse_status_of(f.status);
+    if (f.status != protocol::FfFrame::ok && f.status != protocol::FfFrame::bad_checksum) return r;
     PacketView& p = r.packet;
     p.id = b[2];
-    p.length = len;
+    p.length = b[3];
     p.code = b[4];
-    p.params = b.subspan(5, len - 2);
-    p.checksum = b[total - 1];
-    p.bytes = b.first(total);
-    r.expected_checksum = checksum(b.subspan(2, total - 3));
-    r.status = r.expected_checksum == p.checksum ? ParseStatus::ok : ParseStatus::bad_checksum;
+    p.params = b.subspan(5, p.length - 2);
+    p.checksum = b[f.size - 1];
+    p.bytes = b.first(f.size);
+    r.expected_checksum = f.expected_checksum;
     return r;
 }
 

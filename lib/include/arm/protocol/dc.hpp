@@ -20,12 +20,13 @@
 
 #include "arm/protocol/checksum.hpp"
 #include "arm/protocol/error_bits.hpp"
+#include "arm/protocol/ff_frame.hpp"
 
 namespace arm::dc {
 
 using Bytes = std::vector<uint8_t>;
 
-inline constexpr uint8_t kHeader = 0xFF;
+inline constexpr uint8_t kHeader = protocol::kFfHeader;  //!< each of the two header bytes
 inline constexpr uint8_t kStartCode = 0x05;  //!< arm packet start (ASCII ENQ)
 inline constexpr uint8_t kBroadcastId = 0xFE;
 inline constexpr uint8_t kMinId = 1, kMaxId = 12;  //!< 1-6 right arm, 7-12 left arm

@@ -19,12 +19,13 @@
 
 #include "arm/protocol/checksum.hpp"
 #include "arm/protocol/error_bits.hpp"
+#include "arm/protocol/ff_frame.hpp"
 
 namespace arm::dxl {
 
 using Bytes = std::vector<uint8_t>;
 
-inline constexpr uint8_t kHeader = 0xFF;
+inline constexpr uint8_t kHeader = protocol::kFfHeader;  //!< each of the two header bytes
 inline constexpr uint8_t kBroadcastId = 0xFE;  //!< every servo executes, none replies
 inline constexpr uint8_t kMaxId = 0xFD;        //!< largest servo id (RX-64: 0..253)
 //! Largest whole packet, header to checksum: DynamixelSDK's TXPACKET_MAX_LEN / RXPACKET_MAX_LEN.
