@@ -227,4 +227,15 @@ bool expects_reply(const PacketView& p) {
     return p.code != uint8_t(Instruction::action);
 }
 
+std::optional<StatusShape> status_shape(const PacketView& p) {
+    if (p.id == kBroadcastId) return std::nullopt;
+    switch (static_cast<Instruction>(p.code)) {
+        case Instruction::ping: return StatusShape{p.id, 0, 0};
+        case Instruction::read: return StatusShape{p.id, p.params[1], 1};
+        case Instruction::sync_write:
+        case Instruction::bulk_read: return std::nullopt;
+        default: return StatusShape{p.id, 0, 2};
+    }
+}
+
 }  // namespace arm::dxl

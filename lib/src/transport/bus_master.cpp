@@ -10,6 +10,7 @@
 #include "arm/protocol/control_table.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
+#include "arm/protocol/reply_errors.hpp"
 
 namespace arm {
 
@@ -52,32 +53,20 @@ std::vector<ExpectedReply> BusMaster::expected_replies(std::span<const std::uint
         if (!packet.empty() && packet[0] == dc::kStartCode) {
             auto d = dc::decode_arm_packet(packet);
             if (d.ok())
-                for (const dc::JointCommand& c : d.value.entries()) out.push_back({c.id, dc::kStatusWithPositionSize});
+                for (const dc::JointCommand& c : d.value.entries()) out.push_back({c.id, dc::status_size(c.instr)});
             return out;
         }
         auto d = dc::decode_joint_request(packet);
-        if (d.ok() && dc::expects_reply(d.value))
-            out.push_back({d.value.id, d.value.instr == dc::Instr::read ? dc::kStatusWithPositionSize : dc::kStatusSize});
+        if (d.ok() && dc::expects_reply(d.value)) out.push_back({d.value.id, dc::status_size(d.value.instr)});
         return out;
     }
     const dxl::ParseResult r = dxl::parse_instruction(packet);
-    if (r.status != dxl::ParseStatus::ok || r.packet.id == dxl::kBroadcastId) return out;
-    const int id = r.packet.id;
-    const int level = status_return_level(id);
-    switch (static_cast<dxl::Instruction>(r.packet.code)) {
-        case dxl::Instruction::ping: out.push_back({id, dxl::kMinPacketSize}); break;
-        case dxl::Instruction::read:
-            if (level >= 1) out.push_back({id, dxl::kMinPacketSize + r.packet.params[1]});
-            break;
-        case dxl::Instruction::sync_write:
-        case dxl::Instruction::bulk_read: break;  // broadcast by definition
-        default:
-            // A unicast ACTION is answered too (DynamixelSDK does not wait for it, which leaves
-            // the status as stale input that a following READ of the same id could mistake for
-            // its own reply).
-            if (level >= 2) out.push_back({id, dxl::kMinPacketSize});
-            break;
-    }
+    if (r.status != dxl::ParseStatus::ok) return out;
+    // A unicast ACTION is answered too (DynamixelSDK does not wait for it, which leaves the
+    // status as stale input that a following READ of the same id could mistake for its own reply).
+    const std::optional<dxl::StatusShape> shape = dxl::status_shape(r.packet);
+    if (shape && status_return_level(shape->id) >= shape->min_return_level)
+        out.push_back({shape->id, shape->size()});
     return out;
 }
 
@@ -139,7 +128,7 @@ struct Collected {
     size_t echo_left = 0, echo_pos = 0;  //!< the adapter's echo of the request still to come
     bool echo_bad = false;
     bool corrupt_in_attempt = false;
-    int total_corrupt = 0, total_echoes = 0;
+    int total_corrupt = 0, total_echoes = 0, wrong_shape = 0, request_corrupt = 0;
 
     void start_attempt(size_t echo_bytes) {
         rx.clear();
@@ -174,24 +163,37 @@ void take_echo(std::span<const std::uint8_t> request, Collected& c) {
     }
 }
 
-// A framed packet with a good checksum: an undeclared echo, or the reply one of `expected` waits for.
+// The reply still awaited from `id`, or expected.size() when none is.
+size_t awaited_from(int id, std::span<const ExpectedReply> expected, const Collected& c) {
+    for (size_t k = 0; k < expected.size(); ++k)
+        if (!c.have[k] && expected[k].id == id) return k;
+    return expected.size();
+}
+
+// A framed packet with a good checksum: an undeclared echo, the reply one of `expected` waits
+// for, or corrupt. A status of the right id but the wrong size or saying the request arrived
+// corrupt ends the attempt early like a bad checksum; one of another id (a stray reply, an id
+// byte flipped into a checksum-valid packet) is counted and the wait goes on.
 void take_packet(const dxl::PacketView& p, std::span<const std::uint8_t> request,
                  std::span<const ExpectedReply> expected, Protocol protocol, Collected& c) {
     if (p.bytes.size() == request.size() && std::equal(p.bytes.begin(), p.bytes.end(), request.begin())) {
         ++c.total_echoes;  // an echoing adapter the user did not declare
         return;
     }
-    const bool valid = protocol == Protocol::dc ? dc::decode_status(p.bytes).ok()
-                                                : dxl::check_status(p) == dxl::ParseStatus::ok;
-    if (!valid) return;
-    for (size_t k = 0; k < expected.size(); ++k) {
-        if (!c.have[k] && expected[k].id == p.id) {
-            c.have[k] = true;
-            c.got[k] = {p.id, p.code, std::vector<std::uint8_t>(p.bytes.begin(), p.bytes.end())};
-            ++c.received;
-            return;
-        }
+    const bool status = protocol == Protocol::dc ? dc::decode_status(p.bytes).ok()
+                                                 : dxl::check_status(p) == dxl::ParseStatus::ok;
+    const size_t k = awaited_from(p.id, expected, c);
+    const bool awaited = k < expected.size();
+    const bool says_corrupt = status && protocol::reports_corrupt_request(protocol, p.code);
+    if (!status || !awaited || p.bytes.size() != expected[k].size || says_corrupt) {
+        ++c.total_corrupt;
+        ++(says_corrupt && awaited ? c.request_corrupt : c.wrong_shape);
+        if (awaited) c.corrupt_in_attempt = true;
+        return;
     }
+    c.have[k] = true;
+    c.got[k] = {p.id, p.code, std::vector<std::uint8_t>(p.bytes.begin(), p.bytes.end())};
+    ++c.received;
 }
 
 // Takes every whole packet off the front of the bytes read; a byte that starts none is dropped.
@@ -213,6 +215,13 @@ void take_replies(std::span<const std::uint8_t> request, std::span<const Expecte
         }
         c.rx.erase(c.rx.begin());
     }
+}
+
+void count_rejected(const Collected& c, TransactionResult& res) {
+    res.corrupt = c.total_corrupt;
+    res.wrong_shape = c.wrong_shape;
+    res.request_corrupt = c.request_corrupt;
+    res.echoes = c.total_echoes;
 }
 
 std::string corrupt_note(int corrupt) {
@@ -256,6 +265,17 @@ std::optional<TransactionResult> attempt(Transport& transport, const BusMasterOp
 
 TransactionResult BusMaster::transact(std::span<const std::uint8_t> request,
                                       std::span<const ExpectedReply> expected) {
+    TransactionResult r = run(request, expected);
+    ++totals_.transactions;
+    totals_.attempts += r.attempts;
+    totals_.corrupt += r.corrupt;
+    totals_.wrong_shape += r.wrong_shape;
+    totals_.request_corrupt += r.request_corrupt;
+    if (r.status != TransactionStatus::ok) ++totals_.failed;
+    return r;
+}
+
+TransactionResult BusMaster::run(std::span<const std::uint8_t> request, std::span<const ExpectedReply> expected) {
     const BusTiming& timing = options_.timing;
     Nanos timeout = reply_timeout_ns(timing, request.size(), expected);
     if (options_.echo) timeout += wire_time_ns(request.size(), timing.baud);
@@ -270,8 +290,7 @@ TransactionResult BusMaster::transact(std::span<const std::uint8_t> request,
         if (c.received == expected.size() && !(options_.echo && c.echo_bad)) {
             res.status = TransactionStatus::ok;
             res.replies = std::move(c.got);
-            res.corrupt = c.total_corrupt;
-            res.echoes = c.total_echoes;
+            count_rejected(c, res);
             return res;
         }
         res.missing_id = c.missing_id(expected);
@@ -281,8 +300,7 @@ TransactionResult BusMaster::transact(std::span<const std::uint8_t> request,
             if (c.have[k]) res.replies.push_back(c.got[k]);
     }
     res.status = TransactionStatus::no_reply;
-    res.corrupt = c.total_corrupt;
-    res.echoes = c.total_echoes;
+    count_rejected(c, res);
     const std::string who = res.missing_id >= 0 ? fmt::format("id {}", res.missing_id) : std::string("the adapter");
     res.message = fmt::format("{}: no {}reply from {} after {} attempt{} (timeout {:.3f} ms{})",
                               transport_.name(), c.total_corrupt ? "intact " : "", who, res.attempts,
@@ -306,6 +324,22 @@ const Actuator& actuator_of(const Model& model, int index) {
     return index < kJointCount ? model.joints[index].actuator : model.gripper.actuator;
 }
 
+// The raw position (and Moving) a reply to the joint READ carries; false when it carries none.
+bool take_reading(Protocol protocol, const Reply& reply, JointReading& reading) {
+    reading.error = reply.error;
+    if (protocol == Protocol::dc) {
+        const auto st = dc::decode_status(reply.bytes);
+        if (!st.ok() || !st.value.position) return false;
+        reading.raw = *st.value.position;
+        return true;
+    }
+    const dxl::ParseResult pr = dxl::parse_status(reply.bytes);
+    if (pr.status != dxl::ParseStatus::ok || pr.packet.params.size() != kReadLength) return false;
+    reading.raw = pr.packet.params[0] | (pr.packet.params[1] << 8);
+    reading.moving = pr.packet.params[dxl::addr::moving - kReadFrom] != 0;
+    return true;
+}
+
 }  // namespace
 
 JointReadResult read_joint(BusMaster& master, const Model& model, int index) {
@@ -319,18 +353,16 @@ JointReadResult read_joint(BusMaster& master, const Model& model, int index) {
         packet = dxl::read(static_cast<std::uint8_t>(dev.id), kReadFrom, kReadLength);
     }
     r.transaction = master.send(packet);
-    if (!r.ok() || r.transaction.replies.empty()) return r;
-    const Reply& reply = r.transaction.replies.front();
-    r.reading.error = reply.error;
-    if (model.protocol == Protocol::dc) {
-        auto st = dc::decode_status(reply.bytes);
-        r.reading.raw = st.value.position.value_or(0);
-    } else {
-        const dxl::ParseResult pr = dxl::parse_status(reply.bytes);
-        if (pr.packet.params.size() == kReadLength) {
-            r.reading.raw = pr.packet.params[0] | (pr.packet.params[1] << 8);
-            r.reading.moving = pr.packet.params[dxl::addr::moving - kReadFrom] != 0;
-        }
+    if (!r.ok()) return r;
+    if (r.transaction.replies.empty() || !take_reading(model.protocol, r.transaction.replies.front(), r.reading)) {
+        // No status (a servo whose status return level is 0) or none of the READ's shape: there
+        // is nothing to read a position from, and a made-up one must never pass for it.
+        r.transaction.status = TransactionStatus::no_reply;
+        r.transaction.message = fmt::format("{}: no reading from id {}: {}", master.transport().name(), dev.id,
+                                            r.transaction.replies.empty() ? "no status packet came back"
+                                                                          : "the reply does not carry the position");
+        r.transaction.missing_id = dev.id;
+        return r;
     }
     r.reading.angle = raw_to_angle(act, dev, r.reading.raw);
     return r;

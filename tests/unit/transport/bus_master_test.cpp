@@ -6,6 +6,7 @@
 
 #include "arm/connect/open_port.hpp"
 #include "arm/kinematics/fk.hpp"
+#include "arm/protocol/control_table.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
 #include "arm/transport/bus_master.hpp"
@@ -174,7 +175,111 @@ TEST(Transact, WrongIdIsNotAReply) {
     ScriptedTransport fake;
     fake.responder = [](std::span<const std::uint8_t>, int) { return dxl::status(2, 0); };
     BusMaster m(fake, options(0));
-    EXPECT_EQ(m.send(dxl::ping(1)).status, TransactionStatus::no_reply);
+    const TransactionResult r = m.send(dxl::ping(1));
+    EXPECT_EQ(r.status, TransactionStatus::no_reply);
+    EXPECT_EQ(r.wrong_shape, 1) << "counted as corrupt, not ignored";
+}
+
+// A READ of present_position (2 bytes) calls for a status with exactly 2 parameters from id 1.
+// Answers of 0, 1 and 4 parameters, intact and from id 1, are corrupt: counted, retried, never
+// taken; the right shape on the last attempt is.
+TEST(ReplyShape, AReadTakesOnlyAStatusWithTheBytesItAskedFor) {
+    const std::vector<Bytes> wrong = {dxl::status(1, 0), dxl::status(1, 0, Bytes{0x00}),
+                                      dxl::status(1, 0, Bytes{0x00, 0x02, 0x00, 0x00})};
+    const Bytes right = dxl::status(1, 0, Bytes{0x34, 0x01});
+    for (const Bytes& w : wrong) {
+        ScriptedTransport fake;
+        fake.responder = [&](std::span<const std::uint8_t>, int attempt) { return attempt < 2 ? w : right; };
+        BusMaster m(fake, options(2));
+        const TransactionResult r = m.send(dxl::read(1, 36, 2));
+        ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
+        EXPECT_EQ(r.attempts, 3);
+        EXPECT_EQ(r.corrupt, 2);
+        EXPECT_EQ(r.wrong_shape, 2);
+        ASSERT_EQ(r.replies.size(), 1u);
+        EXPECT_EQ(r.replies[0].bytes, right);
+
+        BusMaster strict(fake, options(1));
+        fake.writes = 0;
+        const TransactionResult none = strict.send(dxl::read(1, 36, 2));
+        EXPECT_EQ(none.status, TransactionStatus::no_reply) << "only wrong shapes: nothing accepted";
+        EXPECT_TRUE(none.replies.empty());
+        EXPECT_NE(none.message.find("2 corrupt replies rejected"), std::string::npos) << none.message;
+    }
+}
+
+// A status saying the request arrived corrupt (the checksum bit) is no answer, even when its size
+// fits (PING: 6 bytes): the request is sent again. For a READ it also has the wrong size.
+TEST(ReplyShape, AChecksumErrorStatusIsRetried) {
+    for (const Bytes& request : {dxl::ping(1), dxl::read(1, 36, 2)}) {
+        ScriptedTransport fake;
+        const bool read = request[4] == std::uint8_t(dxl::Instruction::read);
+        const Bytes right = read ? dxl::status(1, 0, Bytes{0x00, 0x02}) : dxl::status(1, 0);
+        fake.responder = [&](std::span<const std::uint8_t>, int attempt) {
+            return attempt == 0 ? dxl::status(1, dxl::kErrChecksum) : right;
+        };
+        BusMaster m(fake, options(2));
+        const TransactionResult r = m.send(request);
+        ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
+        EXPECT_EQ(r.attempts, 2);
+        EXPECT_EQ(r.corrupt, 1);
+        EXPECT_EQ(r.request_corrupt, 1);
+        EXPECT_EQ(r.replies.at(0).bytes, right);
+        EXPECT_EQ(r.replies.at(0).error, 0);
+    }
+}
+
+// A reply of another id (a flipped id bit whose packet still checks) is counted as corrupt; the
+// wait for the right one goes on within the same attempt.
+TEST(ReplyShape, AnotherIdIsCountedAndTheRightReplyStillTaken) {
+    ScriptedTransport fake;
+    fake.responder = [](std::span<const std::uint8_t>, int) {
+        Bytes r = dxl::status(3, 0, Bytes{0x00, 0x02});
+        const Bytes right = dxl::status(2, 0, Bytes{0x00, 0x02});
+        r.insert(r.end(), right.begin(), right.end());
+        return r;
+    };
+    BusMaster m(fake, options(0));
+    const TransactionResult r = m.send(dxl::read(2, 36, 2));
+    ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
+    EXPECT_EQ(r.attempts, 1);
+    EXPECT_EQ(r.wrong_shape, 1);
+    EXPECT_EQ(r.replies.at(0).id, 2);
+}
+
+// DC: a joint READ calls for the 8-byte status with the position; the 6-byte one is corrupt.
+TEST(ReplyShape, ADcReadTakesOnlyTheStatusWithThePosition) {
+    ScriptedTransport fake;
+    fake.responder = [](std::span<const std::uint8_t>, int attempt) {
+        dc::JointStatus st{3, 0, std::nullopt};
+        if (attempt > 0) st.position = 400;
+        return dc::status(st);
+    };
+    BusMasterOptions o = options(1);
+    o.protocol = Protocol::dc;
+    BusMaster m(fake, o);
+    const TransactionResult r = m.send(dc::joint_read(3));
+    ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
+    EXPECT_EQ(r.wrong_shape, 1);
+    EXPECT_EQ(r.replies.at(0).bytes.size(), dc::kStatusWithPositionSize);
+}
+
+// read_joint never makes a reading up: a servo told to answer nothing (status return level 0)
+// leaves the READ without a reply, which is a failure, not joint angle -150 deg (raw 0).
+TEST(Joints, NoStatusIsNoReading) {
+    const Model model = *builtin_model("ai-arm");
+    OpenResult port = open_sim(model, 0);
+    ASSERT_TRUE(port.transport);
+    BusMasterOptions o;
+    o.timing = model_timing(model, 0, 1);
+    BusMaster m(*port.transport, o);
+    const std::uint8_t level0[] = {0};
+    ASSERT_EQ(m.send(dxl::write(1, dxl::addr::status_return_level, level0)).status, TransactionStatus::ok);
+    const JointReadResult j = read_joint(m, model, 0);
+    EXPECT_FALSE(j.ok());
+    EXPECT_EQ(j.transaction.missing_id, 1);
+    EXPECT_NE(j.transaction.message.find("no reading from id 1"), std::string::npos) << j.transaction.message;
+    EXPECT_TRUE(read_joint(m, model, 1).ok()) << "the other servos answer as before";
 }
 
 TEST(Transact, EchoIsSkipped) {

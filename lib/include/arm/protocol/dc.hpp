@@ -166,6 +166,11 @@ uint8_t request_error_bits(std::span<const uint8_t> packet);
 
 //! Whether the controller(s) addressed by a valid joint request answer: never for broadcast.
 inline bool expects_reply(const JointCommand& request) { return request.id != kBroadcastId; }
+//! The size of the status a joint request (or an arm-packet entry) calls for, the one size a
+//! reply may have to be taken for it: with the position for a READ, without for a WRITE.
+constexpr size_t status_size(Instr instr) {
+    return instr == Instr::read ? kStatusWithPositionSize : kStatusSize;
+}
 
 // ---- units ----------------------------------------------------------------------------
 

@@ -218,4 +218,19 @@ BulkReadView bulk_read_view(const PacketView& p);
 //! level 2, the RX-64 default).
 bool expects_reply(const PacketView& instruction);
 
+//! The status packet a unicast instruction calls for, the one shape a reply may have to be taken
+//! for it (anything else is corrupt): from the addressed id, with as many parameters as a READ
+//! asks for and none for every other instruction, sent only while the servo's status return level
+//! is at least `min_return_level` (e-manual, Status Return Level: 0 answers PING only, 1 also
+//! READ, 2 every instruction).
+struct StatusShape {
+    uint8_t id = 0;
+    size_t params = 0;
+    int min_return_level = 2;
+    size_t size() const { return kMinPacketSize + params; }  //!< the whole packet [bytes]
+};
+//! nullopt when no status comes whatever the level: broadcast, SYNC_WRITE, BULK_READ (answered
+//! servo by servo, which the RX-64 does not support). For a packet that passed check_instruction.
+std::optional<StatusShape> status_shape(const PacketView& instruction);
+
 }  // namespace arm::dxl

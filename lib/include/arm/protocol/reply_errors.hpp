@@ -16,4 +16,9 @@ std::string error_names(Protocol protocol, uint8_t error);
 //! controller's state, answered to every request while the torque is off: not a failure.
 uint8_t failing_error_bits(Protocol protocol, uint8_t error);
 
+//! Whether a reply's error byte says the request reached the device corrupt (the checksum bit:
+//! RX-64 0x10, DC 0x08). The device did not execute the request, so such a status is no answer
+//! to it: the request is sent again.
+bool reports_corrupt_request(Protocol protocol, uint8_t error);
+
 }  // namespace arm::protocol

@@ -1,8 +1,10 @@
 // The bus master: half-duplex request/reply transactions over a Transport (transport.hpp).
 // Flushes stale input, writes a packet, collects the replies the packet calls for (none for
 // broadcast and SYNC_WRITE, none when the status return level says so, one per named joint of a
-// DC arm packet, in order), checks every reply's checksum, and retries on a timeout or a corrupt
-// reply. The timeout comes from the baud rate, the bytes on the wire, the devices' return delay
+// DC arm packet, in order), and retries on a timeout or a corrupt reply. A reply is taken only
+// when its checksum holds and its id and size are those the request calls for (dxl::status_shape,
+// dc::status_size) and it does not say the request arrived corrupt (the checksum error bit);
+// anything else is corrupt: counted, never data. The timeout comes from the baud rate, the bytes on the wire, the devices' return delay
 // and a latency margin (USB serial adapters hold received bytes up to their latency timer,
 // 16 ms by default on FTDI chips).
 #pragma once
@@ -23,7 +25,7 @@ namespace arm {
 //! A reply the master waits for.
 struct ExpectedReply {
     int id = 0;         //!< device id the reply must carry
-    size_t size = 0;    //!< expected packet size [bytes] (for the timeout)
+    size_t size = 0;    //!< the packet size it must have [bytes] (also sets the timeout)
 };
 
 //! What timing the line has.
@@ -63,10 +65,19 @@ struct TransactionResult {
     std::vector<Reply> replies;   //!< accepted replies, in request order
     int missing_id = -1;          //!< no_reply: the first id that never answered intact
     int attempts = 0;             //!< writes made (1 + retries used)
-    int corrupt = 0;              //!< corrupt replies rejected (bad checksum or framing)
+    int corrupt = 0;              //!< replies rejected: bad checksum, or any of the two below
+    int wrong_shape = 0;          //!< of them: intact, of an id or a size the request did not call for
+    int request_corrupt = 0;      //!< of them: statuses saying the request arrived corrupt
     int echoes = 0;               //!< echoes of the request skipped
     Nanos round_trip_ns = 0;      //!< last attempt: write to the last reply byte (or write end)
     std::string message;          //!< failures: what happened, naming the port
+};
+
+//! What every transaction of a master has met, summed (a tool's end-of-run summary).
+struct BusTotals {
+    long transactions = 0, attempts = 0;
+    long corrupt = 0, wrong_shape = 0, request_corrupt = 0;  //!< as in TransactionResult
+    long failed = 0;  //!< transactions that ended without every reply (no_reply, gone, io_error)
 };
 
 struct BusMasterOptions {
@@ -96,12 +107,16 @@ public:
     const BusMasterOptions& options() const { return options_; }
     //! Status return level the master assumes for a servo (2 unless a WRITE changed it).
     int status_return_level(int id) const;
+    //! Every transaction so far, summed.
+    const BusTotals& totals() const { return totals_; }
 
 private:
     void note_sent(std::span<const std::uint8_t> packet);
+    TransactionResult run(std::span<const std::uint8_t> request, std::span<const ExpectedReply> expected);
     Transport& transport_;
     BusMasterOptions options_;
     std::map<int, int> status_return_level_;
+    BusTotals totals_;
 };
 
 // ---- joints over the bus ------------------------------------------------------------------
@@ -115,7 +130,8 @@ struct JointReading {
 };
 
 //! Reads joint `index` (0..4, 5 = gripper): Dynamixel READ of present_position..moving (36..46),
-//! DC joint READ. On failure returns the transaction with its status and message.
+//! DC joint READ. On failure returns the transaction with its status and message; a reading is
+//! only ever what a reply carried (a reply without the position read is a failure, no_reply).
 struct JointReadResult {
     TransactionResult transaction;
     JointReading reading;
