@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "arm/base/units.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
@@ -60,6 +63,18 @@ std::string limit_violation(const Model& model, const Targets& t) {
         return fmt::format("gripper goal {:.3f} deg is outside its limits {:.1f}..{:.1f} deg",
                            rad_to_deg(*t.gripper), rad_to_deg(g.min), rad_to_deg(g.max));
     return {};
+}
+
+bool goal_inside(const Actuator& a, double min, double max, double angle) {
+    return !outside(angle, min, max, half_unit(a));
+}
+
+std::pair<int, int> raw_goal_range(const Actuator& a, const BusDevice& d, double min, double max) {
+    // Raw positions are linear in the angle, half a unit of slack is half a raw unit.
+    const double r1 = angle_to_raw(a, d, min), r2 = angle_to_raw(a, d, max);
+    const int lo = static_cast<int>(std::ceil(std::min(r1, r2) - 0.5));
+    const int hi = static_cast<int>(std::floor(std::max(r1, r2) + 0.5));
+    return {std::max(lo, a.raw_min), std::min(hi, a.raw_max)};
 }
 
 void collect_addressed_ids(const Model& model, std::span<const uint8_t> request, std::set<int>& ids) {

@@ -128,8 +128,9 @@ void Rx64Servo::factory_reset() {
 }
 
 std::uint8_t Rx64Servo::apply_write(std::uint8_t address, std::span<const std::uint8_t> data) {
-    if (address + data.size() > dxl::kRx64TableSize || dxl::check_write(address, data))
-        return dxl::kErrRange;  // outside the table, read-only, part of a register, or out of range
+    // Outside the table, read-only, or out of range on the value it leaves (a write of one byte
+    // of a 2-byte register is taken with the other byte as it is).
+    if (dxl::check_write(address, data, dxl::known_image(memory_))) return dxl::kErrRange;
     if (memory_[kLock] && address < kEepromEnd) return dxl::kErrRange;  // EEPROM locked
     std::array<std::uint8_t, dxl::kRx64TableSize> next = memory_;
     std::copy(data.begin(), data.end(), next.begin() + address);
@@ -200,7 +201,7 @@ std::vector<std::uint8_t> Rx64Servo::execute(std::span<const std::uint8_t> bytes
             case dxl::Instruction::reg_write: {
                 const std::uint8_t a = p.params[0];
                 auto data = p.params.subspan(1);
-                if (a + data.size() > dxl::kRx64TableSize || dxl::check_write(a, data)) {
+                if (dxl::check_write(a, data, dxl::known_image(memory_))) {
                     error |= dxl::kErrRange;
                 } else {
                     has_registered_ = true;

@@ -344,6 +344,6 @@ TEST(MotionProperty, EncodeDecodeIdentity) {
         long got = r.packet.params[1];
         if (reg.size == 2) got |= long(r.packet.params[2]) << 8;
         EXPECT_EQ(got, c.value);
-        EXPECT_FALSE(dxl::check_write(reg.address, r.packet.params.subspan(1)));
+        EXPECT_FALSE(dxl::check_write(reg.address, r.packet.params.subspan(1), dxl::known_image(dxl::rx64_default_memory())));
     }
 }

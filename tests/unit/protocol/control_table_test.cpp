@@ -69,15 +69,45 @@ TEST(ControlTable, WriteChecks) {
     EXPECT_TRUE(check_write_value(goal, -1));
     EXPECT_TRUE(check_write_value(*find_register("present_position"), 0));
     EXPECT_TRUE(check_write_value(*find_register("punch"), 31));
+    const TableImage factory = known_image(rx64_default_memory(1));  // goal_position 0
     const uint8_t ok[] = {0x00, 0x02, 0x64, 0x00};  // goal 512, speed 100
-    EXPECT_FALSE(check_write(30, ok));
-    const uint8_t half[] = {0x00};
-    EXPECT_TRUE(check_write(30, half));  // ends inside goal_position
-    EXPECT_TRUE(check_write(31, half));  // starts inside it
+    EXPECT_FALSE(check_write(30, ok, factory));
+    // One byte of goal_position: checked on the value it leaves with the other byte as it is.
+    const uint8_t half[] = {0x03};
+    EXPECT_FALSE(check_write(30, half, factory));  // 0x0003
+    EXPECT_FALSE(check_write(31, half, factory));  // 0x0300 = 768
+    const uint8_t four[] = {0x04};
+    EXPECT_TRUE(check_write(31, four, factory));   // 0x0400 = 1024: out of range
+    TableImage unknown = factory;
+    unknown[30].reset();
+    EXPECT_TRUE(check_write(31, half, unknown)) << "the low byte is unknown: the value cannot be checked";
     const uint8_t big[] = {0x00, 0x04};
-    EXPECT_TRUE(check_write(30, big));   // 1024
+    EXPECT_TRUE(check_write(30, big, factory));   // 1024
     const uint8_t ro[] = {0x00, 0x00};
-    EXPECT_TRUE(check_write(36, ro));    // present_position is read-only
+    EXPECT_TRUE(check_write(36, ro, factory));    // present_position is read-only
+    EXPECT_TRUE(check_write(37, half, factory));  // its high byte too
+    EXPECT_TRUE(check_write(10, half, factory));  // reserved
+    EXPECT_TRUE(check_write(49, ok, factory));    // past the table
+}
+
+TEST(ControlTable, TouchedRegistersComposeTheValueAWriteLeaves) {
+    TableImage before = known_image(rx64_default_memory(1));
+    before[30] = 0x10;  // goal_position 0x0210 = 528
+    before[31] = 0x02;
+    std::vector<TouchedRegister> t;
+    const uint8_t data[] = {0x01, 0x64};  // high byte of goal_position, low byte of moving_speed
+    ASSERT_FALSE(touched_registers(31, data, before, t));
+    ASSERT_EQ(t.size(), 2u);
+    EXPECT_EQ(t[0].reg->name, "goal_position");
+    EXPECT_EQ(t[0].value, 0x0110);
+    EXPECT_FALSE(t[0].whole);
+    EXPECT_EQ(t[1].reg->name, "moving_speed");
+    EXPECT_EQ(t[1].value, 0x0064);  // its high byte as before (0)
+    // The registers arm-send checks, and the ones it refuses, are marked in the table.
+    EXPECT_EQ(find_register("goal_position")->safety, Safety::limited);
+    EXPECT_EQ(find_register("ccw_angle_limit")->safety, Safety::limited);
+    EXPECT_EQ(find_register("id")->safety, Safety::addressing);
+    EXPECT_EQ(find_register("led")->safety, Safety::none);
 }
 
 TEST(ControlTable, Units) {

@@ -9,6 +9,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace arm::dxl {
 
@@ -59,6 +60,14 @@ inline constexpr int delay_us_per_unit = 2;        //!< return delay time
 inline constexpr int baud_clock = 2'000'000;       //!< baud = baud_clock / (value + 1)
 }  // namespace units
 
+//! What a tool that sends packets (arm-send's request guard, request_guard.hpp) makes of writes to
+//! a register.
+enum class Safety : uint8_t {
+    none,        //!< not checked beyond the servo's own range
+    limited,     //!< checked on the value a write leaves there (joint limits, tandem agreement...)
+    addressing,  //!< how the servo is reached (id, baud rate): a write would take it off the model
+};
+
 struct Register {
     uint8_t address = 0;
     uint8_t size = 1;  //!< bytes, little-endian
@@ -70,6 +79,7 @@ struct Register {
     Unit unit = Unit::none;
     std::optional<int> default_value;  //!< factory value; nullopt where the e-manual says "-"
     std::string_view description;
+    Safety safety = Safety::none;
 };
 
 inline constexpr size_t kRx64TableSize = 50;  //!< addresses 0..49
@@ -92,9 +102,34 @@ const Register* resolve_register(std::string_view name_or_address);
 //! 0..1023").
 std::optional<std::string> check_write_value(const Register& reg, long value);
 
-//! Checks a WRITE of `data` starting at `address` the way a servo sees it: every byte must be in
-//! the table, no read-only byte, whole registers only, each value in range. nullopt = fine.
-std::optional<std::string> check_write(uint8_t address, std::span<const uint8_t> data);
+//! A control table as far as it is known: one byte per address (0..kRx64TableSize - 1), nullopt
+//! where unknown. A simulated servo knows all of its own; a tool knows what it wrote and read.
+using TableImage = std::array<std::optional<uint8_t>, kRx64TableSize>;
+
+//! The value `reg` holds in `image`, nullopt when one of its bytes is unknown.
+std::optional<int> register_value(const Register& reg, const TableImage& image);
+
+//! One register a write touches and the value the write leaves there: its bytes from the write,
+//! the others (a write of one byte of a 2-byte register) from the table before it.
+struct TouchedRegister {
+    const Register* reg = nullptr;
+    std::optional<int> value;  //!< nullopt when a byte not written is unknown
+    bool whole = true;         //!< the write covers every byte of it
+};
+//! The registers a WRITE of `data` at `address` touches, in address order, over `before`; or why
+//! the write is no write of the table (no data, an address past the table or reserved).
+std::optional<std::string> touched_registers(uint8_t address, std::span<const uint8_t> data,
+                                             const TableImage& before, std::vector<TouchedRegister>& out);
+
+//! Checks a WRITE of `data` starting at `address` the way a servo sees it, over its table
+//! `before`: every byte must be in the table, no read-only byte, and every register it touches
+//! in range on the value it leaves there. A write of one byte of a 2-byte register is taken (the
+//! e-manual does not forbid it; the worst case for a safety check) and checked with the other
+//! byte as `before` holds it. nullopt = fine.
+std::optional<std::string> check_write(uint8_t address, std::span<const uint8_t> data, const TableImage& before);
+
+//! A whole table as an image with every byte known.
+TableImage known_image(std::span<const uint8_t, kRx64TableSize> memory);
 
 //! The physical reading of a raw value ("150.1 deg", "11.1 rpm", "12.3 V"), "" for Unit::none.
 std::string format_unit(const Register& reg, int raw);
