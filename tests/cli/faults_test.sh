@@ -62,10 +62,43 @@ python3 - "$T/c2.json" <<'PY' || fail "an accepted reply was not intact"
 import json, sys
 for line in open(sys.argv[1]):
     t = json.loads(line)
+    if "summary" in t:
+        continue
     assert len(t["replies"]) == 1 and t["replies"][0]["checksum"] == "ok", t
     assert t["replies"][0]["id"] == t["request"]["id"], t
     assert t["replies"][0]["present_position"] == 512 if "present_position" in t["replies"][0] else True
 PY
+kill "$SIM_PID"
+
+# 3b. A reply is taken only in the shape the request calls for. With this seed a servo's corrupted
+#    reply carries another id (an id bit flipped), that servo answers it with a checksum-error
+#    status, and the status reaches the host while it waits for the next READ of that id: a
+#    6-byte status is no reply to a READ of 2 bytes (and says the request was corrupt), so the
+#    READ is sent again and answered (the old id-only match stopped at packet 64 with exit 5).
+#    The run ends with a summary that counts it.
+start_sim corrupt3 --corrupt 0.3 --seed 24
+reads 64 > "$T/reads64.hex"
+timeout 60 "$B/arm-send" --port "$PTY" --input hex --json --retries 10 --latency-ms 5 < "$T/reads64.hex" > "$T/c3.json" \
+    || fail "a checksum-error status was taken for a READ reply (exit $?)"
+python3 - "$T/c3.json" <<'PY' || fail "the checksum-error status was not retried and reported"
+import json, sys
+lines = [json.loads(l) for l in open(sys.argv[1])]
+summary = lines[-1]["summary"]
+transactions = lines[:-1]
+assert len(transactions) == 64 and all(t["status"] == "ok" for t in transactions)
+for t in transactions:  # every reply taken is the READ's: its id, its 2 bytes
+    assert [r["id"] for r in t["replies"]] == [t["request"]["id"]], t
+    assert "present_position" in t["replies"][0]["fields"], t
+retried = [t for t in transactions if t["request_corrupt"] > 0]
+assert retried and all(t["attempts"] >= 2 for t in retried), retried
+assert summary["request_corrupt"] == sum(t["request_corrupt"] for t in transactions) >= 1, summary
+assert summary["attempts"] == sum(t["attempts"] for t in transactions), summary
+assert summary["corrupt"] == sum(t["corrupt"] for t in transactions), summary
+PY
+timeout 60 "$B/arm-send" --port "$PTY" --input hex --retries 10 --latency-ms 5 < "$T/reads64.hex" > "$T/c3.out" \
+    || fail "text run failed"
+tail -1 "$T/c3.out" | grep -Eq '^summary transactions=64 attempts=[0-9]+ failed=0 corrupt=[1-9]' \
+    || fail "no text summary: $(tail -1 "$T/c3.out")"
 kill "$SIM_PID"
 
 # 4. Error status: exit 5 with the bits named.

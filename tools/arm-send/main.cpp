@@ -17,6 +17,7 @@
 #include "arm/protocol/packet_text.hpp"
 #include "arm/protocol/reply_errors.hpp"
 #include "arm/protocol/request_checks.hpp"
+#include "arm/protocol/request_guard.hpp"
 #include "arm/records/hex_line.hpp"
 #include "arm/transport/bus_master.hpp"
 #include "arm/transport/port.hpp"
@@ -145,10 +146,12 @@ public:
         auto targets = arm::motion::targets_of_packet(model_, bytes);
         if (!targets.ok()) return bad(fmt::format("{} ({}): {}", desc, hex_of(bytes), targets.error));
         if (!opt_.unsafe) {
-            if (auto v = arm::motion::limit_violation(model_, targets.targets); !v.empty())
+            if (auto v = guard_.check(bytes); !v.empty())
                 return bad(fmt::format("{}: {} (refused; --unsafe sends it)", desc, v));
         }
         if (!master_) {
+            // A dry run follows the packets as if sent, so that it refuses what the real run would.
+            guard_.sent(bytes, arm::motion::SendOutcome::unconfirmed);
             print_request(bytes);
             if (!opt_.quiet) {
                 if (opt_.json) fmt::format_to(std::back_inserter(out_.buf()), ",\"dry_run\":true}}\n");
@@ -167,6 +170,8 @@ public:
         }
         arm::motion::collect_addressed_ids(model_, bytes, addressed_);
         arm::TransactionResult r = master_->send(bytes);
+        guard_.sent(bytes, outcome(r));
+        for (const arm::Reply& rep : r.replies) guard_.read_reply(bytes, rep.bytes);
         if (r.status == arm::TransactionStatus::gone || r.status == arm::TransactionStatus::io_error) {
             error(fmt::format("packet {} ({}): {}", count_, desc, r.message));
             return armcli::kExitIo;
@@ -282,6 +287,23 @@ public:
         flush();
     }
 
+    // At the end of a run that retried or rejected a reply (a clean run needs none): what the
+    // bus met, summed over every transaction (the packets', the settle polls', the read-back's).
+    void summary() {
+        if (!master_ || opt_.quiet) return;
+        const arm::BusTotals& t = master_->totals();
+        if (t.corrupt == 0 && t.attempts == t.transactions) return;
+        auto it = std::back_inserter(out_.buf());
+        if (opt_.json)
+            fmt::format_to(it, "{{\"summary\":{{\"transactions\":{},\"attempts\":{},\"failed\":{},\"corrupt\":{},"
+                               "\"wrong_shape\":{},\"request_corrupt\":{}}}}}\n",
+                           t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
+        else
+            fmt::format_to(it, "summary transactions={} attempts={} failed={} corrupt={} wrong_shape={} request_corrupt={}\n",
+                           t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
+        flush();
+    }
+
     long rejected() const { return rejected_; }
     long count() const { return count_; }
 
@@ -293,6 +315,15 @@ private:
         return o;
     }
     std::string port() const { return transport_ ? transport_->name() : opt_.port; }
+
+    // How a transaction ended, for the request guard: a status with error bits or a missing one
+    // leaves open whether the servo took the packet.
+    arm::motion::SendOutcome outcome(const arm::TransactionResult& r) const {
+        if (r.status != arm::TransactionStatus::ok) return arm::motion::SendOutcome::failed;
+        for (const arm::Reply& rep : r.replies)
+            if (rep.error) return arm::motion::SendOutcome::failed;
+        return r.replies.empty() ? arm::motion::SendOutcome::unconfirmed : arm::motion::SendOutcome::confirmed;
+    }
 
     // A packet as arm-packet-decode prints it. The printers keep the conversation, so that a
     // READ's reply is annotated with the registers it asked for; the capture offset and
@@ -337,8 +368,11 @@ private:
             fmt::format_to(it, ",\"replies\":[");
             for (size_t i = 0; i < r.replies.size(); ++i)
                 fmt::format_to(it, "{}{}", i ? "," : "", describe(r.replies[i].bytes, arm::text::Direction::from_device, true));
-            fmt::format_to(it, "],\"status\":\"{}\",\"rtt_ms\":{:.3f},\"attempts\":{},\"corrupt\":{}}}\n",
-                           r.status == arm::TransactionStatus::ok ? "ok" : "no_reply", rtt_ms, r.attempts, r.corrupt);
+            fmt::format_to(it,
+                           "],\"status\":\"{}\",\"rtt_ms\":{:.3f},\"attempts\":{},\"corrupt\":{},\"wrong_shape\":{},"
+                           "\"request_corrupt\":{}}}\n",
+                           r.status == arm::TransactionStatus::ok ? "ok" : "no_reply", rtt_ms, r.attempts, r.corrupt,
+                           r.wrong_shape, r.request_corrupt);
             return;
         }
         for (const arm::Reply& rep : r.replies)
@@ -417,6 +451,7 @@ private:
     arm::Nanos next_slot_ = 0;
     std::set<int> addressed_;
     std::array<std::optional<double>, arm::kJointCount + 1> goals_;
+    arm::motion::RequestGuard guard_{model_};
 };
 
 }  // namespace
@@ -535,6 +570,7 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "{}: {}: stopped by {} after packet {}\n", kTool, opt.port,
                    signal_number == SIGINT ? "SIGINT" : "SIGTERM", session.count());
     if (!status && !signal_number && opt.read_back) status = session.read_back();
+    session.summary();
     if (opt.torque_off) session.torque_off();
     if (!status && session.rejected()) status = armcli::kExitBadRecord;
     // Interrupted: the shell's convention, 128 + the signal number (130 SIGINT, 143 SIGTERM).
