@@ -15,8 +15,9 @@ namespace {
 
 class SimTransport final : public Transport {
 public:
-    SimTransport(std::unique_ptr<sim::Bus> bus, std::string name, int baud)
-        : bus_(std::move(bus)), name_(std::move(name)), baud_(baud) {}
+    // `owned` is the bus when the transport owns it (null when the caller keeps it).
+    SimTransport(std::unique_ptr<sim::Bus> owned, sim::Bus& bus, std::string name, int baud)
+        : owned_(std::move(owned)), bus_(&bus), name_(std::move(name)), baud_(baud) {}
 
     IoResult write(std::span<const std::uint8_t> bytes) override {
         bus_->host_send(bytes, now_);
@@ -66,7 +67,8 @@ public:
     int baud() const override { return baud_; }
 
 private:
-    std::unique_ptr<sim::Bus> bus_;
+    std::unique_ptr<sim::Bus> owned_;
+    sim::Bus* bus_;
     std::string name_;
     int baud_;
     Nanos now_ = 0;
@@ -92,8 +94,13 @@ OpenResult open_sim(const Model& model, int baud, const SimPortOptions& o) {
         r.error = fmt::format("sim:{}: {}", model.name, error);
         return r;
     }
-    r.transport = std::make_unique<SimTransport>(std::move(bus), "sim:" + model.name, opt.baud);
+    sim::Bus& line = *bus;
+    r.transport = std::make_unique<SimTransport>(std::move(bus), line, "sim:" + model.name, opt.baud);
     return r;
+}
+
+std::unique_ptr<Transport> sim_transport(sim::Bus& bus, std::string name) {
+    return std::make_unique<SimTransport>(nullptr, bus, std::move(name), bus.options().baud);
 }
 
 }  // namespace arm

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "arm/model/model.hpp"
+#include "arm/sim/bus.hpp"
 #include "arm/transport/port.hpp"
 
 namespace arm {
@@ -23,5 +24,9 @@ struct SimPortOptions {
 //! In-process simulator backend (transport/sim.cpp) running the model's simulated bus on a
 //! simulated clock, at the model's baud rate (or `baud` when > 0).
 OpenResult open_sim(const Model& model, int baud, const SimPortOptions& options = {});
+
+//! The same backend over a bus the caller keeps (and may look into: a test that checks the
+//! simulated servos' tables); `bus` must outlive the transport.
+std::unique_ptr<Transport> sim_transport(sim::Bus& bus, std::string name);
 
 }  // namespace arm
