@@ -489,7 +489,9 @@ int main(int argc, char** argv) {
     app.add_flag("--read-back", opt.read_back,
                  "At the end, wait for the arm to stop, read every joint's present position and "
                  "print 'joints q1..q5' and 'position x y z' (forward kinematics)");
-    app.add_flag("--unsafe", opt.unsafe, "Send packets that move joints outside the model's limits");
+    app.add_flag("--unsafe", opt.unsafe,
+                 "Send packets the safety checks refuse: joints outside the model's limits, a tandem pair "
+                 "driven apart, writes of part of a register whose other byte is unknown, id/baud writes, RESET");
     app.add_flag("--dry-run", opt.dry_run, "Decode, check and print the packets without opening the port");
     app.add_flag("--torque-off-on-exit", opt.torque_off,
                  "On exit (end of input, an error, SIGINT or SIGTERM) switch off the torque of every "
