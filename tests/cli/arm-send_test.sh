@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# arm-send: usage, safety (out-of-limit refused, --dry-run opens nothing), exit statuses,
+# arm-send: usage, safety (out-of-limit refused, tandem pairs, partial writes, --dry-run opens
+# nothing), a READ without a reply is no reading, exit statuses,
 # SIGTERM with --torque-off-on-exit, --rate, --echo, --keep-going, --list-ports.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/sim_lib.sh"
@@ -44,6 +45,34 @@ expect_rc 1 timeout 10 "$B/arm-send" --port sim --input hex < "$T/over.hex"
 grep -q "joint 1 (base)" "$T/err" || fail "refusal does not name the joint: $(cat "$T/err")"
 grep -q "packet 1" "$T/err" || fail "refusal does not name the packet"
 expect_rc 0 timeout 10 "$B/arm-send" --port sim --input hex --unsafe < "$T/over.hex"
+# Tandem pair (servos 2 and 3 on the shoulder, mirrored): the issue's packet sends servo 2 to
+# raw 768 = 75.07 deg while servo 3 holds 0 deg; refused, both ids named. Both together in one
+# SYNC_WRITE (servo 3 at 1024 - 768 = 256) are sent; after it servo 2 alone to the goal servo 3
+# already has is fine, and --dry-run follows the packets the same way.
+echo "ff ff 02 05 03 1e 00 03 d4" > "$T/tandem.hex"
+expect_rc 1 timeout 10 "$B/arm-send" --port sim --input hex < "$T/tandem.hex"
+grep -q "tandem servos 2 and 3 of joint 2 (shoulder)" "$T/err" || fail "tandem refusal does not name both ids: $(cat "$T/err")"
+grep -q "refused; --unsafe sends it" "$T/err" || fail "tandem refusal does not say --unsafe"
+{ hex "0xfe 0x83 30 2 2 0x00 0x03 3 0x00 0x01"; cat "$T/tandem.hex"; } > "$T/both.hex"
+expect_rc 0 timeout 10 "$B/arm-send" --port sim --input hex --read-back < "$T/both.hex"
+grep -Eq '^joints 0.000 75.073 0.000 0.000 0.000$' "$T/out" || fail "the tandem pair did not reach 75.073 deg: $(cat "$T/out")"
+expect_rc 0 timeout 10 "$B/arm-send" --dry-run --input hex < "$T/both.hex"
+# A write of the high byte of goal_position (address 31) alone: the value it leaves depends on a
+# byte arm-send does not know, so it is refused; after a READ of goal_position it is checked on
+# the value it leaves: 0x00 over servo 1's low byte 0x00 (goal 512) is raw 0 = -150 deg, outside.
+hex "1 3 31 3" > "$T/high.hex"
+expect_rc 1 timeout 10 "$B/arm-send" --port sim --input hex < "$T/high.hex"
+grep -q "part of goal_position (address 30, 2 bytes) of id 1" "$T/err" || fail "high-byte write: $(cat "$T/err")"
+expect_rc 1 timeout 10 "$B/arm-send" --port sim --input hex < <(hex "1 2 30 2" "1 3 31 0")
+grep -q "goal_position 0 of id 1 is joint 1 (base) at -150.147 deg, outside its limits" "$T/err" \
+    || fail "composed high-byte write not checked: $(cat "$T/err")"
+expect_rc 0 timeout 10 "$B/arm-send" --port sim --input hex --read-back < <(hex "1 2 30 2" "1 3 31 1")
+grep -Eq '^joints -75.073 ' "$T/out" || fail "high byte 1 over low byte 0 (256 = -75.073 deg) not reached: $(cat "$T/out")"
+# A READ answered by no status is no reading: servo 1 told to answer nothing (status return
+# level 0), --read-back fails naming it instead of printing -150.147 deg for a raw 0 never read.
+expect_rc 4 timeout 10 "$B/arm-send" --port sim --input hex --read-back < <(hex "1 3 16 0")
+grep -q "no reading from id 1" "$T/err" || fail "read-back without a status: $(cat "$T/err")"
+grep -q "^joints" "$T/out" && fail "read-back printed joints it did not read"
 # The refused packet is not sent, and nothing after it either: the simulator's log shows no byte.
 start_sim safety --log "$T/safety.log"
 { hex "1 1"; cat "$T/over.hex"; hex "2 1"; } > "$T/mixed.hex"

@@ -134,7 +134,10 @@ std::uint8_t Rx64Servo::apply_write(std::uint8_t address, std::span<const std::u
     if (memory_[kLock] && address < kEepromEnd) return dxl::kErrRange;  // EEPROM locked
     std::array<std::uint8_t, dxl::kRx64TableSize> next = memory_;
     std::copy(data.begin(), data.end(), next.begin() + address);
-    const auto covers = [&](std::uint8_t a) { return a >= address && a < address + data.size(); };
+    // A write of any byte of a register writes the register (the value it leaves is checked above).
+    const auto covers = [&](std::uint8_t a) {
+        return a < address + data.size() && address < a + dxl::register_at(a)->size;
+    };
     std::uint8_t error = 0;
     if (covers(kGoal)) {
         const int goal = next[kGoal] | (next[kGoal + 1] << 8);
