@@ -72,6 +72,18 @@ BusMasterOptions options(int retries = 2) {
     return o;
 }
 
+// The ai-arm's simulated bus in this process and a master over it (1 ms latency margin).
+struct SimulatedArm {
+    static BusMasterOptions master_options(const Model& m) {
+        BusMasterOptions o;
+        o.timing = model_timing(m, 0, 1);
+        return o;
+    }
+    Model model = *builtin_model("ai-arm");
+    std::unique_ptr<Transport> port = open_sim(model, 0).transport;  // ai-arm: never fails
+    BusMaster master{*port, master_options(model)};
+};
+
 TEST(Timing, TimeoutFromBaudBytesDelayAndLatency) {
     BusTiming t;
     t.baud = 1000000;
@@ -267,12 +279,9 @@ TEST(ReplyShape, ADcReadTakesOnlyTheStatusWithThePosition) {
 // read_joint never makes a reading up: a servo told to answer nothing (status return level 0)
 // leaves the READ without a reply, which is a failure, not joint angle -150 deg (raw 0).
 TEST(Joints, NoStatusIsNoReading) {
-    const Model model = *builtin_model("ai-arm");
-    OpenResult port = open_sim(model, 0);
-    ASSERT_TRUE(port.transport);
-    BusMasterOptions o;
-    o.timing = model_timing(model, 0, 1);
-    BusMaster m(*port.transport, o);
+    SimulatedArm arm;
+    const Model& model = arm.model;
+    BusMaster& m = arm.master;
     const std::uint8_t level0[] = {0};
     ASSERT_EQ(m.send(dxl::write(1, dxl::addr::status_return_level, level0)).status, TransactionStatus::ok);
     const JointReadResult j = read_joint(m, model, 0);
@@ -341,12 +350,9 @@ TEST(Transact, DroppedRepliesRetriedOnTheSimulatedBus) {
 }
 
 TEST(Joints, ReadAndSettleOnTheSimulatedArm) {
-    const Model model = *builtin_model("ai-arm");
-    OpenResult port = open_sim(model, 0);
-    ASSERT_TRUE(port.transport);
-    BusMasterOptions o;
-    o.timing = model_timing(model, 0, 1);
-    BusMaster m(*port.transport, o);
+    SimulatedArm arm;
+    const Model& model = arm.model;
+    BusMaster& m = arm.master;
     // Joint 4 (servo 5) to raw 700: (700 - 512) / (1023/300) = 55.13 deg.
     const std::uint8_t goal[] = {0xBC, 0x02};
     ASSERT_EQ(m.send(dxl::write(5, 30, goal)).status, TransactionStatus::ok);
