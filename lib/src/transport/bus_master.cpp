@@ -53,7 +53,7 @@ std::vector<ExpectedReply> BusMaster::expected_replies(std::span<const std::uint
         if (!packet.empty() && packet[0] == dc::kStartCode) {
             auto d = dc::decode_arm_packet(packet);
             if (d.ok())
-                for (const dc::JointCommand& c : d.value.entries()) out.push_back({c.id, dc::status_size(c.instr)});
+                for (const dc::JointCommand& c : d.value.entries()) out.push_back({c.id, dc::kArmStatusSize});
             return out;
         }
         auto d = dc::decode_joint_request(packet);

@@ -139,6 +139,9 @@ TEST(ExpectedReplies, FollowTheProtocolAndStatusReturnLevel) {
     EXPECT_EQ(arm[0].id, 4);
     EXPECT_EQ(arm[1].id, 2);
     EXPECT_EQ(arm[2].id, 6);
+    // docs/dc-protocol.md section 6: every entry, READ or WRITE, is answered with the 8-byte
+    // status carrying the position.
+    for (const ExpectedReply& e : arm) EXPECT_EQ(e.size, 8u);
     EXPECT_EQ(dcm.expected_replies(dc::joint_write(3, 1, 64, 540)).at(0).size, 6u);
     EXPECT_EQ(dcm.expected_replies(dc::joint_read(3)).at(0).size, 8u);
     EXPECT_TRUE(dcm.expected_replies(dc::joint_write(dc::kBroadcastId, 1, 64, 540)).empty());

@@ -171,6 +171,9 @@ inline bool expects_reply(const JointCommand& request) { return request.id != kB
 constexpr size_t status_size(Instr instr) {
     return instr == Instr::read ? kStatusWithPositionSize : kStatusSize;
 }
+//! The size of the status every controller named in an arm packet answers, READ or WRITE: with
+//! its position (docs/dc-protocol.md, arm packets).
+inline constexpr size_t kArmStatusSize = kStatusWithPositionSize;
 
 // ---- units ----------------------------------------------------------------------------
 
