@@ -15,6 +15,7 @@
 #include <cmath>
 #include <limits>
 
+#include "arm/model/limits.hpp"
 #include "kinematics/fast_trig.hpp"
 #include "kinematics/multiversion.hpp"
 #include "kinematics/swivel_points.hpp"
@@ -25,8 +26,8 @@ namespace {
 
 constexpr double kTwoPi = 2 * kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// Slack at a joint limit [rad]: answers computed exactly at a limit may land 1e-15 outside it.
-constexpr double kLimitSlack = 1e-10;
+// Slack at a joint limit [rad] when a value is tested against it (never when one is built).
+constexpr double kLimitSlack = kLimitTolerance;
 // sin of the angle between two joint axes below which they are treated as aligned (s2 = 0 or
 // s4 = 0). At 1e-13 the position error of the singular rule is below 1e-10 mm.
 constexpr double kAligned = 1e-13;
@@ -100,14 +101,15 @@ bool split_aligned(double c, double eps, double si, double sj, double loi, doubl
     const double k0 = fast::round_int((sj - eps * si - c) / kTwoPi);
     for (double k = k0 - 1; k <= k0 + 1; ++k) {
         const double cc = c + kTwoPi * k;
-        // θj = cc + ε θi inside [loj, hij] bounds θi.
-        double lo = loi - kLimitSlack, hi = hii + kLimitSlack;
+        // θj = cc + ε θi inside [loj, hij] bounds θi. The exact limits: the pair is built on
+        // them, and the slack is left for the test of the joints recomputed from it.
+        double lo = loi, hi = hii;
         if (eps < 0) {
-            lo = std::max(lo, cc - hij - kLimitSlack);
-            hi = std::min(hi, cc - loj + kLimitSlack);
+            lo = std::max(lo, cc - hij);
+            hi = std::min(hi, cc - loj);
         } else {
-            lo = std::max(lo, loj - cc - kLimitSlack);
-            hi = std::min(hi, hij - cc + kLimitSlack);
+            lo = std::max(lo, loj - cc);
+            hi = std::min(hi, hij - cc);
         }
         if (!(lo <= hi)) continue;
         const double t = std::clamp(0.5 * (si + eps * (sj - cc)), lo, hi);
@@ -1326,7 +1328,7 @@ std::optional<std::string> reach(const Chain& lim, const Vec3& target, Reach& r)
 // seed's value, moved inside the limits.
 bool pick_q5(const Model& model, const JointVector& seed, const PositionIkOptions& opt, double& q5) {
     const Joint& j = model.joints[4];
-    if (opt.roll) return nearest_rep(*opt.roll, seed[4], j.min - kLimitSlack, j.max + kLimitSlack, q5);
+    if (opt.roll) return nearest_rep(*opt.roll, seed[4], j.min, j.max, q5);  // (nearest_rep adds the slack)
     q5 = std::clamp(seed[4], j.min, j.max);
     return true;
 }

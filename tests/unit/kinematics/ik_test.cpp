@@ -160,6 +160,37 @@ TEST(IkPose, SingularConfigurationsShareTheFreeTurnNearestTheSeed) {
     EXPECT_LT(worst_rad, 1e-9);
 }
 
+// Singular poses (s2 = 0 or s4 = 0) of configurations with q5 on a limit, one of them exactly
+// 180 deg (q5 in [-90, 180] with a -60 deg offset): an answer inside the limits exists (the
+// configuration the pose came from), so ik_pose must give one. The singular rule clamps the
+// aligned pair onto a limit and recomputes the other joints from the pose; with the limit slack
+// applied there as well as in the test of the result, values landed beyond the tolerance and the
+// pose was refused (2 of these 20,000 before the fix). One tolerance, applied once, when a value
+// is tested (docs/kinematics.md, Tolerances).
+TEST(IkPose, ASingularPoseAtA180DegreeLimitIsAnswered) {
+    Model m = model("dc-arm");
+    m.joints[4].dh.theta_offset = deg_to_rad(-60);
+    m.joints[4].min = deg_to_rad(-90);
+    m.joints[4].max = deg_to_rad(180);
+    std::mt19937_64 rng(11);
+    int checked = 0, failed = 0;
+    for (int n = 0; n < 20000; ++n) {
+        JointVector q = random_inside(m, rng), seed = random_inside(m, rng);
+        const int kind = n % 4;
+        if (kind & 1) q[1] = 0; else q[3] = 0;
+        q[4] = (kind & 2) ? m.joints[4].max : m.joints[4].min;
+        const Eigen::Isometry3d T = forward_kinematics(m, q);
+        const IkResult r = ik_pose(m, T, seed);
+        ++checked;
+        if (r.status != IkStatus::ok || first_joint_outside_limits(m, r.q)) {
+            if (failed++ < 5)
+                ADD_FAILURE() << "q " << (q * 180 / kPi).transpose() << " seed "
+                              << (seed * 180 / kPi).transpose() << ": " << r.message;
+        }
+    }
+    EXPECT_EQ(failed, 0) << " of " << checked;
+}
+
 TEST(IkPose, InconsistentPoseIsOutOfReach) {
     const Model m = model("dc-arm");
     Eigen::Isometry3d T = forward_kinematics(m, deg(40, 80, -110, -110, -30));
