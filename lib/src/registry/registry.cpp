@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <memory>
+#include <mutex>
 
 #include "registry/embedded_files.hpp"
 
@@ -25,6 +27,51 @@ std::string canonical_name(std::string_view name) {
     return out;
 }
 
+// Each model file is parsed the first time it is asked for, not all of them at the first
+// lookup: a tool that needs the RX-64 parses one file of the eighteen. A model once parsed stays
+// where it is (the pointers find_servo returns live as long as the program).
+class LazyModels {
+public:
+    // The model of file `index`, parsed now if it has not been. The files are part of the build:
+    // one that does not parse is a build defect, caught by tests/unit/registry (every file
+    // parsed), so an exception here never reaches a user.
+    const ServoModel& get(size_t index) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        std::unique_ptr<ServoModel>& slot = parsed_[index];
+        if (!slot) {
+            const embedded::File& f = embedded::kServoFiles[index];
+            slot = std::make_unique<ServoModel>(parse_servo_toml(f.text, f.name, units()));
+        }
+        return *slot;
+    }
+
+    size_t count() {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return static_cast<size_t>(std::count_if(parsed_.begin(), parsed_.end(), [](const auto& p) { return p != nullptr; }));
+    }
+
+private:
+    std::mutex mutex_;
+    std::vector<std::unique_ptr<ServoModel>> parsed_ =
+        std::vector<std::unique_ptr<ServoModel>>(embedded::kServoFileCount);
+};
+
+LazyModels& lazy_models() {
+    static LazyModels models;
+    return models;
+}
+
+// The file holding model `canonical` ("MX-28-2.0"): its stem is the model's name with "(2.0)"
+// spelt "-2.0" (tests/servos/check_registry.py holds every file to that), or kServoFileCount.
+size_t file_of(const std::string& canonical) {
+    for (size_t i = 0; i < embedded::kServoFileCount; ++i) {
+        std::string_view stem = embedded::kServoFiles[i].name;
+        stem = stem.substr(0, stem.rfind('.'));
+        if (canonical_name(stem) == canonical) return i;
+    }
+    return embedded::kServoFileCount;
+}
+
 }  // namespace
 
 const std::vector<Unit>& units() {
@@ -34,13 +81,9 @@ const std::vector<Unit>& units() {
 }
 
 const std::vector<ServoModel>& servo_models() {
-    // The files are part of the build: one that does not parse is a build defect, caught by
-    // tests/unit/registry (every file parsed), so an exception here never reaches a user.
     static const std::vector<ServoModel> all = [] {
         std::vector<ServoModel> models;
-        for (size_t i = 0; i < embedded::kServoFileCount; ++i)
-            models.push_back(parse_servo_toml(embedded::kServoFiles[i].text,
-                                              embedded::kServoFiles[i].name, units()));
+        for (size_t i = 0; i < embedded::kServoFileCount; ++i) models.push_back(lazy_models().get(i));
         return models;
     }();
     return all;
@@ -48,14 +91,17 @@ const std::vector<ServoModel>& servo_models() {
 
 const ServoModel* find_servo(std::string_view name) {
     const std::string wanted = canonical_name(name);
-    for (const auto& m : servo_models())
-        if (canonical_name(m.name) == wanted) return &m;
-    return nullptr;
+    const size_t i = file_of(wanted);
+    if (i == embedded::kServoFileCount) return nullptr;
+    const ServoModel& m = lazy_models().get(i);
+    return canonical_name(m.name) == wanted ? &m : nullptr;
 }
 
+size_t parsed_model_count() { return lazy_models().count(); }
+
 const ServoModel* servo_by_number(uint16_t number) {
-    for (const auto& m : servo_models())
-        if (m.model_number == number) return &m;
+    for (size_t i = 0; i < embedded::kServoFileCount; ++i)
+        if (const ServoModel& m = lazy_models().get(i); m.model_number == number) return &m;
     return nullptr;
 }
 

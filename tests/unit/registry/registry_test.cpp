@@ -1,15 +1,16 @@
 // The servo registry (registry.hpp): every file of data/servos/ built in and parsed; facts
-// checked against the ROBOTIS e-manual as read by hand (not against the files); the RX-64 file
-// against the RX-64 control table the Protocol 1.0 codec has used so far; values and units
-// worked by hand; bad files refused with a message naming the register and the problem.
+// checked against the ROBOTIS e-manual as read by hand (not against the files; the RX-64 file,
+// which the Protocol 1.0 codec reads, is checked row by row in tests/unit/protocol); values and
+// units worked by hand; bad files refused with a message naming the register and the problem; each
+// file parsed only when its model is first asked for.
 #include "arm/registry/registry.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 
-#include "arm/protocol/control_table.hpp"
 
 namespace arm::registry {
 namespace {
@@ -77,24 +78,18 @@ TEST(Registry, FactsOfTheEmanual) {
     EXPECT_EQ(find_servo("XM430-W999"), nullptr);
 }
 
-// The RX-64 table the Protocol 1.0 codec has carried (protocol/control_table.cpp) and the
-// registry's RX-64 file, transcribed separately, agree on where every register is.
-TEST(Registry, Rx64AgreesWithTheProtocol1ControlTable) {
-    const ServoModel* rx = find_servo("RX-64");
-    ASSERT_TRUE(rx);
-    int compared = 0;
-    for (const dxl::Register& old : dxl::rx64_control_table()) {
-        // The 1.0 pages call address 44 "Registered"; the registry uses the later name.
-        const std::string name = old.name == "registered" ? "registered_instruction" : std::string(old.name);
-        const Register* r = rx->find(name);
-        ASSERT_TRUE(r) << name;
-        EXPECT_EQ(r->address, old.address) << name;
-        EXPECT_EQ(r->size, old.size) << name;
-        EXPECT_EQ(r->writable(), old.access == dxl::Access::read_write) << name;
-        EXPECT_EQ(r->area == Area::eeprom, old.area == dxl::Area::eeprom) << name;
-        ++compared;
-    }
-    EXPECT_EQ(compared, static_cast<int>(dxl::rx64_control_table().size()));
+// A model is parsed when it is first asked for, not with the others: in a process of its own
+// (a fresh registry), asking for the RX-64 parses its file and no other, and asking again parses
+// nothing more.
+TEST(RegistryDeathTest, ParsesAModelOnlyWhenAskedFor) {
+    GTEST_FLAG_SET(death_test_style, "threadsafe");  // re-runs this test alone: nothing parsed yet
+    EXPECT_EXIT(
+        {
+            const bool none_before = parsed_model_count() == 0;
+            const bool found = find_servo("RX-64") != nullptr && find_servo("rx-64") != nullptr;
+            std::exit(none_before && found && parsed_model_count() == 1 ? 0 : 1);
+        },
+        testing::ExitedWithCode(0), "");
 }
 
 TEST(Registry, ValuesAndUnitsByHand) {

@@ -17,15 +17,18 @@
 
 namespace arm::registry {
 
-//! Every model of data/servos/, in file-name order; parsed once, on first use.
+//! Every model of data/servos/, in file-name order (parses the files not yet parsed).
 const std::vector<ServoModel>& servo_models();
 //! The units of data/servos/units.toml.
 const std::vector<Unit>& units();
 //! The model named `name` ("XM430-W350", case-insensitive; "MX-28(2.0)" or "MX-28-2.0"), or
-//! nullptr.
+//! nullptr. Parses that model's file only, the first time it is asked for.
 const ServoModel* find_servo(std::string_view name);
-//! The model whose model_number register reads `number` (what a PING returns), or nullptr.
+//! The model whose model_number register reads `number` (what a PING returns), or nullptr
+//! (parses the files up to the one that matches).
 const ServoModel* servo_by_number(uint16_t number);
+//! How many model files have been parsed so far (each one is, the first time it is asked for).
+size_t parsed_model_count();
 //! The unit called `name`, or nullptr.
 const Unit* find_unit(std::string_view name);
 //! The physical value of a register's number: number x factor, in the unit's symbol; nullopt
