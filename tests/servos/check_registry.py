@@ -30,7 +30,7 @@ TOP_KEYS = {"name": str, "model_number": int, "protocol": int, "source": str, "s
             "eeprom_lock": str, "conversion": dict, "registers": list}
 REG_KEYS = {"name": str, "address": int, "size": int, "access": str, "area": str, "min": int, "max": int,
             "unit": str}
-OPTIONAL_REG_KEYS = {"default": int, "encoding": str}
+OPTIONAL_REG_KEYS = {"default": int, "encoding": str, "description": str}
 # The registers a tool needs on every servo.
 REQUIRED_REGISTERS = ("id", "baud_rate", "torque_enable", "goal_position", "present_position", "model_number",
                       "firmware_version", "return_delay_time", "status_return_level", "led")

@@ -87,6 +87,7 @@ Register parse_register(const toml::table& entry, const std::string& origin,
     if (const auto d = entry["default"].value<int64_t>()) r.default_value = *d;
     r.encoding = encoding_of(entry, context);
     r.unit = required<std::string>(entry, "unit", context);
+    r.description = entry["description"].value_or(std::string());
     if (std::none_of(units.begin(), units.end(), [&](const Unit& u) { return u.name == r.unit; }))
         throw RegistryError(fmt::format("{}: unknown unit '{}'", context, r.unit));
     // Six-byte registers (a few model-information fields) are read as bytes, never as numbers.

@@ -40,6 +40,7 @@ struct Register {
     int64_t min = 0, max = 0;              //!< the value's range, inclusive (decode_value)
     std::string unit;                      //!< a name of data/servos/units.toml
     Encoding encoding = Encoding::unsigned_int;
+    std::string description;               //!< a few words, "" where the file gives none
     bool writable() const { return access == Access::read_write; }
 };
 
