@@ -41,7 +41,7 @@ arm_part(base NO_IO)
 arm_part(records NO_PORTS)
 arm_part(model DEPS base LIBS Eigen3::Eigen fmt::fmt PRIVATE_LIBS tomlplusplus::tomlplusplus NO_PORTS)
 arm_part(kinematics DEPS base model NO_IO)
-arm_part(protocol DEPS base model records NO_IO)
+arm_part(protocol DEPS base model records registry NO_IO)
 arm_part(registry DEPS base records PRIVATE_LIBS tomlplusplus::tomlplusplus NO_PORTS)  # toml++ parses the built-in text
 arm_part(transport DEPS base model protocol PRIVATE_LIBS PkgConfig::LIBSERIALPORT)
 arm_part(sim DEPS base model protocol PRIVATE_LIBS armfw_core NO_IO)
@@ -58,6 +58,13 @@ add_custom_command(OUTPUT ${ARM_SERVO_FILES_CPP}
   DEPENDS ${ARM_SERVO_FILES} ${CMAKE_SOURCE_DIR}/cmake/EmbedServoFiles.cmake
   COMMENT "Building the servo registry's files in")
 target_sources(arm_registry PRIVATE ${ARM_SERVO_FILES_CPP})
+
+# The RX-64's register addresses, ranges and unit factors as compile-time constants, generated
+# from its registry file (lib/include/arm/protocol/control_table.hpp includes them).
+include(${CMAKE_SOURCE_DIR}/cmake/Rx64Registers.cmake)
+arm_rx64_registers(${CMAKE_SOURCE_DIR}/data/servos/RX-64.toml
+                   ${CMAKE_CURRENT_BINARY_DIR}/generated/include/arm/protocol/rx64_registers.hpp)
+target_include_directories(arm_protocol PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated/include)
 
 # The DC arm's simulated controllers run the firmware's portable core (firmware/core).
 target_compile_definitions(arm_sim PRIVATE ARM_HAVE_FIRMWARE_CORE=1)

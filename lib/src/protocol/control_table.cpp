@@ -5,61 +5,66 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <vector>
 
 #include "arm/records/tokens.hpp"
+#include "arm/registry/registry.hpp"
 
 namespace arm::dxl {
 
 namespace {
 
-using A = Access;
-using R = Area;
-using U = Unit;
+// How a registry register's value reads for people: its unit and encoding in the registry file,
+// and the Protocol 1.0 baud_rate register's divisor of units::baud_clock (a formula, not a factor
+// the registry's units could hold). Moving speed is a command, read as the joint-mode speed; the
+// present speed is a reading, with its direction bit.
+Unit unit_of(const registry::Register& r) {
+    const bool sign_bit = r.encoding == registry::Encoding::sign_bit10;
+    if (r.name == "baud_rate") return Unit::baud;
+    if (r.unit == "position") return Unit::position;
+    if (r.unit == "velocity") return r.writable() ? Unit::speed_rpm : Unit::signed_speed;
+    if (r.unit == "load") return sign_bit ? Unit::signed_load : Unit::torque;
+    if (r.unit == "voltage") return Unit::voltage;
+    if (r.unit == "temperature") return Unit::celsius;
+    if (r.unit == "time_2us") return Unit::delay_us;
+    return Unit::none;
+}
 
-// ROBOTIS e-manual, RX-64 (emanual.robotis.com/docs/en/dxl/rx/rx-64): address, size, access and
-// initial value as tabled there; ranges from the register descriptions of the AX/RX
-// Protocol 1.0 series. Addresses 10, 19-23 and 45 are reserved.
-constexpr Register kTable[] = {
-    {addr::model_number, 2, "model_number", A::read_only, R::eeprom, 0, 65535, U::none, 64, "model number (64 = RX-64)"},
-    {addr::firmware_version, 1, "firmware_version", A::read_only, R::eeprom, 0, 255, U::none, std::nullopt, "firmware version"},
-    {addr::id, 1, "id", A::read_write, R::eeprom, 0, 253, U::none, 1, "servo id on the bus (0xFE = broadcast)"},
-    {addr::baud_rate, 1, "baud_rate", A::read_write, R::eeprom, 0, 254, U::baud, 34, "baud = 2,000,000 / (value + 1); 34 = 57,142 bit/s, 1 = 1 Mbit/s"},
-    {addr::return_delay_time, 1, "return_delay_time", A::read_write, R::eeprom, 0, 254, U::delay_us, 250, "delay before a status packet, 2 us per unit"},
-    {addr::cw_angle_limit, 2, "cw_angle_limit", A::read_write, R::eeprom, 0, 1023, U::position, 0, "clockwise angle limit (both limits 0 = wheel mode)"},
-    {addr::ccw_angle_limit, 2, "ccw_angle_limit", A::read_write, R::eeprom, 0, 1023, U::position, 1023, "counter-clockwise angle limit"},
-    {addr::temperature_limit, 1, "temperature_limit", A::read_write, R::eeprom, 0, 150, U::celsius, 80, "highest internal temperature"},
-    {addr::min_voltage_limit, 1, "min_voltage_limit", A::read_write, R::eeprom, 50, 250, U::voltage, 60, "lowest input voltage, 0.1 V per unit"},
-    {addr::max_voltage_limit, 1, "max_voltage_limit", A::read_write, R::eeprom, 50, 250, U::voltage, 190, "highest input voltage, 0.1 V per unit"},
-    {addr::max_torque, 2, "max_torque", A::read_write, R::eeprom, 0, 1023, U::torque, 1023, "torque limit copied to torque_limit at power-on"},
-    {addr::status_return_level, 1, "status_return_level", A::read_write, R::eeprom, 0, 2, U::none, 2, "0 = answer PING only, 1 = also READ, 2 = every instruction"},
-    {addr::alarm_led, 1, "alarm_led", A::read_write, R::eeprom, 0, 127, U::none, 36, "error bits that blink the LED"},
-    {addr::shutdown, 1, "shutdown", A::read_write, R::eeprom, 0, 127, U::none, 36, "error bits that switch the torque off"},
-    {addr::torque_enable, 1, "torque_enable", A::read_write, R::ram, 0, 1, U::none, 0, "1 = motor torque on"},
-    {addr::led, 1, "led", A::read_write, R::ram, 0, 1, U::none, 0, "1 = LED on"},
-    {addr::cw_compliance_margin, 1, "cw_compliance_margin", A::read_write, R::ram, 0, 255, U::position, 1, "allowed position error, CW side"},
-    {addr::ccw_compliance_margin, 1, "ccw_compliance_margin", A::read_write, R::ram, 0, 255, U::position, 1, "allowed position error, CCW side"},
-    {addr::cw_compliance_slope, 1, "cw_compliance_slope", A::read_write, R::ram, 1, 254, U::none, 32, "torque ramp near the goal, CW side"},
-    {addr::ccw_compliance_slope, 1, "ccw_compliance_slope", A::read_write, R::ram, 1, 254, U::none, 32, "torque ramp near the goal, CCW side"},
-    {addr::goal_position, 2, "goal_position", A::read_write, R::ram, 0, 1023, U::position, std::nullopt, "target position, 0.29 deg per unit (512 = centre)"},
-    {addr::moving_speed, 2, "moving_speed", A::read_write, R::ram, 0, 1023, U::speed_rpm, std::nullopt, "speed towards the goal, 0.111 rpm per unit; 0 = full speed without control"},
-    {addr::torque_limit, 2, "torque_limit", A::read_write, R::ram, 0, 1023, U::torque, 1023, "torque limit (initial value = max_torque)"},
-    {addr::present_position, 2, "present_position", A::read_only, R::ram, 0, 1023, U::position, std::nullopt, "present position"},
-    {addr::present_speed, 2, "present_speed", A::read_only, R::ram, 0, 2047, U::signed_speed, std::nullopt, "present speed, bit 10 = CW"},
-    {addr::present_load, 2, "present_load", A::read_only, R::ram, 0, 2047, U::signed_load, std::nullopt, "present load, bit 10 = CW"},
-    {addr::present_voltage, 1, "present_voltage", A::read_only, R::ram, 0, 255, U::voltage, std::nullopt, "input voltage, 0.1 V per unit"},
-    {addr::present_temperature, 1, "present_temperature", A::read_only, R::ram, 0, 255, U::celsius, std::nullopt, "internal temperature"},
-    {addr::registered, 1, "registered", A::read_only, R::ram, 0, 1, U::none, 0, "1 = a REG_WRITE waits for ACTION"},
-    {addr::moving, 1, "moving", A::read_only, R::ram, 0, 1, U::none, 0, "1 = moving towards the goal"},
-    {addr::lock, 1, "lock", A::read_write, R::ram, 0, 1, U::none, 0, "1 = EEPROM locked until power-off"},
-    {addr::punch, 2, "punch", A::read_write, R::ram, 32, 1023, U::torque, 32, "minimum current to the motor"},
-};
+Register from_registry(const registry::Register& r) {
+    Register out;
+    out.address = static_cast<uint8_t>(r.address);
+    out.size = r.size;
+    out.name = r.name;  // the registry's models live as long as the program
+    out.access = r.writable() ? Access::read_write : Access::read_only;
+    out.area = r.area == registry::Area::eeprom ? Area::eeprom : Area::ram;
+    out.min = static_cast<int>(r.min);
+    out.max = static_cast<int>(r.max);
+    out.unit = unit_of(r);
+    if (r.default_value) out.default_value = static_cast<int>(*r.default_value);
+    out.description = r.description;
+    return out;
+}
+
+// The RX-64's registers as data/servos/RX-64.toml holds them (ROBOTIS e-manual, RX-64: address,
+// size, access and initial value as tabled there, ranges from the register descriptions), read
+// once through the registry. The file is part of the build and checked by tests/unit/registry,
+// so it is always there.
+const std::vector<Register>& table() {
+    static const std::vector<Register> rows = [] {
+        std::vector<Register> out;
+        for (const registry::Register& r : registry::find_servo("RX-64")->registers)
+            out.push_back(from_registry(r));
+        return out;
+    }();
+    return rows;
+}
 
 }  // namespace
 
-std::span<const Register> rx64_control_table() { return kTable; }
+std::span<const Register> rx64_control_table() { return table(); }
 
 const Register* find_register(std::string_view name) {
-    for (const auto& r : kTable)
+    for (const auto& r : table())
         if (records::same_name(name, r.name)) return &r;
     return nullptr;
 }
@@ -68,14 +73,14 @@ const Register* register_at(uint8_t address) {
     // A table by address: the decoder looks up every register field of every packet.
     static const std::array<const Register*, 256> by_address = [] {
         std::array<const Register*, 256> t{};
-        for (const auto& r : kTable) t[r.address] = &r;
+        for (const auto& r : table()) t[r.address] = &r;
         return t;
     }();
     return by_address[address];
 }
 
 const Register* register_covering(uint8_t address) {
-    for (const auto& r : kTable)
+    for (const auto& r : table())
         if (address >= r.address && address < r.address + r.size) return &r;
     return nullptr;
 }
@@ -144,7 +149,7 @@ std::string format_unit(const Register& reg, int raw) {
 
 std::array<uint8_t, kRx64TableSize> rx64_default_memory(uint8_t id, uint8_t firmware) {
     std::array<uint8_t, kRx64TableSize> m{};
-    for (const auto& r : kTable) {
+    for (const auto& r : table()) {
         if (!r.default_value) continue;
         const int v = *r.default_value;
         m[r.address] = static_cast<uint8_t>(v & 0xFF);

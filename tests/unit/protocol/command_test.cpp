@@ -171,7 +171,8 @@ TEST(MotionEncode, BadRecordsEmitNothing) {
     EXPECT_NE(bad(ai(), "write 1 goal_position 1024").find("outside 0..1023"), std::string::npos);
     EXPECT_NE(bad(ai(), "write 1 present_position 5").find("read-only"), std::string::npos);
     EXPECT_NE(bad(ai(), "write 1 bogus 5").find("not an RX-64 register"), std::string::npos);
-    EXPECT_NE(bad(ai(), "sync-write moving_speed 1=10 2=2000").find("id 2"), std::string::npos);
+    // 2048: one past the e-manual's 0 ~ 2,047 (wheel mode: bit 10 is the direction).
+    EXPECT_NE(bad(ai(), "sync-write moving_speed 1=10 2=2048").find("id 2"), std::string::npos);
     EXPECT_NE(bad(ai(), "1 2 3 4 5 arm=right").find("one arm"), std::string::npos);
     EXPECT_NE(bad(ai(), "1 2 3 4 5 speed=0").find("speed=0"), std::string::npos);
     EXPECT_NE(bad(ai(), "1 2 3 4 5 speed=1000").find("above its limit"), std::string::npos);

@@ -32,7 +32,7 @@ TEST(ControlTable, EmanualRows) {
         {34, 2, "Torque Limit", true, 1023},   {36, 2, "Present Position", false, -1},
         {38, 2, "Present Speed", false, -1},   {40, 2, "Present Load", false, -1},
         {42, 1, "Present Voltage", false, -1}, {43, 1, "Present Temperature", false, -1},
-        {44, 1, "Registered", false, 0},       {46, 1, "Moving", false, 0},
+        {44, 1, "Registered Instruction", false, 0}, {46, 1, "Moving", false, 0},
         {47, 1, "Lock", true, 0},              {48, 2, "Punch", true, 32},
     };
     EXPECT_EQ(rx64_control_table().size(), std::size(rows));
@@ -50,6 +50,53 @@ TEST(ControlTable, EmanualRows) {
             EXPECT_FALSE(r->default_value.has_value()) << row.name;
         }
     }
+}
+
+// The ranges, from the e-manual's register descriptions as read for this test (the RX-64 page's
+// includes, _includes/en/dxl/control_table_*.md, and the page's Specifications table), not from
+// data/servos/RX-64.toml: the encoder checks a write against exactly these.
+TEST(ControlTable, EmanualRanges) {
+    struct Range {
+        const char* name;
+        int min, max;
+    };
+    const Range ranges[] = {
+        {"id", 0, 253},                  // ID include: 0 ~ 253 (0xFD); 254 is broadcast
+        {"baud_rate", 1, 255},           // 1 = 1 Mbps, the Specifications' fastest; 0 (2 M) is MX only
+        {"return_delay_time", 0, 254},   // 0 ~ 254, 2 us
+        {"cw_angle_limit", 0, 1023},     // as Goal Position
+        {"temperature_limit", 0, 100},   // 0 ~ 100, about 1 degC
+        {"max_torque", 0, 1023},         // 0 ~ 1,023 (0x3FF)
+        {"alarm_led", 0, 127},           // bit 7 is 0
+        {"cw_compliance_slope", 0, 254}, // seven steps over 0 ~ 254
+        {"goal_position", 0, 1023},      // 0 ~ 1,023 (0x3FF)
+        {"moving_speed", 0, 2047},       // joint mode 0 ~ 1,023; wheel mode 0 ~ 2,047 (0x7FF)
+    };
+    for (const auto& r : ranges) {
+        const Register& reg = *find_register(r.name);
+        EXPECT_FALSE(check_write_value(reg, r.min)) << r.name;
+        EXPECT_FALSE(check_write_value(reg, r.max)) << r.name;
+        EXPECT_TRUE(check_write_value(reg, r.min - 1)) << r.name;
+        EXPECT_TRUE(check_write_value(reg, r.max + 1)) << r.name;
+    }
+    EXPECT_TRUE(check_write_value(*find_register("temperature_limit"), 120)) << "issue 12's example";
+}
+
+// The compile-time names (generated from data/servos/RX-64.toml by cmake/Rx64Registers.cmake)
+// and the registry's reading of the same file agree.
+TEST(ControlTable, GeneratedConstantsAreTheTable) {
+    const std::pair<const char*, int> named[] = {
+        {"id", addr::id}, {"baud_rate", addr::baud_rate}, {"goal_position", addr::goal_position},
+        {"moving_speed", addr::moving_speed}, {"present_position", addr::present_position},
+        {"moving", addr::moving}, {"lock", addr::lock}, {"punch", addr::punch},
+        {"torque_enable", addr::torque_enable}, {"status_return_level", addr::status_return_level},
+    };
+    for (const auto& [name, address] : named) EXPECT_EQ(find_register(name)->address, address) << name;
+    const auto table = rx64_control_table();
+    EXPECT_EQ(table.back().address + table.back().size, int(kRx64TableSize));
+    EXPECT_EQ(*find_register("model_number")->default_value, kRx64ModelNumber);
+    for (const auto& r : table) EXPECT_EQ(r.area == Area::eeprom, r.address < addr::ram_start) << r.name;
+    EXPECT_EQ(units::position_max, find_register("goal_position")->max);
 }
 
 TEST(ControlTable, Lookup) {

@@ -1,6 +1,7 @@
-// The RX-64 control table (ROBOTIS e-manual, RX-64 "Control Table of EEPROM/RAM Area") as data:
-// the encoder looks names up and rejects out-of-range values or writes to read-only registers,
-// the decoder annotates values with units, and the bus simulator builds a servo's memory from it.
+// The RX-64 control table (ROBOTIS e-manual, RX-64 "Control Table of EEPROM/RAM Area") as the
+// servo registry holds it (data/servos/RX-64.toml, read through arm/registry): the encoder looks
+// names up and rejects out-of-range values or writes to read-only registers, the decoder
+// annotates values with units, and the bus simulator builds a servo's memory from it.
 #pragma once
 
 #include <array>
@@ -9,6 +10,8 @@
 #include <span>
 #include <string>
 #include <string_view>
+
+#include "arm/protocol/rx64_registers.hpp"
 
 namespace arm::dxl {
 
@@ -29,34 +32,24 @@ enum class Unit : uint8_t {
     baud,         //!< bit/s = 2,000,000 / (value + 1)
 };
 
-//! The register addresses (e-manual, RX-64 control table), by the names of kTable's rows. The
-//! table is built from these; code that acts on one register names it here.
-namespace addr {
-inline constexpr uint8_t model_number = 0, firmware_version = 2, id = 3, baud_rate = 4,
-                         return_delay_time = 5, cw_angle_limit = 6, ccw_angle_limit = 8,
-                         temperature_limit = 11, min_voltage_limit = 12, max_voltage_limit = 13,
-                         max_torque = 14, status_return_level = 16, alarm_led = 17, shutdown = 18,
-                         torque_enable = 24, led = 25, cw_compliance_margin = 26,
-                         ccw_compliance_margin = 27, cw_compliance_slope = 28,
-                         ccw_compliance_slope = 29, goal_position = 30, moving_speed = 32,
-                         torque_limit = 34, present_position = 36, present_speed = 38,
-                         present_load = 40, present_voltage = 42, present_temperature = 43,
-                         registered = 44, moving = 46, lock = 47, punch = 48;
-//! EEPROM is addresses 0 .. ram_start - 1 (kept over power cycles; the lock register guards it).
-inline constexpr uint8_t ram_start = torque_enable;
-}  // namespace addr
-
-//! The units of the raw values (e-manual), for the printers, the simulator and the model.
+// The register addresses (arm::dxl::addr::goal_position, ...), addr::ram_start, kRx64TableSize
+// and kRx64ModelNumber: generated from data/servos/RX-64.toml by cmake/Rx64Registers.cmake, so
+// that code acting on one register names it at compile time and the file stays the one source.
+//! The units of the raw values (e-manual; the factors from the registry file), for the printers,
+//! the simulator and the model.
 namespace units {
-inline constexpr int position_max = 1023;       //!< raw position of the far end
-inline constexpr int position_range_deg = 300;  //!< 0..position_max spans 300°
-inline constexpr int rpm_per_speed_unit_thousandths = 111;
+inline constexpr int position_max = limits::goal_position_max;  //!< raw position of the far end
+inline constexpr int position_range_deg = static_cast<int>(conversion::position_span_deg);  //!< 0..position_max spans 300°
+inline constexpr int rpm_per_speed_unit_thousandths =
+    static_cast<int>(conversion::velocity_rpm_per_unit * 1000 + 0.5);  // 111
 inline constexpr double rpm_per_speed_unit = rpm_per_speed_unit_thousandths / 1000.0;  // 0.111
-inline constexpr int magnitude_mask = 0x3FF;       //!< bits 0-9 of present speed / load
+inline constexpr int magnitude_mask = 0x3FF;       //!< bits 0-9 of present speed / load (sign_bit10)
 inline constexpr int direction_bit = 0x400;        //!< bit 10: 1 = CW (towards smaller positions)
-inline constexpr double volts_per_unit = 0.1;
-inline constexpr int delay_us_per_unit = 2;        //!< return delay time
+inline constexpr double volts_per_unit = conversion::voltage_v_per_unit;
+inline constexpr int delay_us_per_unit = 2;        //!< return delay time (units.toml: time_2us)
 inline constexpr int baud_clock = 2'000'000;       //!< baud = baud_clock / (value + 1)
+//! A line rate within 3 % of the servo's own is understood (e-manual, the baud-rate include).
+inline constexpr double baud_tolerance = 0.03;
 }  // namespace units
 
 struct Register {
@@ -66,16 +59,13 @@ struct Register {
     Access access = Access::read_write;
     Area area = Area::ram;
     int min = 0;  //!< smallest value a write may set (read-only: smallest value read)
-    int max = 0;
+    int max = 0;  //!< moving_speed: 2047, its wheel-mode range (joint mode takes 0..1023)
     Unit unit = Unit::none;
     std::optional<int> default_value;  //!< factory value; nullopt where the e-manual says "-"
     std::string_view description;
 };
 
-inline constexpr size_t kRx64TableSize = 50;  //!< addresses 0..49
-inline constexpr uint16_t kRx64ModelNumber = 64;
-
-//! Every register, in address order.
+//! Every register, in address order (data/servos/RX-64.toml, parsed at the first call).
 std::span<const Register> rx64_control_table();
 //! By name (goal_position) or nullptr. Also accepts the e-manual's spelling with spaces or
 //! dashes in any case ("Goal Position", "goal-position").
