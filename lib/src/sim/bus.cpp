@@ -2,12 +2,21 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
 
+#include "arm/protocol/control_table.hpp"
 #include "arm/sim/bus.hpp"
+#include "arm/sim/collision.hpp"
 
 namespace arm::sim {
 
-Bus::Bus(BusOptions options) : options_(std::move(options)), rng_(options_.faults.seed) {
+bool rates_match(int device_bps, int line_bps) {
+    if (device_bps <= 0) return true;
+    return std::abs(line_bps - device_bps) <= dxl::units::baud_tolerance * device_bps;
+}
+
+Bus::Bus(BusOptions options)
+    : options_(std::move(options)), host_rate_(options_.baud), rng_(options_.faults.seed) {
     // 8N1: start bit, 8 data bits, stop bit.
     byte_ns_ = options_.timed && options_.baud > 0 ? (10'000'000'000LL + options_.baud / 2) / options_.baud : 0;
 }
@@ -21,13 +30,13 @@ void Bus::add_device(std::unique_ptr<Device> device) {
     held_.emplace_back();
 }
 
-void Bus::schedule(std::span<const std::uint8_t> bytes, Nanos ready, int origin) {
+void Bus::schedule(std::span<const std::uint8_t> bytes, Nanos ready, Senders senders, int rate) {
     Nanos start = std::max(ready, line_free_);
     for (size_t i = 0; i < bytes.size(); ++i) {
         const Nanos end = start + byte_ns_;
-        line_.push_back({bytes[i], end, origin});
+        line_.push_back({bytes[i], end, senders, rate});
         // Device bytes reach the host; so do the host's own when the adapter echoes.
-        if (origin >= 0 || options_.echo) host_rx_.push_back({bytes[i], end, i + 1 == bytes.size()});
+        if (senders || options_.echo) host_rx_.push_back({bytes[i], end, i + 1 == bytes.size()});
         start = end;
     }
     line_free_ = start;
@@ -35,7 +44,12 @@ void Bus::schedule(std::span<const std::uint8_t> bytes, Nanos ready, int origin)
 
 void Bus::host_send(std::span<const std::uint8_t> bytes, Nanos t) {
     stats_.host_bytes += static_cast<long>(bytes.size());
-    schedule(bytes, std::max(t, now_), -1);
+    schedule(bytes, std::max(t, now_), nullptr, host_rate_);
+}
+
+int Bus::device_rate(size_t index) const {
+    const int r = devices_[index]->line_rate();
+    return r > 0 ? r : options_.baud;
 }
 
 std::vector<std::uint8_t> Bus::apply_faults(size_t index, std::vector<std::uint8_t> burst) {
@@ -67,14 +81,12 @@ std::vector<std::uint8_t> Bus::apply_faults(size_t index, std::vector<std::uint8
 }
 
 void Bus::poll_devices() {
+    std::vector<Ready> ready;
     for (size_t i = 0; i < devices_.size(); ++i) {
         if (held_until_[i] != kNever && held_until_[i] <= now_) {
-            std::vector<std::uint8_t> burst = std::move(held_[i]);
+            ready.push_back({i, std::move(held_[i])});
             held_[i].clear();
             held_until_[i] = kNever;
-            stats_.device_bytes += static_cast<long>(burst.size());
-            ++stats_.replies;
-            schedule(burst, now_, static_cast<int>(i));
         }
         std::vector<std::uint8_t> burst = devices_[i]->take_tx(now_);
         if (burst.empty()) continue;
@@ -85,9 +97,38 @@ void Bus::poll_devices() {
             held_until_[i] = now_ + options_.faults.delay_ns;
             continue;
         }
-        stats_.device_bytes += static_cast<long>(burst.size());
+        ready.push_back({i, std::move(burst)});
+    }
+    transmit(ready);
+}
+
+// Transmissions that start at the same moment collide (two servos with one ID answering one
+// request): the line carries what collide() makes of them, and none of their senders hears it.
+// (One that becomes ready while another is on the line waits for the line: a simplification;
+// replies to one request start together.)
+void Bus::transmit(std::vector<Ready>& ready) {
+    if (ready.empty()) return;
+    auto senders = std::make_shared<std::vector<size_t>>();
+    std::vector<std::vector<std::uint8_t>> bursts;
+    for (Ready& r : ready) {
+        senders->push_back(r.device);
+        stats_.device_bytes += static_cast<long>(r.burst.size());
         ++stats_.replies;
-        schedule(burst, now_, static_cast<int>(i));
+        bursts.push_back(std::move(r.burst));
+    }
+    if (bursts.size() > 1) ++stats_.collisions;
+    const std::vector<std::uint8_t> line = bursts.size() == 1 ? std::move(bursts.front()) : collide(bursts);
+    schedule(line, now_, std::move(senders), device_rate(ready.front().device));
+}
+
+void Bus::deliver_line_byte() {
+    const LineByte b = line_.front();
+    line_.pop_front();
+    for (size_t i = 0; i < devices_.size(); ++i) {
+        if (b.senders && std::find(b.senders->begin(), b.senders->end(), i) != b.senders->end()) continue;
+        // A UART at another rate frames the byte as noise: the device does not receive it.
+        if (!rates_match(devices_[i]->line_rate(), b.rate)) continue;
+        devices_[i]->on_byte(b.byte, b.end);
     }
 }
 
@@ -106,12 +147,11 @@ void Bus::run_until(Nanos t) {
         if (e > t) break;
         now_ = std::max(now_, e);
         for (auto& d : devices_) d->advance_to(now_);
-        while (!line_.empty() && line_.front().end <= now_) {
-            const LineByte b = line_.front();
-            line_.pop_front();
-            for (size_t i = 0; i < devices_.size(); ++i)
-                if (static_cast<int>(i) != b.origin) devices_[i]->on_byte(b.byte, b.end);
-        }
+        // One byte, then the devices: one that a byte completes a request for starts its reply
+        // before the next byte is heard, even when bytes take no time (untimed), so that two
+        // requests in one write get their replies in order and servos answering one request
+        // start together.
+        if (!line_.empty() && line_.front().end <= now_) deliver_line_byte();
         poll_devices();
     }
     if (t > now_) {

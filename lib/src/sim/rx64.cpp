@@ -1,5 +1,6 @@
 // The simulated RX-64 servo (sim.hpp, Rx64Servo). Semantics from the ROBOTIS e-manual (RX-64,
-// Protocol 1.0): addresses and defaults come from the control table data (control_table.hpp).
+// Protocol 1.0): addresses, defaults, access and ranges come from the control table
+// (control_table.hpp), which reads them from data/servos/RX-64.toml.
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -20,7 +21,7 @@ constexpr std::uint8_t kId = a::id, kBaud = a::baud_rate, kReturnDelay = a::retu
                        kMovingSpeed = a::moving_speed, kTorqueLimit = a::torque_limit,
                        kPresentPosition = a::present_position, kPresentSpeed = a::present_speed,
                        kPresentVoltage = a::present_voltage,
-                       kPresentTemperature = a::present_temperature, kRegistered = a::registered,
+                       kPresentTemperature = a::present_temperature, kRegistered = a::registered_instruction,
                        kMoving = a::moving, kLock = a::lock, kFirmware = a::firmware_version;
 constexpr std::uint8_t kEepromEnd = a::ram_start;
 namespace u = dxl::units;
@@ -46,7 +47,8 @@ Rx64Servo::Rx64Servo(std::uint8_t id, int position, int baud, bool honor_return_
     memory_ = dxl::rx64_default_memory(id);
     if (baud > 0) {
         const long v = std::lround(double(u::baud_clock) / baud) - 1;
-        if (v >= 0 && v <= 254) memory_[kBaud] = static_cast<std::uint8_t>(v);
+        const dxl::Register& r = *dxl::register_at(kBaud);
+        if (v >= r.min && v <= r.max) memory_[kBaud] = static_cast<std::uint8_t>(v);
     }
     position_ = std::clamp(position, 0, u::position_max);
     set_reg(kGoal, static_cast<int>(position_));
@@ -56,6 +58,8 @@ Rx64Servo::Rx64Servo(std::uint8_t id, int position, int baud, bool honor_return_
 }
 
 std::string Rx64Servo::label() const { return fmt::format("RX-64 id {}", memory_[kId]); }
+
+int Rx64Servo::line_rate() const { return u::baud_clock / (memory_[kBaud] + 1); }
 
 int Rx64Servo::reg(std::uint8_t a) const {
     const dxl::Register* r = dxl::register_at(a);
@@ -127,10 +131,27 @@ void Rx64Servo::factory_reset() {
     update_motion_registers();
 }
 
+// The checks of a write beyond the table's ranges (check_write), as the range error: the lock,
+// and the moving speed's range in the mode the write leaves the servo in.
+std::uint8_t Rx64Servo::check_mode_and_lock(std::uint8_t address, std::span<const std::uint8_t> data) const {
+    const auto covers = [&](std::uint8_t a) { return a >= address && a < address + data.size(); };
+    // Lock 1: the EEPROM area stays as it is, and lock stays 1, until power-off (e-manual, Lock).
+    if (locked_ && (address < kEepromEnd || (covers(kLock) && data[kLock - address] == 0)))
+        return dxl::kErrRange;
+    std::array<std::uint8_t, dxl::kRx64TableSize> next = memory_;
+    std::copy(data.begin(), data.end(), next.begin() + address);
+    const auto word = [&](std::uint8_t a) { return next[a] | (next[a + 1] << 8); };
+    // Moving speed: bit 10 is the direction in wheel mode (both angle limits 0), while joint mode
+    // takes the magnitude bits only (e-manual, Moving Speed: 0 ~ 1,023 and 0 ~ 2,047).
+    const bool wheel = word(kCwLimit) == 0 && word(kCcwLimit) == 0;
+    if (covers(kMovingSpeed) && !wheel && (word(kMovingSpeed) & ~u::magnitude_mask)) return dxl::kErrRange;
+    return 0;
+}
+
 std::uint8_t Rx64Servo::apply_write(std::uint8_t address, std::span<const std::uint8_t> data) {
     if (address + data.size() > dxl::kRx64TableSize || dxl::check_write(address, data))
         return dxl::kErrRange;  // outside the table, read-only, part of a register, or out of range
-    if (memory_[kLock] && address < kEepromEnd) return dxl::kErrRange;  // EEPROM locked
+    if (const std::uint8_t e = check_mode_and_lock(address, data)) return e;
     std::array<std::uint8_t, dxl::kRx64TableSize> next = memory_;
     std::copy(data.begin(), data.end(), next.begin() + address);
     const auto covers = [&](std::uint8_t a) { return a >= address && a < address + data.size(); };
@@ -155,8 +176,25 @@ std::uint8_t Rx64Servo::apply_write(std::uint8_t address, std::span<const std::u
         next[kTorqueLimit + 1] = next[kMaxTorque + 1];
     }
     memory_ = next;
+    locked_ = locked_ || memory_[kLock] != 0;
     update_motion_registers();
     return error;
+}
+
+std::uint8_t Rx64Servo::register_write(std::uint8_t address, std::span<const std::uint8_t> data) {
+    if (address + data.size() > dxl::kRx64TableSize || dxl::check_write(address, data)) return dxl::kErrRange;
+    has_registered_ = true;
+    registered_address_ = address;
+    registered_data_.assign(data.begin(), data.end());
+    memory_[kRegistered] = 1;
+    return 0;
+}
+
+std::uint8_t Rx64Servo::action() {
+    if (!has_registered_) return dxl::kErrInstruction;  // ACTION without REG_WRITE
+    has_registered_ = false;
+    memory_[kRegistered] = 0;
+    return apply_write(registered_address_, registered_data_);
 }
 
 std::vector<std::uint8_t> Rx64Servo::execute(std::span<const std::uint8_t> bytes, Nanos t) {
@@ -197,29 +235,13 @@ std::vector<std::uint8_t> Rx64Servo::execute(std::span<const std::uint8_t> bytes
             case dxl::Instruction::write:
                 error |= apply_write(p.params[0], p.params.subspan(1));
                 break;
-            case dxl::Instruction::reg_write: {
-                const std::uint8_t a = p.params[0];
-                auto data = p.params.subspan(1);
-                if (a + data.size() > dxl::kRx64TableSize || dxl::check_write(a, data)) {
-                    error |= dxl::kErrRange;
-                } else {
-                    has_registered_ = true;
-                    registered_address_ = a;
-                    registered_data_.assign(data.begin(), data.end());
-                    memory_[kRegistered] = 1;
-                }
+            case dxl::Instruction::reg_write: error |= register_write(p.params[0], p.params.subspan(1)); break;
+            case dxl::Instruction::action: error |= action(); break;
+            case dxl::Instruction::reset:
+                // RESET rewrites the EEPROM area, which a lock keeps as it is.
+                if (locked_) error |= dxl::kErrRange;
+                else reset_after = true;
                 break;
-            }
-            case dxl::Instruction::action:
-                if (!has_registered_) {
-                    error |= dxl::kErrInstruction;  // ACTION without REG_WRITE
-                } else {
-                    has_registered_ = false;
-                    memory_[kRegistered] = 0;
-                    error |= apply_write(registered_address_, registered_data_);
-                }
-                break;
-            case dxl::Instruction::reset: reset_after = true; break;
             case dxl::Instruction::sync_write: {
                 const dxl::SyncWriteView v = dxl::sync_write_view(p);
                 for (size_t i = 0; i < v.count; ++i)
@@ -252,9 +274,9 @@ void Rx64Servo::on_byte(std::uint8_t byte, Nanos t) {
             std::vector<std::uint8_t> reply = execute(std::span(rx_).first(n), t);
             rx_.erase(rx_.begin(), rx_.begin() + static_cast<long>(n));
             if (!reply.empty()) {
-                reply_ = std::move(reply);
                 // Return delay time: 2 µs per unit after the request's last byte.
-                reply_at_ = t + (honor_return_delay_ ? Nanos(memory_[kReturnDelay]) * u::delay_us_per_unit * 1000 : 0);
+                const Nanos delay = honor_return_delay_ ? Nanos(memory_[kReturnDelay]) * u::delay_us_per_unit * 1000 : 0;
+                replies_.push_back({std::move(reply), t + delay});
             }
             continue;
         }
@@ -263,10 +285,9 @@ void Rx64Servo::on_byte(std::uint8_t byte, Nanos t) {
 }
 
 std::vector<std::uint8_t> Rx64Servo::take_tx(Nanos t) {
-    if (reply_.empty() || t < reply_at_) return {};
-    reply_at_ = kNever;
-    std::vector<std::uint8_t> out;
-    out.swap(reply_);
+    if (replies_.empty() || t < replies_.front().at) return {};
+    std::vector<std::uint8_t> out = std::move(replies_.front().bytes);
+    replies_.pop_front();
     return out;
 }
 

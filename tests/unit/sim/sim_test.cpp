@@ -8,32 +8,10 @@
 #include "arm/protocol/dxl.hpp"
 #include "arm/sim/sim.hpp"
 #include "arm/simhost/simhost.hpp"
+#include "sim/hand_packet.hpp"
 
 namespace arm::sim {
 namespace {
-
-using Bytes = std::vector<std::uint8_t>;
-
-// A packet by hand: FF FF ID LEN INSTR P.. CKS with the checksum computed here, not by dxl.hpp.
-Bytes hand_packet(std::uint8_t id, std::uint8_t instr, std::vector<std::uint8_t> params) {
-    Bytes b = {0xFF, 0xFF, id, static_cast<std::uint8_t>(params.size() + 2), instr};
-    unsigned sum = id + params.size() + 2 + instr;
-    for (auto p : params) {
-        b.push_back(p);
-        sum += p;
-    }
-    b.push_back(static_cast<std::uint8_t>(~sum & 0xFF));
-    return b;
-}
-
-// Feeds a request to one servo and returns its reply (untimed: at once).
-Bytes ask(Rx64Servo& s, const Bytes& request, Nanos t = 0) {
-    s.advance_to(t);
-    for (auto b : request) s.on_byte(b, t);
-    return s.take_tx(t);
-}
-
-int reg16(const Rx64Servo& s, int a) { return s.memory()[a] | (s.memory()[a + 1] << 8); }
 
 TEST(Rx64, PingRepliesWithEmptyStatus) {
     Rx64Servo s(1, 512, 1000000, false);

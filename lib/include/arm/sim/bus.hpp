@@ -41,7 +41,13 @@ struct BusStats {
     long replies = 0;        //!< transmissions that reached the line
     long dropped = 0;        //!< replies lost by --drop or a dead id
     long corrupted = 0;      //!< replies with a bit flipped
+    long collisions = 0;     //!< times two or more devices started transmitting at once
 };
+
+//! Whether a UART at `device_bps` reads bytes sent at `line_bps` (both [bit/s]): within
+//! dxl::units::baud_tolerance of each other (e-manual: less than 3 % does not affect the UART);
+//! a device rate of 0 reads every rate.
+bool rates_match(int device_bps, int line_bps);
 
 //! A half-duplex line with devices on it. Bytes from the host and from devices are scheduled
 //! back to back on the line (start = max(ready, line free)) and delivered when their stop bit
@@ -56,6 +62,10 @@ public:
     void add_device(std::unique_ptr<Device> device);
     //! The host sends bytes at time t (they queue behind whatever is on the line).
     void host_send(std::span<const std::uint8_t> bytes, Nanos t);
+    //! The line rate the host sends at from now on [bit/s] (arm-bus-sim: the rate the client set
+    //! on the pty); options().baud until set. Devices whose rate does not match do not hear it.
+    void set_host_rate(int bps) { host_rate_ = bps; }
+    int host_rate() const { return host_rate_; }
     //! Simulates every event up to and including time t.
     void run_until(Nanos t);
     //! Time of the next pending event (a byte delivery or a device event), kNever if none.
@@ -77,24 +87,35 @@ public:
     Device& device(size_t i) { return *devices_[i]; }
 
 private:
+    //! The devices that sent a transmission (more than one when they collided); none = the host.
+    using Senders = std::shared_ptr<const std::vector<size_t>>;
     struct LineByte {
         std::uint8_t byte;
-        Nanos end;   //!< stop bit ends
-        int origin;  //!< device index, -1 for the host
+        Nanos end;        //!< stop bit ends
+        Senders senders;  //!< nullptr for the host; they do not hear their own bytes
+        int rate;         //!< the rate it was sent at [bit/s]
+    };
+    struct Ready {  //!< a transmission a device starts now
+        size_t device;
+        std::vector<std::uint8_t> burst;
     };
     struct HostByte {
         std::uint8_t byte;
         Nanos arrival;
         bool ends_burst;  //!< the last byte of its transmission
     };
-    void schedule(std::span<const std::uint8_t> bytes, Nanos ready, int origin);
+    void schedule(std::span<const std::uint8_t> bytes, Nanos ready, Senders senders, int rate);
     void poll_devices();
+    void transmit(std::vector<Ready>& ready);
+    void deliver_line_byte();
+    int device_rate(size_t index) const;
     std::vector<std::uint8_t> apply_faults(size_t device_index, std::vector<std::uint8_t> burst);
 
     BusOptions options_;
     Nanos byte_ns_ = 0;
     Nanos now_ = 0;
     Nanos line_free_ = 0;
+    int host_rate_ = 0;
     std::vector<std::unique_ptr<Device>> devices_;
     std::vector<Nanos> held_until_;               //!< --delay-ms: a device's reply held back
     std::vector<std::vector<std::uint8_t>> held_; //!< the held reply

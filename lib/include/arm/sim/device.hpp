@@ -34,6 +34,10 @@ public:
     //! The earliest time > the last advance at which the device must be advanced because it may
     //! start sending or change state; kNever when it only reacts to bytes.
     virtual Nanos next_event() const = 0;
+    //! The line rate the device's UART runs at now [bit/s]; 0 (the default) = whatever rate the
+    //! line carries. The bus hands the device only bytes sent at a rate it understands
+    //! (rates_match).
+    virtual int line_rate() const { return 0; }
 };
 
 }  // namespace arm::sim

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <deque>
 #include <string>
 #include <vector>
 
@@ -14,11 +15,16 @@ namespace arm::sim {
 
 // ---- RX-64 ------------------------------------------------------------------------------
 
-//! A simulated ROBOTIS RX-64: the full control table (EEPROM and RAM, datasheet defaults), every
+//! A simulated ROBOTIS RX-64: the full control table (EEPROM and RAM, as data/servos/RX-64.toml
+//! holds it: defaults, access, ranges), every
 //! Protocol 1.0 instruction (PING, READ, WRITE, REG_WRITE + ACTION, RESET, SYNC_WRITE; BULK_READ
 //! and unknown codes give the instruction error), status return level, return delay time, the
 //! angle-limit, range, checksum and instruction error bits, and motion toward the goal at the
-//! moving speed with Moving, Present Position and Present Speed kept current.
+//! moving speed with Moving, Present Position and Present Speed kept current (wheel mode: bit 10
+//! of the moving speed turns CW). Lock written 1 keeps the EEPROM area (and RESET) refused with
+//! the range error until the servo is made anew (a power cycle). It hears and answers only at
+//! the rate of its Baud Rate register (line_rate; the bus drops bytes at other rates), and
+//! answers every request it hears, in order.
 class Rx64Servo final : public Device {
 public:
     //! Servo with `id` resting at raw position `position` (0..1023), torque off, its baud-rate
@@ -26,11 +32,13 @@ public:
     Rx64Servo(std::uint8_t id, int position, int baud, bool honor_return_delay);
 
     std::string label() const override;
-    std::vector<int> ids() const override { return {memory_[3]}; }
+    std::vector<int> ids() const override { return {memory_[dxl::addr::id]}; }
     void advance_to(Nanos t) override;
     void on_byte(std::uint8_t byte, Nanos t) override;
     std::vector<std::uint8_t> take_tx(Nanos t) override;
-    Nanos next_event() const override { return reply_.empty() ? kNever : reply_at_; }
+    Nanos next_event() const override { return replies_.empty() ? kNever : replies_.front().at; }
+    //! The rate of its Baud Rate register [bit/s]: 2,000,000 / (value + 1).
+    int line_rate() const override;
 
     //! The control table as the servo holds it now (addresses 0..49).
     const std::array<std::uint8_t, dxl::kRx64TableSize>& memory() const { return memory_; }
@@ -47,6 +55,9 @@ private:
     int reg(std::uint8_t address) const;  //!< value of the register starting at address
     void set_reg(std::uint8_t address, int value);
     std::uint8_t apply_write(std::uint8_t address, std::span<const std::uint8_t> data);
+    std::uint8_t register_write(std::uint8_t address, std::span<const std::uint8_t> data);  //!< REG_WRITE
+    std::uint8_t action();  //!< ACTION: the registered write, or the instruction error
+    std::uint8_t check_mode_and_lock(std::uint8_t address, std::span<const std::uint8_t> data) const;
     void update_motion_registers();
     double speed_units_per_s() const;  //!< the moving speed in raw position units per s
     void factory_reset();
@@ -56,8 +67,12 @@ private:
     Nanos time_ = 0;
     bool honor_return_delay_;
     std::vector<std::uint8_t> rx_;  //!< bytes of the packet being received
-    std::vector<std::uint8_t> reply_;
-    Nanos reply_at_ = kNever;
+    struct Reply {
+        std::vector<std::uint8_t> bytes;
+        Nanos at;  //!< when it may go on the line
+    };
+    std::deque<Reply> replies_;  //!< one per request answered, in the order of the requests
+    bool locked_ = false;        //!< lock was written 1: EEPROM read-only until power-off
     Nanos last_byte_ = 0;
     bool has_registered_ = false;
     std::uint8_t registered_address_ = 0;

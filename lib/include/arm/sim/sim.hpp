@@ -1,6 +1,7 @@
 // Part `sim`: simulated devices on a simulated line.
 //
-// What it is: the half-duplex bus stepped in simulated time (bus.hpp), the device interface
+// What it is: the half-duplex bus stepped in simulated time (bus.hpp; devices that transmit at
+// once collide: collision.hpp), the device interface
 // (device.hpp), the RX-64 servo (rx64.hpp), the DC joint controller running the firmware's
 // portable core (model_bus.hpp builds either arm's bus), and the joint encoder with its counters
 // (encoder.hpp) and its signals as a VCD (vcd.hpp, text only). The same bus runs inside arm-send
@@ -12,6 +13,7 @@
 #pragma once
 
 #include "arm/sim/bus.hpp"
+#include "arm/sim/collision.hpp"
 #include "arm/sim/device.hpp"
 #include "arm/sim/encoder.hpp"
 #include "arm/sim/model_bus.hpp"
