@@ -45,6 +45,7 @@ except ImportError:
     a = termios.tcgetattr(fd)
     a[0] = a[1] = a[3] = 0
     a[2] = termios.CS8 | termios.CREAD | termios.CLOCAL
+    a[4] = a[5] = termios.B1000000  # the servos' rate: they answer no other
     a[6][termios.VMIN], a[6][termios.VTIME] = 0, 5
     termios.tcsetattr(fd, termios.TCSANOW, a)
     write = lambda b: os.write(fd, b)
@@ -157,6 +158,7 @@ cat > "$T/ping115.py" <<'PY'
 import os, sys, time, termios
 fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
 a = termios.tcgetattr(fd); a[0] = a[1] = a[3] = 0; a[6][termios.VMIN], a[6][termios.VTIME] = 1, 0
+a[4] = a[5] = termios.B115200
 termios.tcsetattr(fd, termios.TCSANOW, a)
 best = 1.0
 for _ in range(40):
@@ -196,6 +198,7 @@ timeout 30 python3 - "$PTY" <<'PY' || fail "--pace at 1 Mbit/s delivered early"
 import os, select, sys, time, termios
 fd = os.open(sys.argv[1], os.O_RDWR | os.O_NOCTTY)
 a = termios.tcgetattr(fd); a[0] = a[1] = a[3] = 0; a[6][termios.VMIN], a[6][termios.VTIME] = 1, 0
+a[4] = a[5] = termios.B1000000
 termios.tcsetattr(fd, termios.TCSANOW, a)
 def packet(ident, instr, params=()):
     body = [ident, len(params) + 2, instr] + list(params)

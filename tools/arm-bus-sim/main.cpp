@@ -144,8 +144,8 @@ int main(int argc, char** argv) {
     if (log_file) std::fclose(log_file);
     if (!opt.quiet) {
         const auto& s = bus->stats();
-        fmt::print(stderr, "arm-bus-sim: {}: {} bytes from the host, {} replies ({} dropped, {} corrupted)\n",
-                   pty->path(), s.host_bytes, s.replies, s.dropped, s.corrupted);
+        fmt::print(stderr, "arm-bus-sim: {}: {} bytes from the host, {} replies ({} dropped, {} corrupted, {} collisions)\n",
+                   pty->path(), s.host_bytes, s.replies, s.dropped, s.corrupted, s.collisions);
     }
     if (!error.empty()) {
         fmt::print(stderr, "arm-bus-sim: {}\n", error);

@@ -22,6 +22,7 @@
 #include "arm/simhost/pty_host.hpp"
 #include "arm/simhost/pty_latency.hpp"
 #include "arm/transport/fd_io.hpp"
+#include "simhost/line_rate.hpp"
 #include "simhost/pacing.hpp"
 
 namespace arm::sim {
@@ -389,6 +390,9 @@ private:
             // the read returned: then no byte of this read ends before it was written.
             const Nanos start =
                 std::max(credit_.request_start(t, waiting_since), clock() - bus_.byte_time());
+            // The bytes go on the line at the rate the client set: only servos at that rate
+            // hear them (a rate that cannot be read leaves the bus's own).
+            if (const int rate = detail::pty_line_rate(fd_); rate > 0) bus_.set_host_rate(rate);
             bus_.host_send(bytes, start);
         } else if (got < 0 && errno != EAGAIN && errno != EINTR && errno != EIO) {
             error = fmt::format("{}: read failed: {}", pty_.path(), std::strerror(errno));
