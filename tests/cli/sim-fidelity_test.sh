@@ -92,7 +92,7 @@ got = replies(64); assert got != status(1, 0, (0, 2)) and got, f"READ of the dou
 sleep 0.2
 child=$(pgrep -P "$SIM_PID" arm-bus-sim || echo "$SIM_PID")
 before=$(cpu_seconds "$child"); sleep 1; after=$(cpu_seconds "$child")
-awk -v a="$before" -v b="$after" 'BEGIN { exit !(b - a < 0.5) }' \
+awk -v a="$before" -v b="$after" 'BEGIN { exit !(b - a < 0.1) }' \
     || fail "arm-bus-sim used $(awk -v a="$before" -v b="$after" 'BEGIN { print b - a }') s of CPU in 1 s with two servos on one ID"
 stops_within_a_second duplicate-ids
 

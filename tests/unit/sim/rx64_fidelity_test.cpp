@@ -33,16 +33,24 @@ Bytes concat(Bytes a, const Bytes& b) {
     return a;
 }
 
+// Untimed (bytes take no time) and timed (the second request ends within the first one's 500 us
+// return delay, so the servo holds two replies at once).
 TEST(Rx64Fidelity, EveryRequestOfOneWriteGetsItsReplyInOrder) {
-    Bus bus = untimed_bus();
-    bus.add_device(std::make_unique<Rx64Servo>(1, 300, 1'000'000, false));
-    bus.add_device(std::make_unique<Rx64Servo>(2, 700, 1'000'000, false));
-    // Two READs of present_position (36, 2 bytes) to servo 1, then a PING of servo 2, in one write.
-    const Bytes read1 = hand_packet(1, kRead, {36, 2});
-    const Bytes got = round_trip(bus, concat(concat(read1, read1), hand_packet(2, kPing, {})));
-    // 300 = 0x012C: each READ is answered FF FF 01 04 00 2C 01 CKS; the PING FF FF 02 02 00 FB.
-    const Bytes position = hand_packet(1, 0x00, {0x2C, 0x01});
-    EXPECT_EQ(got, concat(concat(position, position), hand_packet(2, 0x00, {})));
+    for (const bool timed : {false, true}) {
+        SCOPED_TRACE(timed ? "timed" : "untimed");
+        BusOptions o;
+        o.baud = 1'000'000;
+        o.timed = timed;
+        Bus bus(o);
+        bus.add_device(std::make_unique<Rx64Servo>(1, 300, o.baud, timed));
+        bus.add_device(std::make_unique<Rx64Servo>(2, 700, o.baud, timed));
+        // Two READs of present_position (36, 2 bytes) to servo 1, then a PING of servo 2, in one write.
+        const Bytes read1 = hand_packet(1, kRead, {36, 2});
+        const Bytes got = round_trip(bus, concat(concat(read1, read1), hand_packet(2, kPing, {})));
+        // 300 = 0x012C: each READ is answered FF FF 01 04 00 2C 01 CKS; the PING FF FF 02 02 00 FB.
+        const Bytes position = hand_packet(1, 0x00, {0x2C, 0x01});
+        EXPECT_EQ(got, concat(concat(position, position), hand_packet(2, 0x00, {})));
+    }
 }
 
 TEST(Rx64Fidelity, LockHoldsTheEepromUntilPowerOff) {
