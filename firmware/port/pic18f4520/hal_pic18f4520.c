@@ -65,6 +65,16 @@ static FW_DATA fw_ring *tx_ring; /* head written by the core (main loop), tail b
  * frames lost to a full frame queue; each saturates at 255. */
 volatile uint8_t hal_rx_overruns;
 volatile uint8_t hal_rx_frames_lost;
+/* Most bytes the frame queue has held (its high-water mark, headers included), noted by the ISR
+ * as it queues a frame; a test may reset it to watch it over a stretch of traffic. */
+volatile uint8_t hal_fq_high;
+#define FQ_NOTE_HIGH()                                                \
+    do {                                                              \
+        uint8_t used_ = (uint8_t)(fq_head - fq_tail);                 \
+        if (used_ > hal_fq_high) {                                    \
+            hal_fq_high = used_;                                      \
+        }                                                             \
+    } while (0)
 static volatile uint8_t ccw_high; /* high byte of the CCW count: Timer0 overflows (8-bit mode) */
 static uint16_t tick_next;        /* Timer3 value at which the next tick is due */
 
@@ -75,6 +85,7 @@ static void fq_commit(void)
     fq[h] = rx_frame.length;
     fq[(uint8_t)((h + 1u) & FQ_MASK)] = rx_frame.checksum_ok;
     fq_head = (uint8_t)((uint8_t)(h + 2u + rx_frame.length) & FQ_MASK); /* last: the frame is whole */
+    FQ_NOTE_HIGH();
 }
 
 /* Queue the frame the parser just completed by copying it (after a rescan). */
@@ -99,6 +110,38 @@ static void fq_put(void)
         h = (uint8_t)((h + 1u) & FQ_MASK);
     }
     fq_head = h; /* last: the main loop sees the frame only when all of it is there */
+    FQ_NOTE_HIGH();
+}
+
+/* The rest of a verdict other than DC_NEED on the candidate rx_parser.buf (the ISR's fast path
+ * took the valid mirrored frames): a frame with a bad checksum, a rescan after DC_BAD. */
+static void rx_resolve(uint8_t r)
+{
+    uint8_t k;
+    if (dc_parser_resolve(&rx_parser, r, &rx_frame)) {
+        if (fq_mirror && r == DC_DONE) {
+            fq_commit(); /* the frame is buf[0..n-1], already in fq */
+        } else {
+            fq_put();
+        }
+        if (rx_parser.pending == 1u && rx_parser.n > 1u) {
+            /* A joint frame with a bad checksum: only its first byte is consumed and the rest
+             * rescanned at the next byte (dc_parser_push), which costs more than the FIFO allows
+             * here. Usually no byte after the first can start a frame (dc_may_start, the
+             * rescan's own test): then all are consumed now, as the rescan would. */
+            for (k = 1; k < rx_parser.n; ++k) {
+                if (dc_may_start(rx_parser.buf, k, rx_parser.n)) {
+                    break;
+                }
+            }
+            if (k == rx_parser.n) {
+                rx_parser.pending = rx_parser.n;
+            }
+        }
+    }
+    if (r == DC_BAD) {
+        fq_mirror = 0; /* rescanned: buf no longer matches fq */
+    }
 }
 
 void high_isr(void) __interrupt(1)
@@ -132,30 +175,23 @@ void high_isr(void) __interrupt(1)
 #define DC_P (&rx_parser)
 #include "dc_step_body.h"
 #undef DC_P
-                if (r != DC_NEED && dc_parser_resolve(&rx_parser, r, &rx_frame)) {
-                    if (fq_mirror && r == DC_DONE) {
-                        fq_commit(); /* the frame is buf[0..n-1], already in fq */
+                if (r != DC_NEED) {
+                    if (r == DC_DONE && fq_mirror && (rx_parser.buf[0] == DC_START_ARM || rx_parser.cks_ok)) {
+                        /* A valid frame (an arm packet is DONE only with its checksum), already
+                         * in fq byte for byte: queue it by its header and start the next
+                         * candidate afresh, as dc_parser_resolve and the consume at the next byte
+                         * would (pending = n, then n = 0), without their calls: 400 cycles a
+                         * frame (measured). */
+                        k = fq_head;
+                        fq[k] = (uint8_t)(i + 1u);
+                        fq[(uint8_t)((k + 1u) & FQ_MASK)] = 1u;
+                        fq_head = (uint8_t)((uint8_t)(k + 3u + i) & FQ_MASK); /* last: the frame is whole */
+                        FQ_NOTE_HIGH();
+                        rx_parser.n = 0;
+                        rx_parser.junk = 0;
                     } else {
-                        fq_put();
+                        rx_resolve(r);
                     }
-                    if (rx_parser.pending == 1u && rx_parser.n > 1u) {
-                        /* A joint frame with a bad checksum: only its first byte is consumed and
-                         * the rest rescanned at the next byte (dc_parser_push), which costs more
-                         * than the FIFO allows here. Usually no byte after the first can start a
-                         * frame (dc_may_start, the rescan's own test): then all are consumed now,
-                         * as the rescan would. */
-                        for (k = 1; k < rx_parser.n; ++k) {
-                            if (dc_may_start(rx_parser.buf, k, rx_parser.n)) {
-                                break;
-                            }
-                        }
-                        if (k == rx_parser.n) {
-                            rx_parser.pending = rx_parser.n;
-                        }
-                    }
-                }
-                if (r == DC_BAD) {
-                    fq_mirror = 0; /* rescanned: buf no longer matches fq */
                 }
             } else {
                 fq_mirror = 0;
@@ -261,6 +297,7 @@ void hal_init(void)
     rx_seen = 0;
     hal_rx_overruns = 0;
     hal_rx_frames_lost = 0;
+    hal_fq_high = 0;
     PIE1 = PIE1_RCIE;
     INTCON = INTCON_GIE | INTCON_PEIE | INTCON_TMR0IE;
 }
