@@ -1,6 +1,8 @@
 /* One DC joint controller; see fw_joint.h. Integer arithmetic only (the PIC18 has no FPU). */
 #include "fw_joint.h"
 
+#include "fw_mul.h"
+
 /* Setpoint approach: inside the braking distance the setpoint velocity is dist/16 per tick, an
  * exponential approach with a 16 ms time constant; the acceleration limit is full speed in 16 ms.
  * Both are near the mechanical time constants of the Faulhaber motors (about 5-15 ms). */
@@ -554,6 +556,10 @@ static void fw_control(FW_DATA fw_joint *j)
     int32_t e;
     int32_t u;
     int32_t p;
+    int32_t x;
+    uint32_t ff;
+    int16_t e16;
+    uint16_t kp16;
     uint8_t want;
 
     if (!j->enabled) {
@@ -613,9 +619,24 @@ static void fw_control(FW_DATA fw_joint *j)
     } else if (e < -FW_E_CLAMP) {
         e = -FW_E_CLAMP;
     }
-    p = e * j->kp_q16; /* |p| <= 32767 * 65535 < 2^31 */
-    /* a * 8 (the 8 ms lead) as a shift (modulo 2^32 like the product): no library multiply per tick. */
-    u = (((j->v_q8 + (int32_t)((uint32_t)j->a_q8 << FW_TAU_SHIFT)) * j->ff_q16) >> 16) + (p >> 16) + (j->i_q16 >> 16);
+    /* |e| <= 32767 after the clamp and 0 <= kp_q16 <= 65535 (fw_init): e * kp_q16 exactly, by 8x8
+     * products (fw_mul.h), |p| < 2^31. */
+    e16 = (int16_t)e;
+    kp16 = (uint16_t)j->kp_q16;
+    FW_MUL_S16_U16(p, e16, kp16);
+    /* Velocity feed-forward with the 8 ms lead: x = v + 8 a [counts per tick, Q8] (a * 8 as a
+     * shift, modulo 2^32 like the product), duty = x * ff_q16 / 2^16. FW_MUL_S32_U32 gives the
+     * bits of the 32-bit product whatever the factors; it takes its 8x8 path when one of them is
+     * below 2^16, and one always is: ff_q16 = 1023 x 65536 / full_q8 < 2^16 unless full_q8 < 1024
+     * (under 4 counts per tick at full speed), and |x| <= 8 (full_q8 + 63), under 8,700 then:
+     * |v_q8| <= 127 x vstep_q8 <= full_q8 + 63 (each setpoint speed is at most a commanded
+     * vmax_q8, or a step of full_q8 / 16 from the last one towards it), and |a_q8| <= full_q8 / 16
+     * except in the landing tick (v = 0, a = -v). |x ff_q16| <= 8 x 1.25 x 1023 x 65536 < 2^30:
+     * no overflow. */
+    x = j->v_q8 + (int32_t)((uint32_t)j->a_q8 << FW_TAU_SHIFT);
+    ff = (uint32_t)j->ff_q16;
+    FW_MUL_S32_U32(x, x, ff);
+    u = (x >> 16) + (p >> 16) + (j->i_q16 >> 16);
     if (u > 1023L) {
         u = 1023L;
     } else if (u < -1023L) {
