@@ -95,7 +95,7 @@ add_custom_target(firmware ALL DEPENDS ${ARMFW_HEX})
 if(ARM_BUILD_TESTS)
   # Each gpsim scenario is one CTest test; the harness fails on every gpsim failure mode.
   foreach(t uart-read uart-write-reply bad-checksum arm-packet counter-read counter-wrap counter-ccw
-            write-drive write-goal-stop pwm-frequency isr-timing burst-joint burst-arm line-budget
+            write-drive write-goal-stop pwm-frequency isr-timing burst-joint burst-arm line-budget line-mix
             de-pin rx-overrun watchdog)
     add_test(NAME firmware.gpsim.${t}
              COMMAND ${Python3_EXECUTABLE} ${ARMFW_TEST_DIR}/gpsim_test.py

@@ -26,6 +26,12 @@ uint8_t hal_joint_id(void);
  * valid until hal_uart_rx_frame_done, which must follow before the next hal_uart_rx_frame. */
 uint8_t hal_uart_rx_frame(FW_DATA dc_frame *f, FW_DATA uint8_t *buf);
 void hal_uart_rx_frame_done(void);
+/** Whether frames addressed to other controllers (neither this one's ID nor broadcast) matter to
+ * the core now: 1 while it follows an arm packet's reply slots (fw_uart_rx_wants_others). With 0
+ * the port may drop such frames instead of queueing them, but only once every arm packet it
+ * queued before has been handed out and done: the main loop calls this after each frame, before
+ * hal_uart_rx_frame_done, and after the ticks. */
+void hal_uart_rx_listen(uint8_t others);
 /** 1 if a byte was received since the last call (the arm-packet slots need the bus activity). */
 uint8_t hal_uart_rx_activity(void);
 

@@ -3,6 +3,11 @@
 #include "../hal.h"
 #include "fw_table.h"
 
+/* Frames worked off in one pass of the main loop at most: 16 frames are more than two 6-joint
+ * arm packets with all their replies, and take at most 16 x 5,600 cycles (18 ms, own enabling
+ * WRITEs; docs/firmware.md), so a pass stays within the tick counter's 52 ms and the watchdog. */
+#define FW_APP_FRAMES_PER_PASS 16u
+
 uint8_t fw_app_init(FW_DATA fw_joint *j)
 {
     fw_config c;
@@ -28,12 +33,17 @@ uint8_t fw_app_poll(FW_DATA fw_joint *j)
     if (hal_uart_rx_activity()) {
         fw_uart_rx_activity(j);
     }
-    /* Every waiting frame before the ticks: a reply's latency is the protocol's (an arm slot
+    /* The waiting frames before the ticks: a reply's latency is the protocol's (an arm slot
      * lasts 2 ms), a tick's only delays it (the ticks catch up below). Only with room for the
      * replies a frame may cause, so a reply is never dropped: frames wait in the port's queue
-     * while the transmitter catches up. */
-    while (fw_uart_tx_room(j) >= FW_REPLIES_PER_FRAME_MAX && hal_uart_rx_frame(&f, buf)) {
+     * while the transmitter catches up. At most FW_APP_FRAMES_PER_PASS of them: more wait only
+     * when the line brings frames faster than they are worked off, and then the ticks and the
+     * watchdog's kick still come every pass (the queue overflows and counts its losses). */
+    for (k = 0; k < FW_APP_FRAMES_PER_PASS && fw_uart_tx_room(j) >= FW_REPLIES_PER_FRAME_MAX &&
+                hal_uart_rx_frame(&f, buf);
+         ++k) {
         fw_uart_rx_frame(j, &f);
+        hal_uart_rx_listen(fw_uart_rx_wants_others(j)); /* before the frame is done: hal.h */
         hal_uart_rx_frame_done();
     }
     if (fw_uart_tx_pending(j)) {
@@ -48,5 +58,6 @@ uint8_t fw_app_poll(FW_DATA fw_joint *j)
         hal_pwm_set(fw_duty(j));
         hal_bridge_set(fw_bridge(j));
     }
+    hal_uart_rx_listen(fw_uart_rx_wants_others(j)); /* a slot may have timed out */
     return ticks;
 }

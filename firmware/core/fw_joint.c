@@ -128,6 +128,7 @@ uint8_t fw_init(FW_DATA fw_joint *j, const FW_DATA fw_config *c, uint16_t cw_cou
     /* Counts per 0.5 deg unit, Q8, rounded; and the setpoint speed of one SPEED step, Q8. */
     j->cpu_q8 = (int32_t)((j->counts_per_rev * 256UL + 360UL) / 720UL);
     j->vstep_q8 = (j->full_q8 + 63L) / 127L;
+    j->acc_q8 = j->full_q8 >> FW_ACCEL_SHIFT;
     if (j->deadband < 1) {
         j->deadband = 1;
     }
@@ -469,6 +470,12 @@ void fw_uart_rx_activity(FW_DATA fw_joint *j)
     }
 }
 
+uint8_t fw_uart_rx_wants_others(const FW_DATA fw_joint *j)
+{
+    /* fw_handle_joint's first test is the only use of another controller's frame. */
+    return j->arm.running;
+}
+
 void fw_uart_rx_frame(FW_DATA fw_joint *j, const FW_DATA dc_frame *f)
 {
     if (f->kind == DC_FRAME_ARM) {
@@ -547,16 +554,24 @@ static void fw_slots(FW_DATA fw_joint *j)
 /* A macro, not a function: 32-bit arguments are costly to pass on the PIC18. */
 #define FW_ABS(v) ((v) < 0 ? -(v) : (v))
 
+/* The position loop, once per tick. Each field of j it uses is read into a local once and
+ * written back once: SDCC's pic16 port recomputes a field's address through the pointer at every
+ * access (18 cycles for an int32_t, against 8 for a local). */
 static void fw_control(FW_DATA fw_joint *j)
 {
     int32_t goal_q8;
-    int32_t dist_q8;
-    int32_t vdes;
-    int32_t acc;
-    int32_t e;
+    int32_t sp;   /* setpoint [counts, Q8] */
+    int32_t v;    /* setpoint velocity [counts per tick, Q8] */
+    int32_t vdes; /* this tick's setpoint velocity [counts per tick, Q8] */
+    int32_t vmax;
+    int32_t dist; /* goal - setpoint [counts, Q8] */
+    int32_t mag;  /* |dist| */
+    int32_t e;    /* position error [counts] */
+    int32_t ae;   /* |e| */
     int32_t u;
     int32_t p;
     int32_t x;
+    int32_t ic;   /* integral [duty, Q16] */
     uint32_t ff;
     int16_t e16;
     uint16_t kp16;
@@ -568,43 +583,50 @@ static void fw_control(FW_DATA fw_joint *j)
     }
     /* Trajectory: move the setpoint toward the goal no faster than the commanded speed. */
     goal_q8 = j->goal_q8;
-    dist_q8 = goal_q8 - j->sp_q8;
-    vdes = FW_ABS(dist_q8) >> FW_APPROACH_SHIFT;
+    sp = j->sp_q8;
+    v = j->v_q8;
+    vmax = j->vmax_q8;
+    dist = goal_q8 - sp;
+    mag = FW_ABS(dist);
+    vdes = mag >> FW_APPROACH_SHIFT;
     if (vdes < 256) {
         vdes = 256; /* at least one count per tick, so the setpoint lands on the goal */
     }
-    if (vdes > j->vmax_q8) {
-        vdes = j->vmax_q8;
+    if (vdes > vmax) {
+        vdes = vmax;
     }
-    if (dist_q8 < 0) {
+    if (dist < 0) {
         vdes = -vdes;
     }
-    acc = j->full_q8 >> FW_ACCEL_SHIFT;
-    if (vdes > j->v_q8 + acc) {
-        vdes = j->v_q8 + acc;
-    } else if (vdes < j->v_q8 - acc) {
-        vdes = j->v_q8 - acc;
+    if (vdes > v + j->acc_q8) {
+        vdes = v + j->acc_q8;
+    } else if (vdes < v - j->acc_q8) {
+        vdes = v - j->acc_q8;
     }
-    j->a_q8 = vdes - j->v_q8;
-    j->v_q8 = vdes;
-    if (FW_ABS(dist_q8) <= FW_ABS(vdes) || j->vmax_q8 == 0) {
-        j->sp_q8 = goal_q8;
-        j->a_q8 = -j->v_q8;
-        j->v_q8 = 0;
+    if (mag <= FW_ABS(vdes) || vmax == 0) {
+        sp = goal_q8; /* lands: the velocity drops to 0 in this tick */
+        j->a_q8 = -vdes;
+        v = 0;
     } else {
-        j->sp_q8 += vdes;
+        sp += vdes;
+        j->a_q8 = vdes - v;
+        v = vdes;
     }
+    j->sp_q8 = sp;
+    j->v_q8 = v;
 
     /* Protection: following error, and a joint that left its limits. */
-    e = (j->sp_q8 >> 8) - j->counts;
-    if (FW_ABS(e) > j->follow_counts || j->counts < j->trip_lo || j->counts > j->trip_hi) {
+    x = j->counts;
+    e = (sp >> 8) - x;
+    ae = FW_ABS(e);
+    if (ae > j->follow_counts || x < j->trip_lo || x > j->trip_hi) {
         fw_motor_off(j);
         j->following = 1;
         return;
     }
 
     /* At the goal and inside the deadband: bridge in its stop state. */
-    if (j->sp_q8 == goal_q8 && FW_ABS(e) <= j->deadband) {
+    if (sp == goal_q8 && ae <= j->deadband) {
         j->at_goal = 1;
         j->duty = 0;
         j->out = 0;
@@ -613,42 +635,44 @@ static void fw_control(FW_DATA fw_joint *j)
     }
     j->at_goal = 0;
 
-    /* Velocity feed-forward + PI on the position error; duty in 1/1024 of full voltage. */
+    /* Velocity feed-forward + PI on the position error; duty in 1/1024 of full voltage. |e| <=
+     * 32767 after the clamp and 0 <= kp_q16 <= 65535 (fw_init): e * kp_q16 exactly, by 8x8
+     * products (fw_mul.h), |p| < 2^31. */
     if (e > FW_E_CLAMP) {
         e = FW_E_CLAMP;
     } else if (e < -FW_E_CLAMP) {
         e = -FW_E_CLAMP;
     }
-    /* |e| <= 32767 after the clamp and 0 <= kp_q16 <= 65535 (fw_init): e * kp_q16 exactly, by 8x8
-     * products (fw_mul.h), |p| < 2^31. */
     e16 = (int16_t)e;
     kp16 = (uint16_t)j->kp_q16;
     FW_MUL_S16_U16(p, e16, kp16);
-    /* Velocity feed-forward with the 8 ms lead: x = v + 8 a [counts per tick, Q8] (a * 8 as a
-     * shift, modulo 2^32 like the product), duty = x * ff_q16 / 2^16. FW_MUL_S32_U32 gives the
-     * bits of the 32-bit product whatever the factors; it takes its 8x8 path when one of them is
-     * below 2^16, and one always is: ff_q16 = 1023 x 65536 / full_q8 < 2^16 unless full_q8 < 1024
+    /* The feed-forward with the 8 ms lead: x = v + 8 a [counts per tick, Q8] (a * 8 as a shift,
+     * modulo 2^32 like the product), duty = x * ff_q16 / 2^16. FW_MUL_S32_U32 gives the bits of
+     * the 32-bit product whatever the factors; it takes its 8x8 path when one of them is below
+     * 2^16, and one always is: ff_q16 = 1023 x 65536 / full_q8 < 2^16 unless full_q8 < 1024
      * (under 4 counts per tick at full speed), and |x| <= 8 (full_q8 + 63), under 8,700 then:
-     * |v_q8| <= 127 x vstep_q8 <= full_q8 + 63 (each setpoint speed is at most a commanded
-     * vmax_q8, or a step of full_q8 / 16 from the last one towards it), and |a_q8| <= full_q8 / 16
-     * except in the landing tick (v = 0, a = -v). |x ff_q16| <= 8 x 1.25 x 1023 x 65536 < 2^30:
-     * no overflow. */
-    x = j->v_q8 + (int32_t)((uint32_t)j->a_q8 << FW_TAU_SHIFT);
+     * |v_q8| <= 127 x vstep_q8 <= full_q8 + 63 (each setpoint velocity is at most a commanded
+     * vmax_q8, or a step of acc_q8 = full_q8 / 16 from the last one towards it), and |a_q8| <=
+     * acc_q8 except in the landing tick (v = 0, a = -v). |x ff_q16| <= 8 x 1.25 x 1023 x 65536 <
+     * 2^30: no overflow. */
+    x = v + (int32_t)((uint32_t)j->a_q8 << FW_TAU_SHIFT);
     ff = (uint32_t)j->ff_q16;
     FW_MUL_S32_U32(x, x, ff);
-    u = (x >> 16) + (p >> 16) + (j->i_q16 >> 16);
+    ic = j->i_q16;
+    u = (x >> 16) + (p >> 16) + (ic >> 16);
     if (u > 1023L) {
         u = 1023L;
     } else if (u < -1023L) {
         u = -1023L;
     } else {
         /* Integrate only while the output is not saturated (anti-windup). */
-        j->i_q16 += p >> FW_KI_SHIFT;
-        if (j->i_q16 > (512L << 16)) {
-            j->i_q16 = 512L << 16;
-        } else if (j->i_q16 < -(512L << 16)) {
-            j->i_q16 = -(512L << 16);
+        ic += p >> FW_KI_SHIFT;
+        if (ic > (512L << 16)) {
+            ic = 512L << 16;
+        } else if (ic < -(512L << 16)) {
+            ic = -(512L << 16);
         }
+        j->i_q16 = ic;
     }
     want = u > 0 ? FW_BRIDGE_CW : (u < 0 ? FW_BRIDGE_CCW : FW_BRIDGE_STOP);
     if ((want == FW_BRIDGE_CW && j->bridge == FW_BRIDGE_CCW) || (want == FW_BRIDGE_CCW && j->bridge == FW_BRIDGE_CW)) {

@@ -79,6 +79,7 @@ typedef struct {
     int32_t ff_q16;           /* feed-forward: duty per (counts per tick, Q8), Q16 */
     int32_t cpu_q8;           /* counts per 0.5 deg unit, Q8 (830000 * 256 / 720 for shoulder pitch) */
     int32_t vstep_q8;         /* setpoint speed of SPEED 1 [counts per tick, Q8] = full / 127 */
+    int32_t acc_q8;           /* setpoint acceleration limit [counts per tick per tick, Q8]: full speed in 16 ticks */
     int32_t deadband;         /* counts: half a 0.5 deg unit; inside it at the goal = stop */
     int32_t trip_lo, trip_hi; /* counts: limit trip beyond pos_min/pos_max by the following limit */
     int32_t follow_counts;    /* following_limit in counts */
@@ -128,6 +129,11 @@ void fw_uart_rx_byte(FW_DATA fw_joint *j, uint8_t byte);
  * and every complete frame, in order, fw_uart_rx_frame. */
 void fw_uart_rx_activity(FW_DATA fw_joint *j);
 void fw_uart_rx_frame(FW_DATA fw_joint *j, const FW_DATA dc_frame *f);
+
+/** 1 while frames addressed to other controllers matter to this one: it follows an arm packet's
+ * reply slots, each ended by the reply of the controller named in it. Otherwise such a frame
+ * does nothing here, and a port that frames in its ISR may drop it unqueued (hal.h). */
+uint8_t fw_uart_rx_wants_others(const FW_DATA fw_joint *j);
 
 /** Most reply bytes one frame can queue: a status reply, and an arm reply whose slot it opens
  * (the last of one packet's and the first of the next packet's). */

@@ -22,7 +22,13 @@ uint8_t hal_uart_rx_frame(dc_frame* f, uint8_t* buf) {
     }
     return 0;
 }
-void hal_uart_rx_frame_done(void) {}
+void hal_uart_rx_frame_done(void) {
+    g_hal.frames_done++;
+    g_hal.listen_at_done = g_hal.listen;
+}
+void hal_uart_rx_listen(uint8_t others) {
+    g_hal.listen = others;
+}
 uint8_t hal_uart_rx_activity(void) {
     bool a = g_hal.rx_seen || !g_hal.rx.empty();
     g_hal.rx_seen = false;

@@ -25,6 +25,9 @@ struct FakeHal {
     int ticks = 0;       // elapsed ticks the next hal_ticks_elapsed() reports
     int kicks = 0;       // watchdog kicks
     int inits = 0;
+    int frames_done = 0;  // hal_uart_rx_frame_done calls
+    uint8_t listen = 0xFF;  // the last hal_uart_rx_listen argument (0xFF: never called)
+    uint8_t listen_at_done = 0xFF;  // g_hal.listen when the last frame was done
 };
 
 extern FakeHal g_hal;

@@ -141,19 +141,31 @@ class Gpsim:
 
     def pulses(self, start_cycle, count, half_period=10, pin="portc0", name="cw"):
         """A train of `count` rising edges on `pin` from start_cycle, `half_period` cycles high and low."""
+        return self.pulse_trains([(start_cycle, count)], half_period, pin, name)
+
+    def pulse_trains(self, trains, half_period=10, pin="portc0", name="cw"):
+        """Trains of rising edges on `pin`, one stimulus: [(start cycle, count)] in time order, each
+        edge `half_period` cycles high and low. Returns the cycle at which the last one ends."""
         pts = []
-        for k in range(count):
-            pts.append(f"{k * 2 * half_period + half_period},1")
-            pts.append(f"{(k + 1) * 2 * half_period},0")
-        self.stimuli += ["stimulus asynchronous_stimulus", "initial_state 0", f"start_cycle {start_cycle}",
+        t0 = trains[0][0]
+        end = t0
+        for start, count in trains:
+            for k in range(count):
+                pts.append(f"{start - t0 + k * 2 * half_period + half_period},1")
+                pts.append(f"{start - t0 + (k + 1) * 2 * half_period},0")
+            end = start + count * 2 * half_period
+        self.stimuli += ["stimulus asynchronous_stimulus", "initial_state 0", f"start_cycle {t0}",
                          "{ " + ", ".join(pts) + " }", f"name {name}stim", "end",
                          f"node {name}node", f"attach {name}node {pin} {name}stim"]
-        return start_cycle + count * 2 * half_period
+        return end
 
     def send_wire(self, data, at):
         """Drive bytes on RC7 at exactly 115200 baud 8N1 from cycle `at`, back to back (the usart
         module's own sender leaves about one bit idle between bytes: 473 cycles a byte, not 434).
-        Returns the cycle at which the last stop bit ends. Not mixable with send()."""
+        Returns the cycle at which the last stop bit ends. Not mixable with send(); calls in time
+        order, each after the bytes of the one before (a scenario that overlaps them fails)."""
+        if self.wire_bytes and at < self.wire_bytes[-1][0] + BIT_CYCLES * 10 - 0.5:
+            fail(f"{self.name}: bytes at cycle {at:.0f} overlap the ones before them")
         for k, b in enumerate(data):
             self.wire_bytes.append((at + k * BIT_CYCLES * 10, b))
         return at + len(data) * BIT_CYCLES * 10
@@ -821,6 +833,180 @@ def sc_burst_arm(args, vecs):
         check(outs["back-to-back"] == outs["gaps"], f"{jid}: back to back and with an idle gap: the same replies")
 
 
+# The sustained mix (line-mix): one 50 ms cycle of line time after another, each a stretch of
+# other controllers' traffic back to back, then one request to MIX_JID that the master waits for.
+MIX_JID = 3
+MIX_CYCLE = 250_000                 # cycles: 50 ms, 576 byte times
+MIX_CYCLES = 21                     # 1.05 s of line time
+MIX_OWN = 200_000                   # cycles into a cycle: the request to MIX_JID (an arm packet, its
+                                    # slot and the other five replies take 45,700 more)
+MIX_OTHERS = (1, 2, 4, 5, 6)        # the other controllers of arm 1
+ARM_2 = [(jid, 1, 0, 0, 0) for jid in range(7, 13)]  # an arm-2 packet: six READs, 7..12
+# CW pulses per cycle: the setpoint of an enabling WRITE at SPEED 1 moves 1.758 counts a tick for
+# controller 3 (full speed 6,700 rpm x 500 x 4 / 60,000 = 223.3 counts a tick, / 127), 87.9 a
+# cycle; one burst at the start of each cycle keeps the joint with it, and the position settled
+# long before each READ (1 unit = 444 counts).
+MIX_PULSES = 88
+
+
+def turnaround(args):
+    """The fastest reply of this firmware: cycles from the end of a request to the start bit of the
+    reply, over READs and WRITEs to an idle controller (motor disabled: its tick is the shortest).
+    On a half-duplex bus of these controllers every reply comes at least this late."""
+    jid = MIX_OTHERS[0]
+    g = Gpsim(args, "line-mix-turnaround", jid)
+    g.record("portc6", "TX")
+    t = BOOT + 1000
+    ends = []
+    for k in range(8):
+        t = g.send_wire(joint_packet(jid, 1, []) if k % 2 else write_packet(jid, 0, 0, 360), t)
+        ends.append(t)
+        t += 13 * 5000 + k * 777  # requests at different phases of the tick
+    g.run_to(t)
+    res = g.execute()
+    starts = start_bits(res.edges("TX"))
+    firsts = [min((c for c in starts if c > e), default=None) for e in ends]
+    if None in firsts:
+        fail(f"turnaround: a request was not answered ({res.path})")
+    return int(min(f - e for f, e in zip(firsts, ends)))
+
+
+def mix_background(g, t, stop, k0, gap):
+    """Other controllers' traffic as a half-duplex master and its bus carry it from cycle t until
+    stop: each request, then `gap` cycles (the addressed controller's turnaround), its reply, and
+    at once the next request. Mostly READs with their 8-byte replies (the shortest request-and-
+    reply pair: 7 bytes a frame), some WRITEs with their 6-byte acknowledgements, and arm packets
+    with the replies of every named controller, each one turnaround after the one before.
+    Returns the cycle the last byte ends, the frames and the next pattern index."""
+    k = k0
+    frames = 0
+    while True:
+        other = MIX_OTHERS[k % len(MIX_OTHERS)]
+        if k % 16 == 15:
+            block = [arm_packet(2, ARM_2)] + [status(e[0], 0x20, 360) for e in ARM_2]
+        elif k % 16 == 7:
+            entries = [(jid, 1, 0, 0, 0) for jid in MIX_OTHERS]
+            block = [arm_packet(1, entries)] + [status(e[0], 0x20, 360) for e in entries]
+        elif k % 4 == 3:
+            block = [write_packet(other, 1, 50, 400), status(other, 0)]
+        else:
+            block = [joint_packet(other, 1, []), status(other, 0, 360 + k % 7)]
+        n = sum(len(x) for x in block)
+        if t + n * BYTE_CYCLES + (len(block) - 1) * gap > stop:
+            return t, frames, k
+        for i, x in enumerate(block):
+            t = g.send_wire(x, t + (gap if i else 0))
+        frames += len(block)
+        k += 1
+
+
+def mix_own(g, c, t, pulses):
+    """The request to MIX_JID of cycle c at cycle t (a READ, a WRITE that keeps the motion going, or
+    an arm-1 packet naming it first), its expected reply, the slot the reply must fall in (it
+    starts after the request and ends within REPLY_GAP plus its own bytes), and the replies of the
+    other named controllers after it. Returns (the cycle after all that, expected reply, slot)."""
+    pos = counts_to_units(MIX_JID, pulses)
+    kind = c % 3
+    if kind == 0:
+        req, rep = joint_packet(MIX_JID, 1, []), status(MIX_JID, 0, pos)
+    elif kind == 1:
+        req, rep = write_packet(MIX_JID, 1, 1, 720), status(MIX_JID, 0)
+    else:
+        entries = [(MIX_JID, 1, 0, 0, 0)] + [(jid, 1, 0, 0, 0) for jid in MIX_OTHERS]
+        req, rep = arm_packet(1, entries), status(MIX_JID, 0, pos)
+    t = g.send_wire(req, t)
+    slot = (t, t + REPLY_GAP + len(rep) * 10 * BIT_CYCLES, len(rep))
+    t = slot[1]
+    if kind == 2:
+        for jid in MIX_OTHERS:
+            t = g.send_wire(status(jid, 0x20, 360), t)
+    return t, rep, slot
+
+
+def mix_run(args, busy, gap):
+    """One gpsim session of the mix (busy) or of its requests to MIX_JID alone (the idle-gap run):
+    the same requests and pulses at the same cycles; `gap`: the other controllers' turnaround."""
+    g = Gpsim(args, f"line-mix-{'busy' if busy else 'idle'}", MIX_JID)
+    g.record("portc6", "TX")
+    t = BOOT + 1000
+    enable = write_packet(MIX_JID, 1, 1, 720)  # the setpoint moves from here on: every tick runs the whole loop
+    t = g.send_wire(enable, t)
+    exp = status(MIX_JID, 0)
+    slots = [(t, t + REPLY_GAP + len(exp) * 10 * BIT_CYCLES, len(exp))]
+    t0 = slots[0][1]
+    trains, frames, k = [], 0, 0
+    for c in range(MIX_CYCLES):
+        start = t0 + c * MIX_CYCLE
+        trains.append((start + 1000, MIX_PULSES))
+        if busy:
+            _, n, k = mix_background(g, start, start + MIX_OWN, k, gap)
+            frames += n
+        _, rep, slot = mix_own(g, c, start + MIX_OWN, MIX_PULSES * (c + 1))
+        exp += rep
+        slots.append(slot)
+        if c == MIX_CYCLES // 2:
+            g.run_to(start + MIX_CYCLE)  # half way: the queue's high-water mark so far, then afresh
+            g.regs("_hal_fq_high")
+            g.lines += ["echo __HALF__", "_hal_fq_high = 0"]
+    g.pulse_trains(trains, half_period=40)
+    g.run_to(t0 + MIX_CYCLES * MIX_CYCLE + 5 * 5000)  # then 5 idle ticks: every due tick has run
+    g.regs("_hal_rx_overruns", "_hal_rx_frames_lost", "_fw_ticks_run", "_hal_fq_high")
+    return g, g.execute(), exp, slots, frames
+
+
+def sc_line_mix(args, vecs):
+    """The worst mix a half-duplex bus can carry, with this controller's motor moving: for 1.05 s,
+    other controllers' READs with their replies (7 bytes a frame), WRITEs with theirs and arm
+    packets with every named controller's reply, back to back, and one request to MIX_JID every
+    50 ms that the master waits for; CW pulses keep the joint with its moving setpoint. No byte
+    and no frame lost, the frame queue's high-water mark as high in the second half as in the
+    first (bounded, not growing), every reply of MIX_JID correct, in its slot and the same as with
+    the other traffic left out, ticks run = ticks elapsed. Catches: a tick or a frame path too slow
+    for the line (the queue grows until frames are lost or replies are late)."""
+    if not allowed(MIX_JID):
+        return
+    gap = turnaround(args)
+    print(f"measured: turnaround (request end to reply start, fastest of 8) {gap} cycles")
+    outs = {}
+    for busy in (True, False):
+        g, res, exp, slots, frames = mix_run(args, busy, gap)
+        mode = "busy" if busy else "idle gaps"
+        outs[busy] = res.uart
+        check(res.uart == exp, f"{mode}: {len(slots)} replies of {MIX_JID} "
+                               f"{'as expected' if res.uart == exp else hexs(res.uart) + ' (expected ' + hexs(exp) + ')'}")
+        if not busy:
+            continue
+        n_bytes = len(g.wire_bytes)
+        print(f"measured: {n_bytes} bytes over {MIX_CYCLES * MIX_CYCLE / CYCLES_PER_S:.2f} s of line time "
+              f"({n_bytes * BYTE_CYCLES / CYCLES_PER_S:.2f} s of bytes, the rest turnarounds and the waits for "
+              f"{MIX_JID}'s replies), {frames} frames of other controllers' traffic")
+        starts = start_bits(res.edges("TX"))
+        pos = 0
+        worst = 0
+        in_slot = True
+        for lo, hi, n in slots:
+            mine = starts[pos:pos + n]
+            pos += n
+            in_slot &= len(mine) == n and mine[0] >= lo and mine[-1] + BYTE_CYCLES <= hi
+            worst = max(worst, mine[0] - lo if mine else REPLY_GAP)
+        check(in_slot and pos == len(starts), f"every reply in its slot: starts at most {worst:.0f} cycles after the "
+                                              f"request (of {REPLY_GAP})")
+        half = re.findall(r"_hal_fq_high = 0x([0-9a-fA-F]+)", res.out.split("__HALF__")[0])
+        high1 = int(half[-1], 16) if half else -1
+        high2 = res.r("hal_fq_high")
+        print(f"measured: frame queue high-water mark {high1} bytes in the first half, {high2} in the second (of 256)")
+        # Bounded: never more than two of the largest frames (an arm packet of 6, 40 bytes and its
+        # 2-byte header) waiting; not growing: the second half's mark above the first's by less
+        # than one such frame (the first half need not hold the worst alignment of the traffic).
+        big = 40 + 2
+        check(0 < high1 <= 2 * big and high2 <= 2 * big and high2 < high1 + big,
+              f"frame queue bounded and not growing: {high1} then {high2} bytes (at most {2 * big}, "
+              f"the second under {high1 + big})")
+        no_loss_check(res, mode)
+        ticks_check(g, res, mode)
+    check(outs[True] == outs[False], "busy and with idle gaps: the same replies")
+
+
 def start_bits(edges):
     """Cycles of the start bits in a recorded TX line (idle high, 8N1 at the firmware's 116,279 baud)."""
     bit = CYCLES_PER_S / 116_279
@@ -949,7 +1135,7 @@ SCENARIOS = {
     "arm-packet": sc_arm_packet, "counter-read": sc_counter_read, "counter-wrap": sc_counter_wrap,
     "write-drive": sc_write_drive, "write-goal-stop": sc_write_goal_stop, "pwm-frequency": sc_pwm_frequency,
     "isr-timing": sc_isr_timing, "burst-joint": sc_burst_joint, "burst-arm": sc_burst_arm,
-    "de-pin": sc_de_pin, "line-budget": sc_line_budget, "watchdog": sc_watchdog, "rx-overrun": sc_rx_overrun, "counter-ccw": sc_counter_ccw,
+    "de-pin": sc_de_pin, "line-budget": sc_line_budget, "line-mix": sc_line_mix, "watchdog": sc_watchdog, "rx-overrun": sc_rx_overrun, "counter-ccw": sc_counter_ccw,
 }
 
 

@@ -50,6 +50,15 @@ MUTANTS = [
      "            rx_seen = 1;\n",
      "            rx_seen = 1;\n            for (k = 0; k < 24u; ++k) { /* mutant: the step's cost again */\n"
      "                __asm nop __endasm;\n            }\n"),
+    ("others-dropped-during-slots", "burst-arm", "port/pic18f4520/hal_pic18f4520.c",
+     "                        if (rx_listen || fq_arms_in != fq_arms_out ||",
+     "                        if (fq_arms_in != fq_arms_out || /* mutant: rx_listen ignored */"),
+    ("products-by-library-call", "line-mix", "core/fw_mul.h",
+     "        (r) = ((uint32_t)fw_hi_ << 16) | (uint16_t)((uint16_t)(fw_mid_ << 8) | (uint8_t)fw_lo_);     \\",
+     "        (r) = (uint32_t)(a) * (uint32_t)(b); /* mutant: __mullong */ (void)fw_mid_; (void)fw_hi_;   \\"),
+    ("frame-completion-by-calls", "line-mix", "port/pic18f4520/hal_pic18f4520.c",
+     "                    if (r == DC_DONE && fq_mirror && (rx_parser.buf[0]",
+     "                    if (0 && r == DC_DONE && fq_mirror && (rx_parser.buf[0]"),
     ("isr-slow", "isr-timing", "port/pic18f4520/hal_pic18f4520.c",
      "            rx_seen = 1;\n",
      "            rx_seen = 1;\n            for (k = 0; k < 60u; ++k) { /* mutant */\n"

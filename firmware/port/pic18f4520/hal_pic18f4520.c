@@ -60,6 +60,12 @@ static uint8_t de_trmt_seen;      /* the ISR's only: TRMT was set at the last Ti
  * traffic) is queued by writing its header: copying 40 bytes in the ISR would outlast the
  * EUSART's FIFO. Frames found by a rescan are copied. */
 static uint8_t fq_mirror;
+/* Frames addressed to other controllers are dropped by the ISR, unqueued, unless the core wants
+ * them (rx_listen, hal_uart_rx_listen) or an arm packet it has not yet been handed may make it
+ * want them: the arm frames queued and done so far, each counted by one side (wrapping). */
+static volatile uint8_t rx_listen;    /* written by the main loop only */
+static volatile uint8_t fq_arms_in;   /* written by the ISR only */
+static volatile uint8_t fq_arms_out;  /* written by the main loop only */
 static FW_DATA fw_ring *tx_ring; /* head written by the core (main loop), tail by the ISR only */
 /* Diagnostics, global so the gpsim tests find them by name: EUSART overruns recovered (OERR),
  * frames lost to a full frame queue; each saturates at 255. */
@@ -109,6 +115,9 @@ static void fq_put(void)
         fq[h] = b[k];
         h = (uint8_t)((h + 1u) & FQ_MASK);
     }
+    if (b[0] == DC_START_ARM) {
+        fq_arms_in++;
+    }
     fq_head = h; /* last: the main loop sees the frame only when all of it is there */
     FQ_NOTE_HIGH();
 }
@@ -144,7 +153,10 @@ static void rx_resolve(uint8_t r)
     }
 }
 
-void high_isr(void) __interrupt(1)
+/* __shadowregs: WREG, STATUS and BSR come back from the shadow registers (RETFIE FAST) instead
+ * of the software stack, 12 cycles less per interrupt. Safe here: with IPEN = 0 (reset) every
+ * interrupt is this high-priority one, and SDCC emits no CALL FAST that would reuse them. */
+void high_isr(void) __shadowregs __interrupt(1)
 {
     /* Four sources, each a few instructions: RX bytes into the ring, TX bytes out of it, the
      * driver-enable release, the CCW counter's carry. Measured in gpsim: docs/firmware.md. */
@@ -182,11 +194,18 @@ void high_isr(void) __interrupt(1)
                          * candidate afresh, as dc_parser_resolve and the consume at the next byte
                          * would (pending = n, then n = 0), without their calls: 400 cycles a
                          * frame (measured). */
-                        k = fq_head;
-                        fq[k] = (uint8_t)(i + 1u);
-                        fq[(uint8_t)((k + 1u) & FQ_MASK)] = 1u;
-                        fq_head = (uint8_t)((uint8_t)(k + 3u + i) & FQ_MASK); /* last: the frame is whole */
-                        FQ_NOTE_HIGH();
+                        k = rx_parser.buf[2];
+                        if (rx_listen || fq_arms_in != fq_arms_out || rx_parser.buf[0] == DC_START_ARM ||
+                            k == FW_JOINT_ID || k == DC_ID_BROADCAST) {
+                            if (rx_parser.buf[0] == DC_START_ARM) {
+                                fq_arms_in++;
+                            }
+                            k = fq_head;
+                            fq[k] = (uint8_t)(i + 1u);
+                            fq[(uint8_t)((k + 1u) & FQ_MASK)] = 1u;
+                            fq_head = (uint8_t)((uint8_t)(k + 3u + i) & FQ_MASK); /* last: the frame is whole */
+                            FQ_NOTE_HIGH();
+                        } /* else another controller's frame, of no use to the core: dropped */
                         rx_parser.n = 0;
                         rx_parser.junk = 0;
                     } else {
@@ -294,6 +313,9 @@ void hal_init(void)
     fq_head = 0;
     fq_tail = 0;
     fq_mirror = 0;
+    rx_listen = 0;
+    fq_arms_in = 0;
+    fq_arms_out = 0;
     rx_seen = 0;
     hal_rx_overruns = 0;
     hal_rx_frames_lost = 0;
@@ -307,7 +329,8 @@ uint8_t hal_joint_id(void)
     return FW_JOINT_ID;
 }
 
-static uint8_t fq_next; /* the main loop's: fq_tail after the frame handed out, until it is done */
+static uint8_t fq_next;     /* the main loop's: fq_tail after the frame handed out, until it is done */
+static uint8_t fq_next_arm; /* the main loop's: 1 if the frame handed out is an arm packet */
 
 uint8_t hal_uart_rx_frame(FW_DATA dc_frame *f, FW_DATA uint8_t *buf)
 {
@@ -332,13 +355,22 @@ uint8_t hal_uart_rx_frame(FW_DATA dc_frame *f, FW_DATA uint8_t *buf)
         }
         f->bytes = buf;
     }
-    f->kind = f->bytes[0] == DC_START_ARM ? (uint8_t)DC_FRAME_ARM : (uint8_t)DC_FRAME_JOINT;
+    fq_next_arm = f->bytes[0] == DC_START_ARM;
+    f->kind = fq_next_arm ? (uint8_t)DC_FRAME_ARM : (uint8_t)DC_FRAME_JOINT;
     return 1;
 }
 
 void hal_uart_rx_frame_done(void)
 {
+    if (fq_next_arm) {
+        fq_arms_out++; /* after rx_listen: the core has taken up this packet's schedule */
+    }
     fq_tail = fq_next;
+}
+
+void hal_uart_rx_listen(uint8_t others)
+{
+    rx_listen = others;
 }
 
 uint8_t hal_uart_rx_activity(void)
