@@ -4,8 +4,9 @@
 #include "fw_table.h"
 
 /* Frames worked off in one pass of the main loop at most: 16 frames are more than two 6-joint
- * arm packets with all their replies, and take at most 16 x 5,600 cycles (18 ms, own enabling
- * WRITEs; docs/firmware.md), so a pass stays within the tick counter's 52 ms and the watchdog. */
+ * arm packets with all their replies, and take at most 16 x 2,600 cycles (8 ms, own enabling
+ * WRITEs; docs/firmware.md), twice that with the interrupts beside them: a pass stays well
+ * within the tick counter's 52 ms and the watchdog's 32 ms. */
 #define FW_APP_FRAMES_PER_PASS 16u
 
 uint8_t fw_app_init(FW_DATA fw_joint *j)
@@ -55,8 +56,8 @@ uint8_t fw_app_poll(FW_DATA fw_joint *j)
     for (k = ticks; k != 0u; --k) {
         fw_control_tick(j, hal_counter_cw(), hal_counter_ccw());
         /* Duty before pins when slowing, so a reversal never sees full duty on the new side. */
-        hal_pwm_set(fw_duty(j));
-        hal_bridge_set(fw_bridge(j));
+        hal_pwm_set(j->duty); /* the fields, not fw_duty() and fw_bridge(): two calls less a tick */
+        hal_bridge_set(j->bridge);
     }
     hal_uart_rx_listen(fw_uart_rx_wants_others(j)); /* a slot may have timed out */
     return ticks;

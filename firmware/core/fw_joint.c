@@ -540,9 +540,10 @@ static void fw_count(FW_DATA fw_joint *j, uint16_t cw, uint16_t ccw)
     }
 }
 
+/* The reply slots of the running arm schedule (called while j->arm.running). */
 static void fw_slots(FW_DATA fw_joint *j)
 {
-    if (!j->arm.running || (j->arm.active && j->arm.cur == j->arm.mine)) {
+    if (j->arm.active && j->arm.cur == j->arm.mine) {
         return;
     }
     if ((int16_t)(j->now - j->arm.deadline) >= 0) {
@@ -688,7 +689,12 @@ static void fw_control(FW_DATA fw_joint *j)
 void fw_control_tick(FW_DATA fw_joint *j, uint16_t cw_count, uint16_t ccw_count)
 {
     j->now = (uint16_t)(j->now + 1u);
-    fw_count(j, cw_count, ccw_count);
-    fw_slots(j);
+    /* Each call only when it has work: a call costs SDCC 50-130 cycles before its first test. */
+    if (cw_count != j->last_cw || ccw_count != j->last_ccw) {
+        fw_count(j, cw_count, ccw_count);
+    }
+    if (j->arm.running) {
+        fw_slots(j);
+    }
     fw_control(j);
 }

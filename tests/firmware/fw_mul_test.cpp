@@ -12,29 +12,17 @@
 
 namespace {
 
-uint32_t mul_u16(uint16_t a, uint16_t b) {
-    uint32_t r;
-    FW_MUL_U16(r, a, b);
-    return r;
-}
-
-uint32_t mul_u32_u16(uint32_t a, uint16_t b) {
-    uint32_t r;
-    FW_MUL_U32_U16(r, a, b);
-    return r;
-}
-
-int32_t mul_s16_u16(int16_t e, uint16_t k) {
-    int32_t r;
-    FW_MUL_S16_U16(r, e, k);
-    return r;
-}
-
-int32_t mul_s32_u32(int32_t x, uint32_t k) {
-    int32_t r;
-    FW_MUL_S32_U32(r, x, k);
-    return r;
-}
+// Each statement macro as a function of its two operands.
+#define FW_MUL_AS_FUNCTION(name, R, MACRO, A, B) \
+    R name(A a, B b) {                          \
+        R r;                                    \
+        MACRO(r, a, b);                         \
+        return r;                               \
+    }
+FW_MUL_AS_FUNCTION(mul_u16, uint32_t, FW_MUL_U16, uint16_t, uint16_t)
+FW_MUL_AS_FUNCTION(mul_u32_u16, uint32_t, FW_MUL_U32_U16, uint32_t, uint16_t)
+FW_MUL_AS_FUNCTION(mul_s16_u16, int32_t, FW_MUL_S16_U16, int16_t, uint16_t)
+FW_MUL_AS_FUNCTION(mul_s32_u32, int32_t, FW_MUL_S32_U32, int32_t, uint32_t)
 
 // The old formula's 32-bit result: the product modulo 2^32 as a signed value.
 int32_t old_product(int64_t x, int64_t k) { return static_cast<int32_t>(static_cast<uint32_t>(static_cast<uint64_t>(x * k))); }

@@ -553,11 +553,9 @@ def call_return(cod, caller, callee):
     fail(f"no call of {callee} in {caller} ({lst})")
 
 
-def measure_spans(args, jid, data, name, start, end, count):
-    """Cycles from each hit of address `start` to the next hit of `end`, `count` times, while `data`
-    streams in back to back from BOOT + 1000."""
-    g = Gpsim(args, name, jid)
-    g.send_wire(data, BOOT + 1000)
+def spans(g, start, end, count):
+    """Run g's session and return (entry cycle, cycles to the next hit of `end`) for the first
+    `count` hits of address `start`."""
     for k in range(count):
         g.lines += [f"break e {start:#x}", "run", f"echo __IN{k}__", "cycles", "clear 0",
                     f"break e {end:#x}", "run", f"echo __OUT{k}__", "cycles", "clear 0"]
@@ -566,45 +564,82 @@ def measure_spans(args, jid, data, name, start, end, count):
             for k in range(count)]
 
 
+def measure_spans(args, jid, data, name, start, end, count):
+    """spans() while `data` streams in back to back from BOOT + 1000."""
+    g = Gpsim(args, name, jid)
+    g.send_wire(data, BOOT + 1000)
+    return spans(g, start, end, count)
+
+
+def spaced(args, name, frames, gap):
+    """A session with each frame `gap` cycles after the end of the one before: no byte arrives
+    while a frame is worked off, so a span of that work holds no interrupt. Returns the session
+    and the cycle each frame's last stop bit ends."""
+    g = Gpsim(args, name, JID)
+    t = BOOT + 1000
+    ends = []
+    for x in frames:
+        t = g.send_wire(x, t)
+        ends.append(t)
+        t += gap
+    return g, ends
+
+
 def sc_line_budget(args, vecs):
-    """The cycle budget of docs/firmware.md, measured over the 20-packet joint burst: the receive
-    interrupt for every byte (framing included), the main loop's work per frame, the control tick.
-    The line is kept up with when a byte's ISR (the median: a byte that completes no frame) fits in
-    a byte time with the tick's share beside it, and the worst ISR (a frame's completion) within
-    what the EUSART's FIFO holds. Frame work is outside the byte path: frames wait in the port's
-    queue (the load over the burst is printed; burst-joint checks that nothing is lost). Catches:
-    a parser twice as slow."""
+    """The cycle budget of docs/firmware.md, measured for controller JID with its motor moving:
+    the receive interrupt per byte of the 20-packet joint burst streaming in back to back (median,
+    average, worst), the interrupt that completes a frame (queued, or another controller's
+    dropped), the main loop's work per frame (an own request; an arm packet; another controller's
+    reply while an arm schedule runs: the only time such a frame reaches the main loop), the
+    control tick. Checks that the line is kept up with byte by byte (median ISR + the tick's share
+    of a byte time), that the worst ISR fits the EUSART's FIFO, and prints the load of the worst
+    half-duplex traffic for other controllers (a READ, the turnaround, its reply). Catches: a
+    parser twice as slow."""
     packets, _ = joint_burst()
     data = [b for x in packets for b in x]
     cod = os.path.join(os.path.abspath(args.firmware), f"joint{JID}.cod")
     isr_end = lst_addresses(cod)
-    # Every ISR entry while the burst streams in (bytes in, reply bytes out, DE release).
     t_end = BOOT + 1000 + len(data) * BYTE_CYCLES
-    spans = measure_spans(args, JID, data, "line-budget-isr", 0x8, isr_end, len(data))
-    spans = [(c, d) for c, d in spans if c < t_end]
+    isr = [d for c, d in measure_spans(args, JID, data, "line-budget-isr", 0x8, isr_end, len(data)) if c < t_end]
+    # Frame completions and the frame work, each frame alone (10 ms apart: no interrupt inside).
+    g, ends = spaced(args, "line-budget-spaced", packets, 50_000)
+    for k, e in enumerate(ends):
+        g.run_to(e - 2 * BIT_CYCLES)  # RCIF rises in the stop bit: the next ISR is the frame's last byte
+        g.lines += ["break e 0x8", "run", f"echo __IN{k}__", "cycles", "clear 0",
+                    f"break e {isr_end:#x}", "run", f"echo __OUT{k}__", "cycles", "clear 0"]
+    res = g.execute()
+    done = [res.cycles_after(f"__OUT{k}__") - res.cycles_after(f"__IN{k}__") for k in range(len(ends))]
+    queued = [d for d, x in zip(done, packets) if x[2] in (JID, 0xFE)]
+    dropped = [d for d, x in zip(done, packets) if x[2] not in (JID, 0xFE)]
     frame = symbol(cod, "_fw_uart_rx_frame")
     ret = call_return(cod, "_fw_app_poll", "_fw_uart_rx_frame")
-    fspans = measure_spans(args, JID, data, "line-budget-frame", frame, ret, len(packets))
-    mine = [d for (c, d), x in zip(fspans, packets) if x[2] == JID]
-    other = [d for (c, d), x in zip(fspans, packets) if x[2] != JID]
+    g, _ = spaced(args, "line-budget-own", packets, 50_000)
+    own = [d for c, d in spans(g, frame, ret, len(queued))]
+    # An arm packet naming JID last, then the other five replies, 3,000 cycles apart (a turnaround).
+    entries_arm = [(jid, 1, 0, 0, 0) for jid in (4, 1, 6, 5, 2, JID)]
+    arm = [arm_packet(1, entries_arm)] + [status(e[0], 0x20, 360) for e in entries_arm[:-1]]
+    g, _ = spaced(args, "line-budget-arm", arm, 3000)
+    sched = [d for c, d in spans(g, frame, ret, len(arm))]
     tick = tick_cycles(args, JID)
     tick_share = tick * BYTE_CYCLES / 5000
-    isr = [d for c, d in spans]
-    rx_isr = sorted(isr)[:len(data)]  # the RX ones are most; the longest are frame completions
-    # The line time of the burst includes this controller's 72 reply bytes: on the shared
-    # half-duplex line the host cannot send while a controller answers.
-    _, exp = joint_burst()
-    line = (len(data) + len(exp)) * BYTE_CYCLES
-    busy = sum(isr) * line / (t_end - BOOT - 1000) + sum(d for c, d in fspans) + tick * line / 5000
-    load = busy / line
-    print(f"measured: ISR entries during the burst {len(isr)}: average {sum(isr) / len(isr):.0f}, "
-          f"median {sorted(isr)[len(isr) // 2]}, worst {max(isr)} cycles")
-    print(f"measured: frame work in the main loop, another controller's: average {sum(other) / len(other):.0f}, "
-          f"worst {max(other)}; own (executed, reply queued): average {sum(mine) / len(mine):.0f}, worst {max(mine)}")
-    print(f"measured: control tick (enabled, moving) {tick} cycles = {tick_share:.0f} cycles per byte time")
-    worst = sorted(isr)[len(isr) // 2] + tick_share
+    med = sorted(isr)[len(isr) // 2]
+    print(f"measured: RX ISR per byte over the back-to-back burst ({len(isr)} entries): median {med}, "
+          f"average {sum(isr) / len(isr):.0f}, worst {max(isr)} cycles")
+    print(f"measured: frame completion in the ISR: queued (own, broadcast) average {sum(queued) / len(queued):.0f}, "
+          f"worst {max(queued)}; another controller's, dropped: average {sum(dropped) / len(dropped):.0f}, worst {max(dropped)}")
+    print(f"measured: frame work in the main loop: own request (executed, reply queued) average "
+          f"{sum(own) / len(own):.0f}, worst {max(own)}; arm packet {sched[0]}; another controller's reply "
+          f"during an arm schedule average {sum(sched[1:]) / len(sched[1:]):.0f}, worst {max(sched[1:])}; another "
+          f"controller's frame outside one: 0 (dropped in the ISR)")
+    print(f"measured: control tick (enabled, moving, counting) {tick} cycles = {tick_share:.0f} cycles per byte time")
+    worst = med + tick_share
     print(f"measured: byte budget {worst:.0f} of {BYTE_CYCLES} cycles (median ISR + tick share), margin {BYTE_CYCLES - worst:.0f}")
-    print(f"measured: CPU load over the burst's line time ({len(data)} request + {len(exp)} reply bytes) {100 * load:.0f} %")
+    gap = turnaround(args)
+    pair = 14 * BYTE_CYCLES + gap  # READ (6 bytes), the turnaround, its reply (8 bytes)
+    used = 12 * med + 2 * sum(dropped) / len(dropped) + tick * pair / 5000
+    print(f"measured: a READ and its reply for another controller, {pair:.0f} cycles of line (turnaround {gap}): "
+          f"{used:.0f} cycles of CPU, load {100 * used / pair:.0f} %; back to back without the turnaround "
+          f"{100 * (used - tick * gap / 5000) / (14 * BYTE_CYCLES):.0f} %")
     # Bytes that arrive during a long ISR wait in the EUSART's 2-byte FIFO: it overruns when the
     # third is complete before the ISR has taken the first, 3 byte times after it arrived.
     fifo = 3 * BYTE_CYCLES - min(isr)
@@ -626,11 +661,15 @@ def isr_cycles(args, jid):
 
 
 def tick_cycles(args, jid):
+    """One control tick with the motor enabled and moving: the setpoint running to 720 at SPEED
+    127 and the encoder counting (CW pulses every 22 cycles, 227 a tick, the fastest motor's
+    rate), so every part of the tick works."""
     cod = os.path.join(os.path.abspath(args.firmware), f"joint{jid}.cod")
     tick = symbol(cod, "_fw_control_tick")
     ret = call_return(cod, "_fw_app_poll", "_fw_control_tick")
     g = Gpsim(args, "tick-cycles", jid)
     w = write_packet(jid, 1, 127, 720)
+    g.pulses(BOOT + 1000, 20 * 227, half_period=11)  # past the measured tick
     g.send(w, BOOT + 1000)
     g.run_to(g.cycle + wait_for_reply(len(w), 6) + 3 * 5000)
     g.lines += [f"break e {tick:#x}", "run", "echo __TICK_IN__", "cycles", "clear 0",
