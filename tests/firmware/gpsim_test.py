@@ -384,7 +384,10 @@ def sc_arm_packet(args, vecs):
             g = Gpsim(args, f"arm2-{v['line']}", jid2)
             g.send(v["bytes"], BOOT + 1000)
             t_end = g.cycle + len(v["bytes"]) * BYTE_CYCLES
-            g.run_to(t_end + 8000)  # less than one 2 ms slot after the packet
+            # Less than the 2 ms slot after the packet (the usart module sends 473 cycles a byte, not
+            # 434: its last byte ends 860 cycles after t_end), but more than a tick and a reply
+            # byte after it: a controller that did not wait would have a byte out by now.
+            g.run_to(t_end + 9500)
             g.regs("txsta")
             g.lines.append(f"echo __MARK__")
             g.run_to(t_end + 60_000)  # processing latency (docs/firmware.md) + one slot + the reply
@@ -893,7 +896,7 @@ def turnaround(args):
     reply, over READs and WRITEs to an idle controller (motor disabled: its tick is the shortest).
     On a half-duplex bus of these controllers every reply comes at least this late."""
     jid = MIX_OTHERS[0]
-    g = Gpsim(args, "line-mix-turnaround", jid)
+    g = Gpsim(args, "line-budget-turnaround", jid)
     g.record("portc6", "TX")
     t = BOOT + 1000
     ends = []
@@ -910,13 +913,13 @@ def turnaround(args):
     return int(min(f - e for f, e in zip(firsts, ends)))
 
 
-def mix_background(g, t, stop, k0, gap):
-    """Other controllers' traffic as a half-duplex master and its bus carry it from cycle t until
-    stop: each request, then `gap` cycles (the addressed controller's turnaround), its reply, and
-    at once the next request. Mostly READs with their 8-byte replies (the shortest request-and-
-    reply pair: 7 bytes a frame), some WRITEs with their 6-byte acknowledgements, and arm packets
-    with the replies of every named controller, each one turnaround after the one before.
-    Returns the cycle the last byte ends, the frames and the next pattern index."""
+def mix_background(g, t, stop, k0):
+    """Other controllers' traffic from cycle t until stop, back to back: each request, at once its
+    reply (no turnaround: harder than a bus of these controllers can be, line-budget measures
+    theirs), and at once the next request. Mostly READs with their 8-byte replies (the shortest
+    request-and-reply pair: 7 bytes a frame), some WRITEs with their 6-byte acknowledgements, and
+    arm packets with the replies of every named controller. Returns the cycle the last byte
+    ends, the frames and the next pattern index."""
     k = k0
     frames = 0
     while True:
@@ -931,10 +934,10 @@ def mix_background(g, t, stop, k0, gap):
         else:
             block = [joint_packet(other, 1, []), status(other, 0, 360 + k % 7)]
         n = sum(len(x) for x in block)
-        if t + n * BYTE_CYCLES + (len(block) - 1) * gap > stop:
+        if t + n * BYTE_CYCLES > stop:
             return t, frames, k
-        for i, x in enumerate(block):
-            t = g.send_wire(x, t + (gap if i else 0))
+        for x in block:
+            t = g.send_wire(x, t)
         frames += len(block)
         k += 1
 
@@ -962,9 +965,9 @@ def mix_own(g, c, t, pulses):
     return t, rep, slot
 
 
-def mix_run(args, busy, gap):
+def mix_run(args, busy):
     """One gpsim session of the mix (busy) or of its requests to MIX_JID alone (the idle-gap run):
-    the same requests and pulses at the same cycles; `gap`: the other controllers' turnaround."""
+    the same requests and pulses at the same cycles."""
     g = Gpsim(args, f"line-mix-{'busy' if busy else 'idle'}", MIX_JID)
     g.record("portc6", "TX")
     t = BOOT + 1000
@@ -978,7 +981,7 @@ def mix_run(args, busy, gap):
         start = t0 + c * MIX_CYCLE
         trains.append((start + 1000, MIX_PULSES))
         if busy:
-            _, n, k = mix_background(g, start, start + MIX_OWN, k, gap)
+            _, n, k = mix_background(g, start, start + MIX_OWN, k)
             frames += n
         _, rep, slot = mix_own(g, c, start + MIX_OWN, MIX_PULSES * (c + 1))
         exp += rep
@@ -994,21 +997,19 @@ def mix_run(args, busy, gap):
 
 
 def sc_line_mix(args, vecs):
-    """The worst mix a half-duplex bus can carry, with this controller's motor moving: for 1.05 s,
+    """More than a half-duplex bus can carry, with this controller's motor moving: for 1.05 s,
     other controllers' READs with their replies (7 bytes a frame), WRITEs with theirs and arm
-    packets with every named controller's reply, back to back, and one request to MIX_JID every
-    50 ms that the master waits for; CW pulses keep the joint with its moving setpoint. No byte
+    packets with every named controller's reply, all back to back (no turnaround), and one
+    request to MIX_JID every 50 ms that the master waits for; CW pulses keep the joint with its moving setpoint. No byte
     and no frame lost, the frame queue's high-water mark as high in the second half as in the
     first (bounded, not growing), every reply of MIX_JID correct, in its slot and the same as with
     the other traffic left out, ticks run = ticks elapsed. Catches: a tick or a frame path too slow
     for the line (the queue grows until frames are lost or replies are late)."""
     if not allowed(MIX_JID):
         return
-    gap = turnaround(args)
-    print(f"measured: turnaround (request end to reply start, fastest of 8) {gap} cycles")
     outs = {}
     for busy in (True, False):
-        g, res, exp, slots, frames = mix_run(args, busy, gap)
+        g, res, exp, slots, frames = mix_run(args, busy)
         mode = "busy" if busy else "idle gaps"
         outs[busy] = res.uart
         check(res.uart == exp, f"{mode}: {len(slots)} replies of {MIX_JID} "
@@ -1017,8 +1018,8 @@ def sc_line_mix(args, vecs):
             continue
         n_bytes = len(g.wire_bytes)
         print(f"measured: {n_bytes} bytes over {MIX_CYCLES * MIX_CYCLE / CYCLES_PER_S:.2f} s of line time "
-              f"({n_bytes * BYTE_CYCLES / CYCLES_PER_S:.2f} s of bytes, the rest turnarounds and the waits for "
-              f"{MIX_JID}'s replies), {frames} frames of other controllers' traffic")
+              f"({n_bytes * BYTE_CYCLES / CYCLES_PER_S:.2f} s of bytes, the rest the waits for {MIX_JID}'s replies), "
+              f"{frames} frames of other controllers' traffic")
         starts = start_bits(res.edges("TX"))
         pos = 0
         worst = 0
