@@ -787,7 +787,8 @@ def joint_burst():
 
 def sc_burst_joint(args, vecs):
     """Catches: a parser or frame path too slow for the line (ring overruns, spliced packets),
-    lost ticks, a broadcast WRITE not executed (the READs after it report it enabled)."""
+    lost ticks, a broadcast WRITE not executed (the READs after it report it enabled), replies
+    dropped when the TX ring is full (24 READs back to back)."""
     packets, exp = joint_burst()
     assert len(packets) == 20 and sum(1 for x in packets if x[2] == JID) == 10
     n = sum(len(x) for x in packets)
@@ -811,6 +812,18 @@ def sc_burst_joint(args, vecs):
         no_loss_check(res, mode)
         ticks_check(g, res, mode)
     check(outs["back-to-back"] == outs["gaps"], "back to back and with idle gaps: the same replies")
+    # A master that does not wait: 24 READs for JID back to back (144 bytes, 192 with their queue
+    # headers, within the 256-byte queue). Their replies take longer than they do, so the TX ring
+    # (4 replies) fills: the frames wait in the queue until it has room, and no reply is lost.
+    g = Gpsim(args, "burst-joint-reads", JID)
+    reads = [joint_packet(JID, 1, [])] * 24
+    g.send_wire([b for x in reads for b in x], BOOT + 1000)
+    g.run_to(BOOT + 1000 + 24 * (6 + 8) * BYTE_CYCLES + 80_000)
+    g.regs("_hal_rx_overruns", "_hal_rx_frames_lost", "_fw_ticks_run")
+    res = g.execute()
+    exp = status(JID, 0x20, 360) * 24
+    check(res.uart == exp, f"24 READs back to back -> {len(res.uart)} reply bytes (expected {len(exp)}, every reply)")
+    no_loss_check(res, "24 READs back to back")
 
 
 ARM_A = [(4, 1, 0, 0, 0), (1, 0, 1, 0, 0), (6, 1, 0, 0, 0), (3, 1, 0, 0, 0), (5, 0, 0, 0, 0), (2, 1, 0, 0, 0)]
