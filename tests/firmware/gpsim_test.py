@@ -141,19 +141,31 @@ class Gpsim:
 
     def pulses(self, start_cycle, count, half_period=10, pin="portc0", name="cw"):
         """A train of `count` rising edges on `pin` from start_cycle, `half_period` cycles high and low."""
+        return self.pulse_trains([(start_cycle, count)], half_period, pin, name)
+
+    def pulse_trains(self, trains, half_period=10, pin="portc0", name="cw"):
+        """Trains of rising edges on `pin`, one stimulus: [(start cycle, count)] in time order, each
+        edge `half_period` cycles high and low. Returns the cycle at which the last one ends."""
         pts = []
-        for k in range(count):
-            pts.append(f"{k * 2 * half_period + half_period},1")
-            pts.append(f"{(k + 1) * 2 * half_period},0")
-        self.stimuli += ["stimulus asynchronous_stimulus", "initial_state 0", f"start_cycle {start_cycle}",
+        t0 = trains[0][0]
+        end = t0
+        for start, count in trains:
+            for k in range(count):
+                pts.append(f"{start - t0 + k * 2 * half_period + half_period},1")
+                pts.append(f"{start - t0 + (k + 1) * 2 * half_period},0")
+            end = start + count * 2 * half_period
+        self.stimuli += ["stimulus asynchronous_stimulus", "initial_state 0", f"start_cycle {t0}",
                          "{ " + ", ".join(pts) + " }", f"name {name}stim", "end",
                          f"node {name}node", f"attach {name}node {pin} {name}stim"]
-        return start_cycle + count * 2 * half_period
+        return end
 
     def send_wire(self, data, at):
         """Drive bytes on RC7 at exactly 115200 baud 8N1 from cycle `at`, back to back (the usart
         module's own sender leaves about one bit idle between bytes: 473 cycles a byte, not 434).
-        Returns the cycle at which the last stop bit ends. Not mixable with send()."""
+        Returns the cycle at which the last stop bit ends. Not mixable with send(); calls in time
+        order, each after the bytes of the one before (a scenario that overlaps them fails)."""
+        if self.wire_bytes and at < self.wire_bytes[-1][0] + BIT_CYCLES * 10 - 0.5:
+            fail(f"{self.name}: bytes at cycle {at:.0f} overlap the ones before them")
         for k, b in enumerate(data):
             self.wire_bytes.append((at + k * BIT_CYCLES * 10, b))
         return at + len(data) * BIT_CYCLES * 10
@@ -372,7 +384,10 @@ def sc_arm_packet(args, vecs):
             g = Gpsim(args, f"arm2-{v['line']}", jid2)
             g.send(v["bytes"], BOOT + 1000)
             t_end = g.cycle + len(v["bytes"]) * BYTE_CYCLES
-            g.run_to(t_end + 8000)  # less than one 2 ms slot after the packet
+            # Less than the 2 ms slot after the packet (the usart module sends 473 cycles a byte, not
+            # 434: its last byte ends 860 cycles after t_end), but more than a tick and a reply
+            # byte after it: a controller that did not wait would have a byte out by now.
+            g.run_to(t_end + 9500)
             g.regs("txsta")
             g.lines.append(f"echo __MARK__")
             g.run_to(t_end + 60_000)  # processing latency (docs/firmware.md) + one slot + the reply
@@ -541,11 +556,9 @@ def call_return(cod, caller, callee):
     fail(f"no call of {callee} in {caller} ({lst})")
 
 
-def measure_spans(args, jid, data, name, start, end, count):
-    """Cycles from each hit of address `start` to the next hit of `end`, `count` times, while `data`
-    streams in back to back from BOOT + 1000."""
-    g = Gpsim(args, name, jid)
-    g.send_wire(data, BOOT + 1000)
+def spans(g, start, end, count):
+    """Run g's session and return (entry cycle, cycles to the next hit of `end`) for the first
+    `count` hits of address `start`."""
     for k in range(count):
         g.lines += [f"break e {start:#x}", "run", f"echo __IN{k}__", "cycles", "clear 0",
                     f"break e {end:#x}", "run", f"echo __OUT{k}__", "cycles", "clear 0"]
@@ -554,45 +567,82 @@ def measure_spans(args, jid, data, name, start, end, count):
             for k in range(count)]
 
 
+def measure_spans(args, jid, data, name, start, end, count):
+    """spans() while `data` streams in back to back from BOOT + 1000."""
+    g = Gpsim(args, name, jid)
+    g.send_wire(data, BOOT + 1000)
+    return spans(g, start, end, count)
+
+
+def spaced(args, name, frames, gap):
+    """A session with each frame `gap` cycles after the end of the one before: no byte arrives
+    while a frame is worked off, so a span of that work holds no interrupt. Returns the session
+    and the cycle each frame's last stop bit ends."""
+    g = Gpsim(args, name, JID)
+    t = BOOT + 1000
+    ends = []
+    for x in frames:
+        t = g.send_wire(x, t)
+        ends.append(t)
+        t += gap
+    return g, ends
+
+
 def sc_line_budget(args, vecs):
-    """The cycle budget of docs/firmware.md, measured over the 20-packet joint burst: the receive
-    interrupt for every byte (framing included), the main loop's work per frame, the control tick.
-    The line is kept up with when a byte's ISR (the median: a byte that completes no frame) fits in
-    a byte time with the tick's share beside it, and the worst ISR (a frame's completion) within
-    what the EUSART's FIFO holds. Frame work is outside the byte path: frames wait in the port's
-    queue (the load over the burst is printed; burst-joint checks that nothing is lost). Catches:
-    a parser twice as slow."""
+    """The cycle budget of docs/firmware.md, measured for controller JID with its motor moving:
+    the receive interrupt per byte of the 20-packet joint burst streaming in back to back (median,
+    average, worst), the interrupt that completes a frame (queued, or another controller's
+    dropped), the main loop's work per frame (an own request; an arm packet; another controller's
+    reply while an arm schedule runs: the only time such a frame reaches the main loop), the
+    control tick. Checks that the line is kept up with byte by byte (median ISR + the tick's share
+    of a byte time), that the worst ISR fits the EUSART's FIFO, and prints the load of the worst
+    half-duplex traffic for other controllers (a READ, the turnaround, its reply). Catches: a
+    parser twice as slow."""
     packets, _ = joint_burst()
     data = [b for x in packets for b in x]
     cod = os.path.join(os.path.abspath(args.firmware), f"joint{JID}.cod")
     isr_end = lst_addresses(cod)
-    # Every ISR entry while the burst streams in (bytes in, reply bytes out, DE release).
     t_end = BOOT + 1000 + len(data) * BYTE_CYCLES
-    spans = measure_spans(args, JID, data, "line-budget-isr", 0x8, isr_end, len(data))
-    spans = [(c, d) for c, d in spans if c < t_end]
+    isr = [d for c, d in measure_spans(args, JID, data, "line-budget-isr", 0x8, isr_end, len(data)) if c < t_end]
+    # Frame completions and the frame work, each frame alone (10 ms apart: no interrupt inside).
+    g, ends = spaced(args, "line-budget-spaced", packets, 50_000)
+    for k, e in enumerate(ends):
+        g.run_to(e - 2 * BIT_CYCLES)  # RCIF rises in the stop bit: the next ISR is the frame's last byte
+        g.lines += ["break e 0x8", "run", f"echo __IN{k}__", "cycles", "clear 0",
+                    f"break e {isr_end:#x}", "run", f"echo __OUT{k}__", "cycles", "clear 0"]
+    res = g.execute()
+    done = [res.cycles_after(f"__OUT{k}__") - res.cycles_after(f"__IN{k}__") for k in range(len(ends))]
+    queued = [d for d, x in zip(done, packets) if x[2] in (JID, 0xFE)]
+    dropped = [d for d, x in zip(done, packets) if x[2] not in (JID, 0xFE)]
     frame = symbol(cod, "_fw_uart_rx_frame")
     ret = call_return(cod, "_fw_app_poll", "_fw_uart_rx_frame")
-    fspans = measure_spans(args, JID, data, "line-budget-frame", frame, ret, len(packets))
-    mine = [d for (c, d), x in zip(fspans, packets) if x[2] == JID]
-    other = [d for (c, d), x in zip(fspans, packets) if x[2] != JID]
+    g, _ = spaced(args, "line-budget-own", packets, 50_000)
+    own = [d for c, d in spans(g, frame, ret, len(queued))]
+    # An arm packet naming JID last, then the other five replies, 3,000 cycles apart (a turnaround).
+    entries_arm = [(jid, 1, 0, 0, 0) for jid in (4, 1, 6, 5, 2, JID)]
+    arm = [arm_packet(1, entries_arm)] + [status(e[0], 0x20, 360) for e in entries_arm[:-1]]
+    g, _ = spaced(args, "line-budget-arm", arm, 3000)
+    sched = [d for c, d in spans(g, frame, ret, len(arm))]
     tick = tick_cycles(args, JID)
     tick_share = tick * BYTE_CYCLES / 5000
-    isr = [d for c, d in spans]
-    rx_isr = sorted(isr)[:len(data)]  # the RX ones are most; the longest are frame completions
-    # The line time of the burst includes this controller's 72 reply bytes: on the shared
-    # half-duplex line the host cannot send while a controller answers.
-    _, exp = joint_burst()
-    line = (len(data) + len(exp)) * BYTE_CYCLES
-    busy = sum(isr) * line / (t_end - BOOT - 1000) + sum(d for c, d in fspans) + tick * line / 5000
-    load = busy / line
-    print(f"measured: ISR entries during the burst {len(isr)}: average {sum(isr) / len(isr):.0f}, "
-          f"median {sorted(isr)[len(isr) // 2]}, worst {max(isr)} cycles")
-    print(f"measured: frame work in the main loop, another controller's: average {sum(other) / len(other):.0f}, "
-          f"worst {max(other)}; own (executed, reply queued): average {sum(mine) / len(mine):.0f}, worst {max(mine)}")
-    print(f"measured: control tick (enabled, moving) {tick} cycles = {tick_share:.0f} cycles per byte time")
-    worst = sorted(isr)[len(isr) // 2] + tick_share
+    med = sorted(isr)[len(isr) // 2]
+    print(f"measured: RX ISR per byte over the back-to-back burst ({len(isr)} entries): median {med}, "
+          f"average {sum(isr) / len(isr):.0f}, worst {max(isr)} cycles")
+    print(f"measured: frame completion in the ISR: queued (own, broadcast) average {sum(queued) / len(queued):.0f}, "
+          f"worst {max(queued)}; another controller's, dropped: average {sum(dropped) / len(dropped):.0f}, worst {max(dropped)}")
+    print(f"measured: frame work in the main loop: own request (executed, reply queued) average "
+          f"{sum(own) / len(own):.0f}, worst {max(own)}; arm packet {sched[0]}; another controller's reply "
+          f"during an arm schedule average {sum(sched[1:]) / len(sched[1:]):.0f}, worst {max(sched[1:])}; another "
+          f"controller's frame outside one: 0 (dropped in the ISR)")
+    print(f"measured: control tick (enabled, moving, counting) {tick} cycles = {tick_share:.0f} cycles per byte time")
+    worst = med + tick_share
     print(f"measured: byte budget {worst:.0f} of {BYTE_CYCLES} cycles (median ISR + tick share), margin {BYTE_CYCLES - worst:.0f}")
-    print(f"measured: CPU load over the burst's line time ({len(data)} request + {len(exp)} reply bytes) {100 * load:.0f} %")
+    gap = turnaround(args)
+    pair = 14 * BYTE_CYCLES + gap  # READ (6 bytes), the turnaround, its reply (8 bytes)
+    used = 12 * med + 2 * sum(dropped) / len(dropped) + tick * pair / 5000
+    print(f"measured: a READ and its reply for another controller, {pair:.0f} cycles of line (turnaround {gap}): "
+          f"{used:.0f} cycles of CPU, load {100 * used / pair:.0f} %; back to back without the turnaround "
+          f"{100 * (used - tick * gap / 5000) / (14 * BYTE_CYCLES):.0f} %")
     # Bytes that arrive during a long ISR wait in the EUSART's 2-byte FIFO: it overruns when the
     # third is complete before the ISR has taken the first, 3 byte times after it arrived.
     fifo = 3 * BYTE_CYCLES - min(isr)
@@ -614,11 +664,15 @@ def isr_cycles(args, jid):
 
 
 def tick_cycles(args, jid):
+    """One control tick with the motor enabled and moving: the setpoint running to 720 at SPEED
+    127 and the encoder counting (CW pulses every 22 cycles, 227 a tick, the fastest motor's
+    rate), so every part of the tick works."""
     cod = os.path.join(os.path.abspath(args.firmware), f"joint{jid}.cod")
     tick = symbol(cod, "_fw_control_tick")
     ret = call_return(cod, "_fw_app_poll", "_fw_control_tick")
     g = Gpsim(args, "tick-cycles", jid)
     w = write_packet(jid, 1, 127, 720)
+    g.pulses(BOOT + 1000, 20 * 227, half_period=11)  # past the measured tick
     g.send(w, BOOT + 1000)
     g.run_to(g.cycle + wait_for_reply(len(w), 6) + 3 * 5000)
     g.lines += [f"break e {tick:#x}", "run", "echo __TICK_IN__", "cycles", "clear 0",
@@ -733,7 +787,8 @@ def joint_burst():
 
 def sc_burst_joint(args, vecs):
     """Catches: a parser or frame path too slow for the line (ring overruns, spliced packets),
-    lost ticks, a broadcast WRITE not executed (the READs after it report it enabled)."""
+    lost ticks, a broadcast WRITE not executed (the READs after it report it enabled), replies
+    dropped when the TX ring is full (24 READs back to back)."""
     packets, exp = joint_burst()
     assert len(packets) == 20 and sum(1 for x in packets if x[2] == JID) == 10
     n = sum(len(x) for x in packets)
@@ -757,6 +812,18 @@ def sc_burst_joint(args, vecs):
         no_loss_check(res, mode)
         ticks_check(g, res, mode)
     check(outs["back-to-back"] == outs["gaps"], "back to back and with idle gaps: the same replies")
+    # A master that does not wait: 24 READs for JID back to back (144 bytes, 192 with their queue
+    # headers, within the 256-byte queue). Their replies take longer than they do, so the TX ring
+    # (4 replies) fills: the frames wait in the queue until it has room, and no reply is lost.
+    g = Gpsim(args, "burst-joint-reads", JID)
+    reads = [joint_packet(JID, 1, [])] * 24
+    g.send_wire([b for x in reads for b in x], BOOT + 1000)
+    g.run_to(BOOT + 1000 + 24 * (6 + 8) * BYTE_CYCLES + 80_000)
+    g.regs("_hal_rx_overruns", "_hal_rx_frames_lost", "_fw_ticks_run")
+    res = g.execute()
+    exp = status(JID, 0x20, 360) * 24
+    check(res.uart == exp, f"24 READs back to back -> {len(res.uart)} reply bytes (expected {len(exp)}, every reply)")
+    no_loss_check(res, "24 READs back to back")
 
 
 ARM_A = [(4, 1, 0, 0, 0), (1, 0, 1, 0, 0), (6, 1, 0, 0, 0), (3, 1, 0, 0, 0), (5, 0, 0, 0, 0), (2, 1, 0, 0, 0)]
@@ -819,6 +886,178 @@ def sc_burst_arm(args, vecs):
             no_loss_check(res, f"{jid} {mode}")
             ticks_check(g, res, f"{jid} {mode}")
         check(outs["back-to-back"] == outs["gaps"], f"{jid}: back to back and with an idle gap: the same replies")
+
+
+# The sustained mix (line-mix): one 50 ms cycle of line time after another, each a stretch of
+# other controllers' traffic back to back, then one request to MIX_JID that the master waits for.
+MIX_JID = 3
+MIX_CYCLE = 250_000                 # cycles: 50 ms, 576 byte times
+MIX_CYCLES = 21                     # 1.05 s of line time
+MIX_OWN = 200_000                   # cycles into a cycle: the request to MIX_JID (an arm packet, its
+                                    # slot and the other five replies take 45,700 more)
+MIX_OTHERS = (1, 2, 4, 5, 6)        # the other controllers of arm 1
+ARM_2 = [(jid, 1, 0, 0, 0) for jid in range(7, 13)]  # an arm-2 packet: six READs, 7..12
+# CW pulses per cycle: the setpoint of an enabling WRITE at SPEED 1 moves 1.758 counts a tick for
+# controller 3 (full speed 6,700 rpm x 500 x 4 / 60,000 = 223.3 counts a tick, / 127), 87.9 a
+# cycle; one burst at the start of each cycle keeps the joint with it, and the position settled
+# long before each READ (1 unit = 444 counts).
+MIX_PULSES = 88
+
+
+def turnaround(args):
+    """The fastest reply of this firmware: cycles from the end of a request to the start bit of the
+    reply, over READs and WRITEs to an idle controller (motor disabled: its tick is the shortest).
+    On a half-duplex bus of these controllers every reply comes at least this late."""
+    jid = MIX_OTHERS[0]
+    g = Gpsim(args, "line-budget-turnaround", jid)
+    g.record("portc6", "TX")
+    t = BOOT + 1000
+    ends = []
+    for k in range(8):
+        t = g.send_wire(joint_packet(jid, 1, []) if k % 2 else write_packet(jid, 0, 0, 360), t)
+        ends.append(t)
+        t += 13 * 5000 + k * 777  # requests at different phases of the tick
+    g.run_to(t)
+    res = g.execute()
+    starts = start_bits(res.edges("TX"))
+    firsts = [min((c for c in starts if c > e), default=None) for e in ends]
+    if None in firsts:
+        fail(f"turnaround: a request was not answered ({res.path})")
+    return int(min(f - e for f, e in zip(firsts, ends)))
+
+
+def mix_background(g, t, stop, k0):
+    """Other controllers' traffic from cycle t until stop, back to back: each request, at once its
+    reply (no turnaround: harder than a bus of these controllers can be, line-budget measures
+    theirs), and at once the next request. Mostly READs with their 8-byte replies (the shortest
+    request-and-reply pair: 7 bytes a frame), some WRITEs with their 6-byte acknowledgements, and
+    arm packets with the replies of every named controller. Returns the cycle the last byte
+    ends, the frames and the next pattern index."""
+    k = k0
+    frames = 0
+    while True:
+        other = MIX_OTHERS[k % len(MIX_OTHERS)]
+        if k % 16 == 15:
+            block = [arm_packet(2, ARM_2)] + [status(e[0], 0x20, 360) for e in ARM_2]
+        elif k % 16 == 7:
+            entries = [(jid, 1, 0, 0, 0) for jid in MIX_OTHERS]
+            block = [arm_packet(1, entries)] + [status(e[0], 0x20, 360) for e in entries]
+        elif k % 4 == 3:
+            block = [write_packet(other, 1, 50, 400), status(other, 0)]
+        else:
+            block = [joint_packet(other, 1, []), status(other, 0, 360 + k % 7)]
+        n = sum(len(x) for x in block)
+        if t + n * BYTE_CYCLES > stop:
+            return t, frames, k
+        for x in block:
+            t = g.send_wire(x, t)
+        frames += len(block)
+        k += 1
+
+
+def mix_own(g, c, t, pulses):
+    """The request to MIX_JID of cycle c at cycle t (a READ, a WRITE that keeps the motion going, or
+    an arm-1 packet naming it first), its expected reply, the slot the reply must fall in (it
+    starts after the request and ends within REPLY_GAP plus its own bytes), and the replies of the
+    other named controllers after it. Returns (the cycle after all that, expected reply, slot)."""
+    pos = counts_to_units(MIX_JID, pulses)
+    kind = c % 3
+    if kind == 0:
+        req, rep = joint_packet(MIX_JID, 1, []), status(MIX_JID, 0, pos)
+    elif kind == 1:
+        req, rep = write_packet(MIX_JID, 1, 1, 720), status(MIX_JID, 0)
+    else:
+        entries = [(MIX_JID, 1, 0, 0, 0)] + [(jid, 1, 0, 0, 0) for jid in MIX_OTHERS]
+        req, rep = arm_packet(1, entries), status(MIX_JID, 0, pos)
+    t = g.send_wire(req, t)
+    slot = (t, t + REPLY_GAP + len(rep) * 10 * BIT_CYCLES, len(rep))
+    t = slot[1]
+    if kind == 2:
+        for jid in MIX_OTHERS:
+            t = g.send_wire(status(jid, 0x20, 360), t)
+    return t, rep, slot
+
+
+def mix_run(args, busy):
+    """One gpsim session of the mix (busy) or of its requests to MIX_JID alone (the idle-gap run):
+    the same requests and pulses at the same cycles."""
+    g = Gpsim(args, f"line-mix-{'busy' if busy else 'idle'}", MIX_JID)
+    g.record("portc6", "TX")
+    t = BOOT + 1000
+    enable = write_packet(MIX_JID, 1, 1, 720)  # the setpoint moves from here on: every tick runs the whole loop
+    t = g.send_wire(enable, t)
+    exp = status(MIX_JID, 0)
+    slots = [(t, t + REPLY_GAP + len(exp) * 10 * BIT_CYCLES, len(exp))]
+    t0 = slots[0][1]
+    trains, frames, k = [], 0, 0
+    for c in range(MIX_CYCLES):
+        start = t0 + c * MIX_CYCLE
+        trains.append((start + 1000, MIX_PULSES))
+        if busy:
+            _, n, k = mix_background(g, start, start + MIX_OWN, k)
+            frames += n
+        _, rep, slot = mix_own(g, c, start + MIX_OWN, MIX_PULSES * (c + 1))
+        exp += rep
+        slots.append(slot)
+        if c == MIX_CYCLES // 2:
+            g.run_to(start + MIX_CYCLE)  # half way: the queue's high-water mark so far, then afresh
+            g.regs("_hal_fq_high")
+            g.lines += ["echo __HALF__", "_hal_fq_high = 0"]
+    g.pulse_trains(trains, half_period=40)
+    g.run_to(t0 + MIX_CYCLES * MIX_CYCLE + 5 * 5000)  # then 5 idle ticks: every due tick has run
+    g.regs("_hal_rx_overruns", "_hal_rx_frames_lost", "_fw_ticks_run", "_hal_fq_high")
+    return g, g.execute(), exp, slots, frames
+
+
+def sc_line_mix(args, vecs):
+    """More than a half-duplex bus can carry, with this controller's motor moving: for 1.05 s,
+    other controllers' READs with their replies (7 bytes a frame), WRITEs with theirs and arm
+    packets with every named controller's reply, all back to back (no turnaround), and one
+    request to MIX_JID every 50 ms that the master waits for; CW pulses keep the joint with its moving setpoint. No byte
+    and no frame lost, the frame queue's high-water mark as high in the second half as in the
+    first (bounded, not growing), every reply of MIX_JID correct, in its slot and the same as with
+    the other traffic left out, ticks run = ticks elapsed. Catches: a tick or a frame path too slow
+    for the line (the queue grows until frames are lost or replies are late)."""
+    if not allowed(MIX_JID):
+        return
+    outs = {}
+    for busy in (True, False):
+        g, res, exp, slots, frames = mix_run(args, busy)
+        mode = "busy" if busy else "idle gaps"
+        outs[busy] = res.uart
+        check(res.uart == exp, f"{mode}: {len(slots)} replies of {MIX_JID} "
+                               f"{'as expected' if res.uart == exp else hexs(res.uart) + ' (expected ' + hexs(exp) + ')'}")
+        if not busy:
+            continue
+        n_bytes = len(g.wire_bytes)
+        print(f"measured: {n_bytes} bytes over {MIX_CYCLES * MIX_CYCLE / CYCLES_PER_S:.2f} s of line time "
+              f"({n_bytes * BYTE_CYCLES / CYCLES_PER_S:.2f} s of bytes, the rest the waits for {MIX_JID}'s replies), "
+              f"{frames} frames of other controllers' traffic")
+        starts = start_bits(res.edges("TX"))
+        pos = 0
+        worst = 0
+        in_slot = True
+        for lo, hi, n in slots:
+            mine = starts[pos:pos + n]
+            pos += n
+            in_slot &= len(mine) == n and mine[0] >= lo and mine[-1] + BYTE_CYCLES <= hi
+            worst = max(worst, mine[0] - lo if mine else REPLY_GAP)
+        check(in_slot and pos == len(starts), f"every reply in its slot: starts at most {worst:.0f} cycles after the "
+                                              f"request (of {REPLY_GAP})")
+        half = re.findall(r"_hal_fq_high = 0x([0-9a-fA-F]+)", res.out.split("__HALF__")[0])
+        high1 = int(half[-1], 16) if half else -1
+        high2 = res.r("hal_fq_high")
+        print(f"measured: frame queue high-water mark {high1} bytes in the first half, {high2} in the second (of 256)")
+        # Bounded: never more than two of the largest frames (an arm packet of 6, 40 bytes and its
+        # 2-byte header) waiting; not growing: the second half's mark above the first's by less
+        # than one such frame (the first half need not hold the worst alignment of the traffic).
+        big = 40 + 2
+        check(0 < high1 <= 2 * big and high2 <= 2 * big and high2 < high1 + big,
+              f"frame queue bounded and not growing: {high1} then {high2} bytes (at most {2 * big}, "
+              f"the second under {high1 + big})")
+        no_loss_check(res, mode)
+        ticks_check(g, res, mode)
+    check(outs[True] == outs[False], "busy and with idle gaps: the same replies")
 
 
 def start_bits(edges):
@@ -949,7 +1188,7 @@ SCENARIOS = {
     "arm-packet": sc_arm_packet, "counter-read": sc_counter_read, "counter-wrap": sc_counter_wrap,
     "write-drive": sc_write_drive, "write-goal-stop": sc_write_goal_stop, "pwm-frequency": sc_pwm_frequency,
     "isr-timing": sc_isr_timing, "burst-joint": sc_burst_joint, "burst-arm": sc_burst_arm,
-    "de-pin": sc_de_pin, "line-budget": sc_line_budget, "watchdog": sc_watchdog, "rx-overrun": sc_rx_overrun, "counter-ccw": sc_counter_ccw,
+    "de-pin": sc_de_pin, "line-budget": sc_line_budget, "line-mix": sc_line_mix, "watchdog": sc_watchdog, "rx-overrun": sc_rx_overrun, "counter-ccw": sc_counter_ccw,
 }
 
 

@@ -60,11 +60,27 @@ static uint8_t de_trmt_seen;      /* the ISR's only: TRMT was set at the last Ti
  * traffic) is queued by writing its header: copying 40 bytes in the ISR would outlast the
  * EUSART's FIFO. Frames found by a rescan are copied. */
 static uint8_t fq_mirror;
+/* Frames addressed to other controllers are dropped by the ISR, unqueued, unless the core wants
+ * them (rx_listen, hal_uart_rx_listen) or an arm packet it has not yet been handed may make it
+ * want them: the arm frames queued and done so far, each counted by one side (wrapping). */
+static volatile uint8_t rx_listen;    /* written by the main loop only */
+static volatile uint8_t fq_arms_in;   /* written by the ISR only */
+static volatile uint8_t fq_arms_out;  /* written by the main loop only */
 static FW_DATA fw_ring *tx_ring; /* head written by the core (main loop), tail by the ISR only */
 /* Diagnostics, global so the gpsim tests find them by name: EUSART overruns recovered (OERR),
  * frames lost to a full frame queue; each saturates at 255. */
 volatile uint8_t hal_rx_overruns;
 volatile uint8_t hal_rx_frames_lost;
+/* Most bytes the frame queue has held (its high-water mark, headers included), noted by the ISR
+ * as it queues a frame; a test may reset it to watch it over a stretch of traffic. */
+volatile uint8_t hal_fq_high;
+#define FQ_NOTE_HIGH()                                                \
+    do {                                                              \
+        uint8_t used_ = (uint8_t)(fq_head - fq_tail);                 \
+        if (used_ > hal_fq_high) {                                    \
+            hal_fq_high = used_;                                      \
+        }                                                             \
+    } while (0)
 static volatile uint8_t ccw_high; /* high byte of the CCW count: Timer0 overflows (8-bit mode) */
 static uint16_t tick_next;        /* Timer3 value at which the next tick is due */
 
@@ -75,6 +91,7 @@ static void fq_commit(void)
     fq[h] = rx_frame.length;
     fq[(uint8_t)((h + 1u) & FQ_MASK)] = rx_frame.checksum_ok;
     fq_head = (uint8_t)((uint8_t)(h + 2u + rx_frame.length) & FQ_MASK); /* last: the frame is whole */
+    FQ_NOTE_HIGH();
 }
 
 /* Queue the frame the parser just completed by copying it (after a rescan). */
@@ -98,10 +115,48 @@ static void fq_put(void)
         fq[h] = b[k];
         h = (uint8_t)((h + 1u) & FQ_MASK);
     }
+    if (b[0] == DC_START_ARM) {
+        fq_arms_in++;
+    }
     fq_head = h; /* last: the main loop sees the frame only when all of it is there */
+    FQ_NOTE_HIGH();
 }
 
-void high_isr(void) __interrupt(1)
+/* The rest of a verdict other than DC_NEED on the candidate rx_parser.buf (the ISR's fast path
+ * took the valid mirrored frames): a frame with a bad checksum, a rescan after DC_BAD. */
+static void rx_resolve(uint8_t r)
+{
+    uint8_t k;
+    if (dc_parser_resolve(&rx_parser, r, &rx_frame)) {
+        if (fq_mirror && r == DC_DONE) {
+            fq_commit(); /* the frame is buf[0..n-1], already in fq */
+        } else {
+            fq_put();
+        }
+        if (rx_parser.pending == 1u && rx_parser.n > 1u) {
+            /* A joint frame with a bad checksum: only its first byte is consumed and the rest
+             * rescanned at the next byte (dc_parser_push), which costs more than the FIFO allows
+             * here. Usually no byte after the first can start a frame (dc_may_start, the
+             * rescan's own test): then all are consumed now, as the rescan would. */
+            for (k = 1; k < rx_parser.n; ++k) {
+                if (dc_may_start(rx_parser.buf, k, rx_parser.n)) {
+                    break;
+                }
+            }
+            if (k == rx_parser.n) {
+                rx_parser.pending = rx_parser.n;
+            }
+        }
+    }
+    if (r == DC_BAD) {
+        fq_mirror = 0; /* rescanned: buf no longer matches fq */
+    }
+}
+
+/* __shadowregs: WREG, STATUS and BSR come back from the shadow registers (RETFIE FAST) instead
+ * of the software stack, 12 cycles less per interrupt. Safe here: with IPEN = 0 (reset) every
+ * interrupt is this high-priority one, and SDCC emits no CALL FAST that would reuse them. */
+void high_isr(void) __shadowregs __interrupt(1)
 {
     /* Four sources, each a few instructions: RX bytes into the ring, TX bytes out of it, the
      * driver-enable release, the CCW counter's carry. Measured in gpsim: docs/firmware.md. */
@@ -132,30 +187,30 @@ void high_isr(void) __interrupt(1)
 #define DC_P (&rx_parser)
 #include "dc_step_body.h"
 #undef DC_P
-                if (r != DC_NEED && dc_parser_resolve(&rx_parser, r, &rx_frame)) {
-                    if (fq_mirror && r == DC_DONE) {
-                        fq_commit(); /* the frame is buf[0..n-1], already in fq */
-                    } else {
-                        fq_put();
-                    }
-                    if (rx_parser.pending == 1u && rx_parser.n > 1u) {
-                        /* A joint frame with a bad checksum: only its first byte is consumed and
-                         * the rest rescanned at the next byte (dc_parser_push), which costs more
-                         * than the FIFO allows here. Usually no byte after the first can start a
-                         * frame (dc_may_start, the rescan's own test): then all are consumed now,
-                         * as the rescan would. */
-                        for (k = 1; k < rx_parser.n; ++k) {
-                            if (dc_may_start(rx_parser.buf, k, rx_parser.n)) {
-                                break;
+                if (r != DC_NEED) {
+                    if (r == DC_DONE && fq_mirror && (rx_parser.buf[0] == DC_START_ARM || rx_parser.cks_ok)) {
+                        /* A valid frame (an arm packet is DONE only with its checksum), already
+                         * in fq byte for byte: queue it by its header and start the next
+                         * candidate afresh, as dc_parser_resolve and the consume at the next byte
+                         * would (pending = n, then n = 0), without their calls: 400 cycles a
+                         * frame (measured). */
+                        k = rx_parser.buf[2];
+                        if (rx_listen || fq_arms_in != fq_arms_out || rx_parser.buf[0] == DC_START_ARM ||
+                            k == FW_JOINT_ID || k == DC_ID_BROADCAST) {
+                            if (rx_parser.buf[0] == DC_START_ARM) {
+                                fq_arms_in++;
                             }
-                        }
-                        if (k == rx_parser.n) {
-                            rx_parser.pending = rx_parser.n;
-                        }
+                            k = fq_head;
+                            fq[k] = (uint8_t)(i + 1u);
+                            fq[(uint8_t)((k + 1u) & FQ_MASK)] = 1u;
+                            fq_head = (uint8_t)((uint8_t)(k + 3u + i) & FQ_MASK); /* last: the frame is whole */
+                            FQ_NOTE_HIGH();
+                        } /* else another controller's frame, of no use to the core: dropped */
+                        rx_parser.n = 0;
+                        rx_parser.junk = 0;
+                    } else {
+                        rx_resolve(r);
                     }
-                }
-                if (r == DC_BAD) {
-                    fq_mirror = 0; /* rescanned: buf no longer matches fq */
                 }
             } else {
                 fq_mirror = 0;
@@ -258,9 +313,13 @@ void hal_init(void)
     fq_head = 0;
     fq_tail = 0;
     fq_mirror = 0;
+    rx_listen = 0;
+    fq_arms_in = 0;
+    fq_arms_out = 0;
     rx_seen = 0;
     hal_rx_overruns = 0;
     hal_rx_frames_lost = 0;
+    hal_fq_high = 0;
     PIE1 = PIE1_RCIE;
     INTCON = INTCON_GIE | INTCON_PEIE | INTCON_TMR0IE;
 }
@@ -270,7 +329,8 @@ uint8_t hal_joint_id(void)
     return FW_JOINT_ID;
 }
 
-static uint8_t fq_next; /* the main loop's: fq_tail after the frame handed out, until it is done */
+static uint8_t fq_next;     /* the main loop's: fq_tail after the frame handed out, until it is done */
+static uint8_t fq_next_arm; /* the main loop's: 1 if the frame handed out is an arm packet */
 
 uint8_t hal_uart_rx_frame(FW_DATA dc_frame *f, FW_DATA uint8_t *buf)
 {
@@ -295,13 +355,22 @@ uint8_t hal_uart_rx_frame(FW_DATA dc_frame *f, FW_DATA uint8_t *buf)
         }
         f->bytes = buf;
     }
-    f->kind = f->bytes[0] == DC_START_ARM ? (uint8_t)DC_FRAME_ARM : (uint8_t)DC_FRAME_JOINT;
+    fq_next_arm = f->bytes[0] == DC_START_ARM;
+    f->kind = fq_next_arm ? (uint8_t)DC_FRAME_ARM : (uint8_t)DC_FRAME_JOINT;
     return 1;
 }
 
 void hal_uart_rx_frame_done(void)
 {
+    if (fq_next_arm) {
+        fq_arms_out++; /* after rx_listen: the core has taken up this packet's schedule */
+    }
     fq_tail = fq_next;
+}
+
+void hal_uart_rx_listen(uint8_t others)
+{
+    rx_listen = others;
 }
 
 uint8_t hal_uart_rx_activity(void)
