@@ -38,7 +38,7 @@ function(arm_part name)
 endfunction()
 
 arm_part(base NO_IO)
-arm_part(records NO_PORTS)
+arm_part(records DEPS base NO_PORTS)
 arm_part(model DEPS base LIBS Eigen3::Eigen fmt::fmt PRIVATE_LIBS tomlplusplus::tomlplusplus NO_PORTS)
 arm_part(kinematics DEPS base model NO_IO)
 arm_part(protocol DEPS base model records NO_IO)

@@ -1,8 +1,9 @@
 #include "arm/records/tokens.hpp"
 
 #include <cctype>
-#include <charconv>
-#include <cmath>
+
+#include "arm/base/number_range.hpp"
+#include "arm/records/record_ranges.hpp"
 
 namespace arm::records {
 
@@ -26,14 +27,7 @@ size_t split_tokens(std::string_view record, std::vector<std::string_view>& toke
     return tokens.size();
 }
 
-bool parse_number(std::string_view token, double& value) {
-    if (token.empty()) return false;
-    const char* first = token.data();
-    const char* last = first + token.size();
-    if (*first == '+') ++first;  // from_chars does not take a leading '+'
-    auto [ptr, ec] = std::from_chars(first, last, value, std::chars_format::general);
-    return ec == std::errc() && ptr == last && std::isfinite(value);
-}
+bool parse_number(std::string_view token, double& value) { return parse_finite(token, value); }
 
 std::optional<std::string> parse_numbers(std::string_view record, std::vector<double>& values) {
     thread_local std::vector<std::string_view> tokens;
@@ -41,7 +35,13 @@ std::optional<std::string> parse_numbers(std::string_view record, std::vector<do
     values.resize(tokens.size());
     for (size_t i = 0; i < tokens.size(); ++i)
         if (!parse_number(tokens[i], values[i]))
-            return "'" + std::string(tokens[i]) + "' is not a number";
+            return quoted(tokens[i]) + " is not a number";
+    return std::nullopt;
+}
+
+std::optional<std::string> values_outside(std::span<const double> values, const NumberRange& range) {
+    for (size_t i = 0; i < values.size(); ++i)
+        if (auto e = range_error("value " + std::to_string(i + 1), values[i], range)) return e;
     return std::nullopt;
 }
 

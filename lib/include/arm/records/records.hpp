@@ -3,12 +3,14 @@
 // What it is: lines read from a file through a large buffer (line_reader.hpp), a line cut into
 // its record and tokens, numbers and key=value options (tokens.hpp, docs/cli.md "Records"), and
 // a line of hex text read as bytes (hex_line.hpp), for the tools' records, the motion-command
-// parser and the capture readers alike.
+// parser and the capture readers alike; the ranges of the numbers records hold
+// (record_ranges.hpp).
 //
-// What it may include: the C++ standard library only. It reads files (LineReader) but knows no
+// What it may include: base (its number ranges) and the C++ standard library. It reads files (LineReader) but knows no
 // port or terminal.
 #pragma once
 
 #include "arm/records/hex_line.hpp"
 #include "arm/records/line_reader.hpp"
+#include "arm/records/record_ranges.hpp"
 #include "arm/records/tokens.hpp"

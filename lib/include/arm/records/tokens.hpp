@@ -18,7 +18,8 @@ constexpr bool is_separator(char c) { return c == ' ' || c == '\t' || c == ',' |
 //! Splits a record into tokens at separators. Returns the count.
 size_t split_tokens(std::string_view record, std::vector<std::string_view>& tokens);
 
-//! Parses a whole token as a finite decimal number ("1", "-2.5", "3e2"; not "nan", "1x").
+//! Parses a whole token as a finite decimal number ("1", "-2.5", "3e2"; not "nan", "1x"): the
+//! base part's parse_finite, the one number syntax of every record and option.
 bool parse_number(std::string_view token, double& value);
 
 //! Parses every token as a number; on failure returns the message naming the bad token.
