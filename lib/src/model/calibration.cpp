@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "arm/model/toml_file.hpp"
+#include "model/field_ranges.hpp"
 #include "model/toml_reader.hpp"
 
 namespace arm {
@@ -98,7 +99,8 @@ Eigen::Isometry3d read_camera_to_base(const TomlReader& r, const toml::node* tn)
     Eigen::Matrix3d rotation;
     for (int row = 0; row < 3; ++row)
         rotation.row(row) =
-            r.vec3(rows->get(row), fmt::format("camera_to_base.rotation[{}]", row)).transpose();
+            r.vec3(rows->get(row), fmt::format("camera_to_base.rotation[{}]", row),
+                   field_range::kComponent).transpose();
     // Printed rotations carry 12 decimals; a hand-typed one may be rounder. Beyond 1e-6 it
     // is not a rotation and the user must fix it rather than have it silently repaired.
     if ((rotation * rotation.transpose() - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff() > 1e-6)
@@ -111,14 +113,16 @@ Eigen::Isometry3d read_camera_to_base(const TomlReader& r, const toml::node* tn)
     camera_to_base.linear() = svd.matrixU() * svd.matrixV().transpose();
     camera_to_base.translation() =
         r.vec3(r.need(t, "translation_mm", "camera_to_base.translation_mm", tn),
-               "camera_to_base.translation_mm");
+               "camera_to_base.translation_mm", field_range::kPositionMm);
     return camera_to_base;
 }
 
 Box read_box(const TomlReader& r, const toml::table& t, const std::string& path,
              const toml::node* node) {
-    Box box{r.vec3(r.need(t, "box_min_mm", path + ".box_min_mm", node), path + ".box_min_mm"),
-            r.vec3(r.need(t, "box_max_mm", path + ".box_max_mm", node), path + ".box_max_mm")};
+    Box box{r.vec3(r.need(t, "box_min_mm", path + ".box_min_mm", node), path + ".box_min_mm",
+                   field_range::kPositionMm),
+            r.vec3(r.need(t, "box_max_mm", path + ".box_max_mm", node), path + ".box_max_mm",
+                   field_range::kPositionMm)};
     if (!(box.min.array() < box.max.array()).all())
         r.fail(t.get("box_max_mm"), path + ".box_max_mm",
                "must be greater than box_min_mm in x, y and z");
@@ -128,8 +132,10 @@ Box read_box(const TomlReader& r, const toml::table& t, const std::string& path,
 HalfSpace read_plane(const TomlReader& r, const toml::table& t, const std::string& path,
                      const toml::node* node) {
     HalfSpace plane{
-        r.vec3(r.need(t, "plane_point_mm", path + ".plane_point_mm", node), path + ".plane_point_mm"),
-        r.vec3(r.need(t, "plane_normal", path + ".plane_normal", node), path + ".plane_normal")};
+        r.vec3(r.need(t, "plane_point_mm", path + ".plane_point_mm", node), path + ".plane_point_mm",
+               field_range::kPositionMm),
+        r.vec3(r.need(t, "plane_normal", path + ".plane_normal", node), path + ".plane_normal",
+               field_range::kComponent)};
     const double length = plane.normal.norm();
     if (!(length > 1e-9)) r.fail(t.get("plane_normal"), path + ".plane_normal", "must not be zero");
     plane.normal /= length;

@@ -7,9 +7,11 @@
 #include <set>
 #include <sstream>
 
+#include "arm/base/checked_int.hpp"
 #include "arm/base/units.hpp"
 #include "arm/model/limits.hpp"
 #include "arm/model/toml_file.hpp"
+#include "model/field_ranges.hpp"
 #include "model/toml_reader.hpp"
 
 namespace arm {
@@ -175,24 +177,26 @@ Actuator read_actuator(const TomlReader& r, const toml::node* n, const std::stri
         const toml::table& dt = r.table(arr->get(i), f);
         r.only_keys(dt, {"id", "direction"}, f);
         BusDevice d;
-        d.id = r.integer(r.need(dt, "id", f + ".id", arr->get(i)), f + ".id");
-        d.direction = dt.get("direction") ? r.integer(dt.get("direction"), f + ".direction") : 1;
+        d.id = r.integer(r.need(dt, "id", f + ".id", arr->get(i)), f + ".id", field_range::kDeviceId);
+        d.direction = dt.get("direction") ? r.integer(dt.get("direction"), f + ".direction", field_range::kDirection) : 1;
         if (d.direction != 1 && d.direction != -1)
             r.fail(dt.get("direction"), f + ".direction", "must be 1 or -1");
         a.devices.push_back(d);
     }
-    auto number = [&](std::string_view key) {
+    auto number = [&](std::string_view key, const NumberRange& range) {
         const std::string field = path + "." + std::string(key);
-        return r.number(r.need(t, key, field, n), field);
+        return r.number(r.need(t, key, field, n), field, range);
     };
-    a.units_per_degree = number("units_per_degree");
-    a.zero_units = number("zero_units");
-    auto [lo, hi] = r.range(r.need(t, "raw_range", path + ".raw_range", n), path + ".raw_range");
-    a.raw_min = static_cast<int>(lo);
-    a.raw_max = static_cast<int>(hi);
-    a.speed_units_per_deg_s = number("speed_units_per_deg_s");
+    a.units_per_degree = number("units_per_degree", field_range::kUnitsPerDegree);
+    a.zero_units = number("zero_units", field_range::kRawUnits);
+    auto [lo, hi] = r.range(r.need(t, "raw_range", path + ".raw_range", n), path + ".raw_range",
+                            field_range::kRawUnits);
+    // Within ±1e9 by the range, so the rounding fits an int.
+    a.raw_min = checked_round<int>(lo).value_or(0);
+    a.raw_max = checked_round<int>(hi).value_or(0);
+    a.speed_units_per_deg_s = number("speed_units_per_deg_s", field_range::kSpeedUnitsPerDegS);
     a.speed_raw_max = r.integer(r.need(t, "speed_raw_max", path + ".speed_raw_max", n),
-                                path + ".speed_raw_max");
+                                path + ".speed_raw_max", field_range::kSpeedRawMax);
     return a;
 }
 
@@ -203,21 +207,24 @@ DriveTrain read_drive(const TomlReader& r, const toml::node* n, const std::strin
                 path);
     DriveTrain d;
     if (auto v = t.get("motor")) d.motor = r.string(v, path + ".motor");
-    if (auto v = t.get("no_load_rpm")) d.no_load_rpm = r.number(v, path + ".no_load_rpm");
+    if (auto v = t.get("no_load_rpm"))
+        d.no_load_rpm = r.number(v, path + ".no_load_rpm", field_range::kNoLoadRpm);
     if (auto v = t.get("stall_torque_mnm"))
-        d.stall_torque_mnm = r.number(v, path + ".stall_torque_mnm");
-    d.gear_ratio = r.number(r.need(t, "gear_ratio", path + ".gear_ratio", n), path + ".gear_ratio");
+        d.stall_torque_mnm = r.number(v, path + ".stall_torque_mnm", field_range::kStallTorqueMnm);
+    d.gear_ratio = r.number(r.need(t, "gear_ratio", path + ".gear_ratio", n), path + ".gear_ratio",
+                            field_range::kGearRatio);
     if (auto v = t.get("encoder")) d.encoder = r.string(v, path + ".encoder");
-    d.encoder_cpr =
-        r.integer(r.need(t, "encoder_cpr", path + ".encoder_cpr", n), path + ".encoder_cpr");
+    d.encoder_cpr = r.integer(r.need(t, "encoder_cpr", path + ".encoder_cpr", n),
+                              path + ".encoder_cpr", field_range::kEncoderCpr);
     return d;
 }
 
-// An angle field in degrees, read in radians.
+// A field in degrees (an angle, or deg/s, deg/s² with their range), read in radians.
 double read_degrees(const TomlReader& r, const toml::table& t, std::string_view key,
-                    const std::string& path, const toml::node* parent) {
+                    const std::string& path, const toml::node* parent,
+                    const NumberRange& range = field_range::kAngleDeg) {
     const std::string field = path + "." + std::string(key);
-    return deg_to_rad(r.number(r.need(t, key, field, parent), field));
+    return deg_to_rad(r.number(r.need(t, key, field, parent), field, range));
 }
 
 DhRow read_dh(const TomlReader& r, const toml::node* n, const std::string& path) {
@@ -225,11 +232,9 @@ DhRow read_dh(const TomlReader& r, const toml::node* n, const std::string& path)
     r.only_keys(dh, {"alpha_deg", "a_mm", "d_mm", "theta_offset_deg"}, path);
     DhRow row;
     row.alpha = read_degrees(r, dh, "alpha_deg", path, n);
-    row.a = dh.get("a_mm") ? r.number(dh.get("a_mm"), path + ".a_mm") : 0.0;
-    row.d = r.number(r.need(dh, "d_mm", path + ".d_mm", n), path + ".d_mm");
-    row.theta_offset = dh.get("theta_offset_deg")
-                           ? deg_to_rad(r.number(dh.get("theta_offset_deg"), path + ".theta_offset_deg"))
-                           : 0.0;
+    row.a = dh.get("a_mm") ? r.number(dh.get("a_mm"), path + ".a_mm", field_range::kLinkMm) : 0.0;
+    row.d = r.number(r.need(dh, "d_mm", path + ".d_mm", n), path + ".d_mm", field_range::kLinkMm);
+    row.theta_offset = dh.get("theta_offset_deg") ? read_degrees(r, dh, "theta_offset_deg", path, n) : 0.0;
     return row;
 }
 
@@ -241,11 +246,12 @@ Joint read_joint(const TomlReader& r, const toml::node* node, const std::string&
     Joint j;
     j.name = r.string(r.need(t, "name", path + ".name", node), path + ".name");
     j.dh = read_dh(r, r.need(t, "dh", path + ".dh", node), path + ".dh");
-    auto [lo, hi] = r.range(r.need(t, "limits_deg", path + ".limits_deg", node), path + ".limits_deg");
+    auto [lo, hi] = r.range(r.need(t, "limits_deg", path + ".limits_deg", node), path + ".limits_deg",
+                            field_range::kAngleDeg);
     j.min = deg_to_rad(lo);
     j.max = deg_to_rad(hi);
-    j.max_speed = read_degrees(r, t, "max_speed_deg_s", path, node);
-    j.max_accel = read_degrees(r, t, "max_accel_deg_s2", path, node);
+    j.max_speed = read_degrees(r, t, "max_speed_deg_s", path, node, field_range::kMaxSpeedDegS);
+    j.max_accel = read_degrees(r, t, "max_accel_deg_s2", path, node, field_range::kMaxAccelDegS2);
     j.actuator = read_actuator(r, r.need(t, "actuator", path + ".actuator", node), path + ".actuator");
     if (auto dn = t.get("drive")) j.drive = read_drive(r, dn, path + ".drive");
     return j;
@@ -261,10 +267,11 @@ Gripper read_gripper(const TomlReader& r, const toml::node* gn) {
     if (auto v = g.get("name")) gripper.name = r.string(v, "gripper.name");
     gripper.open = read_degrees(r, g, "open_deg", path, gn);
     gripper.close = read_degrees(r, g, "close_deg", path, gn);
-    auto [lo, hi] = r.range(r.need(g, "limits_deg", "gripper.limits_deg", gn), "gripper.limits_deg");
+    auto [lo, hi] = r.range(r.need(g, "limits_deg", "gripper.limits_deg", gn), "gripper.limits_deg",
+                            field_range::kAngleDeg);
     gripper.min = deg_to_rad(lo);
     gripper.max = deg_to_rad(hi);
-    gripper.max_speed = read_degrees(r, g, "max_speed_deg_s", path, gn);
+    gripper.max_speed = read_degrees(r, g, "max_speed_deg_s", path, gn, field_range::kMaxSpeedDegS);
     gripper.actuator = read_actuator(r, r.need(g, "actuator", "gripper.actuator", gn), "gripper.actuator");
     if (auto dn = g.get("drive")) gripper.drive = read_drive(r, dn, "gripper.drive");
     return gripper;
@@ -284,13 +291,13 @@ Model read_model(const TomlReader& r, const toml::table& root) {
     m.name = r.string(r.need(root, "name", "name", nullptr), "name");
     if (auto v = root.get("description")) m.description = r.string(v, "description");
     m.protocol = read_protocol(r, r.need(root, "protocol", "protocol", nullptr));
-    if (auto v = root.get("arm_id")) m.arm_id = r.integer(v, "arm_id");
+    if (auto v = root.get("arm_id")) m.arm_id = r.integer(v, "arm_id", field_range::kArmId);
     if (auto v = root.get("serial")) {
         const toml::table& s = r.table(v, "serial");
         r.only_keys(s, {"baud", "return_delay_us"}, "serial");
-        if (auto b = s.get("baud")) m.serial.baud = r.integer(b, "serial.baud");
+        if (auto b = s.get("baud")) m.serial.baud = r.integer(b, "serial.baud", field_range::kBaud);
         if (auto d = s.get("return_delay_us"))
-            m.serial.return_delay_us = r.number(d, "serial.return_delay_us");
+            m.serial.return_delay_us = r.number(d, "serial.return_delay_us", field_range::kReturnDelayUs);
     }
     const toml::node* jn = r.need(root, "joint", "joint", nullptr);
     auto joints = jn->as_array();
@@ -361,6 +368,19 @@ int line_of_field(const toml::table& root, const std::string& field) {
         if (node && node->source().begin.line > 0) line = static_cast<int>(node->source().begin.line);
     }
     return line;
+}
+
+// A DC joint's drive train: its full speed (no_load_rpm / gear_ratio) sets the meaning of the
+// protocol's SPEED 127 and the simulated motor's speed, its encoder the counts per degree; a
+// zero or a missing one would divide by zero later, so it is refused here.
+template <class Bad>
+void check_dc_drive(const DriveTrain& d, const std::string& path, Bad&& bad) {
+    const std::pair<const char*, double> needed[] = {
+        {"gear_ratio", d.gear_ratio}, {"no_load_rpm", d.no_load_rpm}, {"encoder_cpr", d.encoder_cpr}};
+    for (const auto& [field, value] : needed)
+        if (!(value > 0))
+            bad(path + "." + field,
+                fmt::format("a DC joint needs its drive train's {} (> 0)", field));
 }
 
 }  // namespace
@@ -479,8 +499,7 @@ void validate_model(const Model& m, const std::string& origin) {
         check_actuator(j.actuator, path + ".actuator", j.min, j.max);
         if (m.protocol == Protocol::dc && j.actuator.devices.size() != 1)
             bad(path + ".actuator.devices", "a DC joint has exactly one controller");
-        if (m.protocol == Protocol::dc && j.drive.gear_ratio <= 0)
-            bad(path + ".drive.gear_ratio", "a DC joint needs its drive train (gear_ratio > 0)");
+        if (m.protocol == Protocol::dc) check_dc_drive(j.drive, path + ".drive", bad);
     }
     if (!(m.gripper.min < m.gripper.max)) bad("gripper.limits_deg", "min must be below max");
     for (double v : {m.gripper.open, m.gripper.close})
@@ -488,6 +507,7 @@ void validate_model(const Model& m, const std::string& origin) {
             bad("gripper", "open_deg and close_deg must lie within limits_deg");
     if (!(m.gripper.max_speed > 0)) bad("gripper.max_speed_deg_s", "must be positive");
     check_actuator(m.gripper.actuator, "gripper.actuator", m.gripper.min, m.gripper.max);
+    if (m.protocol == Protocol::dc) check_dc_drive(m.gripper.drive, "gripper.drive", bad);
 }
 
 std::string model_to_toml(const Model& m) {

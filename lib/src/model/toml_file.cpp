@@ -2,8 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
-#include <cstdint>
 #include <fstream>
 #include <sstream>
 
@@ -80,21 +78,25 @@ const toml::node* TomlReader::need(const toml::table& t, std::string_view key,
     return n;
 }
 
-double TomlReader::number(const toml::node* n, const std::string& field) const {
+double TomlReader::number(const toml::node* n, const std::string& field,
+                          const NumberRange& range) const {
     if (auto v = n->value<double>()) {
-        if (!std::isfinite(*v)) fail(n, field, "must be a finite number");
+        if (auto e = range_error("", *v, range)) fail(n, field, *e);
         return *v;
     }
-    fail(n, field, "must be a number");
+    fail(n, field, "must be a number in " + range.str());
 }
 
-int TomlReader::integer(const toml::node* n, const std::string& field) const {
+int TomlReader::integer(const toml::node* n, const std::string& field,
+                        const NumberRange& range) const {
     if (auto v = n->as_integer()) {
-        const int64_t x = v->get();
-        if (x < -1000000000 || x > 1000000000) fail(n, field, "integer out of range");
-        return static_cast<int>(x);
+        // Compared as a double: the ranges are within ±2^31, where every integer is exact, and a
+        // larger one is outside whatever it rounds to.
+        const double x = static_cast<double>(v->get());
+        if (auto e = range_error("", x, range)) fail(n, field, *e);
+        return static_cast<int>(v->get());
     }
-    fail(n, field, "must be an integer");
+    fail(n, field, "must be an integer in " + range.str());
 }
 
 std::string TomlReader::string(const toml::node* n, const std::string& field) const {
@@ -107,17 +109,19 @@ const toml::table& TomlReader::table(const toml::node* n, const std::string& fie
     fail(n, field, "must be a table");
 }
 
-std::pair<double, double> TomlReader::range(const toml::node* n, const std::string& field) const {
+std::pair<double, double> TomlReader::range(const toml::node* n, const std::string& field,
+                                            const NumberRange& range) const {
     auto a = n->as_array();
     if (!a || a->size() != 2) fail(n, field, "must be a list of two numbers [min, max]");
-    return {number(a->get(0), field + "[0]"), number(a->get(1), field + "[1]")};
+    return {number(a->get(0), field + "[0]", range), number(a->get(1), field + "[1]", range)};
 }
 
-Eigen::Vector3d TomlReader::vec3(const toml::node* n, const std::string& field) const {
+Eigen::Vector3d TomlReader::vec3(const toml::node* n, const std::string& field,
+                                 const NumberRange& range) const {
     auto a = n->as_array();
     if (!a || a->size() != 3) fail(n, field, "must be a list of three numbers [x, y, z]");
-    return {number(a->get(0), field + "[0]"), number(a->get(1), field + "[1]"),
-            number(a->get(2), field + "[2]")};
+    return {number(a->get(0), field + "[0]", range), number(a->get(1), field + "[1]", range),
+            number(a->get(2), field + "[2]", range)};
 }
 
 void TomlReader::only_keys(const toml::table& t, std::initializer_list<std::string_view> keys,

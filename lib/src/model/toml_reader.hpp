@@ -11,6 +11,8 @@
 #include <toml++/toml.h>
 #include <utility>
 
+#include "arm/base/number_range.hpp"
+
 namespace arm {
 
 //! A field of a TOML file that is missing, of the wrong type or out of range, or a file that is
@@ -43,14 +45,17 @@ public:
     //! t[key]; "missing" at the parent's line when absent.
     const toml::node* need(const toml::table& t, std::string_view key, const std::string& field,
                            const toml::node* parent) const;
-    double number(const toml::node* n, const std::string& field) const;   //!< finite
-    int integer(const toml::node* n, const std::string& field) const;     //!< within ±1e9
+    //! A number within `range` (docs/cli.md "Numbers"): "FIELD: V is outside RANGE" if not.
+    double number(const toml::node* n, const std::string& field, const NumberRange& range) const;
+    //! An integer within `range`, which must lie within ±2^31.
+    int integer(const toml::node* n, const std::string& field, const NumberRange& range) const;
     std::string string(const toml::node* n, const std::string& field) const;
     const toml::table& table(const toml::node* n, const std::string& field) const;
-    //! [min, max]: a list of two numbers.
-    std::pair<double, double> range(const toml::node* n, const std::string& field) const;
-    //! [x, y, z]: a list of three numbers.
-    Eigen::Vector3d vec3(const toml::node* n, const std::string& field) const;
+    //! [min, max]: a list of two numbers, each within `range`.
+    std::pair<double, double> range(const toml::node* n, const std::string& field,
+                                    const NumberRange& range) const;
+    //! [x, y, z]: a list of three numbers, each within `range`.
+    Eigen::Vector3d vec3(const toml::node* n, const std::string& field, const NumberRange& range) const;
     //! Rejects keys the format does not know: a typo must not silently fall back to a default.
     void only_keys(const toml::table& t, std::initializer_list<std::string_view> keys,
                    const std::string& path) const;
