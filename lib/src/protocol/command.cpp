@@ -11,6 +11,7 @@
 #include "arm/protocol/control_table.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
+#include "arm/records/record_ranges.hpp"
 #include "arm/records/tokens.hpp"
 
 namespace arm::motion {
@@ -98,6 +99,7 @@ Result parse_option(std::string_view t, std::string_view key, std::string_view v
         if (out.speed || !parse_double(val, v) || v < 0)
             return fmt::format("'{}' is not a speed (expected speed={} >= 0, once)", t,
                                rad ? "RAD_PER_S" : "DEG_PER_S");
+        if (auto e = range_error("speed", v, rad ? records::kSpeedRadS : records::kSpeedDegS)) return e;
         out.speed = v * to_rad;
     } else if (key == "arm") {
         if (out.arm != Side::unspecified || (val != "right" && val != "left"))
@@ -107,6 +109,7 @@ Result parse_option(std::string_view t, std::string_view key, std::string_view v
         double v;
         if (out.t_ms || !parse_double(val, v))
             return fmt::format("'{}' is not a timestamp (expected t=MS, once)", t);
+        if (auto e = range_error("t", v, records::kTimeMs)) return e;
         out.t_ms = v;
     } else {
         return fmt::format("unknown option '{}' (expected speed=, arm= or t=)", t);
@@ -138,6 +141,7 @@ Result parse_move(const Parse& p) {
         if (!parse_double(p.a[off + i], v))
             return fmt::format("'{}' is not a number (expected 5 joint angles q1 q2 q3 q4 q5)",
                                p.a[off + i]);
+        if (auto e = range_error(fmt::format("q{}", i + 1), v, records::angle_range(p.rad))) return e;
         p.out.q[i] = v * p.to_rad;
     }
     return std::nullopt;
@@ -150,6 +154,7 @@ Result parse_joint(const Parse& p) {
         return fmt::format("'{}' is not a joint (expected 1..5)", p.a[1]);
     double v;
     if (!parse_double(p.a[2], v)) return fmt::format("'{}' is not an angle", p.a[2]);
+    if (auto e = range_error("angle", v, records::angle_range(p.rad))) return e;
     p.out.kind = Kind::joint;
     p.out.joint = int(j);
     p.out.angle = v * p.to_rad;
@@ -166,6 +171,7 @@ Result parse_gripper(const Parse& p) {
     } else {
         double v;
         if (!parse_double(p.a[1], v)) return fmt::format("'{}' is not open, close or an angle", p.a[1]);
+        if (auto e = range_error("gripper angle", v, records::angle_range(p.rad))) return e;
         p.out.gripper = GripperTarget::angle;
         p.out.angle = v * p.to_rad;
     }
