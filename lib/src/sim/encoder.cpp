@@ -108,6 +108,33 @@ double Motion::peak_speed_deg_s() const {
     return 0;
 }
 
+double Motion::travel_deg() const {
+    switch (kind) {
+        case Kind::constant_rpm:
+            return peak_speed_deg_s() * duration_s;
+        case Kind::trapezoid:
+            return std::fabs(to_deg - from_deg);
+        case Kind::profile: {
+            double travel = 0;
+            for (size_t i = 1; i < points.size(); ++i)
+                travel += std::fabs(points[i].second - points[i - 1].second);
+            return travel;
+        }
+    }
+    return 0;
+}
+
+EncoderWork encoder_work(const Motion& m, const EncoderDrive& d, const Impairments& imp,
+                         double step_s, double sample_rate_hz) {
+    EncoderWork w;
+    w.steps = std::ceil(m.duration_s / step_s);
+    // x4 edges of A and B, and the index's two per motor turn (4 * cpr edges).
+    w.edges = m.travel_deg() * d.edges_per_joint_deg() * (1.0 + 2.0 / (4.0 * d.encoder.cpr));
+    w.glitches = imp.glitch_rate_hz * m.duration_s;
+    w.samples = sample_rate_hz * m.duration_s;
+    return w;
+}
+
 Motion trapezoid_move(double from_deg, double to_deg, double max_speed_deg_s, double accel_deg_s2) {
     Motion m;
     m.kind = Motion::Kind::trapezoid;

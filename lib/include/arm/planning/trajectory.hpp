@@ -21,6 +21,10 @@ struct JointLimits {
     JointVector max_accel = JointVector::Constant(1.0);  //!< [rad/s²], each > 0
 };
 
+//! The most samples one move may take when it is sampled (arm-traj): 10^6, over five hours at
+//! 50 Hz and some 60 MB of records. A longer move is refused, not truncated.
+inline constexpr double kMaxSamplesPerMove = 1e6;
+
 //! The model's max_speed and max_accel of each joint.
 JointLimits model_limits(const Model& model);
 

@@ -17,6 +17,7 @@
 #include <string_view>
 #include <vector>
 
+#include "arm/base/checked_int.hpp"
 #include "arm/model/model.hpp"
 
 namespace arm {
@@ -62,6 +63,7 @@ struct Motion {
 
     double angle_deg(double t) const;  //!< joint angle at time t [deg]
     double peak_speed_deg_s() const;   //!< largest |joint speed| over the motion [deg/s]
+    double travel_deg() const;         //!< total |joint angle| covered, both ways [deg]
 };
 
 //! A trapezoidal (or triangular, when the distance is short) move; duration = move time.
@@ -90,10 +92,27 @@ struct QuadState {
 };
 QuadState quad_state(int64_t edge_index, int cpr);
 
+//! The work of one simulated run, counted before it starts (doubles: a hostile option can ask
+//! for more than any integer type holds).
+struct EncoderWork {
+    double steps = 0;     //!< time steps following the motion
+    double edges = 0;     //!< A, B and index edges of the motion
+    double glitches = 0;  //!< glitch pulses drawn
+    double samples = 0;   //!< samples of the sampled decoder
+};
+//! The most of each count one run does: about a second of CPU per 10^7 on an AMD EPYC (a
+//! default --rpm run of one second counts 4.5 * 10^5 samples); past it a run is refused.
+inline constexpr double kMaxEncoderWork = 1e8;
+//! The most lines of text one run writes per output (CSV rows, edge lines): about 250 MB.
+inline constexpr double kMaxEncoderLines = 1e7;
+EncoderWork encoder_work(const Motion& m, const EncoderDrive& d, const Impairments& imp,
+                         double step_s, double sample_rate_hz);
+
 //! Generates the edges of A, B and index for a motion, in time order, calling `sink(edge)` for
 //! each (no storage, so long runs stay in constant memory). `step_s` is the time step used to
 //! follow the motion (edges inside a step are placed by linear interpolation of the phase).
-//! Returns the number of edges of A and B (glitch edges included).
+//! Returns the number of edges of A and B (glitch edges included). The caller bounds the work
+//! first (encoder_work); a step count beyond int64 generates nothing.
 template <class Sink>
 uint64_t generate_edges(const Motion& m, const EncoderDrive& d, const Impairments& imp, double step_s, Sink&& sink);
 
@@ -233,9 +252,9 @@ uint64_t generate_edges(const Motion& m, const EncoderDrive& d, const Impairment
     // Present levels (for glitches, which toggle a channel and back).
     uint8_t lv[2] = {static_cast<uint8_t>(((detail::imod(detail::ifloor(p0), 4) == 1) || (detail::imod(detail::ifloor(p0), 4) == 2)) ? 1 : 0),
                      static_cast<uint8_t>(((detail::imod(detail::ifloor(p0 - delta), 4) == 2) || (detail::imod(detail::ifloor(p0 - delta), 4) == 3)) ? 1 : 0)};
-    const int steps = static_cast<int>(std::ceil(m.duration_s / step_s - 1e-9));
-    for (int s = 1; s <= steps; ++s) {
-        const double t1 = std::min(m.duration_s, s * step_s);
+    const int64_t steps = checked_round<int64_t>(std::ceil(m.duration_s / step_s - 1e-9)).value_or(0);
+    for (int64_t s = 1; s <= steps; ++s) {
+        const double t1 = std::min(m.duration_s, static_cast<double>(s) * step_s);
         const double p1 = m.angle_deg(t1) * epd;
         buf.clear();
         buf.swap(carry);
