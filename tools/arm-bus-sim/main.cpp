@@ -12,6 +12,11 @@
 
 namespace {
 
+// The ranges of the options (docs/cli.md "Numbers").
+constexpr arm::NumberRange kLatencyCreditUs{0, 50, "us"};
+constexpr arm::NumberRange kProbability{0, 1, {}};
+constexpr arm::NumberRange kDelayMs{0, 10000, "ms"};
+
 volatile int g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
 
@@ -52,14 +57,14 @@ int main(int argc, char** argv) {
                    "simulated line that much before the simulator saw it, and each reply is written "
                    "that much before its last byte is due, so that the client gets bytes when a real "
                    "wire would deliver them, no sooner; 0 turns the credit off")
-        ->check(CLI::Range(0.0, 50.0))->type_name("US")->capture_default_str();
+        ->check(armcli::in_range(kLatencyCreditUs))->type_name("US")->capture_default_str();
     app.add_option("--baud", opt.baud, "Line rate for --pace [bit/s] (default: the model's)")
         ->check(CLI::Range(300, 4000000));
-    app.add_option("--drop", opt.drop, "Lose each reply with probability P")->check(CLI::Range(0.0, 1.0))->type_name("P");
+    app.add_option("--drop", opt.drop, "Lose each reply with probability P")->check(armcli::in_range(kProbability))->type_name("P");
     app.add_option("--corrupt", opt.corrupt, "Flip one bit of each reply with probability P")
-        ->check(CLI::Range(0.0, 1.0))->type_name("P");
+        ->check(armcli::in_range(kProbability))->type_name("P");
     app.add_option("--delay-ms", opt.delay_ms, "Delay every reply by MS milliseconds")
-        ->check(CLI::Range(0.0, 10000.0))->type_name("MS");
+        ->check(armcli::in_range(kDelayMs))->type_name("MS");
     app.add_option("--dead", opt.dead, "A device id that never answers (repeatable)")
         ->type_name("ID")->check(CLI::Range(0, 253));
     app.add_flag("--echo", opt.echo, "Echo every byte the host sends, like some RS-485 adapters");

@@ -13,6 +13,9 @@
 
 namespace {
 
+// --min-spread [mm]: a micrometre is still far above the rounding of millimetre coordinates.
+constexpr arm::NumberRange kMinSpreadMm{0.001, arm::records::kLengthMm.hi, "mm"};
+
 struct Options {
     armcli::ModelOptions model;
     std::string output, obstacles_from, name;
@@ -21,14 +24,29 @@ struct Options {
     int precision = 3;
 };
 
-// Reads every record of standard input as numbers; stops at the first bad one.
+// Why the numbers of a record are not acceptable: the first `mm` values are lengths, the others
+// joint angles (docs/cli.md "Numbers").
+std::optional<std::string> values_outside(const std::vector<double>& v, size_t mm, bool rad) {
+    const size_t n = std::min(mm, v.size());
+    if (auto e = arm::records::values_outside(std::span(v).first(n), arm::records::kLengthMm)) return e;
+    if (auto e = arm::records::values_outside(std::span(v).subspan(n), arm::records::angle_range(rad)))
+        return e;
+    return std::nullopt;
+}
+
+// Reads every record of standard input as numbers, the first lengths_of(count) of each lengths
+// and the others angles; stops at the first bad one.
 bool read_all(armcli::Reporter& report, std::vector<std::vector<double>>& rows, std::vector<long>& lines,
-              const std::vector<size_t>& counts, const std::string& expected) {
+              const std::vector<size_t>& counts, const std::string& expected,
+              size_t (*lengths_of)(size_t count), bool rad) {
     std::vector<double> v;
     bool all_good = true;
     const bool read = armcli::read_records(report, {}, [&](std::string_view rec, long line) {
         if (auto e = armcli::parse_numbers(rec, v)) {
             report.bad_record(line, *e + " (expected " + expected + ")");
+            all_good = false;
+        } else if (auto r = values_outside(v, lengths_of(v.size()), rad)) {
+            report.bad_record(line, *r + " (expected " + expected + ")");
             all_good = false;
         } else if (std::find(counts.begin(), counts.end(), v.size()) == counts.end()) {
             report.bad_record(line, fmt::format("{} numbers (expected {})", v.size(), expected));
@@ -69,7 +87,7 @@ int main(int argc, char** argv) {
         ->type_name("FILE");
     fit->add_option("--name", opt.name, "The calibration's name (default: MODEL-fitted)");
     fit->add_option("--min-spread", opt.min_spread, "Reject pairs within this RMS distance of a line [mm]")
-        ->capture_default_str()->check(CLI::PositiveNumber);
+        ->capture_default_str()->check(armcli::in_range(kMinSpreadMm));
     CLI::App* offsets = app.add_subcommand("offsets", "Fit per-joint zero offsets from commanded and measured angles");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     const char* tool = "arm-calib";
@@ -82,7 +100,8 @@ int main(int argc, char** argv) {
     std::vector<long> lines;
 
     if (offsets->parsed()) {
-        if (!read_all(report, rows, lines, {10}, "commanded c1..c5 then measured m1..m5")) return armcli::kExitBadRecord;
+        if (!read_all(report, rows, lines, {10}, "commanded c1..c5 then measured m1..m5",
+                      [](size_t) -> size_t { return 0; }, opt.rad)) return armcli::kExitBadRecord;
         std::vector<arm::JointVector> cmd, meas;
         for (auto& r : rows) {
             arm::JointVector c, m;
@@ -118,7 +137,8 @@ int main(int argc, char** argv) {
     }
 
     // fit
-    if (!read_all(report, rows, lines, {6, 8}, "'cx cy cz bx by bz' or 'cx cy cz q1 q2 q3 q4 q5'"))
+    if (!read_all(report, rows, lines, {6, 8}, "'cx cy cz bx by bz' or 'cx cy cz q1 q2 q3 q4 q5'",
+                  [](size_t count) -> size_t { return count == 6 ? 6 : 3; }, opt.rad))
         return armcli::kExitBadRecord;
     std::vector<Eigen::Vector3d> cam, base;
     for (auto& r : rows) {

@@ -18,6 +18,43 @@ namespace {
 
 constexpr const char* kTool = "arm-encoder-sim";
 
+// The ranges of the options (docs/cli.md "Numbers"); the work of a run is bounded apart
+// (arm::kMaxEncoderWork, arm::kMaxEncoderLines).
+constexpr arm::NumberRange kGear{0.01, 1e5, {}};
+constexpr arm::NumberRange kMotorRpm = arm::above(0, 1e5, "rpm");
+constexpr arm::NumberRange kRpm{-kMotorRpm.hi, kMotorRpm.hi, "rpm"};
+constexpr arm::NumberRange kDurationS = arm::above(0, 1e6, "s");
+constexpr arm::NumberRange kSpeedDegS = arm::above(0, 1e6, "deg/s");
+constexpr arm::NumberRange kAccelDegS2 = arm::above(0, 1e8, "deg/s²");
+constexpr arm::NumberRange kRateHz = arm::above(0, 1e9, "Hz");
+constexpr arm::NumberRange kGlitchRate{0, 1e9, "1/s"};
+constexpr arm::NumberRange kPhaseErrorDeg{-80, 80, "deg"};
+constexpr arm::NumberRange kStepUs = arm::above(0, 1e6, "us");
+
+// Why a run would take too long or write too much: each count of its work against its bound,
+// with the options that lower it; nullopt when the run is within them.
+std::optional<std::string> too_much_work(const arm::EncoderWork& w, double csv_rows, double edge_lines) {
+    struct Count {
+        double n, bound;
+        const char* what;
+        const char* how;
+    };
+    const Count counts[] = {
+        {w.steps, arm::kMaxEncoderWork, "time steps", "a larger --step-us or a shorter motion"},
+        {w.edges, arm::kMaxEncoderWork, "encoder edges", "a shorter motion, a lower --rpm or --gear"},
+        {w.glitches, arm::kMaxEncoderWork, "glitches", "a lower --glitch-rate or a shorter motion"},
+        {w.samples, arm::kMaxEncoderWork, "decoder samples", "a lower --sample-rate or a shorter motion"},
+        {csv_rows, arm::kMaxEncoderLines, "CSV rows", "a lower --csv-rate, a shorter motion or --counts-only"},
+        {edge_lines, arm::kMaxEncoderLines, "edge or VCD lines", "a shorter motion or --counts-only"},
+    };
+    for (const Count& c : counts)
+        if (!(c.n <= c.bound))  // NaN counts as too much
+            return fmt::format("the run needs {:.3g} {}, more than the {:.0e} one run does; ask for "
+                               "fewer: {}",
+                               c.n, c.what, c.bound, c.how);
+    return std::nullopt;
+}
+
 struct Options {
     armcli::ModelOptions model{"dc-arm", false};
     std::string joint = "shoulder-pitch";
@@ -63,13 +100,15 @@ bool read_profile(const std::string& path, std::vector<std::pair<double, double>
             rep.bad_record(n, fmt::format("{} numbers (expected 2: t_ms angle_deg)", v.size()));
             return false;
         }
+        auto bad = arm::range_error("t_ms", v[0], arm::records::kTimeMs);
+        if (!bad) bad = arm::range_error("angle_deg", v[1], arm::records::kAngleDeg);
+        if (bad) {
+            rep.bad_record(n, *bad);
+            return false;
+        }
         const double t = v[0] / 1000.0;
         if (!pts.empty() && t <= pts.back().first) {
             rep.bad_record(n, fmt::format("time {} ms is not after the previous line (expected increasing t_ms)", v[0]));
-            return false;
-        }
-        if (!std::isfinite(v[1]) || !std::isfinite(t) || t < 0) {
-            rep.bad_record(n, "not a finite time and angle (expected t_ms >= 0 and an angle)");
             return false;
         }
         pts.emplace_back(t, v[1]);
@@ -116,27 +155,27 @@ int main(int argc, char** argv) {
     armcli::add_model_options(app, o.model);
     app.add_option("--joint", o.joint, "Joint of the model whose motor, gear and encoder are used")->capture_default_str();
     app.add_option("--encoder", o.encoder, "Encoder type instead of the joint's: HEDS-5500 or IE2-512");
-    app.add_option("--gear", o.gear, "Gear ratio instead of the joint's (motor turns per joint turn)")->check(CLI::PositiveNumber);
-    app.add_option("--motor-rpm", o.motor_rpm, "Motor no-load speed instead of the joint's [rpm]")->check(CLI::PositiveNumber);
-    auto* rpm = app.add_option("--rpm", o.rpm, "Motion: constant motor speed [rpm], signed");
-    app.add_option("--duration", o.duration, "Length of a --rpm motion [s]")->capture_default_str()->check(CLI::PositiveNumber);
-    auto* move = app.add_option("--move", o.move, "Motion: trapezoidal move from FROM to TO [joint deg]")->expected(2)->type_name("FROM TO");
-    app.add_option("--speed", o.speed, "Speed limit of --move [joint deg/s] (default: the motor's no-load speed)")->check(CLI::PositiveNumber);
-    app.add_option("--accel", o.accel, "Acceleration of --move [joint deg/s^2] (default: reach the speed in 50 ms)")->check(CLI::PositiveNumber);
+    app.add_option("--gear", o.gear, "Gear ratio instead of the joint's (motor turns per joint turn)")->check(armcli::in_range(kGear));
+    app.add_option("--motor-rpm", o.motor_rpm, "Motor no-load speed instead of the joint's [rpm]")->check(armcli::in_range(kMotorRpm));
+    auto* rpm = app.add_option("--rpm", o.rpm, "Motion: constant motor speed [rpm], signed")->check(armcli::in_range(kRpm));
+    app.add_option("--duration", o.duration, "Length of a --rpm motion [s]")->capture_default_str()->check(armcli::in_range(kDurationS));
+    auto* move = app.add_option("--move", o.move, "Motion: trapezoidal move from FROM to TO [joint deg]")->expected(2)->type_name("FROM TO")->check(armcli::in_range(arm::records::kAngleDeg));
+    app.add_option("--speed", o.speed, "Speed limit of --move [joint deg/s] (default: the motor's no-load speed)")->check(armcli::in_range(kSpeedDegS));
+    app.add_option("--accel", o.accel, "Acceleration of --move [joint deg/s^2] (default: reach the speed in 50 ms)")->check(armcli::in_range(kAccelDegS2));
     auto* prof = app.add_option("--profile", o.profile, "Motion: a file of 't_ms angle_deg' lines, linear in between");
     rpm->excludes(move)->excludes(prof);
     move->excludes(prof);
     app.add_option("--decoder", o.decoders, "Decoders to report, comma-separated: x1,x2,x4,thesis,sampled")->capture_default_str();
-    app.add_option("--sample-rate", o.sample_rate, "Sampled decoder's rate [Hz] (default twice the peak edge rate)")->check(CLI::PositiveNumber);
+    app.add_option("--sample-rate", o.sample_rate, "Sampled decoder's rate [Hz] (default twice the peak edge rate)")->check(armcli::in_range(kRateHz));
     app.add_option("--csv", o.csv, "Write sampled A,B,index as CSV (t_s,A,B,Z) to FILE ('-' = stdout)");
-    app.add_option("--csv-rate", o.csv_rate, "CSV sample rate [Hz] (default the --sample-rate)")->check(CLI::PositiveNumber);
+    app.add_option("--csv-rate", o.csv_rate, "CSV sample rate [Hz] (default the --sample-rate)")->check(armcli::in_range(kRateHz));
     app.add_option("--vcd", o.vcd, "Write a VCD (A, B, Z, CW, CCW; GTKWave, PulseView, sigrok-cli) to FILE");
     app.add_option("--edges", o.edges, "Write one line per edge, 't_s channel level', to FILE ('-' = stdout)");
     app.add_flag("--counts-only", o.counts_only, "Count only: no CSV, VCD or edge output (fastest)");
-    app.add_option("--glitch-rate", o.glitch_rate, "Random 50 ns glitches on A or B [per s]")->check(CLI::NonNegativeNumber);
-    app.add_option("--phase-error-deg", o.phase_error, "B's error from 90 electrical degrees behind A [deg]")->check(CLI::Range(-80.0, 80.0));
+    app.add_option("--glitch-rate", o.glitch_rate, "Random 50 ns glitches on A or B [per s]")->check(armcli::in_range(kGlitchRate));
+    app.add_option("--phase-error-deg", o.phase_error, "B's error from 90 electrical degrees behind A [deg]")->check(armcli::in_range(kPhaseErrorDeg));
     app.add_option("--seed", o.seed, "Seed of the glitch generator")->capture_default_str();
-    app.add_option("--step-us", o.step_us, "Time step following the motion [us] (default 10; 1000 for --rpm)")->check(CLI::PositiveNumber);
+    app.add_option("--step-us", o.step_us, "Time step following the motion [us] (default 10; 1000 for --rpm)")->check(armcli::in_range(kStepUs));
     app.add_flag("--json", o.json, "Write the summary as one JSON object");
     app.add_option("--precision", o.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
@@ -189,6 +228,14 @@ int main(int argc, char** argv) {
     imp.phase_error_deg = o.phase_error;
     imp.seed = o.seed;
 
+    const double csv_rate = o.csv_rate > 0 ? o.csv_rate : sample_rate;
+    const bool writes = !o.counts_only;
+    const arm::EncoderWork work = arm::encoder_work(m, *drive, imp, step, sample_rate);
+    if (auto e = too_much_work(work, writes && !o.csv.empty() ? csv_rate * m.duration_s : 0,
+                               writes && (!o.edges.empty() || !o.vcd.empty()) ? work.edges + 2 * work.glitches : 0)) {
+        rep.error(*e);
+        return armcli::kExitUsage;
+    }
     Files files;
     if (!o.counts_only) {
         if (!o.csv.empty() && !(files.csv = open_out(o.csv, rep))) return armcli::kExitIo;
@@ -202,7 +249,7 @@ int main(int argc, char** argv) {
         drain_vcd(*vcd, files.vcd);
     }
     if (files.csv) fmt::print(files.csv, "t_s,A,B,Z\n");
-    const double csv_period = 1.0 / (o.csv_rate > 0 ? o.csv_rate : sample_rate);
+    const double csv_period = 1.0 / csv_rate;
     uint64_t csv_n = 0;
     uint8_t lv[3] = {s0.a, s0.b, s0.z};
     auto csv_until = [&](double t) {

@@ -50,6 +50,10 @@ bool answer(const arm::Model& model, const Options& opt, std::string_view record
                             values.size(), values.size() == 1 ? "" : "s");
         return false;
     }
+    if (auto e = arm::records::values_outside(values, arm::records::angle_range(opt.format.rad))) {
+        error = *e + " (expected 5 joint angles q1 q2 q3 q4 q5)";
+        return false;
+    }
     arm::JointVector q;
     for (int i = 0; i < arm::kJointCount; ++i)
         q[i] = opt.format.rad ? values[i] : arm::deg_to_rad(values[i]);

@@ -24,6 +24,12 @@ struct Options {
     std::vector<std::string> record;
 };
 
+// The ranges of the options (docs/cli.md "Numbers").
+constexpr arm::NumberRange kApproachMm{0, 400, "mm"};   // --pre-grasp, --lift
+constexpr arm::NumberRange kClearanceMm{0, 500, "mm"};
+constexpr arm::NumberRange kCheckStepMm{0.1, 100, "mm"};
+constexpr arm::NumberRange kSpeedDegS = arm::above(0, arm::records::kSpeedDegS.hi, "deg/s");
+
 struct Target {
     std::string kind;  // bottle, tray, point
     std::vector<Eigen::Vector3d> points;  // tray: left, right
@@ -47,6 +53,8 @@ std::optional<std::string> parse_target(std::string_view record, Target& t) {
             return fmt::format("'{}' is not a number ({})", tok[i], expected);
         v.push_back(x);
     }
+    if (auto e = arm::records::values_outside(v, arm::records::kLengthMm))
+        return fmt::format("{} ({})", *e, expected);
     t.points.clear();
     for (size_t i = 0; i < v.size(); i += 3) t.points.emplace_back(v[i], v[i + 1], v[i + 2]);
     return std::nullopt;
@@ -78,9 +86,9 @@ int main(int argc, char** argv) {
                    "any for a point)")
         ->check(CLI::IsMember({"horizontal", "above", "any"}));
     app.add_option("--pre-grasp", opt.pre_grasp, "Pre-grasp distance back along the approach [mm]")
-        ->capture_default_str()->check(CLI::Range(0.0, 400.0));
+        ->capture_default_str()->check(armcli::in_range(kApproachMm));
     app.add_option("--lift", opt.lift, "Lift after closing the gripper [mm]")
-        ->capture_default_str()->check(CLI::Range(0.0, 400.0));
+        ->capture_default_str()->check(armcli::in_range(kApproachMm));
     app.add_flag("--return-home", opt.return_home, "End with a transit back to home (order reversed)");
     auto* order = app.add_option("--order", opt.order, "Transit joint order, e.g. 4,2,1,3,5 (the default)")
                       ->type_name("J,J,J,J,J");
@@ -88,12 +96,12 @@ int main(int argc, char** argv) {
     app.add_flag("--no-alternatives", opt.no_alternatives,
                  "Only the asked order and the nearest grasp configuration; fail if it collides");
     app.add_option("--clearance", opt.clearance, "Smallest allowed link-obstacle distance [mm]")
-        ->capture_default_str()->check(CLI::Range(0.0, 500.0));
+        ->capture_default_str()->check(armcli::in_range(kClearanceMm));
     app.add_option("--check-step", opt.check_step,
                    "Check paths at configurations no point moves more than this apart [mm]")
-        ->capture_default_str()->check(CLI::Range(0.1, 100.0));
+        ->capture_default_str()->check(armcli::in_range(kCheckStepMm));
     app.add_option("--speed", opt.speed, "Add speed=DEG_PER_S to every motion record")
-        ->type_name("DEG_PER_S")->check(CLI::PositiveNumber);
+        ->type_name("DEG_PER_S")->check(armcli::in_range(kSpeedDegS));
     app.add_flag("--base", opt.base, "Targets are in the arm's base frame (mm), not camera mm");
     app.add_flag("--explain", opt.explain, "Print the plan for a person on standard error");
     app.add_flag("--rad", opt.rad, "Write angles in radians (default degrees)");

@@ -66,6 +66,12 @@ bool answer(const Context& c, std::string_view record, std::vector<double>& v,
                             v.size());
         return false;
     }
+    // Positions in mm, direction and rotation components alike: one bound keeps their squares
+    // and products finite.
+    if (auto e = arm::records::values_outside(v, arm::records::kLengthMm)) {
+        error = *e;
+        return false;
+    }
     auto it = std::back_inserter(out);
     const int prec = c.opt.format.precision;
     if (v.size() == 12) {
@@ -190,16 +196,19 @@ int main(int argc, char** argv) {
                    "Joint angles the first record's answer should be nearest to (default 0 0 0 0 0)")
         ->expected(arm::kJointCount)
         ->allow_extra_args(false)
-        ->type_name("Q1..Q5");
+        ->type_name("Q1..Q5")
+        ->check(armcli::in_range(arm::records::kAngleOption));
     app.add_flag("--all", opt.all,
                  "Pose records: write every exact solution (up to four), nearest the seed first");
     app.add_option("--swivel", opt.swivel,
                    "Position and approach records: pin the elbow's swivel about the shoulder-to-"
                    "target line (0 = elbow highest)")
-        ->type_name("DEG");
+        ->type_name("DEG")
+        ->check(armcli::in_range(arm::records::kAngleOption));
     app.add_option("--roll", opt.roll,
                    "Position and approach records: set q5 (default: keep the seed's q5)")
-        ->type_name("DEG");
+        ->type_name("DEG")
+        ->check(armcli::in_range(arm::records::kAngleOption));
     app.add_option("target", opt.record,
                    "One record as arguments: x y z, x y z ax ay az, or a 12-number pose");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;

@@ -38,8 +38,10 @@ int main(int argc, char** argv) {
     app.add_option("--calib", opt.calib, "Calibration file: obstacles and the up direction (default: the model's built-in)")
         ->type_name("FILE");
     app.add_flag("--no-obstacles", opt.no_obstacles, "Leave the obstacles out");
-    auto* tc = app.add_option("--target", opt.target, "Mark a target given in camera mm")->expected(3)->type_name("X Y Z");
-    app.add_option("--target-base", opt.target_base, "Mark a target given in base mm")->expected(3)->type_name("X Y Z")->excludes(tc);
+    auto* tc = app.add_option("--target", opt.target, "Mark a target given in camera mm")->expected(3)->type_name("X Y Z")
+                   ->check(armcli::in_range(arm::records::kLengthMm));
+    app.add_option("--target-base", opt.target_base, "Mark a target given in base mm")->expected(3)->type_name("X Y Z")->excludes(tc)
+        ->check(armcli::in_range(arm::records::kLengthMm));
     app.add_option("--mode", opt.mode, "auto (time plot when records carry t=), views, or joints")
         ->capture_default_str()->check(CLI::IsMember({"auto", "views", "joints"}));
     app.add_option("--arm", opt.arm_side, "Only records tagged arm=right or arm=left (and untagged ones)")

@@ -24,6 +24,13 @@
 
 namespace {
 
+// The ranges of the options (docs/cli.md "Numbers"). --rate's floor keeps the period between
+// packets (1 / rate) within the nanosecond clock.
+constexpr arm::NumberRange kToleranceDeg = arm::above(0, 360, "deg");
+constexpr arm::NumberRange kSettleTimeoutS = arm::above(0, 86400, "s");
+constexpr arm::NumberRange kRateHz{0.01, 1e5, "Hz"};
+constexpr arm::NumberRange kLatencyMs{0, 10000, "ms"};
+
 volatile sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int sig) { g_stop = sig; }
 
@@ -446,11 +453,11 @@ int main(int argc, char** argv) {
                  "After a packet that sets goal positions, poll until every addressed joint has "
                  "stopped at its goal before sending the next");
     app.add_option("--tolerance", opt.tolerance_deg, "--sequential: goal tolerance [deg]")
-        ->check(CLI::PositiveNumber)->type_name("DEG")->capture_default_str();
+        ->check(armcli::in_range(kToleranceDeg))->type_name("DEG")->capture_default_str();
     app.add_option("--settle-timeout", opt.settle_timeout_s, "--sequential: give up after S seconds (exit 3)")
-        ->check(CLI::PositiveNumber)->type_name("S")->capture_default_str();
+        ->check(armcli::in_range(kSettleTimeoutS))->type_name("S")->capture_default_str();
     app.add_option("--rate", opt.rate, "Send at most HZ packets a second (a stream from arm-traj)")
-        ->check(CLI::PositiveNumber)->type_name("HZ");
+        ->check(armcli::in_range(kRateHz))->type_name("HZ");
     app.add_flag("--read-back", opt.read_back,
                  "At the end, wait for the arm to stop, read every joint's present position and "
                  "print 'joints q1..q5' and 'position x y z' (forward kinematics)");
@@ -464,7 +471,7 @@ int main(int argc, char** argv) {
     app.add_option("--latency-ms", opt.latency_ms,
                    "Latency margin added to every reply timeout [ms]->capture_default_str(); FTDI USB adapters hold bytes "
                    "up to their latency timer (16 ms by default)")
-        ->check(CLI::Range(0.0, 10000.0))->type_name("MS");
+        ->check(armcli::in_range(kLatencyMs))->type_name("MS");
     app.add_flag("--echo", opt.echo, "The adapter echoes what it sends (some RS-485 converters): skip and check the echo");
     app.add_flag("--keep-going", opt.keep_going, "Skip refused packets instead of stopping at the first");
     app.add_flag("--list-ports", opt.list_ports, "List serial ports with their USB descriptions and exit");

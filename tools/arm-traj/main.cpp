@@ -5,6 +5,7 @@
 
 #include <map>
 
+#include "arm/base/checked_int.hpp"
 #include "arm/planning/trajectory.hpp"
 #include "arm/protocol/command.hpp"
 #include "cli.hpp"
@@ -12,6 +13,12 @@
 #include "records.hpp"
 
 namespace {
+
+// The ranges of the options (docs/cli.md "Numbers"); the samples a move may take are bounded
+// apart (arm::kMaxSamplesPerMove).
+constexpr arm::NumberRange kRateHz{1, 10000, "Hz"};
+constexpr arm::NumberRange kMaxSpeedDegS = arm::above(0, 1e5, "deg/s");
+constexpr arm::NumberRange kMaxAccelDegS2 = arm::above(0, 1e7, "deg/s²");
 
 struct Options {
     armcli::ModelOptions model;
@@ -45,8 +52,9 @@ public:
     void time(double t_s) {
         // Whole milliseconds print without decimals; rates that do not divide 1000 get 3.
         double ms = std::round(t_s * 1e6) / 1e3;
-        if (std::abs(ms - std::round(ms)) < 1e-9)
-            fmt::format_to(std::back_inserter(out_.buf()), "{}", static_cast<long long>(std::llround(ms)));
+        const auto whole = arm::checked_round<long long>(ms);
+        if (whole && std::abs(ms - static_cast<double>(*whole)) < 1e-9)
+            fmt::format_to(std::back_inserter(out_.buf()), "{}", *whole);
         else
             fmt::format_to(std::back_inserter(out_.buf()), "{:.3f}", ms);
     }
@@ -68,7 +76,11 @@ public:
             if (!tag.empty()) fmt::format_to(std::back_inserter(b), " arm={}", tag);
         }
         b.push_back('\n');
+        // A long move streams: its samples leave in blocks instead of piling up in memory.
+        written_ = out_.maybe_flush() && written_;
     }
+    //! False once writing standard output failed.
+    bool written() const { return written_; }
     void gripper(double t_s, const std::string& word, const std::string& tag) {
         if (opt_.csv) return;  // the CSV holds joint samples only
         fmt::format_to(std::back_inserter(out_.buf()), "gripper {} t=", word);
@@ -80,6 +92,7 @@ public:
 private:
     const Options& opt_;
     armcli::Output& out_;
+    bool written_ = true;
 };
 
 // Times the records one after another, each arm (arm= tag) from where its last record left it.
@@ -149,7 +162,15 @@ struct Timer {
         if (c.speed)
             for (int j = 0; j < arm::kJointCount; ++j) limits.max_speed[j] = std::min(limits.max_speed[j], *c.speed);
         arm::Segment seg = arm::plan_segment(st.q, goal, limits, profile, 0, quantum);
-        const long n = std::lround(seg.duration / quantum);
+        const double samples = seg.duration / quantum;
+        if (!(samples <= arm::kMaxSamplesPerMove)) {  // NaN too
+            report.bad_record(line, fmt::format("the move takes {:.3g} s, {:.3g} samples at {} Hz, more than "
+                                                "the {:.0e} one move may take: raise speed= or --max-speed, "
+                                                "or lower --rate",
+                                                seg.duration, samples, opt.rate, arm::kMaxSamplesPerMove));
+            return false;
+        }
+        const long n = arm::checked_round<long>(samples).value_or(0);
         if (n == 0) writer.sample(now, arm::evaluate(seg, 0), tag);  // already there: say so once
         for (long k = 1; k <= n; ++k)
             writer.sample(now + k * quantum, arm::evaluate(seg, k == n ? seg.duration : k * quantum), tag);
@@ -177,12 +198,13 @@ int main(int argc, char** argv) {
     armcli::add_model_options(app, opt.model);
     app.add_option("--profile", opt.profile, "trapezoid or quintic")
         ->capture_default_str()->check(CLI::IsMember({"trapezoid", "quintic"}));
-    app.add_option("--rate", opt.rate, "Samples per second [Hz]")->capture_default_str()->check(CLI::Range(1.0, 10000.0));
+    app.add_option("--rate", opt.rate, "Samples per second [Hz]")->capture_default_str()->check(armcli::in_range(kRateHz));
     app.add_option("--max-speed", opt.max_speed, "Speed limit of every joint, at most the model's [deg/s]")
-        ->type_name("DEG_PER_S")->check(CLI::PositiveNumber);
+        ->type_name("DEG_PER_S")->check(armcli::in_range(kMaxSpeedDegS));
     app.add_option("--max-accel", opt.max_accel, "Acceleration limit of every joint, at most the model's [deg/s²]")
-        ->type_name("DEG_PER_S2")->check(CLI::PositiveNumber);
-    app.add_option("--from", opt.from, "Start configuration q1..q5 (default home, all 0)")->expected(5)->type_name("Q");
+        ->type_name("DEG_PER_S2")->check(armcli::in_range(kMaxAccelDegS2));
+    app.add_option("--from", opt.from, "Start configuration q1..q5 (default home, all 0)")->expected(5)->type_name("Q")
+        ->check(armcli::in_range(arm::records::kAngleOption));
     app.add_flag("--csv", opt.csv, "Write CSV: t_ms,arm,q1..q5,v1..v5,a1..a5 (deg, deg/s, deg/s²)");
     app.add_flag("--rad", opt.rad, "Angles in radians, in and out (default degrees)");
     app.add_option("--precision", opt.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
@@ -210,7 +232,7 @@ int main(int argc, char** argv) {
     // A bad record stops the run: later records would start from a state it did not reach.
     const bool read = armcli::read_records(report, {}, [&](std::string_view rec, long line) {
         if (!timer.take(rec, line)) return false;
-        written = out.end_record();
+        written = out.end_record() && writer.written();
         return written;
     });
     if (!read) return armcli::kExitIo;

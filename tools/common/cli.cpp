@@ -32,6 +32,15 @@ int parse(CLI::App& app, int argc, char** argv) {
     return -1;
 }
 
+CLI::Validator in_range(const arm::NumberRange& range) {
+    return CLI::Validator(
+        [range](std::string& text) {
+            double value = 0;
+            return arm::parse_in_range("", text, range, value).value_or(std::string());
+        },
+        "in " + range.str());
+}
+
 void add_model_options(CLI::App& app, ModelOptions& opts) {
     app.add_option("-m,--model", opts.model,
                    "Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or a TOML model file")

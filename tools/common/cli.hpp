@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "arm/base/number_range.hpp"
 #include "arm/model/model.hpp"
 #include "exit_codes.hpp"
 
@@ -24,6 +25,11 @@ void configure_app(CLI::App& app, std::string_view tool);
 //! Parses argv; on --help/--version prints and returns 0, on a bad option prints
 //! "TOOL: what (run 'TOOL --help')" and returns 2; returns -1 when the tool should go on.
 int parse(CLI::App& app, int argc, char** argv);
+
+//! The check of every number option (docs/cli.md "Numbers"): the value is a finite number
+//! within `range`, else parsing fails with "--OPT: 'TEXT' is not a number in RANGE" (exit 2).
+//! --help shows the range after the option's type.
+CLI::Validator in_range(const arm::NumberRange& range);
 
 //! Options every model-aware tool takes (docs/cli.md "Options every tool shares").
 struct ModelOptions {
