@@ -36,9 +36,13 @@ function(arm_target_warnings target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
 endfunction()
+# float-cast-overflow is named apart: GCC's "undefined" leaves it out (clang's includes it), and
+# a double converted to an integer it does not fit is the undefined behaviour hostile numbers
+# cause (docs/cli.md "Numbers"). Any report stops the program, so a test sees it as a failure.
+set(ARM_SANITIZERS address,undefined,float-cast-overflow)
 if(ARM_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=${ARM_SANITIZERS} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ARM_SANITIZERS})
 endif()
 
 include(ArmDependencies)

@@ -24,6 +24,16 @@ foreach(script ${ARM_CLI_TESTS})
     TIMEOUT 300)
 endforeach()
 
+# The hostile-input table once more, against a sanitized build of the tools (scripts/test builds
+# one into build-hostile/ and names its bin/ here): undefined behaviour on a hostile number fails.
+set(ARM_HOSTILE_BIN "" CACHE PATH "bin/ of a sanitized build of the tools for cli.hostile_inputs_sanitized")
+if(ARM_HOSTILE_BIN)
+  add_test(NAME cli.hostile_inputs_sanitized COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/hostile_inputs_test.sh)
+  set_tests_properties(cli.hostile_inputs_sanitized PROPERTIES
+    ENVIRONMENT "ARM_BIN=${ARM_HOSTILE_BIN};ARM_SRC=${CMAKE_SOURCE_DIR}"
+    TIMEOUT 300)
+endif()
+
 # The project stands on its own: no tracked file points outside the repository, and every
 # docs page a file names exists (tests/arch/self_contained_test.sh).
 add_test(NAME arch.self_contained COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/arch/self_contained_test.sh)

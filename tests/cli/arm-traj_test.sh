@@ -98,6 +98,14 @@ echo "joint 4 200" | "$T" --model dc-arm >/dev/null 2>"$tmp/err"; rc=$?
 echo "joint 9 1" | "$T" --model dc-arm >/dev/null 2>"$tmp/err"; rc=$?
 [ $rc = 1 ] || fail "joint 9: exit $rc"
 "$T" --rate 0 </dev/null >/dev/null 2>&1; [ $? = 2 ] || fail "--rate 0: want exit 2"
+# A long move streams: 90 deg at 0.005 deg/s with dc-arm's 300 deg/s² is 90/0.005 + 0.005/300 =
+# 18000.0000167 s, rounded up to 18000.02 s: 900001 samples at 50 Hz (some 50 MB of records, just
+# within arm::kMaxSamplesPerMove), written as they are computed, in constant memory.
+echo "joint 1 90 speed=0.005" | /usr/bin/time -f %M -o "$tmp/rss" "$T" --model dc-arm > "$tmp/long" 2>"$tmp/err" ||
+    fail "a 900001-sample move: exit $?, $(cat "$tmp/err")"
+[ "$(wc -l < "$tmp/long")" = 900001 ] || fail "a 900001-sample move wrote $(wc -l < "$tmp/long") samples"
+[ "$(tail -1 "$tmp/long")" = "90.000 0.000 0.000 0.000 0.000 t=18000020" ] || fail "long move ends '$(tail -1 "$tmp/long")'"
+[ "$(cat "$tmp/rss")" -lt 20000 ] || fail "a 900001-sample move held $(cat "$tmp/rss") kB (wanted < 20 MB: streamed)"
 "$T" --help > "$tmp/help" || fail "--help: exit $?"
 grep -q "^Usage: arm-traj \[OPTIONS\]" "$tmp/help" || fail "--help usage changed"
 # The man page against --help: tests/cli/man-pages_test.sh.

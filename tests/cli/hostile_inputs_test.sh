@@ -41,6 +41,10 @@ run_case() {  # LINE STATUS FRAGMENT STDIN COMMAND
     if [ "$status" = 124 ] || [ "$status" = 137 ]; then
         fail_case "$line" "did not end within ${CASE_TIMEOUT} s" "$command"; return
     fi
+    if grep -qE 'runtime error:|ERROR: [A-Za-z]+Sanitizer' "$T/err"; then
+        fail_case "$line" "sanitizer report: $(grep -m1 -E 'runtime error:|Sanitizer' "$T/err")" "$command"
+        return
+    fi
     if grep -qiwE -- '-?nan|-?inf(inity)?' "$T/out"; then
         fail_case "$line" "printed a NaN or an infinity: $(grep -iwE -m1 -- '-?nan|-?inf' "$T/out" | head -c 300)" "$command"
         return

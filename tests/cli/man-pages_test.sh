@@ -32,6 +32,19 @@ for dir in "$SRC"/tools/arm-*/; do
     [ "$(wc -l < "$T/help.opts")" -ge 3 ] || fail "$t: could not read the options from --help"
     cmp -s "$T/help.opts" "$T/man.opts" ||
         fail "$t: man page and --help list different options: $(diff "$T/help.opts" "$T/man.opts" | grep '^[<>]' | tr '\n' ' ')"
+    # Every range --help states (docs/cli.md "Numbers": "--OPT TYPE:in RANGE") is in the man page's
+    # entry of that option as "Range: RANGE."
+    python3 - "$T/help" "$T/man-options" "$t" <<'PY' || fail "$t: a range of --help is not in the man page"
+import re, sys
+help_text, man, tool = open(sys.argv[1]).read(), open(sys.argv[2]).read(), sys.argv[3]
+ranges = re.findall(r'^\s+(?:-\w, )?(--[a-z][a-z-]*)\b[^:\n]*:in ([\[(][^\])]*[\])](?: [^ \n=]+)?)', help_text, re.M)
+entries = re.split(r'\n(?= {7}-)', man)
+bad = [f"{opt} {rng}" for opt, rng in ranges
+       if not any(re.match(r' {7}' + re.escape(opt) + r'\b', e) and f"Range: {rng}." in " ".join(e.split())
+                  for e in entries)]
+if bad:
+    sys.exit(f"{tool}: the man page lacks 'Range: ...' for: {'; '.join(bad)}")
+PY
     usage=$(grep -m1 '^Usage: ' "$T/help" | sed -E 's/^Usage: //; s/ +$//')
     [[ "$usage" == "$t "* || "$usage" == "$t" ]] || fail "$t --help: usage line names '$usage', not $t"
     grep -qF "$usage" "$T/man" || fail "$t: man synopsis is not --help's usage '$usage'"

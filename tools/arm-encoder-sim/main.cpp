@@ -25,7 +25,7 @@ constexpr arm::NumberRange kMotorRpm = arm::above(0, 1e5, "rpm");
 constexpr arm::NumberRange kRpm{-kMotorRpm.hi, kMotorRpm.hi, "rpm"};
 constexpr arm::NumberRange kDurationS = arm::above(0, 1e6, "s");
 constexpr arm::NumberRange kSpeedDegS = arm::above(0, 1e6, "deg/s");
-constexpr arm::NumberRange kAccelDegS2 = arm::above(0, 1e8, "deg/s²");
+constexpr arm::NumberRange kAccelDegS2 = arm::above(0, 1e8, "deg/s^2");
 constexpr arm::NumberRange kRateHz = arm::above(0, 1e9, "Hz");
 constexpr arm::NumberRange kGlitchRate{0, 1e9, "1/s"};
 constexpr arm::NumberRange kPhaseErrorDeg{-80, 80, "deg"};

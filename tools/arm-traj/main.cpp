@@ -18,7 +18,7 @@ namespace {
 // apart (arm::kMaxSamplesPerMove).
 constexpr arm::NumberRange kRateHz{1, 10000, "Hz"};
 constexpr arm::NumberRange kMaxSpeedDegS = arm::above(0, 1e5, "deg/s");
-constexpr arm::NumberRange kMaxAccelDegS2 = arm::above(0, 1e7, "deg/s²");
+constexpr arm::NumberRange kMaxAccelDegS2 = arm::above(0, 1e7, "deg/s^2");
 
 struct Options {
     armcli::ModelOptions model;

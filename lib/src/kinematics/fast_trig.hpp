@@ -22,8 +22,14 @@ inline constexpr double kTanMid[6] = {0.06554346281523822, 0.198912367379658, 0.
                                       0.49314542603130407, 0.6681786379192989, 0.8769764629927568};
 
 //! x rounded to the nearest integer (halves away from zero), for |x| < 2^62: a conversion
-//! instruction, where std::nearbyint is a library call on baseline x86-64.
-inline double round_int(double x) { return static_cast<double>(static_cast<long long>(x + (x >= 0 ? 0.5 : -0.5))); }
+//! instruction, where std::nearbyint is a library call on baseline x86-64. NaN and |x| >= 2^62
+//! give 0 (converting them is undefined behaviour); sincos of such an x is then NaN or
+//! meaningless either way, and the tools keep their angles within ±3600 (docs/cli.md "Numbers").
+inline double round_int(double x) {
+    constexpr double kLimit = 4611686018427387904.0;  // 2^62
+    const double t = x > -kLimit && x < kLimit ? x : 0.0;
+    return static_cast<double>(static_cast<long long>(t + (t >= 0 ? 0.5 : -0.5)));
+}
 
 //! sin r and cos r for |r| <= π/4, in double or over vector lanes: r + r z S(z) and
 //! 1 - z/2 + z² C(z), z = r², with S and C of degree 5. Their coefficients are the Chebyshev fit

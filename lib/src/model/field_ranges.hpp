@@ -16,7 +16,7 @@ inline constexpr NumberRange kComponent{-1e6, 1e6, {}};       //!< rotation and 
 
 // ---- motion limits: below the lower ends a move of a few degrees takes hours of samples
 inline constexpr NumberRange kMaxSpeedDegS{0.01, 1e5, "deg/s"};
-inline constexpr NumberRange kMaxAccelDegS2{0.01, 1e7, "deg/s²"};
+inline constexpr NumberRange kMaxAccelDegS2{0.01, 1e7, "deg/s^2"};
 
 // ---- actuators: raw units are a device's integers (RX-64: 0..1023, DC: 0..720)
 inline constexpr NumberRange kUnitsPerDegree = above(0, 1e6, "raw units/deg");
@@ -27,11 +27,12 @@ inline constexpr NumberRange kDeviceId{0, 253, {}};           //!< Dynamixel 0..
 inline constexpr NumberRange kDirection{-1, 1, {}};           //!< +1 or -1 (checked apart)
 
 // ---- drive trains (Table 2.3): Faulhaber motors run up to some 10^4 rpm, gearheads up to a
-// few thousand to one; an encoder with no lines counts nothing.
-inline constexpr NumberRange kNoLoadRpm = above(0, 1e5, "rpm");
+// few thousand to one; an encoder with no lines counts nothing. The DC controller's firmware
+// holds rpm, gear ratio and lines as 16-bit integers (fw_config_default), hence 1..65535.
+inline constexpr NumberRange kNoLoadRpm{1, 65535, "rpm"};
 inline constexpr NumberRange kStallTorqueMnm{0, 1e6, "mNm"};
-inline constexpr NumberRange kGearRatio{0.01, 1e5, {}};       //!< motor turns per joint turn
-inline constexpr NumberRange kEncoderCpr{1, 1e6, "cycles/rev"};
+inline constexpr NumberRange kGearRatio{1, 65535, {}};        //!< motor turns per joint turn
+inline constexpr NumberRange kEncoderCpr{1, 65535, "cycles/rev"};
 
 // ---- the model as a whole
 inline constexpr NumberRange kArmId{0, 2, {}};                //!< 0 Dynamixel, 1 right, 2 left

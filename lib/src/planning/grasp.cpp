@@ -7,6 +7,7 @@
 #include <limits>
 #include <optional>
 
+#include "arm/base/checked_int.hpp"
 #include "arm/kinematics/ik.hpp"
 
 namespace arm {
@@ -59,8 +60,16 @@ PathResult check_path(const Model& model, const std::vector<Obstacle>& obstacles
         }
     }
     const double max_delta = (qb - qa).cwiseAbs().maxCoeff();
-    const int n = std::max(1, static_cast<int>(std::ceil(max_delta * arm_length(model) /
-                                                         std::max(opt.check_step_mm, 1e-3))));
+    // Steps of at most check_step_mm at the arm's tip; a count no int holds (a NaN among the
+    // inputs) is a failed check, never a skipped one.
+    const auto steps = checked_round<int>(
+        std::ceil(max_delta * arm_length(model) / std::max(opt.check_step_mm, 1e-3)));
+    if (!steps) {
+        r.ok = false;
+        r.problem = "the collision check cannot be sampled (a step count beyond any integer)";
+        return r;
+    }
+    const int n = std::max(1, *steps);
     for (int i = 0; i <= n; ++i) {
         const JointVector q = qa + (qb - qa) * (static_cast<double>(i) / n);
         Clearance c = arm_clearance(model, q, obstacles);

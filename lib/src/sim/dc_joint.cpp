@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "arm/base/checked_int.hpp"
+
 // lib/CMakeLists.txt defines ARM_HAVE_FIRMWARE_CORE=1 when it links the firmware's portable core
 // (firmware/CMakeLists.txt, armfw_core); without it the DC arm has no simulated controllers.
 #if ARM_HAVE_FIRMWARE_CORE
@@ -69,8 +71,11 @@ std::unique_ptr<Device> make_dc_controller(const Model&, const Actuator&, const 
                                            const DriveTrain& drive, const BusOptions& options,
                                            std::string& error) {
     fw_config c{};
-    fw_config_default(&c, static_cast<std::uint8_t>(device.id), static_cast<std::uint16_t>(drive.gear_ratio),
-                      static_cast<std::uint16_t>(drive.encoder_cpr), static_cast<std::uint16_t>(drive.no_load_rpm));
+    // The firmware holds the drive train as 16-bit integers; the model file's ranges keep each
+    // within one (lib/src/model/field_ranges.hpp), a built-in model needs no rounding.
+    auto u16 = [](double v) { return checked_round<std::uint16_t>(v).value_or(0); };
+    fw_config_default(&c, static_cast<std::uint8_t>(device.id), u16(drive.gear_ratio),
+                      u16(drive.encoder_cpr), u16(drive.no_load_rpm));
     // docs/dc-protocol.md: the reply slot is 2 ms at 115200 baud and scales with the baud rate.
     if (options.baud > 0)
         c.slot_ticks = static_cast<std::uint8_t>(std::clamp(std::lround(2.0 * 115200.0 / options.baud), 1L, 255L));

@@ -223,3 +223,43 @@ TEST(Encoder, DriveOfAModelJoint) {
 }
 
 }  // namespace
+
+namespace {
+
+// The work counted before a run (encoder_work, what arm-encoder-sim bounds) is the work the run
+// does: its edges those generate_edges emits (A and B, plus the index's two per motor turn), its
+// steps the time steps, its samples the sampled decoder's.
+TEST(EncoderWork, CountsWhatTheRunDoes) {
+    const arm::EncoderDrive d = shoulder_pitch();
+    const arm::Motion moves[] = {arm::constant_rpm(6700, 415, 0.05), arm::trapezoid_move(0, -3, 20, 400),
+                                 arm::constant_rpm(-1000, 415, 0.2)};
+    for (const arm::Motion& m : moves) {
+        const double step = 10e-6, rate = 50e3;
+        const arm::EncoderWork w = arm::encoder_work(m, d, {}, step, rate);
+        uint64_t ab = 0, index = 0, steps_seen = 0;
+        double last_t = -1;
+        arm::generate_edges(m, d, {}, step, [&](const arm::Edge& e) {
+            (e.channel < 2 ? ab : index) += 1;
+            if (e.t > last_t) last_t = e.t;
+        });
+        steps_seen = static_cast<uint64_t>(std::ceil(m.duration_s / step - 1e-9));
+        // Whole edges against a continuous count: within one edge at each end of the motion.
+        EXPECT_NEAR(static_cast<double>(ab + index), w.edges, 2.0 + 1e-6 * w.edges) << m.duration_s;
+        EXPECT_NEAR(static_cast<double>(steps_seen), w.steps, 1.0);
+        arm::DecoderBank bank(d, rate);
+        bank.finish(m.duration_s);
+        EXPECT_NEAR(static_cast<double>(bank.sampled().samples), w.samples, 2.0);
+    }
+}
+
+// A hostile motion is counted, not run: 1e300 s at 10 us steps is a finite count far past the
+// bound, and NaN-free.
+TEST(EncoderWork, HostileMotionsCountPastTheBound) {
+    const arm::EncoderDrive d = shoulder_pitch();
+    const arm::EncoderWork w = arm::encoder_work(arm::trapezoid_move(0, 90, 1e-300, 1e-300), d, {}, 10e-6, 1e3);
+    EXPECT_FALSE(w.steps <= arm::kMaxEncoderWork);
+    EXPECT_FALSE(w.samples <= arm::kMaxEncoderWork);
+    EXPECT_NEAR(w.edges, 90 * d.edges_per_joint_deg() * (1 + 2.0 / 2000), 1);
+}
+
+}  // namespace
