@@ -37,8 +37,11 @@ bool parse_finite(std::string_view text, double& value) {
     if (*first == '+') ++first;  // from_chars does not take a leading '+'
     // general: decimal and exponent forms; no "0x" hex floats. "nan" and "inf" parse, and are
     // refused by the isfinite test; a value beyond a double's range is result_out_of_range.
-    auto [ptr, ec] = std::from_chars(first, last, value, std::chars_format::general);
-    return ec == std::errc() && ptr == last && std::isfinite(value);
+    double v = 0;
+    auto [ptr, ec] = std::from_chars(first, last, v, std::chars_format::general);
+    if (ec != std::errc() || ptr != last || !std::isfinite(v)) return false;  // value untouched
+    value = v;
+    return true;
 }
 
 std::optional<std::string> range_error(std::string_view name, double value, const NumberRange& range) {
@@ -50,13 +53,13 @@ std::optional<std::string> range_error(std::string_view name, double value, cons
 std::optional<std::string> parse_in_range(std::string_view name, std::string_view text,
                                           const NumberRange& range, double& value) {
     double v = 0;
-    if (!parse_finite(text, v)) return named(name, quoted(text) + " is not a number in " + range.str());
+    if (!parse_finite(text, v)) return named(name, printable_quote(text) + " is not a number in " + range.str());
     if (auto e = range_error(name, v, range)) return e;
     value = v;
     return std::nullopt;
 }
 
-std::string quoted(std::string_view text) {
+std::string printable_quote(std::string_view text) {
     constexpr size_t kShown = 40;
     static constexpr char kHex[] = "0123456789ABCDEF";
     std::string q = "'";

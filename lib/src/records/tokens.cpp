@@ -35,7 +35,7 @@ std::optional<std::string> parse_numbers(std::string_view record, std::vector<do
     values.resize(tokens.size());
     for (size_t i = 0; i < tokens.size(); ++i)
         if (!parse_number(tokens[i], values[i]))
-            return quoted(tokens[i]) + " is not a number";
+            return printable_quote(tokens[i]) + " is not a number";
     return std::nullopt;
 }
 

@@ -70,9 +70,9 @@ TEST(NumberRange, MessagesNameTheValueAndTheRange) {
 }
 
 TEST(NumberRange, QuotedTextIsPrintableAndShort) {
-    EXPECT_EQ(quoted("x"), "'x'");
-    EXPECT_EQ(quoted(std::string_view("\x01\xff\n", 3)), "'\\x01\\xFF\\x0A'");
-    EXPECT_EQ(quoted(std::string(50, 'a')), "'" + std::string(40, 'a') + "...'");
+    EXPECT_EQ(printable_quote("x"), "'x'");
+    EXPECT_EQ(printable_quote(std::string_view("\x01\xff\n", 3)), "'\\x01\\xFF\\x0A'");
+    EXPECT_EQ(printable_quote(std::string(50, 'a')), "'" + std::string(40, 'a') + "...'");
 }
 
 TEST(CheckedRound, RefusesExactlyWhatTheTypeCannotHold) {

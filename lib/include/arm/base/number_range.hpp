@@ -33,7 +33,7 @@ constexpr NumberRange above(double lo, double hi, std::string_view unit) {
 }
 
 //! Parses the whole `text` as a finite decimal number ("-2.5", "+3", "3e2"; not "nan", "inf",
-//! "1x", nor a number too large for a double).
+//! "1x", nor a number too large for a double). A refused text leaves `value` as it was.
 bool parse_finite(std::string_view text, double& value);
 
 //! Why `value` is not acceptable as `name`: nullopt when `range` contains it, else
@@ -48,7 +48,7 @@ std::optional<std::string> parse_in_range(std::string_view name, std::string_vie
 
 //! `text` in single quotes for a message, printable whatever it holds: a control or non-ASCII
 //! byte shows as \xNN, and a text longer than 40 bytes is cut there ("...").
-std::string quoted(std::string_view text);
+std::string printable_quote(std::string_view text);
 
 //! The shortest text that reads back as `v` ("0.5", "1e+06"; "nan", "inf" for those).
 std::string shortest_text(double v);

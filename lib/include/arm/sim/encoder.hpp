@@ -100,8 +100,10 @@ struct EncoderWork {
     double glitches = 0;  //!< glitch pulses drawn
     double samples = 0;   //!< samples of the sampled decoder
 };
-//! The most of each count one run does: about a second of CPU per 10^7 on an AMD EPYC (a
-//! default --rpm run of one second counts 4.5 * 10^5 samples); past it a run is refused.
+//! The most of each count one run does; past it a run is refused. Measured on an AMD EPYC
+//! (arm-encoder-sim --counts-only): 8.9 * 10^7 edges take 1.2 s of CPU, 10^8 decoder samples
+//! 0.15 s, so a run within the bounds ends in seconds (a default --rpm run of one second counts
+//! 2.2 * 10^5 edges and 4.5 * 10^5 samples).
 inline constexpr double kMaxEncoderWork = 1e8;
 //! The most lines of text one run writes per output (CSV rows, edge lines): about 250 MB.
 inline constexpr double kMaxEncoderLines = 1e7;
