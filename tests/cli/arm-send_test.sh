@@ -29,6 +29,8 @@ for o in --port --sequential --rate --unsafe --dry-run --torque-off-on-exit --re
     grep -q -- "$(echo "$o" | sed 's/-/\\\\-/g')" "$ARM_SRC/man/arm-send.1" || fail "man page lacks $o"
 done
 man -l "$ARM_SRC/man/arm-send.1" > /dev/null 2>&1 || fail "man/arm-send.1 does not render"
+# A piece of C++ pasted into a help string (issue 12: "->capture_default_str();" in --latency-ms).
+! grep -n -- '->\|();' "$T/help" || fail "--help shows source code"
 grep -q "latency_timer" "$ARM_SRC/man/arm-send.1" || fail "man page lacks the USB latency-timer note"
 
 expect_rc 2 timeout 10 "$B/arm-send" < /dev/null

@@ -506,7 +506,7 @@ int main(int argc, char** argv) {
     app.add_option("--retries", opt.retries, "Resend a packet N times after a timeout or a corrupt reply")
         ->check(CLI::Range(0, 100))->type_name("N")->capture_default_str();
     app.add_option("--latency-ms", opt.latency_ms,
-                   "Latency margin added to every reply timeout [ms]->capture_default_str(); FTDI USB adapters hold bytes "
+                   "Latency margin added to every reply timeout [ms]; FTDI USB adapters hold bytes "
                    "up to their latency timer (16 ms by default)")
         ->check(armcli::in_range(kLatencyMs))->type_name("MS");
     app.add_flag("--echo", opt.echo, "The adapter echoes what it sends (some RS-485 converters): skip and check the echo");

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <libserialport.h>
 #include <sys/ioctl.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -57,13 +58,25 @@ private:
     int baud_;
 };
 
+// Why libserialport does not know `path` as a port: it is not there, or it is there but is no
+// serial port (/dev/null, a file, a pty libserialport does not list).
+std::string port_lookup_error(const std::string& path) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) != 0)
+        return fmt::format("{}: no such port: {} (arm-send --list-ports lists the serial ports)", path,
+                           std::strerror(errno));
+    return fmt::format("{}: not a serial port (arm-send --list-ports lists the serial ports; --port sim "
+                       "is the simulated bus)",
+                       path);
+}
+
 }  // namespace
 
 OpenResult open_libserialport(const std::string& path, int baud) {
     OpenResult r;
     sp_port* port = nullptr;
     if (sp_get_port_by_name(path.c_str(), &port) != SP_OK) {
-        r.error = fmt::format("{}: {}", path, sp_message("cannot find port"));
+        r.error = port_lookup_error(path);
         return r;
     }
     if (sp_open(port, SP_MODE_READ_WRITE) != SP_OK) {
