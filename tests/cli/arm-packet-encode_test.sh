@@ -19,6 +19,14 @@ out=$(echo "joint 3 90 speed=126.6142" | "$ENC" --model dc-arm --format hex) || 
 want=" ff ff fe 16 83 1e 02 01 00 02 02 66 02 03 9a 01 04 00 02 05 00 02 06 00 02 28 "
 [ "$(cat "$tmp/od")" = "$want" ] || fail "binary SYNC_WRITE: got '$(cat "$tmp/od")'"
 
+# Several quoted records as arguments are one record each (issue 12: they were joined and 'ping'
+# was said to get 4 arguments): the same packets as the two lines on standard input.
+"$ENC" --format hex 'ping 1' 'read 1 present_position 2' > "$tmp/args" 2> "$tmp/err" \
+    || fail "two quoted records: exit $?: $(cat "$tmp/err")"
+printf 'ping 1\nread 1 present_position 2\n' | "$ENC" --format hex > "$tmp/lines" || fail "two lines"
+[ "$(wc -l < "$tmp/args")" -eq 2 ] && cmp -s "$tmp/args" "$tmp/lines" \
+    || fail "two quoted records: got '$(cat "$tmp/args")', lines give '$(cat "$tmp/lines")'"
+
 # A bad record: exit 1, message naming the line, nothing emitted for it, and the tool stops.
 printf 'ping 1\n0 0 0 170 0\nping 2\n' | "$ENC" --format hex > "$tmp/out" 2> "$tmp/err"
 rc=$?

@@ -101,7 +101,8 @@ int main(int argc, char** argv) {
     };
 
     if (!opt.record.empty()) {
-        one(armcli::join_args(opt.record), 1);
+        long line = 0;
+        for (const std::string& record : armcli::argument_records(opt.record)) one(record, ++line);
     } else {
         // A person typing, or a pipeline partner waiting for each packet: flush per record.
         out.set_line_buffered(isatty(STDIN_FILENO));

@@ -13,13 +13,15 @@
 
 namespace armcli {
 
-//! Visits the record given as arguments (as line 1), or else every record on standard input,
+//! Visits the records given as arguments (argument_records: lines 1, 2, ...), or else every record on standard input,
 //! through `visit(record, line) -> bool`; false stops the reading there. Returns false (after
 //! "TOOL: error reading standard input") when reading standard input failed.
 template <class Visit>
 bool read_records(const Reporter& report, const std::vector<std::string>& args, Visit&& visit) {
     if (!args.empty()) {
-        visit(std::string_view(join_args(args)), 1L);
+        long line = 0;
+        for (const std::string& record : argument_records(args))
+            if (!visit(std::string_view(record), ++line)) break;
         return true;
     }
     LineReader reader(stdin);

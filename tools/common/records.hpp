@@ -6,6 +6,7 @@
 
 namespace armcli {
 
+using arm::records::argument_records;
 using arm::records::join_args;
 using arm::records::LineReader;
 using arm::records::parse_number;

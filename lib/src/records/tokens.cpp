@@ -1,5 +1,6 @@
 #include "arm/records/tokens.hpp"
 
+#include <algorithm>
 #include <cctype>
 
 #include "arm/base/number_range.hpp"
@@ -52,6 +53,13 @@ std::string join_args(const std::vector<std::string>& args) {
         line += a;
     }
     return line;
+}
+
+std::vector<std::string> argument_records(const std::vector<std::string>& args) {
+    const auto has_blank = [](const std::string& a) { return a.find_first_of(" \t") != std::string::npos; };
+    if (args.size() > 1 && std::all_of(args.begin(), args.end(), has_blank)) return args;
+    if (args.empty()) return {};
+    return {join_args(args)};
 }
 
 bool split_key_value(std::string_view token, std::string_view& key, std::string_view& value) {

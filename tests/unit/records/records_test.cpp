@@ -42,6 +42,17 @@ TEST(Records, KeyValueNeedsAKey) {
     EXPECT_FALSE(split_key_value("speed", k, v));
 }
 
+TEST(Records, ArgumentsAreOneRecordUnlessEachIsQuotedWithBlanks) {
+    using V = std::vector<std::string>;
+    EXPECT_EQ(argument_records(V{"10", "20", "30"}), V{"10 20 30"});
+    EXPECT_EQ(argument_records(V{"ping 1"}), V{"ping 1"});
+    EXPECT_EQ(argument_records(V{"ping 1", "read 1 present_position 2"}),
+              (V{"ping 1", "read 1 present_position 2"}));
+    // One quoted word beside plain ones is still one record (a name with a blank, say).
+    EXPECT_EQ(argument_records(V{"joint", "1 90"}), V{"joint 1 90"});
+    EXPECT_TRUE(argument_records(V{}).empty());
+}
+
 TEST(Records, LineReaderNumbersLinesAndDropsCarriageReturns) {
     std::FILE* f = std::tmpfile();
     ASSERT_NE(f, nullptr);

@@ -28,6 +28,11 @@ std::optional<std::string> parse_numbers(std::string_view record, std::vector<do
 //! Joins positional arguments into one record line.
 std::string join_args(const std::vector<std::string>& args);
 
+//! The records positional arguments hold, as lines 1, 2, ...: one record of all of them joined
+//! (`arm-fk 10 20 30 40 50`), or, when there are several and each is quoted with blanks inside
+//! (`arm-packet-encode 'ping 1' 'read 1 present_position'`), one record each.
+std::vector<std::string> argument_records(const std::vector<std::string>& args);
+
 //! Whether a name as a person writes it (any case, words joined by spaces, dashes or
 //! underscores: "Goal Position", "goal-position") names the snake_case `canonical` one.
 bool same_name(std::string_view given, std::string_view canonical);
