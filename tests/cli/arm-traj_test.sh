@@ -105,7 +105,11 @@ echo "joint 1 90 speed=0.005" | /usr/bin/time -f %M -o "$tmp/rss" "$T" --model d
     fail "a 900001-sample move: exit $?, $(cat "$tmp/err")"
 [ "$(wc -l < "$tmp/long")" = 900001 ] || fail "a 900001-sample move wrote $(wc -l < "$tmp/long") samples"
 [ "$(tail -1 "$tmp/long")" = "90.000 0.000 0.000 0.000 0.000 t=18000020" ] || fail "long move ends '$(tail -1 "$tmp/long")'"
-[ "$(cat "$tmp/rss")" -lt 20000 ] || fail "a 900001-sample move held $(cat "$tmp/rss") kB (wanted < 20 MB: streamed)"
+# Against the same tool on a 1-sample move, so that what the process needs anyway (and a
+# sanitizer's shadow memory, ARM_SANITIZE=1) is not counted: holding the samples took 55 MB more.
+echo "joint 1 0" | /usr/bin/time -f %M -o "$tmp/rss0" "$T" --model dc-arm > /dev/null 2>&1 || fail "a 1-sample move"
+grown=$(( $(cat "$tmp/rss") - $(cat "$tmp/rss0") ))
+[ "$grown" -lt 10000 ] || fail "a 900001-sample move held $grown kB more than a 1-sample one (wanted < 10 MB: streamed)"
 "$T" --help > "$tmp/help" || fail "--help: exit $?"
 grep -q "^Usage: arm-traj \[OPTIONS\]" "$tmp/help" || fail "--help usage changed"
 # The man page against --help: tests/cli/man-pages_test.sh.

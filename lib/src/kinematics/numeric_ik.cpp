@@ -166,16 +166,16 @@ NumericIkResult numeric_ik(const SerialChain& chain, const Eigen::Isometry3d& ta
             result.status = NumericIkStatus::ok;
             break;
         }
-        if (Clock::now() >= deadline) break;
+        if (Clock::now() >= deadline || (options.max_restarts >= 0 && attempt >= options.max_restarts)) break;
         q = random_inside_limits(chain, rng);
         result.restarts = attempt + 1;
     }
     result.position_error_mm = best.position_error_mm;
     result.orientation_error_rad = best.orientation_error_rad;
     if (result.status != NumericIkStatus::ok)
-        result.message = fmt::format("no joint values within the limits found in {} ms ({} restarts): the best is "
-                                     "{:.3f} mm and {:.3f} deg away",
-                                     options.timeout_ms, result.restarts, best.position_error_mm,
+        result.message = fmt::format("no joint values within the limits found in {} restarts (budget {} ms): the "
+                                     "best is {:.3f} mm and {:.3f} deg away",
+                                     result.restarts, options.timeout_ms, best.position_error_mm,
                                      rad_to_deg(best.orientation_error_rad));
     return result;
 }

@@ -70,8 +70,9 @@ Tally solve_random_targets(const SerialChain& c, int count, const NumericIkOptio
 }
 
 TEST(NumericIk, Ur5FullPoseOn10000RandomTargetsFromZero) {
-    NumericIkOptions o;  // 1e-5 m, 1e-4 rad
-    o.timeout_ms = 50;   // a generous budget: this counts successes, it does not time them
+    NumericIkOptions o;     // 1e-5 m, 1e-4 rad
+    o.max_restarts = 200;   // a budget in restarts, not time: the count is the same under any
+    o.timeout_ms = 60'000;  // load or sanitizer (this counts successes, it does not time them)
     const Tally t = solve_random_targets(ur5(), 10000, o, 5);
     EXPECT_GE(t.ok, 9990) << t.ok << " of " << t.total;  // >= 99.9 %
 }
@@ -79,7 +80,8 @@ TEST(NumericIk, Ur5FullPoseOn10000RandomTargetsFromZero) {
 TEST(NumericIk, ThesisArmsPositionAndApproach) {
     NumericIkOptions o;
     o.task = IkTask::position_approach;
-    o.timeout_ms = 50;
+    o.max_restarts = 200;  // as above: restarts, not milliseconds
+    o.timeout_ms = 60'000;
     for (const char* name : {"ai-arm", "dc-arm"}) {
         const Tally t = solve_random_targets(chain_of_model(*builtin_model(name)), 2000, o, 9);
         EXPECT_GE(t.ok, 1998) << name << ": " << t.ok << " of " << t.total;

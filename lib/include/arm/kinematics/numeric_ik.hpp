@@ -27,6 +27,9 @@ struct NumericIkOptions {
     double orientation_tolerance_rad = 1e-4; //!< rotation angle (or approach-axis angle) [rad]
     double timeout_ms = 5;                   //!< budget for one target, restarts included [ms]
     int max_iterations = 60;                 //!< per descent, before a restart
+    //! Also stop after this many restarts (-1: the time budget alone). A count gives the same
+    //! answers on any machine at any load (the tests count successes with it).
+    int max_restarts = -1;
     std::uint32_t seed = 1;                  //!< of the restarts' random joint values
 };
 
