@@ -38,6 +38,21 @@ constexpr double kUnitsPerDeg = double(u::position_max) / u::position_range_deg;
 // LEN byte grew): the parser starts over so that the next request is not swallowed.
 constexpr Nanos kRxGapReset = 5'000'000;
 
+// Whether a write of `size` bytes at `address` writes the register at `reg`: a write of any byte
+// of a register writes the register (check_write checks the value it leaves, the other byte as
+// it was).
+bool touches(std::uint8_t address, std::size_t size, std::uint8_t reg) {
+    return reg < address + size && address < reg + dxl::register_at(reg)->size;
+}
+
+// A write the table refuses (the range error): outside the table, read-only, or out of range on
+// the value it leaves.
+bool refused_by_table(std::uint8_t address, std::span<const std::uint8_t> data,
+                      const std::array<std::uint8_t, dxl::kRx64TableSize>& memory) {
+    return address + data.size() > dxl::kRx64TableSize ||
+           dxl::check_write(address, data, dxl::known_image(memory)).has_value();
+}
+
 }  // namespace
 
 double Rx64Servo::max_speed_units_per_s() { return kMaxRpm * 6.0 * kUnitsPerDeg; }
@@ -134,11 +149,7 @@ void Rx64Servo::factory_reset() {
 // The checks of a write beyond the table's ranges (check_write), as the range error: the lock,
 // and the moving speed's range in the mode the write leaves the servo in.
 std::uint8_t Rx64Servo::check_mode_and_lock(std::uint8_t address, std::span<const std::uint8_t> data) const {
-    // A write of any byte of a register writes the register (check_write checks the value it
-    // leaves, the other byte as it was).
-    const auto covers = [&](std::uint8_t a) {
-        return a < address + data.size() && address < a + dxl::register_at(a)->size;
-    };
+    const auto covers = [&](std::uint8_t a) { return touches(address, data.size(), a); };
     // Lock 1: the EEPROM area stays as it is, and lock stays 1, until power-off (e-manual, Lock).
     if (locked_ && (address < kEepromEnd || (covers(kLock) && data[kLock - address] == 0)))
         return dxl::kErrRange;
@@ -153,16 +164,11 @@ std::uint8_t Rx64Servo::check_mode_and_lock(std::uint8_t address, std::span<cons
 }
 
 std::uint8_t Rx64Servo::apply_write(std::uint8_t address, std::span<const std::uint8_t> data) {
-    if (address + data.size() > dxl::kRx64TableSize || dxl::check_write(address, data, dxl::known_image(memory_)))
-        return dxl::kErrRange;  // outside the table, read-only, or out of range on the value it leaves
+    if (refused_by_table(address, data, memory_)) return dxl::kErrRange;
     if (const std::uint8_t e = check_mode_and_lock(address, data)) return e;
     std::array<std::uint8_t, dxl::kRx64TableSize> next = memory_;
     std::copy(data.begin(), data.end(), next.begin() + address);
-    // A write of any byte of a register writes the register (check_write checks the value it
-    // leaves, the other byte as it was).
-    const auto covers = [&](std::uint8_t a) {
-        return a < address + data.size() && address < a + dxl::register_at(a)->size;
-    };
+    const auto covers = [&](std::uint8_t a) { return touches(address, data.size(), a); };
     std::uint8_t error = 0;
     if (covers(kGoal)) {
         const int goal = next[kGoal] | (next[kGoal + 1] << 8);
@@ -190,7 +196,7 @@ std::uint8_t Rx64Servo::apply_write(std::uint8_t address, std::span<const std::u
 }
 
 std::uint8_t Rx64Servo::register_write(std::uint8_t address, std::span<const std::uint8_t> data) {
-    if (address + data.size() > dxl::kRx64TableSize || dxl::check_write(address, data, dxl::known_image(memory_))) return dxl::kErrRange;
+    if (refused_by_table(address, data, memory_)) return dxl::kErrRange;
     has_registered_ = true;
     registered_address_ = address;
     registered_data_.assign(data.begin(), data.end());
