@@ -16,13 +16,16 @@ namespace {
 constexpr arm::NumberRange kLatencyCreditUs{0, 50, "us"};
 constexpr arm::NumberRange kProbability{0, 1, {}};
 constexpr arm::NumberRange kDelayMs{0, 10000, "ms"};
+// --servos without --baud: 1 Mbps, the rate arms of X-series servos are commonly set to (their
+// factory rate, 57,600 bps, is too slow for a control loop) [bit/s].
+constexpr int kServosDefaultBaud = 1'000'000;
 
 volatile int g_stop = 0;
 extern "C" void on_signal(int) { g_stop = 1; }
 
 struct Options {
     armcli::ModelOptions model;
-    std::string link, log;
+    std::string link, log, servos;
     bool pace = false, echo = false, quiet = false;
     int baud = 0;
     double latency_credit_us = 50;
@@ -36,13 +39,19 @@ struct Options {
 int main(int argc, char** argv) {
     CLI::App app{
         "Simulated arm bus on a pseudo terminal: the model's RX-64 servos (ai-arm) or DC joint "
-        "controllers running the firmware core (dc-arm), answering any Dynamixel Protocol 1.0 "
-        "or DC-protocol client that opens the pty. Prints the pty's path on the first line of "
-        "standard output, then serves until SIGINT or SIGTERM.",
+        "controllers running the firmware core (dc-arm), or with --servos any Protocol 2.0 "
+        "servos of the registry (X series, MX 2.0) and RX-64s on one line, answering any "
+        "Dynamixel or DC-protocol client that opens the pty. Prints the pty's path on the first "
+        "line of standard output, then serves until SIGINT or SIGTERM.",
         "arm-bus-sim"};
     armcli::configure_app(app, "arm-bus-sim");
     Options opt;
     armcli::add_model_options(app, opt.model);
+    app.add_option("--servos", opt.servos,
+                   "Instead of a model's bus, these servos: MODEL:IDS[,MODEL:IDS...], IDS a number or a "
+                   "range A-B (XM430-W350:1-4,XL330-M288:5); each answers its own protocol, at the rate "
+                   "of its Baud Rate register, set for --baud")
+        ->type_name("LIST");
     app.add_option("--link", opt.link, "Also make PATH a symlink to the pty (removed on exit)")
         ->type_name("PATH");
     app.add_option("--log", opt.log, "Write the traffic to FILE in socat's -x format "
@@ -58,8 +67,10 @@ int main(int argc, char** argv) {
                    "that much before its last byte is due, so that the client gets bytes when a real "
                    "wire would deliver them, no sooner; 0 turns the credit off")
         ->check(armcli::in_range(kLatencyCreditUs))->type_name("US")->capture_default_str();
-    app.add_option("--baud", opt.baud, "Line rate for --pace [bit/s] (default: the model's)")
-        ->check(CLI::Range(300, 4000000));
+    app.add_option("--baud", opt.baud,
+                   "Line rate [bit/s]: every servo's Baud Rate register is set for it, and with --pace "
+                   "it times the bytes (default: the model's; 1000000 with --servos)")
+        ->check(CLI::Range(300, 4500000));
     app.add_option("--drop", opt.drop, "Lose each reply with probability P")->check(armcli::in_range(kProbability))->type_name("P");
     app.add_option("--corrupt", opt.corrupt, "Flip one bit of each reply with probability P")
         ->check(armcli::in_range(kProbability))->type_name("P");
@@ -75,11 +86,7 @@ int main(int argc, char** argv) {
         armcli::print_model_list(stdout);
         return armcli::kExitOk;
     }
-    auto model = armcli::load_model("arm-bus-sim", opt.model.model);
-    if (!model) return armcli::kExitUsage;
-
     arm::sim::BusOptions bo;
-    bo.baud = opt.baud > 0 ? opt.baud : model->serial.baud;
     bo.timed = opt.pace;
     bo.echo = opt.echo;
     bo.faults.seed = opt.seed;
@@ -88,10 +95,24 @@ int main(int argc, char** argv) {
     bo.faults.delay_ns = static_cast<arm::Nanos>(std::llround(opt.delay_ms * 1e6));
     bo.faults.dead = opt.dead;
     std::string error;
-    auto bus = arm::sim::make_model_bus(*model, bo, error);
-    if (!bus) {
-        fmt::print(stderr, "arm-bus-sim: model {}: {}\n", model->name, error);
-        return armcli::kExitUsage;
+    std::unique_ptr<arm::sim::Bus> bus;
+    if (!opt.servos.empty()) {
+        const auto groups = arm::sim::parse_servo_list(opt.servos, error);
+        if (groups.empty()) {
+            fmt::print(stderr, "arm-bus-sim: --servos {}: {}\n", arm::printable_quote(opt.servos), error);
+            return armcli::kExitUsage;
+        }
+        bo.baud = opt.baud > 0 ? opt.baud : kServosDefaultBaud;
+        bus = arm::sim::make_servo_bus(groups, bo);
+    } else {
+        auto model = armcli::load_model("arm-bus-sim", opt.model.model);
+        if (!model) return armcli::kExitUsage;
+        bo.baud = opt.baud > 0 ? opt.baud : model->serial.baud;
+        bus = arm::sim::make_model_bus(*model, bo, error);
+        if (!bus) {
+            fmt::print(stderr, "arm-bus-sim: model {}: {}\n", model->name, error);
+            return armcli::kExitUsage;
+        }
     }
     std::FILE* log_file = nullptr;
     if (!opt.log.empty() && !(log_file = std::fopen(opt.log.c_str(), "w"))) {
