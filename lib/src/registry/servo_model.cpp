@@ -4,6 +4,9 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
 
 #include "arm/records/tokens.hpp"
 
@@ -67,6 +70,14 @@ std::pair<int64_t, int64_t> representable(uint8_t size, Encoding encoding) {
     return {0, (int64_t{1} << bits) - 1};
 }
 
+// An optional string key: "" when absent, an error when it is there but no string.
+std::string optional_string(const toml::table& table, std::string_view key, const std::string& context) {
+    const auto* node = table.get(key);
+    if (!node) return {};
+    if (const auto v = node->value<std::string>()) return *v;
+    throw RegistryError(fmt::format("{}: '{}' must be a string", context, key));
+}
+
 Register parse_register(const toml::table& entry, const std::string& origin,
                         std::span<const Unit> units) {
     Register r;
@@ -88,6 +99,13 @@ Register parse_register(const toml::table& entry, const std::string& origin,
     r.encoding = encoding_of(entry, context);
     r.unit = required<std::string>(entry, "unit", context);
     r.description = entry["description"].value_or(std::string());
+    r.limit = optional_string(entry, "limit", context);
+    r.limit_min = optional_string(entry, "limit_min", context);
+    r.limit_max = optional_string(entry, "limit_max", context);
+    if (r.limit_min.empty() != r.limit_max.empty())
+        throw RegistryError(fmt::format("{}: 'limit_min' and 'limit_max' go together (one bounds each end)", context));
+    if (!r.limit.empty() && !r.limit_min.empty())
+        throw RegistryError(fmt::format("{}: 'limit' (+-one register) and 'limit_min'/'limit_max' exclude each other", context));
     if (std::none_of(units.begin(), units.end(), [&](const Unit& u) { return u.name == r.unit; }))
         throw RegistryError(fmt::format("{}: unknown unit '{}'", context, r.unit));
     // Six-byte registers (a few model-information fields) are read as bytes, never as numbers.
@@ -108,6 +126,89 @@ void check_no_overlap(const std::vector<Register>& registers, const std::string&
             throw RegistryError(fmt::format("{}: register {} at {} overlaps {} ({} bytes at {})", origin,
                                             registers[i].name, registers[i].address, prev.name,
                                             prev.size, prev.address));
+    }
+}
+
+// A limit key names another register of the same model (the one whose value bounds this one).
+// (By its exact name: a file spells names one way, find()'s looser spellings are for users.)
+bool has_register(const ServoModel& m, const std::string& name) {
+    return std::any_of(m.registers.begin(), m.registers.end(), [&](const Register& r) { return r.name == name; });
+}
+
+void check_limits(const ServoModel& m, const std::string& origin) {
+    for (const auto& r : m.registers) {
+        const std::pair<const char*, const std::string*> keys[] = {
+            {"limit", &r.limit}, {"limit_min", &r.limit_min}, {"limit_max", &r.limit_max}};
+        for (const auto& [key, target] : keys)
+            if (!target->empty() && (*target == r.name || !has_register(m, *target)))
+                throw RegistryError(fmt::format("{}: register {}: '{}' names '{}', which is not another register of the model",
+                                                origin, r.name, key, *target));
+    }
+}
+
+// baud_rates = { VALUE = BPS, ... }: every key a value the baud_rate register holds, every rate
+// positive; baud_clock, where there is one, positive too.
+void parse_bauds(const toml::table& doc, ServoModel& m, const std::string& origin) {
+    if (const auto* clock = doc.get("baud_clock")) {
+        const auto v = clock->value<int64_t>();
+        if (!v || *v <= 0 || *v > std::numeric_limits<int>::max())
+            throw RegistryError(fmt::format("{}: 'baud_clock' must be a positive integer [bit/s]", where(origin, *clock)));
+        m.baud_clock = static_cast<int>(*v);
+    }
+    const auto* node = doc.get("baud_rates");
+    if (!node) return;
+    const auto* table = node->as_table();
+    if (!table) throw RegistryError(fmt::format("{}: 'baud_rates' must be a table of value = bit/s", where(origin, *node)));
+    const Register* reg = m.find("baud_rate");
+    for (const auto& [key, rate] : *table) {
+        const std::string k(key.str());
+        char* end = nullptr;
+        const long long value = std::strtoll(k.c_str(), &end, 10);
+        const std::string context = fmt::format("{}: baud_rates.{}", where(origin, rate), k);
+        if (k.empty() || *end != '\0') throw RegistryError(fmt::format("{}: the key is not a baud_rate value (an integer)", context));
+        if (reg && (value < reg->min || value > reg->max))
+            throw RegistryError(fmt::format("{}: value {} is outside baud_rate's range {}..{}", context, value, reg->min, reg->max));
+        const auto bps = rate.value<int64_t>();
+        if (!bps || *bps <= 0 || *bps > std::numeric_limits<int>::max())
+            throw RegistryError(fmt::format("{}: the rate must be a positive integer [bit/s]", context));
+        m.baud_rates.emplace(value, static_cast<int>(*bps));
+    }
+}
+
+// operating_modes = [ { value, name, goal, position_limits }, ... ]: values the operating_mode
+// register holds, each once, names from the fixed list, goals registers of the model.
+void parse_modes(const toml::table& doc, ServoModel& m, const std::string& origin) {
+    const auto* node = doc.get("operating_modes");
+    if (!node) return;
+    const auto* modes = node->as_array();
+    if (!modes) throw RegistryError(fmt::format("{}: 'operating_modes' must be an array of tables", where(origin, *node)));
+    const Register* reg = m.find("operating_mode");
+    if (!reg) throw RegistryError(fmt::format("{}: 'operating_modes' but no register operating_mode", where(origin, *node)));
+    static constexpr std::string_view kNames[] = {"current", "velocity", "position", "extended_position",
+                                                  "current_based_position", "pwm"};
+    for (const auto& item : *modes) {
+        const auto* entry = item.as_table();
+        const std::string at = where(origin, item);
+        if (!entry) throw RegistryError(fmt::format("{}: an operating_modes entry must be a table", at));
+        OperatingMode mode;
+        const int64_t value = required<int64_t>(*entry, "value", fmt::format("{}: operating mode", at));
+        const std::string context = fmt::format("{}: operating mode {}", at, value);
+        if (value < reg->min || value > reg->max)
+            throw RegistryError(fmt::format("{}: value is outside operating_mode's range {}..{}", context, reg->min, reg->max));
+        mode.value = static_cast<int>(value);
+        mode.name = required<std::string>(*entry, "name", context);
+        if (std::find(std::begin(kNames), std::end(kNames), mode.name) == std::end(kNames))
+            throw RegistryError(fmt::format("{}: unknown mode name '{}'", context, mode.name));
+        mode.goal = required<std::string>(*entry, "goal", context);
+        if (!has_register(m, mode.goal))
+            throw RegistryError(fmt::format("{}: goal '{}' is not a register of the model", context, mode.goal));
+        if (const auto* pl = entry->get("position_limits")) {
+            const auto b = pl->value<bool>();
+            if (!b) throw RegistryError(fmt::format("{}: 'position_limits' must be true or false", context));
+            mode.position_limits = *b;
+        }
+        if (m.mode(mode.value)) throw RegistryError(fmt::format("{}: listed twice", context));
+        m.operating_modes.push_back(std::move(mode));
     }
 }
 
@@ -141,6 +242,49 @@ const Register* ServoModel::covering(uint16_t address) const {
 
 uint16_t ServoModel::table_size() const {
     return registers.empty() ? 0 : static_cast<uint16_t>(registers.back().address + registers.back().size);
+}
+
+namespace {
+// e-manual, the baud-rate includes: "Less than 3% of the baud rate error margin will not affect
+// to UART communication"; the margin is taken of the servo's own rate, as sim/bus.cpp does.
+bool within_margin(int bps, int servo_bps) {
+    return 100 * std::llabs(int64_t{bps} - servo_bps) <= int64_t{3} * servo_bps;
+}
+}  // namespace
+
+std::optional<int> ServoModel::baud_of(int64_t value) const {
+    if (const auto it = baud_rates.find(value); it != baud_rates.end()) return it->second;
+    if (baud_clock <= 0 || value < 0) return std::nullopt;
+    // The formula holds for what the register can hold, not for any number.
+    if (const Register* reg = find("baud_rate"); reg && (value < reg->min || value > reg->max)) return std::nullopt;
+    return static_cast<int>(baud_clock / (value + 1));
+}
+
+std::optional<int64_t> ServoModel::baud_value_for(int bps) const {
+    if (bps <= 0) return std::nullopt;
+    std::optional<int64_t> best;
+    int64_t best_error = 0;
+    const auto consider = [&](int64_t value) {
+        const auto rate = baud_of(value);
+        if (!rate || !within_margin(bps, *rate)) return;
+        const int64_t error = std::llabs(int64_t{bps} - *rate);
+        if (!best || error < best_error) best = value, best_error = error;
+    };
+    for (const auto& [value, rate] : baud_rates) consider(value);
+    if (baud_clock > 0) {
+        // baud_clock / (value + 1) is nearest bps around value = clock / bps - 1; a listed value
+        // means its listed rate, not the formula's, and was considered above.
+        const int64_t guess = std::llround(double(baud_clock) / bps) - 1;
+        for (int64_t v = guess - 1; v <= guess + 1; ++v)
+            if (!baud_rates.count(v)) consider(v);
+    }
+    return best;
+}
+
+const OperatingMode* ServoModel::mode(int value) const {
+    for (const auto& m : operating_modes)
+        if (m.value == value) return &m;
+    return nullptr;
 }
 
 std::vector<Unit> parse_units_toml(std::string_view text, const std::string& origin) {
@@ -187,6 +331,9 @@ ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
     std::sort(m.registers.begin(), m.registers.end(),
               [](const Register& a, const Register& b) { return a.address < b.address; });
     check_no_overlap(m.registers, origin);
+    check_limits(m, origin);
+    parse_bauds(doc, m, origin);
+    parse_modes(doc, m, origin);
     for (const auto& r : m.registers) {
         const auto unit = std::find_if(units.begin(), units.end(), [&](const Unit& u) { return u.name == r.unit; });
         if (!unit->conversion_key.empty() && !m.conversion.count(unit->conversion_key))

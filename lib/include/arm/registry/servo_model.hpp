@@ -41,7 +41,20 @@ struct Register {
     std::string unit;                      //!< a name of data/servos/units.toml
     Encoding encoding = Encoding::unsigned_int;
     std::string description;               //!< a few words, "" where the file gives none
+    //! Another register of the same model whose value bounds this one's at write time (the
+    //! e-manual's "-Velocity Limit(44) ~ Velocity Limit(44)"): written values outside
+    //! [-limit, +limit] (limit) or [limit_min, limit_max] get the data-limit error. "" = none.
+    std::string limit;
+    std::string limit_min, limit_max;
     bool writable() const { return access == Access::read_write; }
+};
+
+//! One value of a model's operating_mode register (X series, MX 2.0).
+struct OperatingMode {
+    int value = 0;            //!< the operating_mode register's value
+    std::string name;         //!< "current", "velocity", "position", "extended_position", "current_based_position", "pwm"
+    std::string goal;         //!< the register the mode follows: "goal_current", "goal_velocity", "goal_position", "goal_pwm"
+    bool position_limits = false;  //!< goal_position's limit_min/limit_max apply in this mode (position mode only)
 };
 
 struct ServoModel {
@@ -52,6 +65,11 @@ struct ServoModel {
     EepromLock eeprom_lock = EepromLock::torque_enable;
     std::map<std::string, double, std::less<>> conversion;  //!< per-model unit factors
     std::vector<Register> registers;                        //!< in address order
+    //! baud_rate register value -> line rate [bit/s], as the e-manual lists them.
+    std::map<int64_t, int> baud_rates;
+    //! For Protocol 1.0 models: bit/s = baud_clock / (value + 1) for any value (0 = none: only the list).
+    int baud_clock = 0;
+    std::vector<OperatingMode> operating_modes;  //!< empty for models without operating_mode
 
     //! By name (goal_position; also "Goal Position", "goal-position"), or nullptr.
     const Register* find(std::string_view name) const;
@@ -61,6 +79,11 @@ struct ServoModel {
     const Register* covering(uint16_t address) const;
     //! One past the last register's last byte: the size of the control table [bytes].
     uint16_t table_size() const;
+    //! The line rate of a baud_rate value: the list, else the clock formula; nullopt when neither.
+    std::optional<int> baud_of(int64_t value) const;
+    //! The value whose rate is `bps` (within 3 %: e-manual, "less than 3 % ... will not affect"), or nullopt.
+    std::optional<int64_t> baud_value_for(int bps) const;
+    const OperatingMode* mode(int value) const;  //!< nullptr for a value the model does not have
 };
 
 //! A registry file that is not a valid model: the message names the file, the register and the
