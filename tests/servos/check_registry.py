@@ -27,10 +27,17 @@ AREAS = ("eeprom", "ram")
 LOCKS = ("torque_enable", "lock")
 SIZES = (1, 2, 4, 6)
 TOP_KEYS = {"name": str, "model_number": int, "protocol": int, "source": str, "source_commit": str,
-            "eeprom_lock": str, "conversion": dict, "registers": list}
+            "eeprom_lock": str, "conversion": dict, "registers": list, "baud_rates": dict}
+OPTIONAL_TOP_KEYS = {"baud_clock": int, "operating_modes": list}
 REG_KEYS = {"name": str, "address": int, "size": int, "access": str, "area": str, "min": int, "max": int,
             "unit": str}
-OPTIONAL_REG_KEYS = {"default": int, "encoding": str, "description": str}
+OPTIONAL_REG_KEYS = {"default": int, "encoding": str, "description": str, "limit": str, "limit_min": str,
+                     "limit_max": str}
+MODE_KEYS = {"value": int, "name": str, "goal": str}
+OPTIONAL_MODE_KEYS = {"position_limits": bool}
+MODE_NAMES = ("current", "velocity", "position", "extended_position", "current_based_position", "pwm")
+# e-manual, the baud-rate includes: a margin of error under 3 % does not affect UART communication.
+BAUD_MARGIN = 0.03
 # The registers a tool needs on every servo.
 REQUIRED_REGISTERS = ("id", "baud_rate", "torque_enable", "goal_position", "present_position", "model_number",
                       "firmware_version", "return_delay_time", "status_return_level", "led")
@@ -61,6 +68,20 @@ SPOT = {
     "MX-64(2.0)": (311, [("goal_current", 102, 2)]),
     "MX-106(2.0)": (321, [("current_limit", 38, 2)]),
 }
+# baud_rate value -> bit/s as the e-manual's baud-rate tables list them (None: the model has no such
+# value), worked out by hand from the pages and their includes.
+SPOT_BAUDS = {
+    ("XM430-W350", 3): 1000000, ("XM430-W350", 7): 4500000, ("XL330-M288", 6): 4000000,
+    ("XL330-M288", 7): None, ("XL-320", 0): 9600, ("XL-320", 3): 1000000, ("MX-28", 252): 3000000,
+    ("MX-64(2.0)", 1): 57600,
+}
+# The Protocol 1.0 include (control_table_baudrate.md) names the standard rate each of these values
+# serves; the file's rate for it (list or baud_clock) must be within the margin of it.
+STANDARD_1_0 = {1: 1000000, 3: 500000, 4: 400000, 7: 250000, 9: 200000, 16: 115200, 34: 57600, 103: 19200,
+                207: 9600}
+# The operating_mode values each page's include lists.
+SPOT_MODES = {"XM430-W350": [0, 1, 3, 4, 5, 16], "XL430-W250": [1, 3, 4, 16], "XC430-W150": [1, 3, 4, 16],
+              "MX-28(2.0)": [1, 3, 4, 16], "MX-106(2.0)": [0, 1, 3, 4, 5, 16]}
 SPOT_DEFAULTS = {  # (model, register): initial value from the page
     ("XM430-W350", "current_limit"): 1193,
     ("XM430-W350", "position_p_gain"): 800,
@@ -104,8 +125,12 @@ class Checker:
             elif not isinstance(doc[key], typ) or (typ is int and isinstance(doc[key], bool)):
                 self.err(fname, f"key '{key}' must be a {typ.__name__}")
                 ok = False
+        for key, typ in OPTIONAL_TOP_KEYS.items():
+            if key in doc and (not isinstance(doc[key], typ) or isinstance(doc[key], bool)):
+                self.err(fname, f"key '{key}' must be a {typ.__name__}")
+                ok = False
         for key in doc:
-            if key not in TOP_KEYS:
+            if key not in TOP_KEYS and key not in OPTIONAL_TOP_KEYS:
                 self.err(fname, f"unknown key '{key}'")
         if not ok:
             return None
@@ -204,12 +229,103 @@ class Checker:
                 self.err(fname, "missing: every model must carry it", rname)
         if doc["eeprom_lock"] == "lock" and "lock" not in regs:
             self.err(fname, "eeprom_lock is 'lock' but the file has no register 'lock'", "lock")
+        self.check_limits(fname, regs)
+        self.check_bauds(fname, doc, regs)
+        self.check_modes(fname, doc, regs)
         mn = regs.get("model_number")
         if mn is not None and mn.get("default") != doc["model_number"]:
             self.err(fname, f"default {mn.get('default')} differs from model_number {doc['model_number']}",
                      "model_number")
         self.spot_check(fname, doc, regs)
         return doc, regs
+
+    def check_limits(self, fname, regs):
+        """A limit key names another register of the same model; limit_min and limit_max go together."""
+        for rname, reg in regs.items():
+            for key in ("limit", "limit_min", "limit_max"):
+                target = reg.get(key)
+                if isinstance(target, str) and (target == rname or target not in regs):
+                    self.err(fname, f"{key} '{target}' is not another register of the model", rname)
+            if ("limit_min" in reg) != ("limit_max" in reg):
+                self.err(fname, "limit_min and limit_max go together", rname)
+            if "limit" in reg and "limit_min" in reg:
+                self.err(fname, "limit and limit_min/limit_max exclude each other", rname)
+
+    def baud_of(self, doc, regs, value):
+        """The line rate of a baud_rate value, as the C++ registry's ServoModel::baud_of reads it."""
+        table = {int(k): v for k, v in doc["baud_rates"].items() if re.fullmatch(r"-?[0-9]+", k)}
+        if value in table:
+            return table[value]
+        reg, clock = regs.get("baud_rate"), doc.get("baud_clock")
+        if clock and reg and reg["min"] <= value <= reg["max"]:
+            return clock // (value + 1)
+        return None
+
+    def check_bauds(self, fname, doc, regs):
+        reg = regs.get("baud_rate")
+        if reg is None:
+            return
+        for key, rate in doc["baud_rates"].items():
+            if not re.fullmatch(r"-?[0-9]+", key):
+                self.err(fname, f"baud_rates: key '{key}' is not a baud_rate value (an integer)")
+                continue
+            if not reg["min"] <= int(key) <= reg["max"]:
+                self.err(fname, f"baud_rates: value {key} is outside baud_rate's range [{reg['min']}, {reg['max']}]")
+            if not isinstance(rate, int) or isinstance(rate, bool) or rate <= 0:
+                self.err(fname, f"baud_rates: the rate of {key} must be a positive integer (bit/s)")
+        clock = doc.get("baud_clock")
+        if doc["protocol"] == 1 and not clock:
+            self.err(fname, "a Protocol 1.0 model needs baud_clock (bit/s = baud_clock / (value + 1))")
+        if doc["protocol"] == 2 and clock is not None:
+            self.err(fname, "baud_clock is for Protocol 1.0 models (the 2.0 pages list every value)")
+        if clock is not None and clock <= 0:
+            self.err(fname, "baud_clock must be a positive integer (bit/s)")
+        if "default" in reg and self.baud_of(doc, regs, reg["default"]) is None:
+            self.err(fname, f"default {reg['default']} is not in baud_rates (nor given by baud_clock)", "baud_rate")
+        if doc["protocol"] == 1:
+            for value, standard in STANDARD_1_0.items():
+                rate = self.baud_of(doc, regs, value)
+                if rate is None or abs(standard - rate) > BAUD_MARGIN * rate:
+                    self.err(fname, f"baud_rate {value}: {rate} bit/s, the e-manual's {standard} is not within 3 % of it")
+
+    def check_modes(self, fname, doc, regs):
+        reg = regs.get("operating_mode")
+        modes = doc.get("operating_modes")
+        if reg is None:
+            if modes is not None:
+                self.err(fname, "operating_modes but no register operating_mode")
+            return
+        if modes is None:
+            self.err(fname, "missing: the model has operating_mode, so operating_modes lists its values", "operating_modes")
+            return
+        seen = set()
+        for i, mode in enumerate(modes):
+            label = f"operating_modes[{i}]"
+            if not isinstance(mode, dict):
+                self.err(fname, f"{label} is not a table")
+                continue
+            bad = [k for k, typ in MODE_KEYS.items()
+                   if not isinstance(mode.get(k), typ) or (typ is int and isinstance(mode.get(k), bool))]
+            bad += [k for k, typ in OPTIONAL_MODE_KEYS.items() if k in mode and not isinstance(mode[k], typ)]
+            bad += [k for k in mode if k not in MODE_KEYS and k not in OPTIONAL_MODE_KEYS]
+            if bad:
+                self.err(fname, f"{label}: missing, mistyped or unknown key(s) {', '.join(bad)}")
+                continue
+            value = mode["value"]
+            if not reg["min"] <= value <= reg["max"]:
+                self.err(fname, f"{label}: value {value} is outside operating_mode's range [{reg['min']}, {reg['max']}]")
+            if value in seen:
+                self.err(fname, f"{label}: value {value} is listed twice")
+            seen.add(value)
+            if mode["name"] not in MODE_NAMES:
+                self.err(fname, f"{label}: unknown mode name '{mode['name']}'")
+            goal = regs.get(mode["goal"])
+            if goal is None:
+                self.err(fname, f"{label}: goal '{mode['goal']}' is not a register of the model")
+            elif mode.get("position_limits") and "limit_min" not in goal:
+                self.err(fname, f"{label}: position_limits, but {mode['goal']} has no limit_min/limit_max")
+        if "default" in reg and reg["default"] not in seen:
+            self.err(fname, f"default {reg['default']} is not a listed operating mode", "operating_mode")
 
     def spot_check(self, fname, doc, regs):
         name = doc["name"]
@@ -224,6 +340,13 @@ class Checker:
                 elif (reg["address"], reg["size"]) != (addr, size):
                     self.err(fname, f"at {reg['address']} size {reg['size']}, the e-manual says {addr} size {size}",
                              rname)
+        for (model, value), rate in SPOT_BAUDS.items():
+            if model == name and self.baud_of(doc, regs, value) != rate:
+                self.err(fname, f"baud_rate {value}: {self.baud_of(doc, regs, value)} bit/s, the e-manual says {rate}")
+        if name in SPOT_MODES and isinstance(doc.get("operating_modes"), list):
+            values = sorted(m.get("value") for m in doc["operating_modes"] if isinstance(m, dict))
+            if values != SPOT_MODES[name]:
+                self.err(fname, f"operating modes {values}, the e-manual lists {SPOT_MODES[name]}")
         for (model, rname), value in SPOT_DEFAULTS.items():
             if model == name and rname in regs and regs[rname].get("default") != value:
                 self.err(fname, f"default {regs[rname].get('default')}, the e-manual says {value}", rname)

@@ -105,6 +105,49 @@ expect_fault "conversion factor missing" "^XM430-W350\.toml: current_limit: unit
 fresh; plant "$xm" 's/(name = "goal_position", address = )116,/\1148,/'
 expect_fault "spot check (e-manual address)" '^XM430-W350\.toml: goal_position: at 148 size 4, the e-manual says 116 size 4'
 
+fresh; plant "$xm" 's/limit = "velocity_limit"/limit = "speed_limit"/'
+expect_fault "limit names no register" "^XM430-W350\.toml: goal_velocity: limit 'speed_limit' is not another register of the model"
+
+fresh; plant "$xm" 's/, limit_max = "max_position_limit"//'
+expect_fault "limit_min without limit_max" '^XM430-W350\.toml: goal_position: limit_min and limit_max go together'
+
+fresh; plant "$xm" 's/7 = 4500000/8 = 4500000/'
+expect_fault "baud value outside the register" "^XM430-W350\.toml: baud_rates: value 8 is outside baud_rate's range \[0, 7\]"
+
+fresh; plant "$xm" 's/1 = 57600, //'
+expect_fault "default baud not in the table" '^XM430-W350\.toml: baud_rate: default 1 is not in baud_rates'
+
+fresh; plant "$xm" 's/^(baud_rates = .*)$/\1\nbaud_clock = 2000000/'
+expect_fault "baud_clock on a 2.0 model" '^XM430-W350\.toml: baud_clock is for Protocol 1\.0 models'
+
+fresh; plant "$xm" 's/3 = 1000000/3 = 100000/'
+expect_fault "spot check (e-manual baud rate)" '^XM430-W350\.toml: baud_rate 3: 100000 bit/s, the e-manual says 1000000'
+
+fresh; plant "$xm" 's/goal = "goal_pwm"/goal = "goal_voltage"/'
+expect_fault "mode's goal names no register" "^XM430-W350\.toml: operating_modes\[5\]: goal 'goal_voltage' is not a register of the model"
+
+fresh; plant "$xm" 's/value = 16,/value = 17,/'
+expect_fault "mode value outside the register" "^XM430-W350\.toml: operating_modes\[5\]: value 17 is outside operating_mode's range \[0, 16\]"
+
+fresh; plant "$xm" '/value = 3, name = "position"/d'
+expect_fault "default mode not listed" '^XM430-W350\.toml: operating_mode: default 3 is not a listed operating mode'
+
+fresh; plant "$xm" 's/(value = 3, name = "position", goal = )"goal_position"/\1"goal_velocity"/'
+expect_fault "position limits on a goal without them" '^XM430-W350\.toml: operating_modes\[2\]: position_limits, but goal_velocity has no limit_min/limit_max'
+
+fresh; plant "$xm" '/^operating_modes = \[/,/^\]/d'
+expect_fault "operating_modes missing" '^XM430-W350\.toml: operating_modes: missing: the model has operating_mode'
+
+# Protocol 1.0 faults, on a copy of the RX-64's file.
+rx=$d/RX-64.toml
+rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
+plant "$rx" 's/^baud_clock = 2000000$/baud_clock = 1000000/'
+expect_fault "1.0 clock against the e-manual's standard rates" "^RX-64\.toml: baud_rate 1: 500000 bit/s, the e-manual's 1000000 is not within 3 % of it"
+
+rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
+plant "$rx" '/^baud_clock = /d'
+expect_fault "1.0 model without baud_clock" '^RX-64\.toml: a Protocol 1\.0 model needs baud_clock'
+
 if [ $fail -ne 0 ]; then
     echo "check_registry_test: FAILED" >&2
     exit 1

@@ -116,6 +116,91 @@ TEST(Registry, ValuesAndUnitsByHand) {
     EXPECT_FALSE(physical_value(rx, *rx.find("id"), 3));  // unit none: no physical value
 }
 
+// Baud rates as the e-manual's tables give them, worked by hand: the X-series include
+// (control_table_baudrate_2.md) lists 0 ~ 7 up to 4.5M except on the XL330 (0 ~ 6); the XL-320's
+// page its own four; Protocol 1.0 servos run at 2,000,000 / (value + 1), integer division, with
+// the MX's 250 ~ 252 listed above 2 Mbps.
+TEST(Registry, BaudRatesOfTheEmanual) {
+    const ServoModel& xm = *find_servo("XM430-W350");
+    EXPECT_EQ(xm.baud_of(3), 1'000'000);
+    EXPECT_EQ(xm.baud_of(7), 4'500'000);
+    EXPECT_EQ(xm.baud_of(1), 57'600);
+    EXPECT_FALSE(xm.baud_of(8));  // outside the table, and a 2.0 model has no formula
+    EXPECT_EQ(xm.baud_value_for(4'500'000), 7);
+    EXPECT_EQ(xm.baud_value_for(57'600), 1);
+    EXPECT_FALSE(xm.baud_value_for(250'000));  // nearest are 115,200 and 1M: far more than 3 % off
+
+    const ServoModel& xl330 = *find_servo("XL330-M288");
+    EXPECT_FALSE(xl330.baud_of(7));
+    EXPECT_EQ(xl330.baud_of(6), 4'000'000);
+    EXPECT_FALSE(xl330.baud_value_for(4'500'000));
+
+    const ServoModel& xl320 = *find_servo("XL-320");
+    EXPECT_EQ(xl320.baud_of(0), 9'600);
+    EXPECT_EQ(xl320.baud_of(3), 1'000'000);
+
+    const ServoModel& rx = *find_servo("RX-64");
+    EXPECT_EQ(rx.baud_clock, 2'000'000);
+    EXPECT_EQ(rx.baud_of(34), 57'142);           // 2,000,000 / 35 = 57,142.86: integer division
+    EXPECT_EQ(rx.baud_of(1), 1'000'000);
+    EXPECT_EQ(rx.baud_of(207), 9'615);           // 2,000,000 / 208
+    EXPECT_EQ(rx.baud_value_for(57'600), 34);    // 57,600 is 0.8 % above 57,142
+    EXPECT_EQ(rx.baud_value_for(9'600), 207);
+    EXPECT_EQ(rx.baud_value_for(115'200), 16);   // 117,647: 2.1 % off, within 3 %
+    EXPECT_FALSE(rx.baud_of(256));               // not a value of the 1-byte register
+
+    const ServoModel& mx = *find_servo("MX-28");
+    EXPECT_EQ(mx.baud_of(250), 2'250'000);  // the list, not 2,000,000 / 251
+    EXPECT_EQ(mx.baud_of(252), 3'000'000);
+    EXPECT_EQ(mx.baud_value_for(3'000'000), 252);
+    EXPECT_EQ(mx.baud_value_for(2'000'000), 0);
+}
+
+// Operating modes as each page's include lists them: control_table_opmode_six_2.md (XM430)
+// has 0, 1, 3, 4, 5, 16; the XL430's operating_mode_xl.md and the MX-28(2.0)'s
+// control_table_mx_opmode_2.md have no current modes (0, 5).
+TEST(Registry, OperatingModesOfTheEmanual) {
+    const ServoModel& xm = *find_servo("XM430-W350");
+    ASSERT_TRUE(xm.mode(4));
+    EXPECT_EQ(xm.mode(4)->name, "extended_position");
+    EXPECT_EQ(xm.mode(4)->goal, "goal_position");
+    EXPECT_FALSE(xm.mode(4)->position_limits);
+    ASSERT_TRUE(xm.mode(3));
+    EXPECT_EQ(xm.mode(3)->name, "position");
+    EXPECT_TRUE(xm.mode(3)->position_limits);
+    EXPECT_EQ(xm.mode(0)->goal, "goal_current");
+    EXPECT_EQ(xm.mode(5)->name, "current_based_position");
+    EXPECT_EQ(xm.mode(16)->goal, "goal_pwm");
+    EXPECT_EQ(xm.mode(2), nullptr);
+    EXPECT_EQ(xm.operating_modes.size(), 6u);
+
+    const ServoModel& xl430 = *find_servo("XL430-W250");
+    EXPECT_EQ(xl430.mode(0), nullptr);
+    EXPECT_EQ(xl430.mode(5), nullptr);
+    EXPECT_EQ(xl430.mode(1)->goal, "goal_velocity");
+    EXPECT_EQ(find_servo("MX-28(2.0)")->mode(0), nullptr);
+    EXPECT_EQ(find_servo("MX-64(2.0)")->mode(0)->goal, "goal_current");
+    EXPECT_TRUE(find_servo("XL-320")->operating_modes.empty());  // control_mode, not operating_mode
+    EXPECT_TRUE(find_servo("RX-64")->operating_modes.empty());
+}
+
+// The goal registers' write-time bounds (the pages' "-Velocity Limit(44) ~ Velocity Limit(44)").
+TEST(Registry, GoalRegistersBoundedByLimits) {
+    const ServoModel& xm = *find_servo("XM430-W350");
+    EXPECT_EQ(xm.find("goal_velocity")->limit, "velocity_limit");
+    EXPECT_EQ(xm.find("goal_current")->limit, "current_limit");
+    EXPECT_EQ(xm.find("goal_pwm")->limit, "pwm_limit");
+    const Register& goal = *xm.find("goal_position");
+    EXPECT_EQ(goal.limit, "");
+    EXPECT_EQ(goal.limit_min, "min_position_limit");
+    EXPECT_EQ(goal.limit_max, "max_position_limit");
+    EXPECT_EQ(xm.find("profile_velocity")->limit, "");
+    // Protocol 1.0: a goal outside the angle limits sets a status bit; the file names no bound.
+    const Register& rx_goal = *find_servo("RX-64")->find("goal_position");
+    EXPECT_EQ(rx_goal.limit_min, "");
+    EXPECT_EQ(rx_goal.limit_max, "");
+}
+
 constexpr std::string_view kGoodModel = R"(
 name = "TEST-1"
 model_number = 9999
@@ -126,6 +211,26 @@ conversion.position_deg_per_tick = 0.088
 registers = [
   { name = "id", address = 7, size = 1, access = "RW", area = "eeprom", default = 1, min = 0, max = 252, unit = "none" },
   { name = "goal_position", address = 116, size = 4, access = "RW", area = "ram", min = 0, max = 4095, unit = "position" },
+]
+)";
+
+// A model with the keys of baud rates, operating modes and limits, for the refusals below.
+constexpr std::string_view kModesModel = R"(
+name = "TEST-2"
+model_number = 9998
+protocol = 2
+source = "hand-made"
+eeprom_lock = "torque_enable"
+conversion.velocity_rpm_per_unit = 0.229
+baud_rates = { 0 = 9600, 1 = 57600 }
+operating_modes = [
+  { value = 1, name = "velocity", goal = "goal_velocity" },
+]
+registers = [
+  { name = "baud_rate", address = 8, size = 1, access = "RW", area = "eeprom", default = 1, min = 0, max = 7, unit = "none" },
+  { name = "operating_mode", address = 11, size = 1, access = "RW", area = "eeprom", default = 1, min = 0, max = 16, unit = "none" },
+  { name = "velocity_limit", address = 44, size = 4, access = "RW", area = "eeprom", default = 350, min = 0, max = 1023, unit = "velocity" },
+  { name = "goal_velocity", address = 104, size = 4, access = "RW", area = "ram", min = -1023, max = 1023, unit = "velocity", encoding = "signed", limit = "velocity_limit" },
 ]
 )";
 
@@ -143,6 +248,38 @@ std::string with(std::string_view from, std::string_view to) {
     const auto at = t.find(from);
     EXPECT_NE(at, std::string::npos) << from;
     return t.replace(at, from.size(), to);
+}
+
+std::string modes_with(std::string_view from, std::string_view to) {
+    std::string t(kModesModel);
+    const auto at = t.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return t.replace(at, from.size(), to);
+}
+
+bool says(const std::string& error, std::string_view what) {
+    return error.find(what) != std::string::npos;
+}
+
+TEST(Registry, RefusesBadBaudModeAndLimitKeys) {
+    ASSERT_EQ(error_of(std::string(kModesModel)), "");
+    const ServoModel good = parse_servo_toml(kModesModel, "test.toml", units());
+    EXPECT_EQ(good.baud_of(1), 57'600);
+    EXPECT_EQ(good.mode(1)->goal, "goal_velocity");
+    EXPECT_EQ(good.find("goal_velocity")->limit, "velocity_limit");
+    const std::string missing_limit = error_of(modes_with("limit = \"velocity_limit\"", "limit = \"speed_limit\""));
+    EXPECT_TRUE(says(missing_limit, "register goal_velocity: 'limit' names 'speed_limit'")) << missing_limit;
+    EXPECT_TRUE(says(error_of(modes_with("limit = \"velocity_limit\"", "limit_min = \"velocity_limit\"")),
+                     "'limit_min' and 'limit_max' go together"));
+    EXPECT_TRUE(says(error_of(modes_with("1 = 57600", "8 = 57600")), "baud_rates.8: value 8 is outside baud_rate's range 0..7"));
+    EXPECT_TRUE(says(error_of(modes_with("1 = 57600", "1 = \"fast\"")), "baud_rates.1: the rate must be a positive integer"));
+    EXPECT_TRUE(says(error_of(modes_with("{ 0 = 9600", "{ x = 9600")), "baud_rates.x: the key is not a baud_rate value"));
+    EXPECT_TRUE(says(error_of(modes_with("value = 1,", "value = 17,")), "operating mode 17: value is outside operating_mode's range 0..16"));
+    EXPECT_TRUE(says(error_of(modes_with("goal = \"goal_velocity\"", "goal = \"goal_speed\"")), "goal 'goal_speed' is not a register"));
+    EXPECT_TRUE(says(error_of(modes_with("name = \"velocity\"", "name = \"wheel\"")), "unknown mode name 'wheel'"));
+    EXPECT_TRUE(says(error_of(modes_with("goal = \"goal_velocity\" },", "goal = \"goal_velocity\" },\n  { value = 1, name = \"pwm\", goal = \"goal_velocity\" },")),
+                     "operating mode 1: listed twice"));
+    EXPECT_TRUE(says(error_of(modes_with("protocol = 2", "protocol = 2\nbaud_clock = -5")), "'baud_clock' must be a positive integer"));
 }
 
 TEST(Registry, RefusesBadFilesNamingTheProblem) {
