@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "arm/protocol/control_table.hpp"
+#include "arm/registry/registry.hpp"
 
 using namespace arm::dxl;
 
@@ -97,6 +98,9 @@ TEST(ControlTable, GeneratedConstantsAreTheTable) {
     EXPECT_EQ(*find_register("model_number")->default_value, kRx64ModelNumber);
     for (const auto& r : table) EXPECT_EQ(r.area == Area::eeprom, r.address < addr::ram_start) << r.name;
     EXPECT_EQ(units::position_max, find_register("goal_position")->max);
+    // The 1.0 baud formula's clock is the file's baud_clock, as the registry reads it too.
+    EXPECT_EQ(units::baud_clock, arm::registry::find_servo("RX-64")->baud_clock);
+    EXPECT_EQ(format_unit(*find_register("baud_rate"), 34), "57142 bit/s");  // 2,000,000 / 35
 }
 
 TEST(ControlTable, Lookup) {

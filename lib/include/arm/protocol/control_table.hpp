@@ -30,7 +30,7 @@ enum class Unit : uint8_t {
     voltage,      //!< 0.1 V per unit
     celsius,      //!< °C
     delay_us,     //!< 2 µs per unit (return delay time)
-    baud,         //!< bit/s = 2,000,000 / (value + 1)
+    baud,         //!< bit/s = units::baud_clock / (value + 1)
 };
 
 // The register addresses (arm::dxl::addr::goal_position, ...), addr::ram_start, kRx64TableSize
@@ -48,7 +48,7 @@ inline constexpr int magnitude_mask = 0x3FF;       //!< bits 0-9 of present spee
 inline constexpr int direction_bit = 0x400;        //!< bit 10: 1 = CW (towards smaller positions)
 inline constexpr double volts_per_unit = conversion::voltage_v_per_unit;
 inline constexpr int delay_us_per_unit = 2;        //!< return delay time (units.toml: time_2us)
-inline constexpr int baud_clock = 2'000'000;       //!< baud = baud_clock / (value + 1)
+inline constexpr int baud_clock = kRx64BaudClock;  //!< baud = baud_clock / (value + 1): RX-64.toml's baud_clock
 //! A line rate within 3 % of the servo's own is understood (e-manual, the baud-rate include).
 inline constexpr double baud_tolerance = 0.03;
 }  // namespace units
