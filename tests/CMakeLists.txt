@@ -57,6 +57,8 @@ endforeach()
 # each kind of planted fault.
 add_test(NAME servos.registry COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/servos/check_registry.py ${CMAKE_SOURCE_DIR}/data/servos)
 add_test(NAME servos.registry_selftest COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/servos/check_registry_test.sh)
+# About 35 validator runs, one per planted fault: some 10 s of CPU, but a minute of wall time on a
+# loaded 2-core machine (measured 59 s at load 11.5), so the timeout guards a hang, not the load.
 set_tests_properties(servos.registry_selftest PROPERTIES
   ENVIRONMENT "ARM_SRC=${CMAKE_SOURCE_DIR}"
-  TIMEOUT 60)
+  TIMEOUT 240)
