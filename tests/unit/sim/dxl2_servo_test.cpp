@@ -318,8 +318,9 @@ TEST(Dxl2Servo, ATrapezoidalProfileTakesTheHandWorkedTime) {
     EXPECT_EQ(s->value("moving"), 1);
     EXPECT_EQ(s->value("moving_status") & 0x30, 0x30);  // trapezoidal profile
     EXPECT_NEAR(double(s->value("present_velocity")), 100, 1);
-    at(expected_s - 0.01);
-    EXPECT_LT(s->value("present_position"), 4000);
+    // 50 ms before the end the ramp down still has a t^2 / 2 = 6.1 ticks to go.
+    at(expected_s - 0.05);
+    EXPECT_LT(s->value("present_position"), 3997);
     at(expected_s + 0.01);
     EXPECT_EQ(s->value("present_position"), 4000);
     EXPECT_EQ(s->value("moving"), 0);
