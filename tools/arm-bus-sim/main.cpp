@@ -50,7 +50,8 @@ int main(int argc, char** argv) {
     app.add_option("--servos", opt.servos,
                    "Instead of a model's bus, these servos: MODEL:IDS[,MODEL:IDS...], IDS a number or a "
                    "range A-B (XM430-W350:1-4,XL330-M288:5); each answers its own protocol, at the rate "
-                   "of its Baud Rate register, set for --baud")
+                   "of its Baud Rate register, set for --baud or for the @BAUD after its ids "
+                   "(XM430-W350:1-2@57600)")
         ->type_name("LIST");
     app.add_option("--link", opt.link, "Also make PATH a symlink to the pty (removed on exit)")
         ->type_name("PATH");

@@ -44,6 +44,20 @@ bool parse_ids(std::string_view s, std::vector<int>& ids) {
     return true;
 }
 
+// "57600": a rate the model's Baud Rate register can be set for.
+bool parse_baud(std::string_view s, const registry::ServoModel& m, int& baud, std::string& error) {
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), baud);
+    if (ec != std::errc() || p != s.data() + s.size() || baud <= 0) {
+        error = fmt::format("'@{}' is not a baud rate in bit/s", s);
+        return false;
+    }
+    if (!m.baud_value_for(baud)) {
+        error = fmt::format("{} has no baud rate {} bit/s", m.name, baud);
+        return false;
+    }
+    return true;
+}
+
 // Model names hold dashes ("XM430-W350"), ids ranges do too: the model is what comes before
 // the last ':'.
 bool add_item(std::string_view item, std::vector<ServoGroup>& groups, std::string& error) {
@@ -65,6 +79,10 @@ bool add_item(std::string_view item, std::vector<ServoGroup>& groups, std::strin
     } else if (groups.empty()) {
         error = fmt::format("'{}' names no model: write MODEL:IDS, for example XM430-W350:1-4", item);
         return false;
+    }
+    if (const size_t at = item.find('@'); at != std::string_view::npos) {
+        if (!parse_baud(item.substr(at + 1), *groups.back().model, groups.back().baud, error)) return false;
+        item = item.substr(0, at);
     }
     if (!parse_ids(item, groups.back().ids)) {
         error = fmt::format("'{}' is not an id (0 to {}) or a range of ids (A-B)", item, dxl2::kMaxId);
@@ -103,12 +121,12 @@ std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const
     for (const ServoGroup& g : groups) {
         const auto c = g.model->conversion.find("position_center");
         const int center = c == g.model->conversion.end() ? 0 : static_cast<int>(std::lround(c->second));
+        const int baud = g.baud > 0 ? g.baud : options.baud;
         for (int id : g.ids) {
             if (g.model->protocol == 2) {
-                bus->add_device(std::make_unique<Dxl2Servo>(*g.model, static_cast<uint8_t>(id), options.baud,
-                                                            center, options.timed));
+                bus->add_device(std::make_unique<Dxl2Servo>(*g.model, static_cast<uint8_t>(id), baud, center, options.timed));
             } else {
-                bus->add_device(std::make_unique<Rx64Servo>(static_cast<uint8_t>(id), center, options.baud, options.timed));
+                bus->add_device(std::make_unique<Rx64Servo>(static_cast<uint8_t>(id), center, baud, options.timed));
             }
         }
     }

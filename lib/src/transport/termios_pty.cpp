@@ -10,28 +10,10 @@
 #include <cstring>
 
 #include "arm/transport/fd_io.hpp"
+#include "transport/termios2_rate.hpp"
 
 namespace arm {
 namespace {
-
-speed_t termios_speed(int baud) {
-    switch (baud) {
-        case 9600: return B9600;
-        case 19200: return B19200;
-        case 38400: return B38400;
-        case 57600: return B57600;
-        case 115200: return B115200;
-        case 230400: return B230400;
-        case 460800: return B460800;
-        case 500000: return B500000;
-        case 576000: return B576000;
-        case 921600: return B921600;
-        case 1000000: return B1000000;
-        case 2000000: return B2000000;
-        case 3000000: return B3000000;
-        default: return B0;  // a pty carries no baud rate; keep what it has
-    }
-}
 
 class TermiosTransport final : public Transport {
 public:
@@ -89,9 +71,15 @@ OpenResult open_termios(const std::string& path, int baud) {
     // looks like end of file); waiting is poll's job.
     t.c_cc[VMIN] = 1;
     t.c_cc[VTIME] = 0;
-    if (speed_t s = termios_speed(baud); s != B0) cfsetspeed(&t, s);
     if (tcsetattr(fd, TCSANOW, &t) != 0) {
         r.error = fmt::format("{}: cannot set raw 8N1: {}", path, std::strerror(errno));
+        ::close(fd);
+        return r;
+    }
+    // A pty carries no signal, but the simulator behind it reads the rate set here to decide
+    // which servos hear the client (any rate: 4.5 Mbit/s has no Bxxx constant).
+    if (baud > 0 && !detail::set_line_rate(fd, baud)) {
+        r.error = fmt::format("{}: cannot set {} bit/s: {}", path, baud, std::strerror(errno));
         ::close(fd);
         return r;
     }

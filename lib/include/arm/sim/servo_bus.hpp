@@ -16,20 +16,22 @@ namespace arm::sim {
 struct ServoGroup {
     const registry::ServoModel* model = nullptr;
     std::vector<int> ids;
+    int baud = 0;  //!< the rate their Baud Rate registers are set for [bit/s]; 0 = the bus's
 };
 
 //! Parses "XM430-W350:1-4,XL330-M288:5" (ids: a number or a range A-B; a bare number or range
-//! after a comma adds to the model before it: "XM430-W350:1,3,XL330-M288:5"). Returns the
+//! after a comma adds to the model before it: "XM430-W350:1,3,XL330-M288:5"; "@BAUD" after a
+//! model's ids sets their rate: "XM430-W350:1-2@57600"). Returns the
 //! groups, or an empty list with `error` naming the part that is wrong (an unknown model, an id
 //! outside 0..252, an id given twice to servos of one protocol, a model the simulator has no
-//! servo for).
+//! servo for, a rate the model does not list).
 std::vector<ServoGroup> parse_servo_list(std::string_view text, std::string& error);
 
 //! Whether the simulator has a servo for `model`: every Protocol 2.0 model, and the RX-64.
 bool servo_simulated(const registry::ServoModel& model);
 
 //! A bus holding the groups' servos, each resting in the middle of its position span, torque
-//! off, its baud rate register set for options.baud.
+//! off, its baud rate register set for its group's rate, else options.baud.
 std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const BusOptions& options);
 
 }  // namespace arm::sim
