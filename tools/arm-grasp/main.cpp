@@ -43,14 +43,14 @@ std::optional<std::string> parse_target(std::string_view record, Target& t) {
     if (tok.empty()) return std::string(expected);
     t.kind = std::string(tok[0]);
     size_t want = t.kind == "tray" ? 6 : (t.kind == "bottle" || t.kind == "point") ? 3 : 0;
-    if (want == 0) return fmt::format("'{}' is not a target ({})", tok[0], expected);
+    if (want == 0) return fmt::format("{} is not a target ({})", arm::printable_quote(tok[0]), expected);
     if (tok.size() - 1 != want)
         return fmt::format("{} needs {} numbers, got {} ({})", t.kind, want, tok.size() - 1, expected);
     std::vector<double> v;
     for (size_t i = 1; i < tok.size(); ++i) {
         double x;
         if (!armcli::parse_number(tok[i], x))
-            return fmt::format("'{}' is not a number ({})", tok[i], expected);
+            return fmt::format("{} is not a number ({})", arm::printable_quote(tok[i]), expected);
         v.push_back(x);
     }
     if (auto e = arm::records::values_outside(v, arm::records::kLengthMm))

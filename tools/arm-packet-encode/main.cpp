@@ -101,6 +101,7 @@ int main(int argc, char** argv) {
     };
 
     if (!opt.record.empty()) {
+        report.set_stream("the arguments");
         long line = 0;
         for (const std::string& record : armcli::argument_records(opt.record)) one(record, ++line);
     } else {

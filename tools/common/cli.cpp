@@ -87,10 +87,21 @@ void add_format_options(CLI::App& app, FormatOptions& opts, bool with_rad) {
 
 void Reporter::bad_record(long line, std::string_view message) {
     ++rejected_;
-    fmt::print(stderr, "{}: line {}: {}\n", tool_, line, message);
+    if (limit_.admit()) fmt::print(stderr, "{}: {}\n", tool_, arm::records::line_error(line, message));
 }
 
-void Reporter::error(std::string_view message) const { fmt::print(stderr, "{}: {}\n", tool_, message); }
+void Reporter::set_stream(std::string name) {
+    end_stream();
+    stream_ = std::move(name);
+}
+
+void Reporter::end_stream() {
+    if (auto summary = limit_.end_stream(stream_)) error(*summary);
+}
+
+void Reporter::error(std::string_view message) const {
+    fmt::print(stderr, "{}: {}\n", tool_, arm::printable_text(message));
+}
 
 bool Output::flush() {
     if (buf_.size() == 0) return true;

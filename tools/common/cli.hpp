@@ -11,6 +11,7 @@
 
 #include "arm/base/number_range.hpp"
 #include "arm/model/model.hpp"
+#include "arm/records/error_limit.hpp"
 #include "exit_codes.hpp"
 
 namespace armcli {
@@ -58,18 +59,29 @@ struct FormatOptions {
 };
 void add_format_options(CLI::App& app, FormatOptions& opts, bool with_rad = true);
 
-//! Counts and prints rejected records as "TOOL: line N: message".
+//! Counts rejected records and prints them as "TOOL: line N: message" (made printable), the
+//! first arm::records::kErrorsShown of each input stream; the stream's end prints "TOOL: ... N
+//! more errors on STREAM not shown" for the rest (at set_stream, end_stream, or destruction).
 class Reporter {
 public:
     explicit Reporter(std::string tool) : tool_(std::move(tool)) {}
+    ~Reporter() { end_stream(); }
+    Reporter(const Reporter&) = delete;
+    Reporter& operator=(const Reporter&) = delete;
     void bad_record(long line, std::string_view message);
     //! A message not tied to a record: "TOOL: message".
     void error(std::string_view message) const;
+    //! Ends the current stream and names the next ("standard input" until this is called).
+    void set_stream(std::string name);
+    //! Ends the current stream: the count of the errors not shown, if any.
+    void end_stream();
     long rejected() const { return rejected_; }
     const std::string& tool() const { return tool_; }
 
 private:
     std::string tool_;
+    std::string stream_ = "standard input";
+    arm::records::ErrorLimit limit_;
     long rejected_ = 0;
 };
 

@@ -15,10 +15,12 @@ namespace armcli {
 
 //! Visits the records given as arguments (argument_records: lines 1, 2, ...), or else every record on standard input,
 //! through `visit(record, line) -> bool`; false stops the reading there. Returns false (after
-//! "TOOL: error reading standard input") when reading standard input failed.
+//! "TOOL: error reading standard input") when reading standard input failed. At the end of standard
+//! input, the count of the errors not shown (Reporter::end_stream).
 template <class Visit>
-bool read_records(const Reporter& report, const std::vector<std::string>& args, Visit&& visit) {
+bool read_records(Reporter& report, const std::vector<std::string>& args, Visit&& visit) {
     if (!args.empty()) {
+        report.set_stream("the arguments");
         long line = 0;
         for (const std::string& record : argument_records(args))
             if (!visit(std::string_view(record), ++line)) break;
@@ -35,6 +37,7 @@ bool read_records(const Reporter& report, const std::vector<std::string>& args, 
         report.error("error reading standard input");
         return false;
     }
+    report.end_stream();
     return true;
 }
 

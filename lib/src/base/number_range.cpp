@@ -59,20 +59,66 @@ std::optional<std::string> parse_in_range(std::string_view name, std::string_vie
     return std::nullopt;
 }
 
+namespace {
+
+void append_hex_escape(std::string& out, unsigned char c) {
+    static constexpr char kHex[] = "0123456789ABCDEF";
+    out += "\\x";
+    out += kHex[c >> 4];
+    out += kHex[c & 15];
+}
+
+// Length of the well-formed UTF-8 sequence of a printable code point (U+00A0 and up) at the
+// start of `s`, else 0 (Unicode 15, table 3-7: no overlong form, no surrogate, at most U+10FFFF).
+size_t printable_utf8_length(std::string_view s) {
+    const auto b = [&](size_t i) { return i < s.size() ? static_cast<unsigned char>(s[i]) : 0u; };
+    const unsigned lead = b(0);
+    const size_t n = lead >= 0xC2 && lead <= 0xDF ? 2 : lead >= 0xE0 && lead <= 0xEF ? 3
+                                                      : lead >= 0xF0 && lead <= 0xF4 ? 4 : 0;
+    if (n == 0) return 0;
+    unsigned low = 0x80, high = 0xBF;  // the range of the second byte
+    if (lead == 0xE0) low = 0xA0;
+    if (lead == 0xED) high = 0x9F;
+    if (lead == 0xF0) low = 0x90;
+    if (lead == 0xF4) high = 0x8F;
+    if (b(1) < low || b(1) > high) return 0;
+    for (size_t i = 2; i < n; ++i)
+        if ((b(i) & 0xC0) != 0x80) return 0;
+    if (lead == 0xC2 && b(1) < 0xA0) return 0;  // U+0080..U+009F: the C1 controls
+    return n;
+}
+
+}  // namespace
+
 std::string printable_quote(std::string_view text) {
     constexpr size_t kShown = 40;
-    static constexpr char kHex[] = "0123456789ABCDEF";
     std::string q = "'";
     for (unsigned char c : text.substr(0, kShown)) {
-        if (c >= 0x20 && c < 0x7f) {
+        if (c >= 0x20 && c < 0x7f)
             q += static_cast<char>(c);
-        } else {
-            q += "\\x";
-            q += kHex[c >> 4];
-            q += kHex[c & 15];
-        }
+        else
+            append_hex_escape(q, c);
     }
     return q + (text.size() > kShown ? "...'" : "'");
+}
+
+std::string printable_text(std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    for (size_t i = 0; i < text.size();) {
+        const unsigned char c = static_cast<unsigned char>(text[i]);
+        if (c >= 0x20 && c < 0x7f) {
+            out += static_cast<char>(c);
+            ++i;
+        } else if (const size_t n = c >= 0x80 ? printable_utf8_length(text.substr(i)) : 0) {
+            out.append(text.substr(i, n));
+            i += n;
+        } else {
+            append_hex_escape(out, c);
+            ++i;
+        }
+    }
+    return out;
 }
 
 std::string shortest_text(double v) {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 
+#include "arm/base/number_range.hpp"
 #include "arm/base/units.hpp"
 #include "arm/model/limits.hpp"
 #include "arm/protocol/control_table.hpp"
@@ -112,7 +113,7 @@ Result parse_option(std::string_view t, std::string_view key, std::string_view v
         if (auto e = range_error("t", v, records::kTimeMs)) return e;
         out.t_ms = v;
     } else {
-        return fmt::format("unknown option '{}' (expected speed=, arm= or t=)", t);
+        return fmt::format("unknown option {} (expected speed=, arm= or t=)", printable_quote(t));
     }
     return std::nullopt;
 }
@@ -282,12 +283,12 @@ std::optional<std::string> parse_command(std::string_view record, bool rad, Comm
     const std::string_view w = p.a[0];
     const Verb* verb = find_verb(w);
     if ((!verb || !verb->motion) && (out.speed || out.arm != Side::unspecified))
-        return fmt::format("speed= and arm= apply to motion records, not to '{}'", w);
+        return fmt::format("speed= and arm= apply to motion records, not to {}", printable_quote(w));
     if (!verb)
         return fmt::format(
-            "'{}' is not a motion command (expected 5 joint angles, move, joint, gripper, ping, "
+            "{} is not a motion command (expected 5 joint angles, move, joint, gripper, ping, "
             "read, write, reg-write, action, reset, sync-write or torque)",
-            w);
+            printable_quote(w));
     return verb->parse(p);
 }
 

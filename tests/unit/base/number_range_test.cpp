@@ -75,6 +75,22 @@ TEST(NumberRange, QuotedTextIsPrintableAndShort) {
     EXPECT_EQ(printable_quote(std::string(50, 'a')), "'" + std::string(40, 'a') + "...'");
 }
 
+// Whole messages: control bytes and malformed UTF-8 escaped, well-formed letters kept (the byte
+// sequences are those of Unicode 15 table 3-7: CE B8 is U+03B8, C2 85 the C1 control U+0085,
+// C0 80 an overlong NUL, ED A0 80 a surrogate, F4 90 80 80 beyond U+10FFFF).
+TEST(NumberRange, PrintableTextEscapesWhatATerminalWouldObey) {
+    EXPECT_EQ(printable_text("joint \xCE\xB8" "2: 10 deg"), "joint \xCE\xB8" "2: 10 deg");
+    EXPECT_EQ(printable_text(std::string_view("a\0b\tc\x1B[31m\x7F", 11)), "a\\x00b\\x09c\\x1B[31m\\x7F");
+    EXPECT_EQ(printable_text("\xC2\x85"), "\\xC2\\x85");
+    EXPECT_EQ(printable_text("\xC0\x80"), "\\xC0\\x80");
+    EXPECT_EQ(printable_text("\xED\xA0\x80"), "\\xED\\xA0\\x80");
+    EXPECT_EQ(printable_text("\xF4\x90\x80\x80"), "\\xF4\\x90\\x80\\x80");
+    EXPECT_EQ(printable_text("\xF0\x9F\x98\x80"), "\xF0\x9F\x98\x80");  // U+1F600, kept
+    EXPECT_EQ(printable_text("\xCE"), "\\xCE");  // cut short at the end
+    const std::string long_text(100000, 'y');
+    EXPECT_EQ(printable_text(long_text), long_text);  // whole: a message is not cut
+}
+
 TEST(CheckedRound, RefusesExactlyWhatTheTypeCannotHold) {
     EXPECT_EQ(checked_round<int>(2.5), 3);
     EXPECT_EQ(checked_round<int>(-2.5), -3);

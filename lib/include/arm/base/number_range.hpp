@@ -50,6 +50,11 @@ std::optional<std::string> parse_in_range(std::string_view name, std::string_vie
 //! byte shows as \xNN, and a text longer than 40 bytes is cut there ("...").
 std::string printable_quote(std::string_view text);
 
+//! `text` as one printable line for a message, whole: every control byte (tab, CR, LF, DEL, the
+//! C1 controls U+0080..U+009F) and every byte of malformed UTF-8 shows as \xNN; printable ASCII
+//! and well-formed UTF-8 letters (the "θ" of a joint name) stay as they are.
+std::string printable_text(std::string_view text);
+
 //! The shortest text that reads back as `v` ("0.5", "1e+06"; "nan", "inf" for those).
 std::string shortest_text(double v);
 

@@ -4,12 +4,13 @@
 // its record and tokens, numbers and key=value options (tokens.hpp, docs/cli.md "Records"), and
 // a line of hex text read as bytes (hex_line.hpp), for the tools' records, the motion-command
 // parser and the capture readers alike; the ranges of the numbers records hold
-// (record_ranges.hpp).
+// (record_ranges.hpp); how many errors a stream shows, printable (error_limit.hpp).
 //
 // What it may include: base (its number ranges) and the C++ standard library. It reads files (LineReader) but knows no
 // port or terminal.
 #pragma once
 
+#include "arm/records/error_limit.hpp"
 #include "arm/records/hex_line.hpp"
 #include "arm/records/line_reader.hpp"
 #include "arm/records/record_ranges.hpp"
