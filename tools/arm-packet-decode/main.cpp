@@ -15,7 +15,7 @@ namespace {
 struct Options {
     armcli::ModelOptions model;
     armcli::FormatOptions format;
-    std::string input = "bin";
+    std::string input = "auto";
     std::string protocol;  // dxl | dc | both; default: the model's, else both
     bool stats = false;
     bool swap = false;
@@ -30,8 +30,10 @@ int main(int argc, char** argv) {
         "garbage. Prints one line per packet (direction '>' to the device or '<' from it, "
         "@offset or the capture's timestamp, protocol, instruction or status, id, fields by "
         "name with units, checksum verdict) and one line per junk span; a packet with a bad "
-        "checksum is shown as junk, never as a packet. Input: raw bytes (default), hex text, "
-        "socat -x/-v dumps or interceptty output; --input auto tells them apart. Without a "
+        "checksum is shown as junk, never as a packet. Input: raw bytes, hex text, socat -x/-v "
+        "dumps or interceptty output, told apart from the first 4 KiB (--input auto, the "
+        "default) or named with --input. Traffic of the other protocol than the one --model or "
+        "--protocol chose is warned of, once per input. Without a "
         "direction in the input, replies are told from requests by the conversation. With "
         "--model, ids are shown as joints and positions as joint angles.",
         "arm-packet-decode"};
@@ -40,7 +42,9 @@ int main(int argc, char** argv) {
     armcli::add_model_options(app, opt.model);
     opt.format.precision = 3;
     armcli::add_format_options(app, opt.format);
-    app.add_option("--input", opt.input, "Input format: bin, hex, socat, interceptty or auto")
+    app.add_option("--input", opt.input,
+                   "Input format: bin, hex, socat, interceptty or auto (from the first 4 KiB; at a "
+                   "terminal, from the first line)")
         ->capture_default_str()
         ->check(CLI::IsMember({"bin", "binary", "hex", "socat", "interceptty", "auto"}))
         ->type_name("FORMAT");
@@ -82,6 +86,10 @@ int main(int argc, char** argv) {
     topt.rad = opt.format.rad;
     topt.precision = opt.format.precision;
     topt.model = model ? &*model : nullptr;
+    // What chose a single protocol, for the warning on traffic of the other one.
+    const std::string chosen_by = !opt.protocol.empty() ? "--protocol " + opt.protocol
+                                  : model                ? "--model " + opt.model.model
+                                                         : "";
 
     armcli::Output out;
     out.set_line_buffered(isatty(STDOUT_FILENO) && isatty(STDIN_FILENO));
@@ -89,6 +97,7 @@ int main(int argc, char** argv) {
     std::vector<uint8_t> buf(1 << 16);
     if (opt.files.empty()) opt.files.push_back("-");
     for (const auto& file : opt.files) {
+        report.set_stream(file == "-" ? "standard input" : file);
         const int fd = file == "-" ? STDIN_FILENO : ::open(file.c_str(), O_RDONLY);
         if (fd < 0) {
             report.error(fmt::format("cannot open {}: {}", file, std::strerror(errno)));
@@ -109,6 +118,7 @@ int main(int argc, char** argv) {
             }
             if (n == 0) break;
             dec.feed(std::span<const uint8_t>(buf.data(), size_t(n)), out.buf());
+            if (interactive) dec.detect_now(out.buf());
             if (!(interactive ? out.flush() : out.maybe_flush())) {
                 report.error("cannot write to standard output");
                 return armcli::kExitIo;
@@ -116,6 +126,13 @@ int main(int argc, char** argv) {
         }
         dec.finish(out.buf());
         if (opt.stats) dec.stats(out.buf());
+        if (auto w = dec.protocol_warning(file == "-" ? "standard input" : file, chosen_by)) {
+            if (!out.flush()) {  // the warning after the packets it counts
+                report.error("cannot write to standard output");
+                return armcli::kExitIo;
+            }
+            report.error(*w);
+        }
         if (fd != STDIN_FILENO) ::close(fd);
     }
     if (!out.flush()) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "arm/base/number_range.hpp"
 #include "arm/records/hex_line.hpp"
 
 namespace arm::capture {
@@ -59,6 +60,95 @@ bool is_hex_pair_at(std::string_view l, size_t i) {
            (i + 2 == l.size() || l[i + 2] == ' ');
 }
 
+// "2026/12/17 11:08:53 socat[17399] N opening ...": socat's own messages (-d), which go to
+// standard error with the -v/-x dump when both are captured with 2> capture.log.
+bool socat_diagnostic(std::string_view l) {
+    const size_t tag = l.find(" socat[");
+    return tag != std::string_view::npos && tag >= 19 && tag <= 32 && l[4] == '/' && l[7] == '/' &&
+           l[10] == ' ' && l[13] == ':' && l[16] == ':' && l.find("] ", tag) != std::string_view::npos;
+}
+
+}  // namespace
+
+// ---- interceptty ------------------------------------------------------------------------
+// interceptty (geoffmeyers/interceptty, interceptty.c dumpbuff(); interceptty-nicedump) writes
+// one of these, each line "DIR BYTES" where DIR is '<' (program to device) or '>' followed by a
+// tab (device to program), optionally after a "-T" timestamp "[SSSSSSSS:UUUUUU]" (or the spaces
+// that stand for it on the later lines of one read):
+//   per byte (default)   "< 0x54 (T)", "> \t0x0a ([LF])", "< 0xff" (0.6: no "(c)" outside 33..126;
+//                        later versions print "(c)" for every byte, the byte itself above 127)
+//   -e EOL               "< 54(T):0d([CR]):0a([LF])" (with -f hex: "< 54:0d:0a")
+//   interceptty-nicedump "<  54 0d 0a                      | T  " (up to 10 bytes, then " | ASCII")
+
+namespace {
+
+void skip_blanks(std::string_view l, size_t& i) {
+    while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
+}
+
+// "[12345678:123456]": interceptty -T's timestamp (seconds mod 1e8, microseconds).
+void skip_interceptty_stamp(std::string_view l, size_t& i) {
+    if (i >= l.size() || l[i] != '[') return;
+    size_t j = i + 1;
+    while (j < l.size() && ((l[j] >= '0' && l[j] <= '9') || l[j] == ':')) ++j;
+    if (j < l.size() && l[j] == ']' && j > i + 1) i = j + 1;
+}
+
+bool hex_pair(std::string_view l, size_t i) {
+    return i + 1 < l.size() && hex_digit(l[i]) >= 0 && hex_digit(l[i + 1]) >= 0;
+}
+
+uint8_t pair_value(std::string_view l, size_t i) {
+    return uint8_t(hex_digit(l[i]) << 4 | hex_digit(l[i + 1]));
+}
+
+// "(T)", "([LF])", "(\xff)" after a byte of the -e form: the index past it (`i` when there is
+// none), or npos when it is malformed. A '[' byte shows as "([)", a control's name as "([LF])".
+size_t skip_char_repr(std::string_view l, size_t i) {
+    if (i >= l.size() || l[i] != '(') return i;
+    if (i + 1 < l.size() && l[i + 1] == '[') {
+        size_t k = i + 2;
+        while (k < l.size() && l[k] >= 'A' && l[k] <= 'Z') ++k;
+        if (k > i + 2 && k + 1 < l.size() && l[k] == ']' && l[k + 1] == ')') return k + 2;
+    }
+    return i + 2 < l.size() && l[i + 2] == ')' ? i + 3 : std::string_view::npos;
+}
+
+// The -e form: "HH[(c)]" items separated by ':'.
+bool parse_compact(std::string_view l, size_t i, Line& out) {
+    for (;;) {
+        if (!hex_pair(l, i)) return false;
+        out.bytes.push_back(pair_value(l, i));
+        i = skip_char_repr(l, i + 2);
+        if (i == std::string_view::npos) return false;
+        if (i == l.size()) return true;
+        if (l[i] != ':') return false;
+        ++i;
+    }
+}
+
+// The nicedump form: "HH HH ... | ASCII".
+bool parse_nicedump(std::string_view l, size_t i, Line& out) {
+    while (i < l.size() && l[i] != '|') {
+        if (!hex_pair(l, i) || (i + 2 < l.size() && l[i + 2] != ' ')) return false;
+        out.bytes.push_back(pair_value(l, i));
+        i += 2;
+        skip_blanks(l, i);
+    }
+    return i < l.size() && !out.bytes.empty();
+}
+
+bool parse_interceptty_bytes(std::string_view l, size_t i, Line& out) {
+    if (i + 1 < l.size() && l[i] == '0' && (l[i + 1] == 'x' || l[i + 1] == 'X')) {
+        if (!hex_pair(l, i + 2) || (i + 4 < l.size() && l[i + 4] != ' ' && l[i + 4] != '\t')) return false;
+        out.bytes.push_back(pair_value(l, i + 2));
+        return true;
+    }
+    // " | " never occurs in the -e form: a '|' byte shows there as "7c(|)".
+    if (l.find(" | ", i) != std::string_view::npos) return parse_nicedump(l, i, out);
+    return parse_compact(l, i, out);
+}
+
 }  // namespace
 
 void parse_hex_line(std::string_view line, Line& out) {
@@ -68,8 +158,8 @@ void parse_hex_line(std::string_view line, Line& out) {
     out.lossy = false;
     if (auto bad = records::append_hex_line(line, out.bytes)) {
         out.type = Line::Type::error;
-        out.error = fmt::format("'{}' is not hex bytes (expected pairs of hex digits, optional 0x)",
-                                bad->token.substr(0, 40));
+        out.error = printable_quote(bad->token) +
+                    " is not hex bytes (expected pairs of hex digits, optional 0x)";
         out.bytes.clear();
         return;
     }
@@ -82,7 +172,7 @@ void parse_socat_line(std::string_view l, Line& out) {
     out.error.clear();
     if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
     if (socat_header(l, out)) return;
-    if (l == "--" || l.empty()) {
+    if (l == "--" || l.empty() || socat_diagnostic(l)) {
         out.type = Line::Type::skip;
         return;
     }
@@ -117,8 +207,10 @@ void parse_interceptty_line(std::string_view l, Line& out) {
     out.lossy = false;
     if (!l.empty() && l.back() == '\r') l.remove_suffix(1);
     size_t i = 0;
-    while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
-    if (i == l.size()) {
+    skip_blanks(l, i);
+    skip_interceptty_stamp(l, i);
+    skip_blanks(l, i);
+    if (i == l.size() || l[i] == '#') {  // blank, or -e's "# Using '[LF]' as end of line char"
         out.type = Line::Type::skip;
         return;
     }
@@ -129,56 +221,74 @@ void parse_interceptty_line(std::string_view l, Line& out) {
     }
     out.direction = l[i] == '<' ? text::Direction::to_device : text::Direction::from_device;
     ++i;
-    while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
-    if (i + 4 > l.size() || l[i] != '0' || (l[i + 1] != 'x' && l[i + 1] != 'X') ||
-        hex_digit(l[i + 2]) < 0 || hex_digit(l[i + 3]) < 0 ||
-        (i + 4 < l.size() && l[i + 4] != ' ' && l[i + 4] != '\t')) {
+    skip_blanks(l, i);
+    if (!parse_interceptty_bytes(l, i, out)) {
+        out.bytes.clear();
         out.type = Line::Type::error;
-        out.error = "not an interceptty byte (expected '< 0xHH' or '> 0xHH')";
+        out.error = "not interceptty bytes (expected '< 0xHH', '< HH(c):HH(c)' as with -e, or "
+                    "'< HH HH | ASCII' as from interceptty-nicedump)";
         return;
     }
     out.type = Line::Type::data;
-    out.bytes.push_back(uint8_t(hex_digit(l[i + 2]) << 4 | hex_digit(l[i + 3])));
 }
 
-Format detect(std::span<const uint8_t> head) {
-    // Binary if any byte is neither printable ASCII nor whitespace.
-    size_t n = head.size();
-    for (size_t i = 0; i < n; ++i) {
-        const uint8_t c = head[i];
-        if (!(c == '\n' || c == '\r' || c == '\t' || (c >= 0x20 && c < 0x7F))) return Format::binary;
-    }
-    if (n == 0) return Format::binary;
-    // Look at the first few non-empty lines (the last one may be cut).
-    std::string_view s(reinterpret_cast<const char*>(head.data()), n);
+namespace {
+
+// What the first lines of a capture (up to 16, the last one only when it is the only one: it may
+// be cut) look like.
+struct HeadLines {
+    int socat = 0, interceptty = 0, hex = 0, other = 0;
+};
+
+HeadLines classify_head(std::string_view s) {
+    HeadLines n;
     Line l;
-    int socat = 0, intercept = 0, hex = 0, other = 0;
     size_t pos = 0;
     for (int k = 0; k < 16 && pos < s.size(); ++k) {
         size_t e = s.find('\n', pos);
         if (e == std::string_view::npos) {
-            if (k > 0) break;  // a cut last line says little
+            if (k > 0) break;
             e = s.size();
         }
-        std::string_view line = s.substr(pos, e - pos);
+        const std::string_view line = s.substr(pos, e - pos);
         pos = e + 1;
         Line h;
         if (socat_header(line, h)) {
-            ++socat;
+            ++n.socat;
             continue;
         }
         parse_interceptty_line(line, l);
         if (l.type == Line::Type::data) {
-            ++intercept;
+            ++n.interceptty;
             continue;
         }
+        if (l.type == Line::Type::skip) continue;
         parse_hex_line(line, l);
-        if (l.type == Line::Type::data) ++hex;
-        else if (l.type == Line::Type::error) ++other;
+        if (l.type == Line::Type::data) ++n.hex;
+        else if (l.type == Line::Type::error) ++n.other;
     }
-    if (socat) return Format::socat;
-    if (intercept && !hex) return Format::interceptty;
-    if (hex && !other) return Format::hex;
+    return n;
+}
+
+bool is_text(std::span<const uint8_t> head) {
+    for (const uint8_t c : head)
+        if (!(c == '\n' || c == '\r' || c == '\t' || (c >= 0x20 && c < 0x7F))) return false;
+    return true;
+}
+
+}  // namespace
+
+Format detect(std::span<const uint8_t> head) {
+    if (head.empty()) return Format::binary;
+    const std::string_view s(reinterpret_cast<const char*>(head.data()), head.size());
+    const HeadLines n = classify_head(s);
+    // interceptty after 0.6 shows a byte above 127 as itself ("> \t0xff (\xff)"): such a log is
+    // not text, but every line of it is an interceptty line.
+    if (n.interceptty && !n.hex && !n.other && !n.socat) return Format::interceptty;
+    if (!is_text(head)) return Format::binary;
+    if (n.socat) return Format::socat;
+    if (n.interceptty && !n.hex) return Format::interceptty;
+    if (n.hex && !n.other) return Format::hex;
     // Printable text that is none of these: treat as bytes (ASCII traffic).
     return Format::binary;
 }
@@ -192,7 +302,9 @@ Decoder::Decoder(Format format, stream::Protocols protocols, text::Options optio
       printer_(options),
       to_device_(protocols),
       from_device_(protocols),
-      unknown_(protocols) {}
+      unknown_(protocols) {
+    if (protocols != stream::Protocols::both) witness_.emplace(protocols);
+}
 
 Decoder::Side& Decoder::side(text::Direction d) {
     return d == text::Direction::to_device     ? to_device_
@@ -232,6 +344,7 @@ void Decoder::bytes(text::Direction d, std::span<const uint8_t> b, fmt::memory_b
     }
     s.framer.feed(b);
     drain(s, d, out);
+    if (witness_) witness_->feed(d, b);
 }
 
 void Decoder::line(std::string_view l, fmt::memory_buffer& out) {
@@ -310,10 +423,7 @@ void Decoder::feed(std::span<const uint8_t> data, fmt::memory_buffer& out) {
         head_.insert(head_.end(), data.begin(), data.begin() + long(k));
         data = data.subspan(k);
         if (head_.size() < 4096) return;
-        format_ = detect(head_);
-        std::vector<uint8_t> h;
-        h.swap(head_);
-        feed(h, out);
+        decide_format(out);
     }
     if (format_ == Format::binary) {
         bytes(text::Direction::unknown, data, out);
@@ -322,13 +432,20 @@ void Decoder::feed(std::span<const uint8_t> data, fmt::memory_buffer& out) {
     feed_text(data, out);
 }
 
+void Decoder::decide_format(fmt::memory_buffer& out) {
+    format_ = detect(head_);
+    std::vector<uint8_t> h;
+    h.swap(head_);
+    feed(h, out);
+}
+
+void Decoder::detect_now(fmt::memory_buffer& out) {
+    if (format_ == Format::auto_detect && std::find(head_.begin(), head_.end(), '\n') != head_.end())
+        decide_format(out);
+}
+
 void Decoder::finish(fmt::memory_buffer& out) {
-    if (format_ == Format::auto_detect) {
-        format_ = detect(head_);
-        std::vector<uint8_t> h;
-        h.swap(head_);
-        feed(h, out);
-    }
+    if (format_ == Format::auto_detect) decide_format(out);
     if (format_ != Format::binary && !partial_.empty() && !skipping_long_line_) {
         std::string last;
         last.swap(partial_);
@@ -339,6 +456,11 @@ void Decoder::finish(fmt::memory_buffer& out) {
         s.framer.finish();
         drain(s, d, out);
     }
+    if (witness_) witness_->finish();
+}
+
+std::optional<std::string> Decoder::protocol_warning(std::string_view stream, std::string_view chosen_by) const {
+    return witness_ ? witness_->warning(stream, chosen_by) : std::nullopt;
 }
 
 void Decoder::stats(fmt::memory_buffer& out) const {

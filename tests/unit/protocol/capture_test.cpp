@@ -207,3 +207,93 @@ TEST(Capture, FastTextPathSameAsGeneral) {
     EXPECT_GT(general.size(), 100000u);
     EXPECT_EQ(fast, general);
 }
+
+// ---- interceptty's other forms (geoffmeyers/interceptty: interceptty.c dumpbuff(), the -T, -e and
+// -f options, and interceptty-nicedump). The packet throughout is Dynamixel PING id 1,
+// FF FF 01 02 01 FB (checksum ~(01+02+01) = FB), and its reply FF FF 01 02 00 FC.
+
+namespace {
+
+std::vector<uint8_t> line_bytes(std::string_view text, text::Direction* dir = nullptr) {
+    Line l;
+    capture::parse_interceptty_line(text, l);
+    EXPECT_EQ(l.type, Line::Type::data) << text << ": " << l.error;
+    if (dir) *dir = l.direction;
+    return l.bytes;
+}
+
+const std::vector<uint8_t> kPing{0xFF, 0xFF, 0x01, 0x02, 0x01, 0xFB};
+
+}  // namespace
+
+TEST(Capture, IntercepttyPerByteWithCharacterNames) {
+    // After 0.6 every byte has its "(c)": a control's name, a byte above 127 as itself.
+    text::Direction d{};
+    EXPECT_EQ(line_bytes("< 0xff (\xff)", &d), std::vector<uint8_t>{0xFF});
+    EXPECT_EQ(d, text::Direction::to_device);
+    EXPECT_EQ(line_bytes("> \t0x0a ([LF])", &d), std::vector<uint8_t>{0x0A});
+    EXPECT_EQ(d, text::Direction::from_device);
+    EXPECT_EQ(line_bytes("< 0x20 ( )"), std::vector<uint8_t>{0x20});
+}
+
+TEST(Capture, IntercepttyTimestamps) {
+    // -T: "[seconds mod 1e8:microseconds]   " on a read's first line, spaces on its others.
+    EXPECT_EQ(line_bytes("[65432100:000123]   < 0xff (\xff)"), std::vector<uint8_t>{0xFF});
+    EXPECT_EQ(line_bytes("                    < 0x01 ([SOH])"), std::vector<uint8_t>{0x01});
+}
+
+TEST(Capture, IntercepttyLinesOfBytes) {
+    // -e EOL: one line per EOL-ended run, "HH(c)" items separated by ':'.
+    EXPECT_EQ(line_bytes("< ff(\xff):ff(\xff):01([SOH]):02([STX]):01([SOH]):fb(\xfb)"), kPing);
+    EXPECT_EQ(line_bytes("< ff:ff:01:02:01:fb"), kPing);  // -e with -f hex
+    // '[' ':' '(' ')' '|' as data bytes do not confuse the items.
+    EXPECT_EQ(line_bytes("> \t5b([):3a(:):28(():29()):7c(|)"),
+              (std::vector<uint8_t>{0x5B, 0x3A, 0x28, 0x29, 0x7C}));
+    Line l;
+    capture::parse_interceptty_line("# Using '[LF]' as end of line char", l);
+    EXPECT_EQ(l.type, Line::Type::skip);
+    capture::parse_interceptty_line("< ff(\xff):f", l);
+    EXPECT_EQ(l.type, Line::Type::error);
+}
+
+TEST(Capture, IntercepttyNicedump) {
+    // printf "%-s %-30s | %-10s\n": direction, " HH" per byte (10 at most), the ASCII column.
+    EXPECT_EQ(line_bytes(fmt::format("{} {:<30} | {:<10}", "<", " ff ff 01 02 01 fb", "")), kPing);
+    EXPECT_EQ(line_bytes(fmt::format("{} {:<30} | {:<10}", ">", " 7c 20 7c", "| |")),  // "| |" bytes
+              (std::vector<uint8_t>{0x7C, 0x20, 0x7C}));
+    EXPECT_EQ(line_bytes(">  41 42 43 44 45 46 47 48 49 4a | ABCDEFGHIJ"),
+              (std::vector<uint8_t>{0x41, 0x42, 0x43, 0x44, 0x45, 0x46, 0x47, 0x48, 0x49, 0x4A}));
+}
+
+TEST(Capture, DetectsIntercepttyWithBytesAbove127) {
+    const std::string modern = "< 0xff (\xff)\n< 0xff (\xff)\n< 0x01 ([SOH])\n< 0x02 ([STX])\n"
+                               "< 0x01 ([SOH])\n< 0xfb (\xfb)\n> \t0xff (\xff)\n> \t0xff (\xff)\n"
+                               "> \t0x01 ([SOH])\n> \t0x02 ([STX])\n> \t0x00 ([NUL])\n> \t0xfc (\xfc)\n";
+    auto d = [](std::string_view s) {
+        return capture::detect(std::span(reinterpret_cast<const uint8_t*>(s.data()), s.size()));
+    };
+    EXPECT_EQ(d(modern), Format::interceptty);
+    EXPECT_EQ(d("# Using '[LF]' as end of line char\n< ff(\xff):ff(\xff):01([SOH]):02([STX]):01([SOH]):fb(\xfb)\n"),
+              Format::interceptty);
+    EXPECT_EQ(d("<  ff ff 01 02 01 fb                |       \n"), Format::interceptty);
+    const std::string out = decode(Format::auto_detect, modern, 7);
+    EXPECT_NE(out.find("@0 > dxl ping id=1 checksum=ok"), std::string::npos) << out;
+    EXPECT_NE(out.find("@0 < dxl status id=1 error=none checksum=ok"), std::string::npos) << out;
+}
+
+TEST(Capture, SocatDiagnosticsAreNotData) {
+    // socat -d -d -x -v ... 2> log: socat's own messages share the file with the dump (socat
+    // 1.7.4 here, `socat -d -d -x -v -u OPEN:ping.bin STDOUT`).
+    const std::string log =
+        "2026/12/17 11:08:53 socat[17399] N opening regular file \"p.bin\" for reading\n"
+        "2026/12/17 11:08:53 socat[17399] N starting data transfer loop with FDs [5,5] and [1,1]\n"
+        "> 2026/12/17 11:08:53.000066812  length=6 from=0 to=5\n"
+        " ff ff 01 02 01 fb                                ......\n"
+        "--\n"
+        "2026/12/17 11:08:53 socat[17399] N socket 1 (fd 5) is at EOF\n"
+        "2026/12/17 11:08:53 socat[17399] N exiting with status 0\n";
+    long bad = 0;
+    const std::string out = decode(Format::auto_detect, log, 9, false, &bad);
+    EXPECT_EQ(out, "2026/12/17 11:08:53.000066812 @0 > dxl ping id=1 checksum=ok\n");
+    EXPECT_EQ(bad, 0);
+}

@@ -6,8 +6,10 @@
 //                 headers, then hex lines (" ff ff 01 ..." with the -v ASCII column after column
 //                 49) and "--" separators; `socat -v` alone prints text in which every
 //                 non-printable byte is '.', so such dumps are decoded with a warning
-//   interceptty   one byte a line: "< 0x54 (T)" (program to device), "> 0x4b (K)" (device to
-//                 program)
+//   interceptty   one byte a line: "< 0x54 (T)" (program to device), "> \t0x4b (K)" (device to
+//                 program), with -T a "[SSSSSSSS:UUUUUU]" timestamp before it; with -e EOL a line
+//                 of bytes "< 54(T):0d([CR]):0a([LF])"; or interceptty-nicedump's "<  54 0d 0a
+//                 | T" (capture.cpp, "interceptty", says where each form comes from)
 //
 // Directions: socat's '>' (left address to right) and interceptty's '<' (program to device) are
 // taken as host-to-device; `swap_direction` flips both for captures wired the other way round.
@@ -26,6 +28,7 @@
 
 #include "arm/protocol/framer.hpp"
 #include "arm/protocol/packet_text.hpp"
+#include "arm/protocol/protocol_witness.hpp"
 
 namespace arm::capture {
 
@@ -33,8 +36,8 @@ enum class Format : uint8_t { binary, hex, socat, interceptty, auto_detect };
 std::string_view to_string(Format f);
 std::optional<Format> format_from_string(std::string_view s);  //!< bin|binary|hex|socat|interceptty|auto
 
-//! Guesses the format from the first bytes of a capture: socat headers, interceptty lines, hex
-//! text, else binary.
+//! Guesses the format from the first bytes of a capture: socat headers, interceptty lines (even
+//! with bytes above 127 shown as themselves), hex text, else binary.
 Format detect(std::span<const uint8_t> head);
 
 //! What one line of a text capture holds.
@@ -66,6 +69,12 @@ public:
             bool swap_direction = false, ErrorSink on_error = {});
     void feed(std::span<const uint8_t> data, fmt::memory_buffer& out);
     void finish(fmt::memory_buffer& out);
+    //! --input auto: decides the format now from what is held (at least one whole line) instead
+    //! of waiting for 4 KiB, for a person typing or pasting at a terminal.
+    void detect_now(fmt::memory_buffer& out);
+    //! After finish(), when the protocols were narrowed to one and the capture looks like the
+    //! other's (ProtocolWitness): the warning, naming `stream` and `chosen_by` ("--model dc-arm").
+    std::optional<std::string> protocol_warning(std::string_view stream, std::string_view chosen_by) const;
     //! The --stats summary.
     void stats(fmt::memory_buffer& out) const;
     Format format() const { return format_; }  //!< after auto-detection: the detected one
@@ -85,6 +94,7 @@ private:
     void line(std::string_view l, fmt::memory_buffer& out);
     void bytes(text::Direction d, std::span<const uint8_t> b, fmt::memory_buffer& out);
     void drain(Side& s, text::Direction d, fmt::memory_buffer& out);
+    void decide_format(fmt::memory_buffer& out);
     std::string_view stamp_at(const Side& s, uint64_t offset) const;
     Side& side(text::Direction d);
 
@@ -94,6 +104,7 @@ private:
     ErrorSink on_error_;
     text::Printer printer_;
     Side to_device_, from_device_, unknown_;
+    std::optional<stream::ProtocolWitness> witness_;  //!< when protocols_ is one protocol
     std::vector<uint8_t> head_;  //!< auto: bytes held until the format is known
     std::string partial_;        //!< text: the unfinished last line
     bool skipping_long_line_ = false;

@@ -1,0 +1,55 @@
+// Whether a capture decoded as one protocol holds the other's packets. The DC protocol and
+// Dynamixel 1.0 share the FF FF header, the checksum and the ID LEN CODE layout
+// (docs/dc-protocol.md section 3), so Dynamixel traffic decoded with --model dc-arm (or DC
+// traffic with the --model of a Dynamixel arm) decodes into confident nonsense with checksum=ok.
+// The witness frames the same bytes with both protocols and sorts each frame by the protocols
+// that read it as what it must be in its direction:
+//
+//   to the device      a request: a Dynamixel instruction, a DC joint request or a DC arm packet
+//   from the device    a status packet of either protocol
+//   unknown direction  any reading; a status that answers no request of the chosen protocol
+//                      (none to its id since its last reply) is not the chosen protocol's
+//
+// A frame only the other protocol reads is foreign, one only the chosen reads is own, one both
+// read says nothing (a DC READ is also a Dynamixel PING). When foreign frames outnumber own ones
+// the capture is most likely of the other protocol.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+
+#include "arm/protocol/framer.hpp"
+#include "arm/protocol/packet_text.hpp"
+
+namespace arm::stream {
+
+class ProtocolWitness {
+public:
+    //! `chosen`: the protocol the capture is decoded as (dynamixel or dc, not both).
+    explicit ProtocolWitness(Protocols chosen);
+    void feed(text::Direction d, std::span<const uint8_t> bytes);
+    void finish();
+    uint64_t frames() const { return frames_; }    //!< frames either protocol accepts
+    uint64_t foreign() const { return foreign_; }  //!< frames only the other protocol reads
+    uint64_t own() const { return own_; }          //!< frames only the chosen protocol reads
+    //! The capture is most likely of the other protocol: some foreign frames, more than own ones.
+    bool mismatch() const { return foreign_ > 0 && foreign_ > own_; }
+    //! When mismatch(): "N of M packets on STREAM read as OTHER, not as CHOSEN (CHOSEN_BY); decode
+    //! them with --protocol P", `chosen_by` naming the option that chose ("--model dc-arm").
+    std::optional<std::string> warning(std::string_view stream, std::string_view chosen_by) const;
+
+private:
+    void drain(text::Direction d, Framer& f);
+    void classify(text::Direction d, const Event& ev);
+
+    Protocols chosen_;
+    std::array<Framer, 3> framers_;  //!< both protocols; unknown, to_device, from_device (Direction's order)
+    std::array<bool, 256> asked_{};  //!< unknown direction: a chosen-protocol request to this id awaits its reply
+    uint64_t frames_ = 0, foreign_ = 0, own_ = 0;
+};
+
+}  // namespace arm::stream
