@@ -245,7 +245,7 @@ int main(int argc, char** argv) {
     const arm::QuadState s0 = arm::start_state(m, *drive, imp);
     std::unique_ptr<arm::EncoderVcd> vcd;
     if (files.vcd) {
-        vcd = std::make_unique<arm::EncoderVcd>(s0);
+        vcd = std::make_unique<arm::EncoderVcd>(s0, arm::EncoderVcd::timescale_ns_for(imp));
         drain_vcd(*vcd, files.vcd);
     }
     if (files.csv) fmt::print(files.csv, "t_s,A,B,Z\n");
@@ -286,63 +286,77 @@ int main(int argc, char** argv) {
     const auto& th = bank.thesis();
     const auto& sd = bank.sampled();
     const bool keeps_up = sd.illegal == 0 && sd.missed == 0;
-    std::vector<std::pair<std::string, std::string>> kv;
+    // Each figure: its key, its text, and (when it is no plain number or word) its JSON.
+    struct Figure {
+        std::string key, text, json;
+    };
+    std::vector<Figure> kv;
+    auto add = [&](std::string key, std::string text, std::string json = "") {
+        kv.push_back({std::move(key), std::move(text), std::move(json)});
+    };
     auto num = [&](double v) {
         fmt::memory_buffer b;
         armcli::append_number(b, v, o.precision);
         return fmt::to_string(b);
     };
-    kv.emplace_back("joint", o.joint);
-    kv.emplace_back("encoder", drive->encoder.name);
-    kv.emplace_back("encoder_cpr", std::to_string(drive->encoder.cpr));
-    kv.emplace_back("gear_ratio", num(drive->gear_ratio));
-    kv.emplace_back("motor_rpm", num(drive->motor_rpm));
-    kv.emplace_back("duration_s", num(m.duration_s));
-    kv.emplace_back("counts_per_motor_rev", std::to_string(sum.counts_per_motor_rev));
-    kv.emplace_back("counts_per_joint_rev", std::to_string(std::llround(sum.counts_per_joint_deg * 360.0)));
-    kv.emplace_back("counts_per_joint_deg", num(sum.counts_per_joint_deg));
-    kv.emplace_back("resolution_deg", fmt::format("{:.{}g}", sum.resolution_deg, std::max(3, o.precision)));
-    kv.emplace_back("peak_edge_rate_hz", num(sum.peak_edge_rate_hz));
-    kv.emplace_back("full_speed_edge_rate_hz", num(sum.full_speed_edge_rate_hz));
-    kv.emplace_back("wrap16_time_s", num(sum.wrap_time_s));
-    kv.emplace_back("edges", std::to_string(n));
-    if (has("x1")) kv.emplace_back("x1", std::to_string(id.x1));
-    if (has("x2")) kv.emplace_back("x2", std::to_string(id.x2));
-    if (has("x4")) kv.emplace_back("x4", std::to_string(id.x4));
+    add("joint", o.joint);
+    add("encoder", drive->encoder.name);
+    add("encoder_cpr", std::to_string(drive->encoder.cpr));
+    add("gear_ratio", num(drive->gear_ratio));
+    add("motor_rpm", num(drive->motor_rpm));
+    add("duration_s", num(m.duration_s));
+    add("counts_per_motor_rev", std::to_string(sum.counts_per_motor_rev));
+    add("counts_per_joint_rev", std::to_string(std::llround(sum.counts_per_joint_deg * 360.0)));
+    add("counts_per_joint_deg", num(sum.counts_per_joint_deg));
+    add("resolution_deg", fmt::format("{:.{}g}", sum.resolution_deg, std::max(3, o.precision)));
+    add("peak_edge_rate_hz", num(sum.peak_edge_rate_hz));
+    add("full_speed_edge_rate_hz", num(sum.full_speed_edge_rate_hz));
+    add("wrap16_time_s", num(sum.wrap_time_s));
+    add("edges", std::to_string(n));
+    if (has("x1")) add("x1", std::to_string(id.x1));
+    if (has("x2")) add("x2", std::to_string(id.x2));
+    if (has("x4")) add("x4", std::to_string(id.x4));
     if (has("thesis")) {
-        kv.emplace_back("thesis_cw_pulses", std::to_string(th.cw_pulses));
-        kv.emplace_back("thesis_ccw_pulses", std::to_string(th.ccw_pulses));
-        kv.emplace_back("thesis_cw_counter", std::to_string(th.cw));
-        kv.emplace_back("thesis_ccw_counter", std::to_string(th.ccw));
-        kv.emplace_back("thesis_cw_wraps", std::to_string(th.cw_wraps));
-        kv.emplace_back("thesis_ccw_wraps", std::to_string(th.ccw_wraps));
-        kv.emplace_back("thesis_net", std::to_string(th.net()));
+        add("thesis_cw_pulses", std::to_string(th.cw_pulses));
+        add("thesis_ccw_pulses", std::to_string(th.ccw_pulses));
+        add("thesis_cw_counter", std::to_string(th.cw));
+        add("thesis_ccw_counter", std::to_string(th.ccw));
+        add("thesis_cw_wraps", std::to_string(th.cw_wraps));
+        add("thesis_ccw_wraps", std::to_string(th.ccw_wraps));
+        add("thesis_net", std::to_string(th.net()));
+        // Every wrap of either counter, in time order: a comma list ("-" for none), a JSON array.
         std::string w;
-        for (size_t i = 0; i < th.wrap_times.size() && i < 8; ++i) w += (i ? "," : "") + num(th.wrap_times[i]);
-        kv.emplace_back("thesis_wrap_times_s", w.empty() ? "-" : w);
+        for (size_t i = 0; i < th.wrap_times.size(); ++i) w += (i ? "," : "") + num(th.wrap_times[i]);
+        add("thesis_wrap_times_s", w.empty() ? "-" : w, "[" + w + "]");
     }
+    if (vcd) add("vcd_lost_pulses", std::to_string(vcd->lost_pulses()));
     if (has("sampled")) {
-        kv.emplace_back("sampled_rate_hz", num(sd.sample_rate_hz));
-        kv.emplace_back("sampled_count", std::to_string(sd.count));
-        kv.emplace_back("sampled_illegal", std::to_string(sd.illegal));
-        kv.emplace_back("sampled_missed", std::to_string(sd.missed));
-        kv.emplace_back("sampled_keeps_up", keeps_up ? "yes" : "no");
+        add("sampled_rate_hz", num(sd.sample_rate_hz));
+        add("sampled_count", std::to_string(sd.count));
+        add("sampled_illegal", std::to_string(sd.illegal));
+        add("sampled_missed", std::to_string(sd.missed));
+        add("sampled_keeps_up", keeps_up ? "yes" : "no");
     }
     fmt::memory_buffer out;
     if (o.json) {
         out.push_back('{');
         for (size_t i = 0; i < kv.size(); ++i) {
             if (i) out.push_back(',');
-            armcli::append_json_string(out, kv[i].first);
+            armcli::append_json_string(out, kv[i].key);
             out.push_back(':');
-            const auto& v = kv[i].second;
+            const auto& v = kv[i].text;
             bool numeric = !v.empty() && v.find_first_not_of("-0123456789.e+") == std::string::npos && v != "-";
-            if (numeric) fmt::format_to(std::back_inserter(out), "{}", v); else armcli::append_json_string(out, v);
+            if (!kv[i].json.empty())
+                fmt::format_to(std::back_inserter(out), "{}", kv[i].json);
+            else if (numeric)
+                fmt::format_to(std::back_inserter(out), "{}", v);
+            else
+                armcli::append_json_string(out, v);
         }
         out.push_back('}');
         out.push_back('\n');
     } else {
-        for (auto& [k, v] : kv) fmt::format_to(std::back_inserter(out), "{} {}\n", k, v);
+        for (auto& f : kv) fmt::format_to(std::back_inserter(out), "{} {}\n", f.key, f.text);
     }
     std::fwrite(out.data(), 1, out.size(), stdout);
     return std::fflush(stdout) == 0 ? armcli::kExitOk : armcli::kExitIo;

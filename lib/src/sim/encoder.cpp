@@ -238,13 +238,13 @@ void DecoderBank::level_change(uint8_t ch, uint8_t level, double t) {
         ++thesis_.cw_pulses;
         if (++thesis_.cw == 0) {
             ++thesis_.cw_wraps;
-            if (thesis_.wrap_times.size() < 64) thesis_.wrap_times.push_back(t);
+            thesis_.wrap_times.push_back(t);
         }
     } else {
         ++thesis_.ccw_pulses;
         if (++thesis_.ccw == 0) {
             ++thesis_.ccw_wraps;
-            if (thesis_.wrap_times.size() < 64) thesis_.wrap_times.push_back(t);
+            thesis_.wrap_times.push_back(t);
         }
     }
 }

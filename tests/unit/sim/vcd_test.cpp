@@ -82,7 +82,9 @@ TEST(EncoderVcd, FollowsTheFormatAndReplaysTheEdges) {
     const Motion m = trapezoid_move(0, 2, 100, 2000);
     const Impairments imp;
     const QuadState s0 = start_state(m, drive, imp);
-    EncoderVcd vcd(s0);
+    const long long unit = EncoderVcd::timescale_ns_for(imp);
+    EXPECT_EQ(unit, 100);  // no glitches: 100 ns
+    EncoderVcd vcd(s0, unit);
     DecoderBank bank(drive, 1e6);
     bank.start(s0);
     std::vector<Edge> edges;
@@ -102,29 +104,61 @@ TEST(EncoderVcd, FollowsTheFormatAndReplaysTheEdges) {
 
     const Dump d = read_vcd(text);
     EXPECT_EQ(d.error, "");
-    EXPECT_EQ(d.timescale, "1ns");
+    EXPECT_EQ(d.timescale, "100ns");
     EXPECT_EQ(d.wires, (std::map<char, std::string>{
                            {'!', "A"}, {'"', "B"}, {'#', "Z"}, {'$', "CW"}, {'%', "CCW"}}));
     EXPECT_EQ(d.start, (std::map<char, int>{
                            {'!', s0.a}, {'"', s0.b}, {'#', s0.z}, {'$', 0}, {'%', 0}}));
-    ASSERT_FALSE(d.times.empty());
+    ASSERT_GE(d.times.size(), 2u);
     EXPECT_EQ(d.times.front(), 0);
-    // The last stamp lies just past the motion, after the longest pulse.
-    EXPECT_EQ(d.times.back(), std::llround(m.duration_s * 1e9) + EncoderVcd::kPulseNs + 1);
-    // Replay: A, B and Z change exactly as the edges say, at their times [ns].
+    // Nothing changes at the time of $dumpvars: the motion starts 1 µs (10 units) into the dump.
+    EXPECT_EQ(d.times[1] * unit, EncoderVcd::kLeadNs + std::llround(edges.front().t * 1e9 / unit) * unit);
+    EXPECT_GT(d.times[1], 0);
+    // The last stamp lies one unit past the last pulse's end: 1 µs after the motion's end.
+    EXPECT_EQ(d.times.back(), 10 + std::llround(m.duration_s * 1e9 / unit) + 10 + 1);
+    // Replay: A, B and Z change exactly as the edges say, at their times in units (rounded).
     std::map<std::string, std::vector<std::pair<long long, int>>> want;
     const char* names[] = {"A", "B", "Z"};
-    for (const Edge& e : edges) want[names[e.channel]].emplace_back(std::llround(e.t * 1e9), e.level);
+    for (const Edge& e : edges) want[names[e.channel]].emplace_back(10 + std::llround(e.t * 1e9 / unit), e.level);
     for (const char* n : names) EXPECT_EQ(d.changes.at(n), want[n]) << n;
-    // A forward move: one CW pulse per x4 edge, each high then low within kPulseNs; no CCW.
+    // A forward move at 100 deg/s: one x4 edge every 1 / (100 x 2,305.6) s = 4.3 µs, so one CW
+    // pulse per edge, each 1 µs (10 units) high, then low until the next; none lost, no CCW.
     const auto& cw = d.changes.at("CW");
     ASSERT_EQ(cw.size(), 2 * bank.thesis().cw_pulses);
+    EXPECT_EQ(vcd.lost_pulses(), 0u);
     for (size_t i = 0; i + 1 < cw.size(); i += 2) {
         EXPECT_EQ(cw[i].second, 1);
         EXPECT_EQ(cw[i + 1].second, 0);
-        EXPECT_LE(cw[i + 1].first - cw[i].first, EncoderVcd::kPulseNs);
+        EXPECT_EQ((cw[i + 1].first - cw[i].first) * unit, 1000);
+        if (i + 2 < cw.size()) {
+            EXPECT_GE((cw[i + 2].first - cw[i + 1].first) * unit, 120);
+        }
     }
     EXPECT_EQ(d.changes.count("CCW"), 0u);
+}
+
+// An index edge at the same instant as a counted A edge leaves the pulse its 1 µs (the old
+// writer ended the pulse at the next change: zero wide); a second event while the line is high,
+// or under 120 ns after it fell, makes no pulse and is counted as lost; a reverse run from
+// phase 0 starts after $dumpvars, not at it.
+TEST(EncoderVcd, PulsesKeepTheirWidthAndCloseEventsAreLost) {
+    EncoderVcd vcd(QuadState{0, 0, 1}, 100);
+    vcd.edge({2e-6, 0, 1}, +1);    // A rises at 2 µs: CW high from unit 10 + 20 = 30 to 40
+    vcd.edge({2e-6, 2, 0}, 0);     // the index falls at the same instant
+    vcd.edge({2.5e-6, 1, 1}, +1);  // 0.5 µs later: the CW line is high, lost
+    vcd.edge({3.1e-6, 0, 0}, +1);  // unit 41: low since 40, 100 ns < 120 ns, lost
+    vcd.edge({3.2e-6, 1, 0}, +1);  // unit 42: low 200 ns, a pulse to 52
+    vcd.edge({3.3e-6, 0, 1}, -1);  // CCW is another line: a pulse
+    vcd.finish(4e-6);
+    const Dump d = read_vcd(vcd.text());
+    EXPECT_EQ(d.error, "");
+    EXPECT_EQ(d.changes.at("CW"), (std::vector<std::pair<long long, int>>{{30, 1}, {40, 0}, {42, 1}, {52, 0}}));
+    EXPECT_EQ(d.changes.at("CCW"), (std::vector<std::pair<long long, int>>{{43, 1}, {53, 0}}));
+    EXPECT_EQ(d.changes.at("Z"), (std::vector<std::pair<long long, int>>{{30, 0}}));
+    EXPECT_EQ(vcd.lost_pulses(), 2u);
+    EncoderVcd at_zero(QuadState{0, 0, 1}, 100);
+    at_zero.edge({0.0, 1, 1}, -1);
+    EXPECT_EQ(read_vcd(at_zero.text()).changes.at("B").front().first, 10);
 }
 
 }  // namespace

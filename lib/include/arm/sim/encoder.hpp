@@ -130,7 +130,9 @@ struct ThesisCounters {
     uint64_t cw_pulses = 0, ccw_pulses = 0;
     uint32_t cw_wraps = 0, ccw_wraps = 0;
     uint64_t illegal = 0;  //!< both channels changed at once (no pulse)
-    std::vector<double> wrap_times;  //!< when a counter wrapped [s] (first 64)
+    //! When a counter wrapped [s], every wrap of both in time order (a run within
+    //! kMaxEncoderWork edges wraps at most 1e8 / 65,536 = 1,526 times).
+    std::vector<double> wrap_times;
     int64_t net() const { return static_cast<int64_t>(cw_pulses) - static_cast<int64_t>(ccw_pulses); }
 };
 
