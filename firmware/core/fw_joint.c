@@ -498,7 +498,7 @@ void fw_uart_rx_byte(FW_DATA fw_joint *j, uint8_t byte)
 static void fw_count(FW_DATA fw_joint *j, uint16_t cw, uint16_t ccw)
 {
     /* Differences of 16-bit counters are right modulo 2^16 as long as fewer than 65536 pulses
-     * arrive between two ticks (223 per ms at the fastest motor). */
+     * arrive between two ticks (290 per ms at the fastest: the wrist, 8,500 rpm x 2,048 / 60,000). */
     uint16_t dcw = (uint16_t)(cw - j->last_cw);
     uint16_t dccw = (uint16_t)(ccw - j->last_ccw);
     int16_t d16;
@@ -512,8 +512,8 @@ static void fw_count(FW_DATA fw_joint *j, uint16_t cw, uint16_t ccw)
     }
     j->last_cw = cw;
     j->last_ccw = ccw;
-    /* Net motion in 16 bits first: valid while it stays below 32,768 counts per tick (150 times the
-     * fastest motor). Also sidesteps an SDCC 4.2 pic16 register-allocation bug: it miscompiles
+    /* Net motion in 16 bits first: valid while it stays below 32,768 counts per tick (113 times the
+     * fastest motor's 290). Also sidesteps an SDCC 4.2 pic16 register-allocation bug: it miscompiles
      * (int32_t)u16 - (int32_t)u16 (the upper bytes reuse the result's low registers). */
     d16 = (int16_t)(uint16_t)(dcw - dccw);
     d = d16;
