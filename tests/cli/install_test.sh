@@ -35,4 +35,26 @@ done
 for c in "$SRC"/data/calibration/*.toml; do
     [ -f "$P/share/armkit/calibration/$(basename "$c")" ] || fail "$(basename "$c") not installed"
 done
+
+# The README's way to the man pages is true: its install lines, run as written (with HOME in
+# the scratch directory, and this test's build directory for build/), make `man arm-fk` render;
+# every `man -l FILE` it names renders; and it names a bare `man NAME` only beside "install"
+# (after scripts/demo or scripts/test alone, man finds no page).
+readme=$SRC/README.md
+awk '/install_test.sh. runs these lines/ { want = 1; next }
+     want && /^```/ { if (inside) exit; inside = 1; next }
+     inside { print }' "$readme" > "$T/readme-install.sh"
+grep -q '^cmake --install build ' "$T/readme-install.sh" || fail "README: no install block found after 'install_test.sh runs these lines'"
+sed -i "s#^cmake --install build #cmake --install '$BUILD' #" "$T/readme-install.sh"
+mkdir -p "$T/home"
+(cd "$SRC" && HOME="$T/home" MANPAGER=cat LC_ALL=C MANWIDTH=100 bash -e "$T/readme-install.sh") > "$T/readme-man.out" 2>&1 ||
+    fail "README's install lines fail: $(tail -5 "$T/readme-man.out")"
+grep -q "^ARM-FK(1)" "$T/readme-man.out" || fail "README's 'man arm-fk' does not show the page: $(tail -5 "$T/readme-man.out")"
+[ -x "$T/home/.local/bin/arm-fk" ] || fail "README's install lines put no arm-fk in ~/.local/bin"
+for f in $(grep -oE '`man -l [^`]+`' "$readme" | sed -E 's/`man -l ([^`]+)`/\1/' | sort -u); do
+    (cd "$SRC" && LC_ALL=C man -l "$f" > /dev/null 2>&1) || fail "README's 'man -l $f' does not render"
+done
+if grep -nE '`man [a-z]' "$readme" | grep -v install > "$T/bare-man"; then
+    fail "README names 'man NAME' where man finds no page (no install beside it): $(cat "$T/bare-man")"
+fi
 echo "install_test: passed ($(echo "$models" | wc -w) models)"
