@@ -1,5 +1,6 @@
 #include "arm/records/hex_line.hpp"
 
+#include "arm/records/time_field.hpp"
 #include "arm/records/tokens.hpp"
 
 namespace arm::records {
@@ -36,11 +37,29 @@ namespace arm::records {
 bool HexTextReader::line(std::string_view text, std::vector<uint8_t>& out, std::string& error) {
     ++line_number_;
     if (!text.empty() && text.back() == '\r') text.remove_suffix(1);
-    const auto bad = append_hex_line(text, out);
-    if (!bad) return true;
+    const TimeField time = split_time_field(text);
+    if (!time.error.empty()) {
+        error = "line " + std::to_string(line_number_) + ": " + time.error;
+        return false;
+    }
+    const size_t before = out.size();
+    const auto bad = append_hex_line(time.rest, out);
+    if (!bad) {
+        if (time.t_ms) times_.push_back({bytes_, *time.t_ms});
+        bytes_ += out.size() - before;
+        return true;
+    }
     error = "line " + std::to_string(line_number_) + ": '" + std::string(bad->digits) +
             "' is not hex bytes (expected pairs of hex digits)";
     return false;
+}
+
+std::optional<double> HexTextReader::time_at(uint64_t offset) {
+    while (!times_.empty() && times_.front().offset < offset) times_.pop_front();
+    if (times_.empty() || times_.front().offset != offset) return std::nullopt;
+    const double t = times_.front().t_ms;
+    times_.pop_front();
+    return t;
 }
 
 bool HexTextReader::feed(std::string_view text, std::vector<uint8_t>& out, std::string& error) {

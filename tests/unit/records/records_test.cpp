@@ -106,3 +106,44 @@ TEST(HexText, LastLineWithoutNewlineAtFinish) {
     EXPECT_TRUE(r.finish(out, error));
     EXPECT_EQ(out, (std::vector<uint8_t>{0x01, 0x02}));
 }
+
+TEST(TimeField, ATrailingTimeIsSplitOff) {
+    TimeField f = split_time_field("FF FF 01 02 01 FB t=40  # a ping at 40 ms");
+    EXPECT_EQ(f.rest, "FF FF 01 02 01 FB");
+    ASSERT_TRUE(f.t_ms);
+    EXPECT_EQ(*f.t_ms, 40.0);
+    EXPECT_TRUE(f.error.empty());
+    f = split_time_field("FF FF 01 02 01 FB");  // untimed: all of it is bytes
+    EXPECT_EQ(f.rest, "FF FF 01 02 01 FB");
+    EXPECT_FALSE(f.t_ms);
+    f = split_time_field("FF t=-1");  // the range of t= (record_ranges.hpp): [0, 1e12] ms
+    EXPECT_EQ(f.error, "t: -1 is outside [0, 1e+12] ms");
+    f = split_time_field("FF t=nan");
+    EXPECT_NE(f.error.find("'nan' is not a number"), std::string::npos) << f.error;
+    f = split_time_field("t=5 FF");  // only the last field is a time
+    EXPECT_FALSE(f.t_ms);
+    EXPECT_EQ(f.rest, "t=5 FF");
+}
+
+TEST(TimeField, WrittenInTheFewestDigitsThatReadBack) {
+    EXPECT_EQ(time_field(40), "t=40");
+    EXPECT_EQ(time_field(33.333), "t=33.333");
+    const double third = 100.0 / 3;
+    EXPECT_EQ(split_time_field(time_field(third)).t_ms, third);
+}
+
+TEST(HexText, ATimedLineGivesItsTimeToThePacketThatStartsIt) {
+    HexTextReader r;
+    std::vector<uint8_t> out;
+    std::string error;
+    // PINGs of ids 1, 2, 3 (6 bytes each); the second is untimed.
+    ASSERT_TRUE(r.feed("ff ff 01 02 01 fb t=20\nff ff 02 02 01 fa\nff ff 03 02 ", out, error)) << error;
+    ASSERT_TRUE(r.feed("01 f9 t=40\n", out, error)) << error;
+    EXPECT_EQ(out.size(), 18u);
+    EXPECT_EQ(r.time_at(0), 20.0);
+    EXPECT_EQ(r.time_at(6), std::nullopt);
+    EXPECT_EQ(r.time_at(12), 40.0);
+    EXPECT_EQ(r.time_at(12), std::nullopt);  // taken
+    EXPECT_FALSE(r.feed("ff t=x\n", out, error));
+    EXPECT_EQ(error, "line 4: t: 'x' is not a number in [0, 1e+12] ms");
+}

@@ -43,24 +43,37 @@ std::optional<HexError> append_hex_line(std::string_view line, std::vector<uint8
 
 }  // namespace arm::records
 
+#include <deque>
 #include <string>
 
 namespace arm::records {
 
 //! Hex text arriving in pieces of any size (a pipe read as it comes), one line at a time: the
 //! bytes of each complete line; a bad token stops it with "line N: 'TOK' is not hex bytes".
+//! A line may end in a `t=MS` field (time_field.hpp): its time is kept with the stream offset
+//! of the line's first byte, for the packet that starts there (time_at).
 class HexTextReader {
 public:
     //! Appends the bytes of every line `text` completes; false with `error` set at a bad token.
     bool feed(std::string_view text, std::vector<uint8_t>& out, std::string& error);
     //! At the end of the text: the bytes of a last line without a newline.
     bool finish(std::vector<uint8_t>& out, std::string& error);
+    //! The time of the line whose bytes start at stream offset `offset` (the bytes of every line
+    //! so far counted from 0), if that line had one. Offsets must be asked in increasing order:
+    //! the times of lines before `offset` are dropped.
+    std::optional<double> time_at(uint64_t offset);
 
 private:
     bool line(std::string_view text, std::vector<uint8_t>& out, std::string& error);
 
+    struct LineTime {
+        uint64_t offset;  //!< stream offset of the line's first byte
+        double t_ms;
+    };
     std::string partial_;  //!< the line not yet ended
     long line_number_ = 0;
+    uint64_t bytes_ = 0;   //!< bytes of every line so far
+    std::deque<LineTime> times_;  //!< of the lines whose packets were not yet asked for
 };
 
 }  // namespace arm::records

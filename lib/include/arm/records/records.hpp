@@ -2,7 +2,8 @@
 //
 // What it is: lines read from a file through a large buffer (line_reader.hpp), a line cut into
 // its record and tokens, numbers and key=value options (tokens.hpp, docs/cli.md "Records"), and
-// a line of hex text read as bytes (hex_line.hpp), for the tools' records, the motion-command
+// a line of hex text read as bytes (hex_line.hpp) and the time a timed packet line carries
+// (time_field.hpp), for the tools' records, the motion-command
 // parser and the capture readers alike; the ranges of the numbers records hold
 // (record_ranges.hpp).
 //
@@ -13,4 +14,5 @@
 #include "arm/records/hex_line.hpp"
 #include "arm/records/line_reader.hpp"
 #include "arm/records/record_ranges.hpp"
+#include "arm/records/time_field.hpp"
 #include "arm/records/tokens.hpp"
