@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "arm/records/hex_line.hpp"
+#include "arm/records/time_field.hpp"
 
 namespace arm::capture {
 
@@ -66,7 +67,14 @@ void parse_hex_line(std::string_view line, Line& out) {
     out.type = Line::Type::data;
     out.direction = text::Direction::unknown;
     out.lossy = false;
-    if (auto bad = records::append_hex_line(line, out.bytes)) {
+    const records::TimeField time = records::split_time_field(line);
+    out.t_ms = time.t_ms;
+    if (!time.error.empty()) {
+        out.type = Line::Type::error;
+        out.error = time.error;
+        return;
+    }
+    if (auto bad = records::append_hex_line(time.rest, out.bytes)) {
         out.type = Line::Type::error;
         out.error = fmt::format("'{}' is not hex bytes (expected pairs of hex digits, optional 0x)",
                                 bad->token.substr(0, 40));
@@ -209,11 +217,32 @@ std::string_view Decoder::stamp_at(const Side& s, uint64_t offset) const {
     return {};
 }
 
+void Decoder::note_line_time(Side& s, double t_ms) {
+    const size_t i = s.blocks % s.block_offset.size();
+    s.block_offset[i] = s.framer.fed();
+    s.block_stamp[i] = next_stamp_;
+    ++s.blocks;
+    stamps_[next_stamp_] = records::time_field(t_ms);
+    next_stamp_ = uint16_t((next_stamp_ + 1) % 256);
+}
+
+std::string_view Decoder::line_time_at(const Side& s, uint64_t offset) const {
+    // A line's time belongs to the packet that starts the line, not to one found later in it.
+    const size_t n = std::min<size_t>(s.blocks, s.block_offset.size());
+    for (size_t k = 0; k < n; ++k) {
+        const size_t i = (s.blocks - 1 - k) % s.block_offset.size();
+        if (s.block_offset[i] == offset) return stamps_[s.block_stamp[i]];
+        if (s.block_offset[i] < offset) break;
+    }
+    return {};
+}
+
 void Decoder::drain(Side& s, text::Direction d, fmt::memory_buffer& out) {
     stream::Event ev;
     while (s.framer.next(ev)) {
         text::Origin o{ev.offset, d, {}};
         if (format_ == Format::socat) o.timestamp = stamp_at(s, ev.offset);
+        if (format_ == Format::hex) o.timestamp = line_time_at(s, ev.offset);
         printer_.event(ev, o, out);
     }
 }
@@ -267,6 +296,8 @@ void Decoder::line(std::string_view l, fmt::memory_buffer& out) {
                               "socat -v text shows non-printable bytes as '.': bytes are lost "
                               "(capture with socat -x -v)");
             }
+            if (format_ == Format::hex && parsed_.t_ms && !parsed_.bytes.empty())
+                note_line_time(side(flip(parsed_.direction)), *parsed_.t_ms);
             bytes(format_ == Format::socat ? current_dir_ : flip(parsed_.direction), parsed_.bytes,
                   out);
             return;

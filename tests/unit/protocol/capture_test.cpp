@@ -54,6 +54,23 @@ TEST(Capture, HexLines) {
     EXPECT_EQ(l.type, Line::Type::error);
 }
 
+TEST(Capture, TimedHexLines) {
+    Line l;
+    capture::parse_hex_line("FF FF 01 02 01 FB t=1500", l);
+    ASSERT_EQ(l.type, Line::Type::data);
+    EXPECT_EQ(l.bytes, dxl::ping(1));
+    EXPECT_EQ(l.t_ms, 1500.0);
+    capture::parse_hex_line("FF FF 01 02 01 FB t=soon", l);
+    EXPECT_EQ(l.type, Line::Type::error);
+    // The time is printed before the packet that starts its line, as a socat timestamp is; the
+    // untimed PING of id 2 (at offset 6) gets none, whatever the chunking.
+    for (size_t chunk : {1, 7, 100}) {
+        const std::string out = decode(Format::hex, "FF FF 01 02 01 FB t=20\nFF FF 02 02 01 FA\n", chunk);
+        EXPECT_EQ(out.substr(0, 8), "t=20 @0 ") << out;
+        EXPECT_NE(out.find("\n@6 "), std::string::npos) << out;
+    }
+}
+
 TEST(Capture, SocatLines) {
     Line l;
     capture::parse_socat_line("< 2026/12/13 08:58:07.000125038  length=13 from=0 to=12", l);

@@ -1,7 +1,9 @@
 // Input formats of captured serial traffic and the streaming decoder behind arm-packet-decode:
 //
 //   binary        the raw bytes
-//   hex           hex text: any whitespace or commas, optional 0x, '#' comments; "FFFF03" runs ok
+//   hex           hex text: any whitespace or commas, optional 0x, '#' comments; "FFFF03" runs ok;
+//                 a line may end in t=MS (a timed packet line, time_field.hpp), printed before
+//                 the packet that starts the line as a socat timestamp is
 //   socat         `socat -x [-v]` dumps: "> 2026/12/13 08:58:07.000125038  length=13 from=0 to=12"
 //                 headers, then hex lines (" ff ff 01 ..." with the -v ASCII column after column
 //                 49) and "--" separators; `socat -v` alone prints text in which every
@@ -46,6 +48,7 @@ struct Line {
     std::vector<uint8_t> bytes;  //!< data
     std::string error;           //!< error: what is wrong (what was expected)
     bool lossy = false;          //!< socat -v text: some bytes could not be recovered
+    std::optional<double> t_ms;  //!< hex: the line's t=MS [ms]
 };
 
 //! Line parsers (pure; `out` is reused between calls to avoid allocation).
@@ -76,7 +79,8 @@ private:
     struct Side {
         explicit Side(stream::Protocols p) : framer(p) {}
         stream::Framer framer;
-        // (stream offset where a block starts, index into stamps_) for timestamp lookup.
+        // (stream offset where a block starts, index into stamps_) for timestamp lookup; for hex,
+        // a block is a timed line.
         std::array<uint64_t, 256> block_offset{};
         std::array<uint16_t, 256> block_stamp{};
         size_t blocks = 0;
@@ -86,6 +90,8 @@ private:
     void bytes(text::Direction d, std::span<const uint8_t> b, fmt::memory_buffer& out);
     void drain(Side& s, text::Direction d, fmt::memory_buffer& out);
     std::string_view stamp_at(const Side& s, uint64_t offset) const;
+    void note_line_time(Side& s, double t_ms);
+    std::string_view line_time_at(const Side& s, uint64_t offset) const;
     Side& side(text::Direction d);
 
     Format format_;
