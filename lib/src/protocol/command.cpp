@@ -384,8 +384,10 @@ std::optional<std::string> raw_position(const Actuator& act, const BusDevice& de
     return std::nullopt;
 }
 
-// Raw speed for a joint speed [rad/s]; DC speed 0 = hold, Dynamixel speed 0 is refused (the
-// RX-64 reads moving_speed 0 as "full speed, no control").
+// Raw speed for a joint speed [rad/s]. Speed 0 is refused for both protocols: a DC controller
+// reads SPEED 0 as hold (the joint stays where it is, so a move at speed 0 never reaches its
+// goal and arm-send --sequential would wait for it in vain), the RX-64 reads moving_speed 0 as
+// "full speed, no control".
 std::optional<std::string> raw_speed(const Actuator& act, double max_speed, double speed,
                                      int what, bool dc, int& raw) {
     if (speed > max_speed * (1 + 1e-9))
@@ -393,9 +395,11 @@ std::optional<std::string> raw_speed(const Actuator& act, double max_speed, doub
                            rad_to_deg(speed), what_name(what), rad_to_deg(max_speed));
     double r = std::round(rad_to_deg(speed) * act.speed_units_per_deg_s);
     if (speed > 0 && r < 1) r = 1;  // slowest non-zero speed rather than a surprise
-    if (!dc && r == 0)
-        return "speed=0 cannot be sent to an RX-64 (moving_speed 0 means full speed); give a "
-               "speed above 0";
+    if (r == 0)
+        return dc ? "speed=0 cannot move a DC joint (SPEED 0 means hold: the joint would stay where "
+                    "it is and never reach its goal); give a speed above 0"
+                  : "speed=0 cannot be sent to an RX-64 (moving_speed 0 means full speed); give a "
+                    "speed above 0";
     if (r > act.speed_raw_max)
         return fmt::format("speed {:.3f} deg/s for {} needs raw speed {}, above {}",
                            rad_to_deg(speed), what_name(what), r, act.speed_raw_max);

@@ -177,6 +177,10 @@ TEST(MotionEncode, BadRecordsEmitNothing) {
     EXPECT_NE(bad(ai(), "1 2 3 4 5 speed=0").find("speed=0"), std::string::npos);
     EXPECT_NE(bad(ai(), "1 2 3 4 5 speed=1000").find("above its limit"), std::string::npos);
     EXPECT_NE(bad(dcr(), "0 0 0 0 179").find("outside its limits"), std::string::npos);
+    // DC SPEED 0 is hold (docs/dc-protocol.md): a move at speed 0 would never reach its goal.
+    EXPECT_NE(bad(dcr(), "joint 2 30 speed=0").find("speed=0 cannot move a DC joint"), std::string::npos);
+    EXPECT_NE(bad(dcr(), "10 10 10 10 10 speed=0").find("speed=0 cannot move a DC joint"), std::string::npos);
+    EXPECT_NE(bad(dcr(), "gripper 10 speed=0").find("speed=0 cannot move a DC joint"), std::string::npos);
     EXPECT_NE(bad(dcr(), "action").find("not part of the DC protocol"), std::string::npos);
     EXPECT_NE(bad(dcr(), "write 3 goal_position 721").find("0..720"), std::string::npos);
     // Raw writes are checked for what they do to the joints: 1023 on servo 1 is +149.9 deg (the
