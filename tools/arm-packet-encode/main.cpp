@@ -4,6 +4,7 @@
 #include "arm/protocol/command.hpp"
 #include "arm/protocol/packet_text.hpp"
 #include "arm/records/hex_line.hpp"
+#include "arm/records/time_field.hpp"
 #include "cli.hpp"
 #include "records.hpp"
 
@@ -18,8 +19,15 @@ struct Options {
     std::vector<std::string> record;
 };
 
-void append_hex_line(fmt::memory_buffer& out, std::span<const uint8_t> p) {
+// One packet a line; a record's t=MS follows the bytes of each of its packets (docs/cli.md
+// "Timed packets"), for arm-send to send them at that time.
+void append_hex_line(fmt::memory_buffer& out, std::span<const uint8_t> p, std::optional<double> t_ms) {
     arm::records::append_hex_bytes(out, p);
+    if (t_ms) {
+        out.push_back(' ');
+        const std::string field = arm::records::time_field(*t_ms);
+        out.append(field.data(), field.data() + field.size());
+    }
     out.push_back('\n');
 }
 
@@ -35,7 +43,10 @@ int main(int argc, char** argv) {
         "arm=right|left, t=MS from other tools); raw: 'ping ID', 'read ID REG [LEN]', "
         "'write ID REG VALUE', 'reg-write ID REG VALUE', 'action', 'reset ID', "
         "'sync-write REG ID=VALUE ...', 'torque ID|all on|off'. Writes raw bytes to a pipe or "
-        "file and hex text (one packet a line) to a terminal. A record outside the joint limits "
+        "file and hex text (one packet a line) to a terminal. A record with t=MS (arm-traj's "
+        "samples) needs hex: each of its packet lines ends in t=MS, the time arm-send --input hex "
+        "sends it at; raw bytes cannot carry it, so such a record is rejected with --format bin. "
+        "A record outside the joint limits "
         "or a register's range is rejected: nothing is written for it and the tool stops, "
         "unless --keep-going.",
         "arm-packet-encode"};
@@ -79,6 +90,10 @@ int main(int argc, char** argv) {
         packets.clear();
         ends.clear();
         auto err = arm::motion::parse_command(record, opt.rad, cmd);
+        // Raw bytes have no room for a time: dropping it would send a timed move at once.
+        if (!err && cmd.t_ms && !hex)
+            err = "t=MS cannot be carried by raw packets (--format bin); write the timed packet "
+                  "lines of --format hex (for arm-send --input hex), or leave out t=";
         if (!err) err = arm::motion::encode(*model, cmd, packets, &ends);
         if (err) {
             report.bad_record(line, *err);
@@ -88,7 +103,7 @@ int main(int argc, char** argv) {
         for (size_t end : ends) {
             std::span<const uint8_t> p(packets.data() + begin, end - begin);
             if (hex)
-                append_hex_line(out.buf(), p);
+                append_hex_line(out.buf(), p, cmd.t_ms);
             else
                 out.buf().append(p.data(), p.data() + p.size());
             if (opt.explain)
