@@ -18,9 +18,12 @@
 #include "arm/protocol/reply_errors.hpp"
 #include "arm/protocol/request_checks.hpp"
 #include "arm/protocol/request_guard.hpp"
+#include "arm/protocol/timed_stream.hpp"
 #include "arm/records/hex_line.hpp"
+#include "arm/records/time_field.hpp"
 #include "arm/transport/bus_master.hpp"
 #include "arm/transport/port.hpp"
+#include "arm/transport/timed_pacer.hpp"
 #include "cli.hpp"
 
 namespace {
@@ -48,14 +51,19 @@ struct Options {
     int retries = 2;
 };
 
-// Reads the input as a stream of packets: raw bytes, or hex text ("ff ff 01 ...", '#' comments).
+// Reads the input as a stream of packets: raw bytes, or hex text ("ff ff 01 ...", '#' comments),
+// whose lines may end in t=MS (a timed packet stream, docs/cli.md "Timed packets").
 class PacketInput {
 public:
     PacketInput(bool hex, arm::stream::Protocols protocols) : hex_(hex), framer_(protocols) {}
-    //! Next framer event; false at the end of input (or on a signal).
-    bool next(arm::stream::Event& ev, std::string& error) {
+    //! Next framer event and, for a packet that starts a timed line, its time; false at the end
+    //! of input (or on a signal).
+    bool next(arm::stream::Event& ev, std::optional<double>& t_ms, std::string& error) {
         for (;;) {
-            if (fed_ && framer_.next(ev)) return true;
+            if (fed_ && framer_.next(ev)) {
+                t_ms = hex_ ? hex_text_.time_at(ev.offset) : std::nullopt;
+                return true;
+            }
             if (finished_) return false;
             if (!refill(error)) {
                 framer_.finish();
@@ -142,76 +150,61 @@ public:
             bo.echo = opt.echo;
             bo.protocol = model.protocol;
             master_.emplace(*tr, bo);
+            pacer_.emplace(*tr);
         }
     }
 
-    // One packet; returns the exit status it calls for (0 = go on).
-    int packet(std::span<const std::uint8_t> bytes) {
+    // One packet, with its time when it starts a timed line; returns the exit status it calls
+    // for (0 = go on).
+    int packet(std::span<const std::uint8_t> bytes, std::optional<double> t_ms) {
         ++count_;
         const std::string desc = strip_origin(arm::text::describe_packet(
             bytes, arm::text::Direction::to_device, text_options(false), protocols()));
         auto targets = arm::motion::targets_of_packet(model_, bytes);
         if (!targets.ok()) return bad(fmt::format("{} ({}): {}", desc, hex_of(bytes), targets.error));
+        if (t_ms && opt_.rate > 0) {
+            error(fmt::format("packet {}: {} with --rate: a timed stream sets its own pace (leave out "
+                              "--rate, or the times)",
+                              count_, arm::records::time_field(*t_ms)));
+            return armcli::kExitUsage;
+        }
         if (!opt_.unsafe) {
             if (auto v = guard_.check(bytes); !v.empty())
                 return bad(fmt::format("{}: {} (refused; --unsafe sends it)", desc, v));
         }
-        if (!master_) {
-            // A dry run follows the packets as if sent, so that it refuses what the real run would.
-            guard_.sent(bytes, arm::motion::SendOutcome::unconfirmed);
-            print_request(bytes);
-            if (!opt_.quiet) {
-                if (opt_.json) fmt::format_to(std::back_inserter(out_.buf()), ",\"dry_run\":true}}\n");
-                else fmt::format_to(std::back_inserter(out_.buf()), "#{} = dry run (not sent)\n", count_);
-            }
-            return flush();
+        if (auto e = timed_.admit(t_ms, targets.targets.moves())) return bad(fmt::format("{}: {}", desc, *e));
+        if (!master_) return dry_run(bytes, t_ms);
+        if (!wait_for_slot(t_ms)) {
+            --count_;  // stopped by a signal before this packet went out
+            return 0;
         }
-        if (opt_.rate > 0) {
-            const arm::Nanos period = static_cast<arm::Nanos>(1e9 / opt_.rate);
-            if (count_ > 1) {
-                const arm::Nanos wait = next_slot_ - transport_->now();
-                if (wait > 0) transport_->pause(wait);
-            }
-            next_slot_ = std::max(next_slot_, transport_->now()) + period;
-            if (count_ == 1) next_slot_ = transport_->now() + period;
-        }
-        arm::motion::collect_addressed_ids(model_, bytes, addressed_);
-        arm::TransactionResult r = master_->send(bytes);
-        guard_.sent(bytes, outcome(r));
-        for (const arm::Reply& rep : r.replies) guard_.read_reply(bytes, rep.bytes);
-        if (r.status == arm::TransactionStatus::gone || r.status == arm::TransactionStatus::io_error) {
-            error(fmt::format("packet {} ({}): {}", count_, desc, r.message));
-            return armcli::kExitIo;
-        }
-        print_transaction(bytes, r);
-        if (r.status == arm::TransactionStatus::no_reply) {
-            error(fmt::format("packet {} ({}): {}", count_, desc, r.message));
-            return armcli::kExitNoReply;
-        }
-        int status = 0;
-        for (const arm::Reply& rep : r.replies) {
-            if (const std::uint8_t bits = arm::protocol::failing_error_bits(model_.protocol, rep.error)) {
-                error(fmt::format("{}: packet {} ({}): id {} replied with error {:02x} ({})", port(), count_,
-                                  desc, rep.id, rep.error, arm::protocol::error_names(model_.protocol, bits)));
-                status = armcli::kExitDeviceError;
-            }
-        }
-        if (int f = flush()) return f;
-        if (status) return status;
-        if (opt_.sequential && targets.targets.moves()) return settle(targets.targets, desc);
-        if (targets.targets.moves()) {
-            for (int j = 0; j < arm::kJointCount; ++j)
-                if (targets.targets.q[j]) goals_[j] = targets.targets.q[j];
-            if (targets.targets.gripper) goals_[arm::kJointCount] = targets.targets.gripper;
-        }
-        return 0;
+        return transact(bytes, t_ms, targets.targets, desc);
     }
 
+    // --keep-going: what became of the packets (docs/cli.md "Bad records: go on, or stop").
+    void keep_going_summary() const {
+        fmt::print(stderr, "{}: {} sent, {} no reply, {} refused, {} replied with error bits\n", kTool, sent_,
+                   no_reply_, rejected_, error_replies_);
+    }
+    //! The exit status of the first packet that failed (--keep-going goes on past it), or 0.
+    int first_failure() const { return first_failure_; }
+
+    // Bytes that hold no packet. A packet whose checksum is wrong says so, with the checksum it
+    // has and the one its bytes add up to (as arm-packet-decode prints it).
     int junk(const arm::stream::Event& ev) {
         ++count_;
+        const std::string bytes = fmt::format("{}{}", hex_of(ev.bytes), ev.size > ev.bytes.size() ? " ..." : "");
+        if (ev.reject == arm::stream::Reject::bad_checksum)
+            return bad(fmt::format("the {} packet at offset {} has a bad checksum: checksum {:02X}, expected {:02X} "
+                                   "({}; {} byte{} skipped)",
+                                   arm::to_string(model_.protocol), ev.reject_offset, ev.reject_checksum,
+                                   ev.reject_expected, bytes, ev.size, ev.size == 1 ? "" : "s"));
         return bad(fmt::format("{} byte{} at offset {} are not a packet of the {} protocol ({}{})", ev.size,
-                               ev.size == 1 ? "" : "s", ev.offset, arm::to_string(model_.protocol),
-                               hex_of(ev.bytes), ev.size > ev.bytes.size() ? " ..." : ""));
+                               ev.size == 1 ? "" : "s", ev.offset, arm::to_string(model_.protocol), bytes,
+                               ev.reject == arm::stream::Reject::none
+                                   ? ""
+                                   : fmt::format("; the candidate at offset {}: {}", ev.reject_offset,
+                                                 arm::stream::to_string(ev.reject))));
     }
 
     // After the last packet: --read-back prints the joints reached and the tool position.
@@ -222,7 +215,7 @@ public:
             // in progress) to end before reading where the arm ended up.
             const bool any = std::any_of(goals_.begin(), goals_.end(), [](const auto& g) { return g.has_value(); });
             if (any) {
-                if (int s = settle_goals(goals_, "read-back", false)) return s;
+                if (int s = settle_goals(goals_, "read-back", false).status) return s;
             } else {
                 const auto s = arm::wait_until_stopped(*master_, model_, static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9),
                                                        20'000'000);
@@ -311,7 +304,6 @@ public:
         flush();
     }
 
-    long rejected() const { return rejected_; }
     long count() const { return count_; }
 
 private:
@@ -354,32 +346,54 @@ private:
         return model_.protocol == arm::Protocol::dc ? arm::stream::Protocols::dc : arm::stream::Protocols::dynamixel;
     }
 
-    void print_request(std::span<const std::uint8_t> bytes) {
+    // The request; a timed packet's time as it came (t_ms in JSON, t=MS after the text).
+    void print_request(std::span<const std::uint8_t> bytes, std::optional<double> t_ms) {
         if (opt_.quiet) return;
         auto it = std::back_inserter(out_.buf());
         if (opt_.json) {
             fmt::format_to(it, "{{\"packet\":{},\"port\":", count_);
             armcli::append_json_string(out_.buf(), port());
+            if (t_ms) fmt::format_to(it, ",\"t_ms\":{}", arm::shortest_text(*t_ms));
             fmt::format_to(it, ",\"request\":{}", describe(bytes, arm::text::Direction::to_device, true));
         } else {
-            fmt::format_to(it, "#{} > {}\n", count_, describe(bytes, arm::text::Direction::to_device, false));
+            fmt::format_to(it, "#{} > {}{}{}\n", count_, describe(bytes, arm::text::Direction::to_device, false),
+                           t_ms ? " " : "", t_ms ? arm::records::time_field(*t_ms) : "");
         }
     }
 
-    void print_transaction(std::span<const std::uint8_t> bytes, const arm::TransactionResult& r) {
+    // The status of a transaction: "ok" only when every reply came and none has error bits;
+    // "error:NAMES" names the bits (all replies' together), "no_reply" a reply missing.
+    std::string status_text(const arm::TransactionResult& r) const {
+        if (r.status != arm::TransactionStatus::ok) return "no_reply";
+        const std::uint8_t bits = failing_bits(r);
+        return bits ? "error:" + arm::protocol::error_names(model_.protocol, bits) : "ok";
+    }
+
+    // "error angle_limit from id 1, " before the round trip of a status with error bits.
+    std::string replied_errors(const arm::TransactionResult& r) const {
+        std::string s;
+        for (const arm::Reply& rep : r.replies)
+            if (const std::uint8_t b = arm::protocol::failing_error_bits(model_.protocol, rep.error))
+                s += fmt::format("error {} from id {}, ", arm::protocol::error_names(model_.protocol, b), rep.id);
+        return s;
+    }
+
+    // `open`: leave the JSON object open for what follows (the settle of --sequential).
+    void print_transaction(std::span<const std::uint8_t> bytes, const arm::TransactionResult& r,
+                           std::optional<double> t_ms = std::nullopt, bool open = false) {
         if (opt_.quiet) return;
-        print_request(bytes);
+        print_request(bytes, t_ms);
         auto it = std::back_inserter(out_.buf());
         const double rtt_ms = static_cast<double>(r.round_trip_ns) * 1e-6;
         if (opt_.json) {
             fmt::format_to(it, ",\"replies\":[");
             for (size_t i = 0; i < r.replies.size(); ++i)
                 fmt::format_to(it, "{}{}", i ? "," : "", describe(r.replies[i].bytes, arm::text::Direction::from_device, true));
-            fmt::format_to(it,
-                           "],\"status\":\"{}\",\"rtt_ms\":{:.3f},\"attempts\":{},\"corrupt\":{},\"wrong_shape\":{},"
-                           "\"request_corrupt\":{}}}\n",
-                           r.status == arm::TransactionStatus::ok ? "ok" : "no_reply", rtt_ms, r.attempts, r.corrupt,
-                           r.wrong_shape, r.request_corrupt);
+            fmt::format_to(it, "],\"status\":");
+            armcli::append_json_string(out_.buf(), status_text(r));
+            fmt::format_to(it, ",\"rtt_ms\":{:.3f},\"attempts\":{},\"corrupt\":{},\"wrong_shape\":{},\"request_corrupt\":{}",
+                           rtt_ms, r.attempts, r.corrupt, r.wrong_shape, r.request_corrupt);
+            if (!open) fmt::format_to(it, "}}\n");
             return;
         }
         for (const arm::Reply& rep : r.replies)
@@ -389,13 +403,112 @@ private:
                            r.attempts == 1 ? "" : "s");
             return;
         }
-        fmt::format_to(it, "#{} = rtt {:.3f} ms, {} attempt{}{}{}\n", count_, rtt_ms, r.attempts,
+        fmt::format_to(it, "#{} = {}rtt {:.3f} ms, {} attempt{}{}{}\n", count_, replied_errors(r), rtt_ms, r.attempts,
                        r.attempts == 1 ? "" : "s",
                        r.corrupt ? fmt::format(", {} corrupt repl{} rejected", r.corrupt, r.corrupt == 1 ? "y" : "ies") : "",
                        r.replies.empty() && r.status == arm::TransactionStatus::ok ? ", no reply expected" : "");
     }
 
-    int settle(const arm::motion::Targets& t, const std::string& desc) {
+    // A dry run follows the packets as if sent, so that it refuses what the real run would.
+    int dry_run(std::span<const std::uint8_t> bytes, std::optional<double> t_ms) {
+        guard_.sent(bytes, arm::motion::SendOutcome::unconfirmed);
+        print_request(bytes, t_ms);
+        if (!opt_.quiet) {
+            if (opt_.json) fmt::format_to(std::back_inserter(out_.buf()), ",\"dry_run\":true}}\n");
+            else fmt::format_to(std::back_inserter(out_.buf()), "#{} = dry run (not sent)\n", count_);
+        }
+        return flush();
+    }
+
+    // Waits for a timed packet's time (from the first timed packet, on the monotonic clocks) or
+    // for --rate's next slot; false when a signal stopped the wait.
+    bool wait_for_slot(std::optional<double> t_ms) {
+        if (t_ms) return pacer_->wait_until(timed_.due_ns(*t_ms), [] { return g_stop != 0; });
+        if (opt_.rate > 0) {
+            const arm::Nanos period = static_cast<arm::Nanos>(1e9 / opt_.rate);
+            if (count_ > 1) {
+                const arm::Nanos wait = next_slot_ - transport_->now();
+                if (wait > 0) transport_->pause(wait);
+            }
+            next_slot_ = std::max(next_slot_, transport_->now()) + period;
+            if (count_ == 1) next_slot_ = transport_->now() + period;
+        }
+        return true;
+    }
+
+    int transact(std::span<const std::uint8_t> bytes, std::optional<double> t_ms,
+                 const arm::motion::Targets& targets, const std::string& desc) {
+        arm::motion::collect_addressed_ids(model_, bytes, addressed_);
+        arm::TransactionResult r = master_->send(bytes);
+        ++sent_;
+        guard_.sent(bytes, outcome(r));
+        for (const arm::Reply& rep : r.replies) guard_.read_reply(bytes, rep.bytes);
+        if (r.status == arm::TransactionStatus::gone || r.status == arm::TransactionStatus::io_error) {
+            error(fmt::format("packet {} ({}): {}", count_, desc, r.message));
+            return armcli::kExitIo;
+        }
+        const std::uint8_t bits = failing_bits(r);
+        // --sequential waits for a move the devices took; the JSON object of the transaction
+        // stays open until it says whether the move settled.
+        const bool settle_here = opt_.sequential && targets.moves() && r.status == arm::TransactionStatus::ok && !bits;
+        print_transaction(bytes, r, t_ms, settle_here && opt_.json);
+        if (r.status == arm::TransactionStatus::no_reply) {
+            error(fmt::format("packet {} ({}): {}", count_, desc, r.message));
+            ++no_reply_;
+            if (int f = flush()) return f;
+            return failed(armcli::kExitNoReply);
+        }
+        for (const arm::Reply& rep : r.replies) {
+            if (const std::uint8_t b = arm::protocol::failing_error_bits(model_.protocol, rep.error))
+                error(fmt::format("{}: packet {} ({}): id {} replied with error {:02x} ({})", port(), count_,
+                                  desc, rep.id, rep.error, arm::protocol::error_names(model_.protocol, b)));
+        }
+        if (settle_here) {
+            if (!opt_.json)
+                if (int f = flush()) return f;  // the request shows while the joints move
+            return settle_move(targets, desc);
+        }
+        if (int f = flush()) return f;
+        if (bits) {
+            ++error_replies_;
+            return failed(armcli::kExitDeviceError);
+        }
+        if (targets.moves()) {
+            for (int j = 0; j < arm::kJointCount; ++j)
+                if (targets.q[j]) goals_[j] = targets.q[j];
+            if (targets.gripper) goals_[arm::kJointCount] = targets.gripper;
+        }
+        return 0;
+    }
+
+    // The error bits of a transaction's replies that make it a failure, all replies together.
+    std::uint8_t failing_bits(const arm::TransactionResult& r) const {
+        std::uint8_t bits = 0;
+        for (const arm::Reply& rep : r.replies) bits |= arm::protocol::failing_error_bits(model_.protocol, rep.error);
+        return bits;
+    }
+
+    // A failed packet: its status is the run's exit status (the first one's, with --keep-going,
+    // which goes on).
+    int failed(int status) {
+        if (!first_failure_) first_failure_ = status;
+        return opt_.keep_going ? 0 : status;
+    }
+
+    int settle_move(const arm::motion::Targets& t, const std::string& desc) {
+        const SettleOutcome s = settle(t, desc);
+        if (opt_.json && !opt_.quiet)
+            fmt::format_to(std::back_inserter(out_.buf()), ",\"settled\":{}}}\n", s.settled);
+        if (int f = flush()) return f;
+        return s.status;
+    }
+
+    struct SettleOutcome {
+        int status = 0;        //!< the exit status the wait calls for
+        bool settled = false;  //!< every joint with a goal stopped there
+    };
+
+    SettleOutcome settle(const arm::motion::Targets& t, const std::string& desc) {
         std::array<std::optional<double>, arm::kJointCount + 1> goals;
         for (int j = 0; j < arm::kJointCount; ++j) goals[j] = t.q[j];
         goals[arm::kJointCount] = t.gripper;
@@ -405,16 +518,16 @@ private:
                             arm::motion::model_for_side(model_, t.side));
     }
 
-    int settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals, const std::string& what,
-                     bool report) {
+    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals,
+                               const std::string& what, bool report) {
         return settle_goals(goals, what, report, model_);
     }
 
-    int settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals, const std::string& what,
-                     bool report, const arm::Model& model) {
+    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals,
+                               const std::string& what, bool report, const arm::Model& model) {
         const auto s = arm::wait_until_settled(*master_, model, goals, arm::deg_to_rad(opt_.tolerance_deg),
                                                static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9), 20'000'000);
-        if (s.status == arm::SettleResult::Status::bus_error) return bus_failure(s.transaction, what);
+        if (s.status == arm::SettleResult::Status::bus_error) return {bus_failure(s.transaction, what), false};
         if (s.status == arm::SettleResult::Status::timeout) {
             const std::string joint = s.joint < arm::kJointCount
                                           ? fmt::format("joint {} ({})", s.joint + 1, model.joints[s.joint].name)
@@ -422,12 +535,12 @@ private:
             error(fmt::format("{}: {}: {} did not settle within {:g} s (at {:.2f} deg, goal {:.2f} deg, tolerance {:g} deg)",
                               port(), what, joint, opt_.settle_timeout_s, arm::rad_to_deg(s.angle),
                               arm::rad_to_deg(s.goal), opt_.tolerance_deg));
-            return armcli::kExitIo;
+            return {armcli::kExitIo, false};
         }
         if (report && !opt_.quiet && !opt_.json)
             fmt::format_to(std::back_inserter(out_.buf()), "#{} = settled after {:.3f} s\n", count_,
                            static_cast<double>(s.elapsed_ns) * 1e-9);
-        return flush();
+        return {0, true};
     }
 
     int bus_failure(const arm::TransactionResult& r, const std::string& what) {
@@ -438,7 +551,7 @@ private:
     int bad(const std::string& message) {
         ++rejected_;
         fmt::print(stderr, "{}: packet {}: {}\n", kTool, count_, message);
-        return opt_.keep_going ? 0 : armcli::kExitBadRecord;
+        return failed(armcli::kExitBadRecord);
     }
     void error(const std::string& message) const { fmt::print(stderr, "{}: {}\n", kTool, message); }
     int flush() {
@@ -454,8 +567,11 @@ private:
     arm::text::Printer text_printer_{text_options(false)};
     arm::text::Printer json_printer_{text_options(true)};
     armcli::Output out_;
-    long count_ = 0, rejected_ = 0;
+    long count_ = 0, rejected_ = 0, sent_ = 0, no_reply_ = 0, error_replies_ = 0;
+    int first_failure_ = 0;
     arm::Nanos next_slot_ = 0;
+    arm::motion::TimedStream timed_;
+    std::optional<arm::TimedPacer> pacer_;
     std::set<int> addressed_;
     std::array<std::optional<double>, arm::kJointCount + 1> goals_;
     arm::motion::RequestGuard guard_{model_};
@@ -480,7 +596,9 @@ int main(int argc, char** argv) {
         ->type_name("PATH|sim|sim:MODEL");
     app.add_option("--baud", opt.baud, "Line rate [bit/s] (default: the model's, 1000000 for ai-arm)")
         ->check(CLI::Range(300, 4000000));
-    app.add_option("--input", opt.input, "Input format: bin (raw packets) or hex (hex text)")
+    app.add_option("--input", opt.input,
+                   "Input format: bin (raw packets) or hex (hex text, one packet a line; a line "
+                   "ending in t=MS is sent MS ms after the first timed one)")
         ->check(CLI::IsMember({"bin", "hex"}))->capture_default_str();
     app.add_flag("--json", opt.json, "One JSON object per transaction (JSON Lines)");
     app.add_flag("-q,--quiet", opt.quiet, "Print errors only");
@@ -491,7 +609,9 @@ int main(int argc, char** argv) {
         ->check(armcli::in_range(kToleranceDeg))->type_name("DEG")->capture_default_str();
     app.add_option("--settle-timeout", opt.settle_timeout_s, "--sequential: give up after S seconds (exit 3)")
         ->check(armcli::in_range(kSettleTimeoutS))->type_name("S")->capture_default_str();
-    app.add_option("--rate", opt.rate, "Send at most HZ packets a second (a stream from arm-traj)")
+    app.add_option("--rate", opt.rate,
+                   "Send at most HZ packets a second; for untimed packets only (a timed stream, "
+                   "lines with t=MS, sets its own pace: with --rate it is refused, exit 2)")
         ->check(armcli::in_range(kRateHz))->type_name("HZ");
     app.add_flag("--read-back", opt.read_back,
                  "At the end, wait for the arm to stop, read every joint's present position and "
@@ -510,7 +630,10 @@ int main(int argc, char** argv) {
                    "up to their latency timer (16 ms by default)")
         ->check(armcli::in_range(kLatencyMs))->type_name("MS");
     app.add_flag("--echo", opt.echo, "The adapter echoes what it sends (some RS-485 converters): skip and check the echo");
-    app.add_flag("--keep-going", opt.keep_going, "Skip refused packets instead of stopping at the first");
+    app.add_flag("--keep-going", opt.keep_going,
+                 "Go on past refused packets, missing replies and replies with error bits; at the "
+                 "end print 'N sent, M no reply, K refused, E replied with error bits' on standard "
+                 "error and exit with the status of the first packet that failed");
     app.add_flag("--list-ports", opt.list_ports, "List serial ports with their USB descriptions and exit");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
 
@@ -564,10 +687,11 @@ int main(int argc, char** argv) {
                                                                  : arm::stream::Protocols::dynamixel;
     PacketInput input(opt.input == "hex", protocols);
     arm::stream::Event ev;
+    std::optional<double> t_ms;
     std::string error;
     int status = 0;
-    while (!g_stop && input.next(ev, error)) {
-        status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes) : session.junk(ev);
+    while (!g_stop && input.next(ev, t_ms, error)) {
+        status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes, t_ms) : session.junk(ev);
         if (status) break;
     }
     if (!error.empty() && !status) {
@@ -581,7 +705,8 @@ int main(int argc, char** argv) {
     if (!status && !signal_number && opt.read_back) status = session.read_back();
     session.summary();
     if (opt.torque_off) session.torque_off();
-    if (!status && session.rejected()) status = armcli::kExitBadRecord;
+    if (opt.keep_going) session.keep_going_summary();
+    if (!status) status = session.first_failure();
     // Interrupted: the shell's convention, 128 + the signal number (130 SIGINT, 143 SIGTERM).
     if (!status && signal_number) status = 128 + signal_number;
     return status;

@@ -2,7 +2,7 @@
 //
 // What it is: the port interface with its backends, libserialport for serial devices and
 // termios for pseudo terminals (port.hpp, fd_io.hpp), and the request/reply master with its
-// retries and timeouts (bus_master.hpp).
+// retries and timeouts (bus_master.hpp), and the pacing of timed packets (timed_pacer.hpp).
 //
 // What it may include: base, model, protocol, and the system's port headers. It does not know
 // the simulator: connect/open_port.hpp opens a port by name, simulated or real.
@@ -11,3 +11,4 @@
 #include "arm/transport/bus_master.hpp"
 #include "arm/transport/fd_io.hpp"
 #include "arm/transport/port.hpp"
+#include "arm/transport/timed_pacer.hpp"
