@@ -1,6 +1,7 @@
 // arm-traj: motion-command records in (as arm-grasp writes them), timed joint trajectories out:
 // each move becomes a synchronised trapezoidal (or quintic) profile within the joints' speed and
-// acceleration limits, sampled at --rate Hz into records with t= (ms) for arm-send --rate.
+// acceleration limits, sampled at --rate Hz into records with t= (ms), which arm-packet-encode
+// --format hex carries onto its packet lines for arm-send to send at those times.
 #include <unistd.h>
 
 #include <map>
@@ -189,7 +190,8 @@ int main(int argc, char** argv) {
         "joint within the model's max_speed and max_accel (or --max-speed / --max-accel), "
         "synchronised so all joints arrive together, or a quintic polynomial (zero velocity and "
         "acceleration at both ends). Samples at --rate Hz are written as 'q1 q2 q3 q4 q5 t=MS' "
-        "records for arm-send --rate, or with --csv as t_ms, q, velocity and acceleration "
+        "records (arm-packet-encode --format hex keeps each t=MS on its packet lines, and arm-send "
+        "--input hex sends them at those times), or with --csv as t_ms, q, velocity and acceleration "
         "columns for plotting. A record's speed= lowers that move's speed limit; arm= keeps a "
         "separate state per arm.",
         "arm-traj"};
