@@ -49,10 +49,13 @@ grep -q "read-only" "$tmp/err" || fail "read-only message"
 grep -q "one arm" "$tmp/err" || fail "arm= message: $(cat "$tmp/err")"
 out=$("$ENC" --model dc-arm --format hex joint 1 0 arm=left) || fail "arm=left"
 [ "$out" = "FF FF 07 06 00 01 20 68 01 68" ] || fail "arm=left joint 1: $out"
-# t= is carried harmlessly.
+# t= leaves the packet as it is and follows it on its hex line (a timed packet line, docs/cli.md
+# "Timed packets"); raw bytes cannot carry it, so a timed record is rejected with --format bin.
 a=$("$ENC" --model dc-arm --format hex joint 1 0 t=250)
 b=$("$ENC" --model dc-arm --format hex joint 1 0)
-[ "$a" = "$b" ] || fail "t= changed the packet"
+[ "$a" = "$b t=250" ] || fail "t= changed the packet, or is not after it: '$a' vs '$b'"
+"$ENC" --model dc-arm --format bin joint 1 0 t=250 > "$tmp/out" 2> "$tmp/err" && fail "a timed record written as raw bytes"
+grep -q "t=MS cannot be carried by raw packets" "$tmp/err" || fail "timed record to bin: $(cat "$tmp/err")"
 
 # --explain decodes each packet on stderr, stdout unchanged.
 "$ENC" --format hex --explain 0 30 0 0 0 > "$tmp/out" 2> "$tmp/err" || fail "--explain exit"
