@@ -18,6 +18,7 @@
 #include "arm/model/limits.hpp"
 #include "kinematics/fast_trig.hpp"
 #include "kinematics/multiversion.hpp"
+#include "kinematics/swivel_interval.hpp"
 #include "kinematics/swivel_points.hpp"
 
 namespace arm {
@@ -553,12 +554,17 @@ void solve_sinusoid(double k1, double k2, double k, double scale, Out& out) {
     if (y > 0) out.add_root(cf * x + sf * y, sf * x - cf * y);
 }
 
+// N = X Y' - Y X' of an angle atan2(Y(ψ), X(ψ)) of two sinusoids (its rate is N / (X² + Y²)):
+// a sinusoid, (X1 Y2 - X2 Y1) + (X0 Y2 - X2 Y0) cos ψ + (X1 Y0 - X0 Y1) sin ψ.
+Sinusoid atan2_numerator(const Sinusoid& X, const Sinusoid& Y) {
+    return {X.c1 * Y.c2 - X.c2 * Y.c1, X.c0 * Y.c2 - X.c2 * Y.c0, X.c1 * Y.c0 - X.c0 * Y.c1};
+}
+
 // An angle atan2(Y(ψ), X(ψ)) of two sinusoids: where it turns, and where it equals λ (mod π).
 template <class Out>
 void atan2_turning_points(const Sinusoid& X, const Sinusoid& Y, double scale, Out& out) {
-    // X Y' - Y X' = (X1 Y2 - X2 Y1) + (X0 Y2 - X2 Y0) cos ψ + (X1 Y0 - X0 Y1) sin ψ
-    solve_sinusoid(X.c0 * Y.c2 - X.c2 * Y.c0, X.c1 * Y.c0 - X.c0 * Y.c1,
-                   -(X.c1 * Y.c2 - X.c2 * Y.c1), scale * scale, out);
+    const Sinusoid N = atan2_numerator(X, Y);
+    solve_sinusoid(N.c1, N.c2, -N.c0, scale * scale, out);
 }
 template <class Out>
 void atan2_level_points(const Sinusoid& X, const Sinusoid& Y, double lambda, double scale,
@@ -578,6 +584,7 @@ struct Family {
     Vec3 p = Vec3::Zero();
     double gamma = 0;
     Sinusoid ux, uy, uz, y3, x3;
+    Sinusoid n1, n3;  // X Y' - Y X' of θ1's atan2(uy, ux) and of θ3's atan2(y3, x3)
     double rho = 0;
     SwivelFrame frame;
     std::array<double, 4> t4{}, f4{};  // θ4 of each branch and its term (inf: outside limits)
@@ -762,6 +769,8 @@ Family make_family(const Chain& lim, const JointVector& seed, const Vec3& p, dou
     auto y3 = [&](const Vec3& uk) { return uk.x() * p.y() - uk.y() * p.x(); };
     family.y3 = {y3(u0), y3(u1), y3(u2)};
     family.x3 = {rho * cb * u0.z() - p.z(), rho * cb * u1.z(), rho * cb * u2.z()};
+    family.n1 = atan2_numerator(family.ux, family.uy);
+    family.n3 = atan2_numerator(family.x3, family.y3);
     for (int branch = 0; branch < 4; ++branch) {
         const double t4 = (branch & 2) ? -gamma : gamma;
         double v;
@@ -841,42 +850,138 @@ struct End {
     Member m;
 };
 
-// Branch and bound over one piece: a part is dropped when its bound cannot beat the best, split
-// while wider than kPart, and searched for the root of dD/dψ when its slope turns from falling
-// to rising. Parts of at most kPart rad hold at most one minimum in every case the tests probe
-// (a brute-force scan of 1,500 families, docs/kinematics.md).
-constexpr double kPart = 0.15;  // [rad] of swivel
+// ---- The shape of D over a part of a piece -------------------------------------------------
+//
+// A part [x, y] of a piece is settled when D is proven to have no minimum inside it (monotone or
+// concave: its least value is at an end, and both ends are offered) or at most one (convex: where
+// dD/dψ turns from negative to positive). The proof is interval arithmetic over the part:
+// enclosures of the joint rates θi' and θi'' (from the sinusoids, swivel_interval.hpp) and of
+// θi - si (between its values at the ends: every joint is monotone on a piece) give enclosures of
+//     dD/dψ = 2 Σ (θi - si) θi'   and   d²D/dψ² = 2 Σ (θi'² + (θi - si) θi''),
+// and D is monotone when the first excludes 0 (or the second keeps the ends' slopes from reaching
+// 0), concave when the second is negative, convex when it is positive. Otherwise the part is
+// split. Where q1 swings fast (the upper arm near the base axis, θ1' ~ 1/sin θ2) the enclosures
+// are wide until the parts are narrow, so the split is adaptive: narrow there, wide elsewhere.
 
+// Enclosures over a span of θ1..θ3's rates (dθ/dψ, before the branch's sign of θ2) and second
+// rates.
+struct SpanRates {
+    swivel::Interval d[3], e[3];
+};
+
+// Below this X² + Y² [the unit of X, squared] the rates are not bounded: the span may hold a
+// pole (θ1, or θ3, undefined). Far below any value a part can have without holding one (unit
+// vectors, mm), and far above 1/max double, so no bound overflows.
+constexpr double kRateFloor = 1e-60;
+
+// α' = N / M and α'' = (N' - α' M') / M, M = X² + Y², for α = atan2(Y, X) (eval_base's formulas);
+// `inv_m` gets 1 / M's enclosure. False when M may vanish on the span.
+bool atan2_rates_over(const Sinusoid& X, const Sinusoid& Y, const Sinusoid& N,
+                      const swivel::Span& sp, swivel::Interval& inv_m, swivel::Interval& d,
+                      swivel::Interval& e) {
+    const swivel::Enclosure x = enclose(X, sp), y = enclose(Y, sp), n = enclose(N, sp);
+    const swivel::Interval m = square(x.value) + square(y.value);
+    if (!(m.lo > kRateFloor)) return false;
+    inv_m = reciprocal(m);
+    const swivel::Interval dm = 2.0 * (x.value * x.rate + y.value * y.rate);
+    d = n.value * inv_m;
+    e = (n.rate - d * dm) * inv_m;
+    return true;
+}
+
+bool rates_over(const Family& family, const swivel::Span& sp, SpanRates& r) {
+    swivel::Interval inv_m1, inv_m3;
+    if (!atan2_rates_over(family.ux, family.uy, family.n1, sp, inv_m1, r.d[0], r.e[0]) ||
+        !atan2_rates_over(family.x3, family.y3, family.n3, sp, inv_m3, r.d[2], r.e[2]))
+        return false;
+    // θ2 = acos uz: θ2' = -uz' / ρ, θ2'' = -(uz'' + uz'² uz / ρ²) / ρ with ρ² = ux² + uy² (the
+    // M of θ1) and uz'' = uz0 - uz.
+    const swivel::Enclosure uz = enclose(family.uz, sp);
+    const swivel::Interval inv_rho = sqrt_of(inv_m1);
+    r.d[1] = -(uz.rate * inv_rho);
+    r.e[1] = -(((family.uz.c0 - uz.value) + square(uz.rate) * uz.value * inv_m1) * inv_rho);
+    return true;
+}
+
+// Whether dD/dψ keeps the sign of its values gx, gy at both ends of a part of width w, given the
+// enclosure dd of d²D/dψ² on it: D'(ψ) >= gx + dd.lo (ψ - x) and D'(ψ) >= gy - dd.hi (y - ψ), so
+// for positive ends D' > 0 throughout when the two bounds, each positive from its own end, cover
+// the part between them (for negative ends likewise, with the upper bounds). It uses the exact
+// slopes at the ends, so it proves what the direct enclosure of D' (wide by about the part's
+// width times |D''|) often cannot.
+bool slope_keeps_sign(double gx, double gy, swivel::Interval dd, double w) {
+    if (gx > 0 && gy > 0) return dd.lo >= 0 || dd.hi <= 0 || w < gx / -dd.lo + gy / dd.hi;
+    if (gx < 0 && gy < 0) return dd.hi <= 0 || dd.lo >= 0 || w < -gx / dd.hi + gy / dd.lo;
+    return false;
+}
+
+// What a part can hold: no minimum inside (D monotone or concave there: its least value is at an
+// end, and both ends are offered), at most one (D convex), or not proven.
+enum class PartShape { no_inner_minimum, convex, unproven };
+
+PartShape part_shape(const Family& family, int branch, const End& x, const End& y) {
+    SpanRates r;
+    if (!rates_over(family, swivel::span_of(x.psi, y.psi), r)) return PartShape::unproven;
+    const double sign2 = (branch & 1) ? -1.0 : 1.0;  // θ2 = -α2 on the branches with θ2 < 0
+    swivel::Interval dD{0, 0}, ddD{0, 0};
+    for (int i = 0; i < 3; ++i) {
+        const swivel::Interval t = swivel::hull(x.m.th[i] - family.s[i], y.m.th[i] - family.s[i]);
+        const swivel::Interval d = (i == 1 ? sign2 : 1.0) * r.d[i];
+        const swivel::Interval e = (i == 1 ? sign2 : 1.0) * r.e[i];
+        dD = dD + 2.0 * (t * d);
+        ddD = ddD + 2.0 * (square(d) + t * e);
+    }
+    if (!(std::isfinite(dD.lo) && std::isfinite(dD.hi) && std::isfinite(ddD.lo) && std::isfinite(ddD.hi)))
+        return PartShape::unproven;
+    if (dD.lo > 0 || dD.hi < 0 || ddD.hi < 0 ||
+        slope_keeps_sign(x.m.dD, y.m.dD, ddD, y.psi - x.psi))
+        return PartShape::no_inner_minimum;
+    return ddD.lo > 0 ? PartShape::convex : PartShape::unproven;
+}
+
+// Parts narrower than this [rad of swivel] are not split further: there the slope test alone
+// decides (search the part if its slope turns from falling to rising); over such a part D
+// changes by at most 1e-12 |dD/dψ|.
+constexpr double kMinPart = 1e-12;
+
+// Branch and bound over one piece: a part is dropped when its bound cannot beat the best or D is
+// proven monotone on it, searched for the root of dD/dψ when D is proven convex there and its
+// slope turns from falling to rising, and split otherwise.
 void search_piece(const Family& family, int branch, const End& a, const End& b, Best& best) {
     struct Part {
         End x, y;
     };
+    // Depth-first, so at most one pending part per halving: 2π / 2^43 < kMinPart.
     std::array<Part, 64> stack;  // (uninitialised: only pushed parts are read)
     int top = 0;
     stack[top++] = {a, b};
     while (top > 0) {
         const auto [x, y] = stack[--top];
         if (!(piece_bound(family, branch, x.m, y.m) < best.D)) continue;
-        if (y.psi - x.psi > kPart && top + 2 <= static_cast<int>(stack.size())) {
-            End mid;
-            mid.psi = 0.5 * (x.psi + y.psi);
-            const Base bm = eval_base(family, mid.psi);
-            eval_member(family, bm, branch, mid.m);
-            best.offer(bm, branch, mid.m);
-            if (bm.pole || !std::isfinite(mid.m.D)) continue;
-            // The part with the lower bound is searched first (it is popped first).
-            const bool left_first = piece_bound(family, branch, x.m, mid.m) <= piece_bound(family, branch, mid.m, y.m);
-            if (left_first) {
-                stack[top++] = {mid, y};
-                stack[top++] = {x, mid};
-            } else {
-                stack[top++] = {x, mid};
-                stack[top++] = {mid, y};
-            }
+        const PartShape shape = part_shape(family, branch, x, y);
+        if (shape == PartShape::no_inner_minimum) continue;
+        if (shape == PartShape::convex || !(y.psi - x.psi > kMinPart) ||
+            top + 2 > static_cast<int>(stack.size())) {
+            if (x.m.dD < 0 && y.m.dD > 0)
+                refine_piece(family, branch, x.psi, x.m.dD, x.m.ddD, y.psi, y.m.dD, y.m.ddD, best);
             continue;
         }
-        if (x.m.dD < 0 && y.m.dD > 0)
-            refine_piece(family, branch, x.psi, x.m.dD, x.m.ddD, y.psi, y.m.dD, y.m.ddD, best);
+        End mid;
+        mid.psi = 0.5 * (x.psi + y.psi);
+        const Base bm = eval_base(family, mid.psi);
+        eval_member(family, bm, branch, mid.m);
+        best.offer(bm, branch, mid.m);
+        if (bm.pole || !std::isfinite(mid.m.D)) continue;
+        // The part with the lower bound is searched first (it is popped first).
+        const bool left_first =
+            piece_bound(family, branch, x.m, mid.m) <= piece_bound(family, branch, mid.m, y.m);
+        if (left_first) {
+            stack[top++] = {mid, y};
+            stack[top++] = {x, mid};
+        } else {
+            stack[top++] = {x, mid};
+            stack[top++] = {mid, y};
+        }
     }
 }
 

@@ -411,6 +411,54 @@ TEST(IkPosition, StreamNoScannedSolutionIsNearer) {
     EXPECT_EQ(compared, 300);
 }
 
+// Near the pole (the upper arm within 1 deg of the base axis, |θ2| < 1 deg) θ1 swings through up
+// to 180 deg in a small swivel range, and the distance can have two minima close together: the
+// case where a search that assumed one minimum per 0.15 rad part missed the nearest member (about
+// 1 point in 500). Targets made with |θ2| < 1 deg, seeds near the pole too or anywhere.
+TEST(IkPosition, NearPoleNoScannedSolutionIsNearer) {
+    std::mt19937_64 rng(2718);
+    const Model models[] = {model("ai-arm"), model("dc-arm"), offset_model()};
+    std::uniform_real_distribution<double> near_axis(-deg_to_rad(1), deg_to_rad(1));
+    // A configuration inside the limits with θ2 = q2 + offset2 within 1 deg of 0.
+    auto near_pole = [&](const Model& m) {
+        JointVector q = random_inside(m, rng);
+        q[1] = std::clamp(near_axis(rng) - m.joints[1].dh.theta_offset, m.joints[1].min, m.joints[1].max);
+        return q;
+    };
+    int compared = 0;
+    for (int k = 0; k < 1500; ++k) {
+        const Model& m = models[k % 3];
+        const JointVector q = near_pole(m);
+        const JointVector seed = k % 2 ? near_pole(m) : random_inside(m, rng);
+        const Eigen::Vector3d p = fk_position(m, q);
+        const IkResult r = ik_position(m, p, seed);
+        ASSERT_EQ(r.status, IkStatus::ok);
+        EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
+        const Scan scan = brute_force(m, p, seed, 3000);
+        if (scan.best == INFINITY) continue;
+        ++compared;
+        ASSERT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10)
+            << m.name << " point " << p.transpose() << "\nseed " << seed.transpose()
+            << "\nsolver " << r.q.transpose() << "\nscan " << scan.q.transpose();
+    }
+    EXPECT_GT(compared, 1400);
+}
+
+// The case of issue 12: the member at swivel 0.6375 deg, (105.285, -0.297, 120.625, -52.099,
+// -173.008) deg, is inside the dc-arm's limits at D = 4.2899 rad² from the seed (hand-worked from
+// those printed angles); the solver answered a member at D = 4.343.
+TEST(IkPosition, NearPoleIssueCaseFindsTheNearerMember) {
+    const Model m = model("dc-arm");
+    const JointVector seed = deg(148.442633, 23.534024, 164.586335, -150.687869, -173.008276);
+    const Eigen::Vector3d p(187.500405, 189.652609, 609.559954);
+    const IkResult r = ik_position(m, p, seed);
+    ASSERT_EQ(r.status, IkStatus::ok);
+    EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
+    EXPECT_LT((r.q - seed).squaredNorm(), 4.2899 + 1e-3) << r.q.transpose() * (180 / kPi);
+    const Scan scan = brute_force(m, p, seed, 3000);
+    EXPECT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10) << scan.q.transpose() * (180 / kPi);
+}
+
 TEST(IkPosition, SingularTargetsGiveValidAnswers) {
     const Model m = model("ai-arm");
     const JointVector seed = deg(10, 20, 30, 40, 50);
