@@ -72,7 +72,19 @@ printf '0 0\n0 1\n' >"$tmp/pbad2"
 expect_eq "non-increasing time exit" "$rc" 1
 "$bin" --joint elbow-x --rpm 1 >/dev/null 2>"$tmp/err"; rc=$?
 expect_eq "unknown joint exit" "$rc" 2
-grep -q "expected one of" "$tmp/err" && ok "unknown joint lists the joints" || bad "message: $(cat "$tmp/err")"
+# The joints are the model's (arm-fk --print-model writes them), every one with a DC drive.
+names=$("$(dirname "$bin")/arm-fk" --print-model dc-arm | sed -n 's/^name = "\(.*\)"$/\1/p' | grep -vx dc-arm | paste -sd, | sed 's/,/, /g')
+grep -qxF "arm-encoder-sim: no joint named 'elbow-x' in model dc-arm; joints are $names" "$tmp/err" \
+  && ok "unknown joint: no joint named it, the joints listed" || bad "message: $(cat "$tmp/err") (joints: $names)"
+# An RX-64 joint exists but has no drive: it is not called unknown, and no joint is offered as
+# valid (issue 12: ai-arm's elbow was listed among the valid joints while rejected).
+"$bin" --model ai-arm --joint elbow --rpm 1 >/dev/null 2>"$tmp/err"; rc=$?
+expect_eq "RX-64 elbow exit" "$rc" 2
+grep -qxF "arm-encoder-sim: joint 'elbow' of model ai-arm has no DC drive (gear and encoder) to simulate; no joint of the model has one" "$tmp/err" \
+  && ok "RX-64 joint: no DC drive, none offered" || bad "message: $(cat "$tmp/err")"
+"$bin" --model ai-arm --joint elbw --rpm 1 >/dev/null 2>"$tmp/err"
+grep -q "^arm-encoder-sim: no joint named 'elbw' in model ai-arm; joints are base, .*; none of them has a DC drive" "$tmp/err" \
+  && ok "typo on ai-arm: no joint named it" || bad "message: $(cat "$tmp/err")"
 "$bin" --no-such-option >/dev/null 2>&1; expect_eq "bad option exit" "$?" 2
 "$bin" --rpm 1 --move 0 1 >/dev/null 2>&1; expect_eq "two motions exit" "$?" 2
 "$bin" --model ai-arm --joint shoulder >/dev/null 2>&1; expect_eq "RX-64 joint (no DC drive) exit" "$?" 2

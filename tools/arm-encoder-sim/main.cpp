@@ -185,10 +185,7 @@ int main(int argc, char** argv) {
     armcli::Reporter rep(kTool);
     auto drive = arm::drive_of_joint(*model, o.joint);
     if (!drive) {
-        std::string names;
-        for (auto& j : model->joints) names += (names.empty() ? "" : ", ") + j.name;
-        names += ", " + model->gripper.name;
-        rep.error(fmt::format("joint '{}' has no DC drive in model {} (expected one of: {})", o.joint, model->name, names));
+        rep.error(arm::no_drive_message(*model, o.joint));
         return armcli::kExitUsage;
     }
     if (!o.encoder.empty()) {

@@ -1,9 +1,13 @@
 // Quadrature encoders and decoders; see arm/sim/encoder.hpp.
 #include "arm/sim/encoder.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+
+#include "arm/base/number_range.hpp"
 
 namespace arm {
 
@@ -32,12 +36,59 @@ std::optional<EncoderType> find_encoder(std::string_view name) {
     return std::nullopt;
 }
 
+namespace {
+
+// The drive trains by name, in the model's order: the joints, then the gripper.
+std::vector<std::pair<std::string, const DriveTrain*>> named_drives(const Model& model) {
+    std::vector<std::pair<std::string, const DriveTrain*>> drives;
+    for (const auto& j : model.joints) drives.emplace_back(j.name, &j.drive);
+    drives.emplace_back(model.gripper.name, &model.gripper.drive);
+    return drives;
+}
+
+// A drive train an encoder can be simulated on: a gear and an encoder (RX-64 joints have none).
+bool has_drive(const DriveTrain& dt) { return dt.gear_ratio > 0 && dt.encoder_cpr > 0; }
+
+std::string joined(const std::vector<std::string>& names) {
+    std::string out;
+    for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+    return out;
+}
+
+}  // namespace
+
+std::vector<std::string> joints_with_drive(const Model& model) {
+    std::vector<std::string> names;
+    for (const auto& [name, dt] : named_drives(model))
+        if (has_drive(*dt)) names.push_back(name);
+    return names;
+}
+
+std::string no_drive_message(const Model& model, std::string_view joint_name) {
+    std::vector<std::string> all;
+    bool known = false;
+    for (const auto& [name, dt] : named_drives(model)) {
+        all.push_back(name);
+        known = known || name == joint_name;
+    }
+    const std::vector<std::string> driven = joints_with_drive(model);
+    const std::string with_drive = driven.empty() ? "none of them has a DC drive (gear and encoder)"
+                                                  : "those with a DC drive are " + joined(driven);
+    if (!known) {
+        return fmt::format("no joint named {} in model {}; joints are {}{}", printable_quote(joint_name),
+                           model.name, joined(all), driven.size() == all.size() ? "" : "; " + with_drive);
+    }
+    return fmt::format("joint {} of model {} has no DC drive (gear and encoder) to simulate; {}",
+                       printable_quote(joint_name), model.name,
+                       driven.empty() ? "no joint of the model has one"
+                                      : "the joints with one are " + joined(driven));
+}
+
 std::optional<EncoderDrive> drive_of_joint(const Model& model, std::string_view joint_name) {
     const DriveTrain* dt = nullptr;
-    for (const auto& j : model.joints)
-        if (j.name == joint_name) dt = &j.drive;
-    if (!dt && model.gripper.name == joint_name) dt = &model.gripper.drive;
-    if (!dt || dt->gear_ratio <= 0 || dt->encoder_cpr <= 0) return std::nullopt;
+    for (const auto& [name, train] : named_drives(model))
+        if (!dt && name == joint_name) dt = train;
+    if (!dt || !has_drive(*dt)) return std::nullopt;
     EncoderDrive d;
     auto type = find_encoder(dt->encoder);
     d.encoder = type ? *type : EncoderType{dt->encoder, dt->encoder_cpr};

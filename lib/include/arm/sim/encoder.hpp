@@ -46,6 +46,16 @@ struct EncoderDrive {
 //! unknown or the joint has no drive train (RX-64 joints).
 std::optional<EncoderDrive> drive_of_joint(const Model& model, std::string_view joint_name);
 
+//! The names drive_of_joint accepts: the joints, then the gripper, that have a drive train.
+std::vector<std::string> joints_with_drive(const Model& model);
+
+//! Why drive_of_joint(model, joint_name) is nullopt, for a message. A name the model does not
+//! have: "no joint named 'X' in model M; joints are A, B, ..." (every joint and the gripper, and
+//! which of them have a drive when not all do); a joint without a drive train: "joint 'X' of model
+//! M has no DC drive (...)" and the joints that have one, or that none has. The name is quoted
+//! with its non-printable bytes escaped.
+std::string no_drive_message(const Model& model, std::string_view joint_name);
+
 //! A motion of the joint: joint angle [deg] as a function of time [s].
 struct Motion {
     enum class Kind { constant_rpm, trapezoid, profile };
