@@ -20,7 +20,7 @@ foreach(script ${ARM_CLI_TESTS})
   get_filename_component(name ${script} NAME_WE)
   add_test(NAME cli.${name} COMMAND bash ${script})
   set_tests_properties(cli.${name} PROPERTIES
-    ENVIRONMENT "ARM_BIN=${CMAKE_BINARY_DIR}/bin;ARM_SRC=${CMAKE_SOURCE_DIR}"
+    ENVIRONMENT "ARM_BIN=${CMAKE_BINARY_DIR}/bin;ARM_SRC=${CMAKE_SOURCE_DIR};ARMKIT_MODEL="
     TIMEOUT 300)
 endforeach()
 

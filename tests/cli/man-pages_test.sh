@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Every tool (tools/arm-*/) has a man page that renders, whose OPTIONS section lists exactly the
-# options --help lists (with those of each subcommand), and whose synopsis is --help's usage line.
+# options --help lists (with those of each subcommand), whose EXIT STATUS lists exactly the
+# statuses --help lists, with ARMKIT_MODEL in --help and under ENVIRONMENT when the tool takes
+# --model, and whose synopsis is --help's usage line.
 set -euo pipefail
 B=${ARM_BIN:?ARM_BIN not set}
 SRC=${ARM_SRC:?ARM_SRC not set}
@@ -45,6 +47,26 @@ bad = [f"{opt} {rng}" for opt, rng in ranges
 if bad:
     sys.exit(f"{tool}: the man page lacks 'Range: ...' for: {'; '.join(bad)}")
 PY
+    # The exit statuses (tools/common/exit_codes.cpp, one row per tool): --help's footer
+    # "Exit status: 0 ...; 1 ...; ..." (items split at ";" or ",") and the man page's EXIT STATUS entries (.TP, tagged with the
+    # status or several, comma-separated) list the same ones. Only arm-send talks to devices
+    # (docs/cli.md "Exit statuses"), so only it may list 4 (no reply) and 5 (a device error).
+    help_exits=$(sed -n 's/^Exit status: //p' "$T/help" | head -1 | tr ';,' '\n\n' | awk 'NF { print $1 }' | sort -n | xargs)
+    man_exits=$(awk '/^\.SH/ { on = ($0 == ".SH EXIT STATUS"); next } on && tag { print; tag = 0 } on && /^\.TP/ { tag = 1 }' \
+        "$SRC/man/$t.1" | tr ',' '\n' | awk 'NF { print $1 }' | sort -n | xargs)
+    [ -n "$help_exits" ] || fail "$t --help: no 'Exit status: ...' footer"
+    [ "$help_exits" = "$man_exits" ] ||
+        fail "$t: --help lists the exit statuses '$help_exits', the man page '$man_exits'"
+    if [ "$t" != arm-send ] && grep -qwE '4|5' <<< "$help_exits"; then
+        fail "$t never talks to a device but lists exit status 4 or 5: '$help_exits'"
+    fi
+    # ARMKIT_MODEL (docs/cli.md "Options every tool shares"): every tool that takes --model names
+    # the variable in --help and in its man page's ENVIRONMENT section.
+    if grep -qx -- '--model' "$T/help.opts"; then
+        grep -q 'ARMKIT_MODEL' "$T/help" || fail "$t --help takes --model but does not name ARMKIT_MODEL"
+        sed -n '/^ENVIRONMENT/,/^[A-Z]/p' "$T/man" | grep -q 'ARMKIT_MODEL' ||
+            fail "$t: the man page has no ENVIRONMENT section naming ARMKIT_MODEL"
+    fi
     usage=$(grep -m1 '^Usage: ' "$T/help" | sed -E 's/^Usage: //; s/ +$//')
     [[ "$usage" == "$t "* || "$usage" == "$t" ]] || fail "$t --help: usage line names '$usage', not $t"
     grep -qF "$usage" "$T/man" || fail "$t: man synopsis is not --help's usage '$usage'"

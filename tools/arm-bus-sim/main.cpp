@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
         armcli::print_model_list(stdout);
         return armcli::kExitOk;
     }
-    auto model = armcli::load_model("arm-bus-sim", opt.model.model);
+    auto model = armcli::load_model("arm-bus-sim", opt.model);
     if (!model) return armcli::kExitUsage;
 
     arm::sim::BusOptions bo;

@@ -13,7 +13,7 @@
 namespace {
 
 struct Options {
-    armcli::ModelOptions model;
+    armcli::ModelOptions model{""};  // no model unless one is named: both protocols
     armcli::FormatOptions format;
     std::string input = "bin";
     std::string protocol;  // dxl | dc | both; default: the model's, else both
@@ -64,8 +64,8 @@ int main(int argc, char** argv) {
     }
     armcli::Reporter report("arm-packet-decode");
     std::optional<arm::Model> model;
-    if (app.count("--model")) {
-        model = armcli::load_model("arm-packet-decode", opt.model.model);
+    if (armcli::model_named(opt.model)) {
+        model = armcli::load_model("arm-packet-decode", opt.model);
         if (!model) return armcli::kExitUsage;
     }
     arm::stream::Protocols protocols = arm::stream::Protocols::both;

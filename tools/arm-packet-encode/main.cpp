@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
         armcli::print_model_list(stdout);
         return armcli::kExitOk;
     }
-    auto model = armcli::load_model("arm-packet-encode", opt.model.model);
+    auto model = armcli::load_model("arm-packet-encode", opt.model);
     if (!model) return armcli::kExitUsage;
     const bool hex = opt.format.empty() ? isatty(STDOUT_FILENO) != 0 : opt.format == "hex";
 

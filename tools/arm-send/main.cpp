@@ -537,10 +537,9 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "{}: no --port given (a serial port, a pty, or sim; run '{} --help')\n", kTool, kTool);
         return armcli::kExitUsage;
     }
-    // --port sim:MODEL names the model too, unless --model says otherwise.
-    std::string model_name = opt.model.model;
-    if (opt.port.starts_with("sim:") && app.count("--model") == 0) model_name = opt.port.substr(4);
-    auto model = armcli::load_model(kTool, model_name);
+    // --port sim:MODEL names the model too, unless --model says otherwise (before ARMKIT_MODEL).
+    const bool port_names_model = opt.port.starts_with("sim:") && app.count("--model") == 0;
+    auto model = port_names_model ? armcli::load_model(kTool, opt.port.substr(4)) : armcli::load_model(kTool, opt.model);
     if (!model) return armcli::kExitUsage;
 
     std::unique_ptr<arm::Transport> transport;

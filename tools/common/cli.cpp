@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <system_error>
 
 namespace armcli {
@@ -14,10 +15,7 @@ std::string version_string(std::string_view tool) {
 
 void configure_app(CLI::App& app, std::string_view tool) {
     app.set_version_flag("--version", version_string(tool), "Print the version and exit");
-    app.footer(fmt::format("Exit status: 0 all records done, 1 a record rejected, 2 usage or "
-                           "model error, 3 I/O or device error, 4 no reply, 5 device error "
-                           "status.\nSee {}(1): man {}",
-                           tool, tool));
+    app.footer(fmt::format("{}\nSee {}(1): man {}", exit_status_footer(tool), tool, tool));
     app.get_formatter()->column_width(30);
 }
 
@@ -42,11 +40,23 @@ CLI::Validator in_range(const arm::NumberRange& range) {
 }
 
 void add_model_options(CLI::App& app, ModelOptions& opts) {
-    app.add_option("-m,--model", opts.model,
-                   "Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or a TOML model file")
-        ->capture_default_str()
-        ->type_name("NAME|FILE");
+    opts.option = app.add_option("-m,--model", opts.model,
+                                 fmt::format("Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or "
+                                             "a TOML model file; default ${}, else {}",
+                                             kModelVariable, opts.model))
+                      ->type_name("NAME|FILE");
     app.add_flag("--list-models", opts.list_models, "Print the built-in model names and exit");
+}
+
+ModelChoice model_choice(const ModelOptions& opts) {
+    if (opts.option && opts.option->count() > 0) return {opts.model, false};
+    const char* value = std::getenv(kModelVariable);
+    if (value && *value) return {value, true};
+    return {opts.model, false};
+}
+
+bool model_named(const ModelOptions& opts) {
+    return (opts.option && opts.option->count() > 0) || model_choice(opts).from_variable;
 }
 
 void print_model_list(std::FILE* out) {
@@ -65,6 +75,17 @@ std::optional<arm::Model> load_model(std::string_view tool, const std::string& n
     }
 }
 
+std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts) {
+    const ModelChoice choice = model_choice(opts);
+    if (!choice.from_variable) return load_model(tool, choice.name);
+    try {
+        return arm::resolve_model(choice.name);
+    } catch (const arm::ModelError& e) {
+        fmt::print(stderr, "{}: {}: {}\n", tool, kModelVariable, e.what());
+        return std::nullopt;
+    }
+}
+
 std::optional<arm::Model> model_prelude(std::string_view tool, const ModelOptions& opts,
                                         int& exit_status) {
     if (opts.list_models) {
@@ -72,7 +93,7 @@ std::optional<arm::Model> model_prelude(std::string_view tool, const ModelOption
         exit_status = kExitOk;
         return std::nullopt;
     }
-    auto model = load_model(tool, opts.model);
+    auto model = load_model(tool, opts);
     if (!model) exit_status = kExitUsage;
     return model;
 }

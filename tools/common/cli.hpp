@@ -18,8 +18,9 @@ namespace armcli {
 //! "armkit 0.1.0": what --version prints after the tool's name.
 std::string version_string(std::string_view tool);
 
-//! A CLI11 app with armkit's conventions: --version, the description, the footer pointing at
-//! the man page, and positional negative numbers accepted as record values.
+//! A CLI11 app with armkit's conventions: --version, the description, the footer listing the
+//! exit statuses the tool can return (tool_exit_statuses) and pointing at the man page, and
+//! positional negative numbers accepted as record values.
 void configure_app(CLI::App& app, std::string_view tool);
 
 //! Parses argv; on --help/--version prints and returns 0, on a bad option prints
@@ -31,22 +32,43 @@ int parse(CLI::App& app, int argc, char** argv);
 //! --help shows the range after the option's type.
 CLI::Validator in_range(const arm::NumberRange& range);
 
-//! Options every model-aware tool takes (docs/cli.md "Options every tool shares").
+//! The environment variable that names the model of a whole pipeline: what every tool that
+//! takes --model uses when --model is absent (docs/cli.md "Options every tool shares").
+inline constexpr const char* kModelVariable = "ARMKIT_MODEL";
+
+//! Options every model-aware tool takes (docs/cli.md "Options every tool shares"). `model`
+//! starts as the tool's default.
 struct ModelOptions {
     std::string model = "ai-arm";
     bool list_models = false;
+    const CLI::Option* option = nullptr;  //!< --model, set by add_model_options
 };
 void add_model_options(CLI::App& app, ModelOptions& opts);
+
+//! Which model a tool uses, and where that came from: --model when given, else $ARMKIT_MODEL
+//! when set and not empty (an empty value counts as unset), else the tool's default.
+struct ModelChoice {
+    std::string name;
+    bool from_variable = false;
+};
+ModelChoice model_choice(const ModelOptions& opts);
+
+//! Whether the user named a model, by --model or by $ARMKIT_MODEL (for tools whose default is
+//! no model at all: arm-packet-decode).
+bool model_named(const ModelOptions& opts);
 
 //! Prints the built-in model names, one a line (what --list-models shows).
 void print_model_list(std::FILE* out);
 
-//! Resolves --model; on failure prints "TOOL: message" and returns nullopt (the tool exits 2).
+//! Resolves a model name or file; on failure prints "TOOL: message" and returns nullopt (the tool
+//! exits 2).
 std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path);
+//! Resolves model_choice(opts); a bad $ARMKIT_MODEL is reported as "TOOL: ARMKIT_MODEL: message".
+std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts);
 
 //! What a model-aware tool does first, after parsing its options: with --list-models, prints
-//! the list and returns nullopt with `exit_status` 0; else the --model, or nullopt with
-//! `exit_status` 2 (after load_model's message).
+//! the list and returns nullopt with `exit_status` 0; else the model of model_choice, or nullopt
+//! with `exit_status` 2 (after load_model's message).
 std::optional<arm::Model> model_prelude(std::string_view tool, const ModelOptions& opts,
                                         int& exit_status);
 

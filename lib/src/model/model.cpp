@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "arm/base/checked_int.hpp"
+#include "arm/base/number_range.hpp"
 #include "arm/base/units.hpp"
 #include "arm/model/limits.hpp"
 #include "arm/model/toml_file.hpp"
@@ -435,9 +436,9 @@ Model resolve_model(std::string_view name_or_path) {
         std::string names;
         for (auto& n : builtin_model_names()) names += (names.empty() ? "" : ", ") + n;
         throw ModelError(path, 0, "",
-                         fmt::format("'{}' is neither a built-in model ({}) nor a readable model "
+                         fmt::format("{} is neither a built-in model ({}) nor a readable model "
                                      "file",
-                                     path, names));
+                                     printable_quote(path), names));
     }
     return load_model_file(path);
 }

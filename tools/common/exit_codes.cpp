@@ -1,0 +1,69 @@
+#include "exit_codes.hpp"
+
+#include <array>
+
+namespace armcli {
+
+namespace {
+
+// One phrase each for --help's footer; the man pages give each tool's exact cases.
+std::string_view meaning(Exit status) {
+    switch (status) {
+        case kExitOk: return "success";
+        case kExitBadRecord: return "a record rejected";
+        case kExitUsage: return "usage or model error";
+        case kExitIo: return "I/O error";
+        case kExitNoReply: return "no reply from a device";
+        case kExitDeviceError: return "a device replied with an error";
+        case kExitInterrupted: return "stopped by SIGINT";
+        case kExitTerminated: return "stopped by SIGTERM";
+    }
+    return "";
+}
+
+// Tools that read records and compute: a rejected record, a bad option or model, I/O.
+constexpr Exit kComputing[] = {kExitOk, kExitBadRecord, kExitUsage, kExitIo};
+// arm-bus-sim reads no records and runs until a signal, after which it exits 0.
+constexpr Exit kServing[] = {kExitOk, kExitUsage, kExitIo};
+// arm-send, the only tool that talks to devices, and stops on SIGINT or SIGTERM.
+constexpr Exit kTalking[] = {kExitOk,      kExitBadRecord,   kExitUsage,       kExitIo,
+                             kExitNoReply, kExitDeviceError, kExitInterrupted, kExitTerminated};
+
+struct ToolExits {
+    std::string_view tool;
+    std::span<const Exit> statuses;
+};
+constexpr std::array<ToolExits, 11> kToolExits{{
+    {"arm-bus-sim", kServing},
+    {"arm-calib", kComputing},
+    {"arm-encoder-sim", kComputing},
+    {"arm-fk", kComputing},
+    {"arm-grasp", kComputing},
+    {"arm-ik", kComputing},
+    {"arm-packet-decode", kComputing},
+    {"arm-packet-encode", kComputing},
+    {"arm-plot", kComputing},
+    {"arm-send", kTalking},
+    {"arm-traj", kComputing},
+}};
+
+}  // namespace
+
+std::span<const Exit> tool_exit_statuses(std::string_view tool) {
+    for (const ToolExits& row : kToolExits)
+        if (row.tool == tool) return row.statuses;
+    return {};
+}
+
+std::string exit_status_footer(std::string_view tool) {
+    std::string footer = "Exit status:";
+    const char* separator = " ";
+    for (Exit status : tool_exit_statuses(tool)) {
+        footer += separator + std::to_string(static_cast<int>(status)) + " ";
+        footer += meaning(status);
+        separator = "; ";
+    }
+    return footer + ".";
+}
+
+}  // namespace armcli
