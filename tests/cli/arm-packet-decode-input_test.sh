@@ -21,7 +21,7 @@ printf '0 0 0 0 0\n10 20 30 40 50\n-10 0 10 0 -10\n5 5 5 5 5\n0 45 -45 0 0\nping
     "$ENC" --model ai-arm --format bin > "$tmp/dxl.bin" || fail "encode dxl"
 "$DEC" --model dc-arm < "$tmp/dxl.bin" > "$tmp/out" 2> "$tmp/err"; status=$?
 [ "$status" = 0 ] || fail "dxl as dc: exit $status (a warning is not a bad record)"
-[ "$(cat "$tmp/err")" = "arm-packet-decode: warning: 5 of 6 packets on standard input read as Dynamixel 1.0, not as the DC protocol (--model dc-arm); decode them with --protocol dxl" ] ||
+[ "$(cat "$tmp/err")" = "arm-packet-decode: warning: 5 of 6 packets on standard input read as Dynamixel 1.0, not as the DC protocol (model dc-arm); decode them with --protocol dxl" ] ||
     fail "dxl as dc: stderr '$(cat "$tmp/err")'"
 # The advice is right: with it, the six packets decode and nothing is warned of.
 "$DEC" --model dc-arm --protocol dxl < "$tmp/dxl.bin" > "$tmp/out" 2> "$tmp/err" || fail "dxl with --protocol dxl"
@@ -35,7 +35,7 @@ printf '0 0 0 0 0\n10 20 30 40 50\n-10 0 10 0 -10\n5 5 5 5 5\n0 45 -45 0 0\nping
 printf '0 0 0 0 0\n10 20 30 40 50\n-10 0 10 0 -10\n' |
     "$ENC" --model dc-arm --format bin > "$tmp/dc.bin" || fail "encode dc"
 "$DEC" --model ai-arm < "$tmp/dc.bin" > /dev/null 2> "$tmp/err" || fail "dc as dxl: exit"
-[ "$(cat "$tmp/err")" = "arm-packet-decode: warning: 3 of 3 packets on standard input read as the DC protocol, not as Dynamixel 1.0 (--model ai-arm); decode them with --protocol dc" ] ||
+[ "$(cat "$tmp/err")" = "arm-packet-decode: warning: 3 of 3 packets on standard input read as the DC protocol, not as Dynamixel 1.0 (model ai-arm); decode them with --protocol dc" ] ||
     fail "dc as dxl: stderr '$(cat "$tmp/err")'"
 "$DEC" --protocol dxl < "$tmp/dc.bin" > /dev/null 2> "$tmp/err"
 grep -q "(--protocol dxl); decode them with --protocol dc$" "$tmp/err" || fail "--protocol dxl: $(cat "$tmp/err")"

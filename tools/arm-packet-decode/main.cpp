@@ -88,7 +88,7 @@ int main(int argc, char** argv) {
     topt.model = model ? &*model : nullptr;
     // What chose a single protocol, for the warning on traffic of the other one.
     const std::string chosen_by = !opt.protocol.empty() ? "--protocol " + opt.protocol
-                                  : model                ? "--model " + opt.model.model
+                                  : model                ? "model " + model->name
                                                          : "";
 
     armcli::Output out;

@@ -39,9 +39,9 @@ TEST(ProtocolWitness, DynamixelTrafficReadAsDc) {
     EXPECT_EQ(w.foreign(), 2u);  // the PING is also a DC READ: it says nothing
     EXPECT_EQ(w.own(), 0u);
     EXPECT_TRUE(w.mismatch());
-    EXPECT_EQ(w.warning("standard input", "--model dc-arm"),
+    EXPECT_EQ(w.warning("standard input", "model dc-arm"),
               "warning: 2 of 3 packets on standard input read as Dynamixel 1.0, not as the DC "
-              "protocol (--model dc-arm); decode them with --protocol dxl");
+              "protocol (model dc-arm); decode them with --protocol dxl");
 }
 
 TEST(ProtocolWitness, DcTrafficReadAsDynamixel) {
@@ -49,9 +49,9 @@ TEST(ProtocolWitness, DcTrafficReadAsDynamixel) {
     const auto w = witness(Protocols::dynamixel, text::Direction::unknown, {kDcArm, kDcJointWrite});
     EXPECT_EQ(w.foreign(), 2u);
     EXPECT_TRUE(w.mismatch());
-    EXPECT_EQ(w.warning("cap.bin", "--model ai-arm"),
+    EXPECT_EQ(w.warning("cap.bin", "model ai-arm"),
               "warning: 2 of 2 packets on cap.bin read as the DC protocol, not as Dynamixel 1.0 "
-              "(--model ai-arm); decode them with --protocol dc");
+              "(model ai-arm); decode them with --protocol dc");
 }
 
 TEST(ProtocolWitness, AStatusSentToTheDeviceIsNotOne) {
