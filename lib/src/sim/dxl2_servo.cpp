@@ -120,8 +120,12 @@ void Dxl2Servo::hear_byte(Nanos t) {
 void Dxl2Servo::on_byte(uint8_t byte, Nanos t) {
     if (!rx_.empty() && t - last_byte_ > kRxGapReset) rx_.clear();
     last_byte_ = t;
-    heard_.push_back(byte);
-    hear_byte(t);
+    // Only a servo waiting for its slot of a combined fast-read reply keeps what it hears (the
+    // running CRC covers it), so that traffic that never ends a request cannot grow it.
+    if (std::any_of(turns_.begin(), turns_.end(), [](const Turn& turn) { return turn.kind == Turn::Kind::after_bytes; })) {
+        heard_.push_back(byte);
+        hear_byte(t);
+    }
     rx_.push_back(byte);
     for (;;) {
         if (rx_.empty()) return;

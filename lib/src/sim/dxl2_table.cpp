@@ -23,6 +23,14 @@ void store(std::vector<uint8_t>& image, const Register& reg, int64_t value) {
         image[reg.address + i] = static_cast<uint8_t>(static_cast<uint64_t>(value) >> (8 * i));
 }
 
+// What a reset leaves a register at: its initial value, else 0 for a writable one. A read-only
+// register without an initial value (Present Temperature, Present Input Voltage, Firmware
+// Version) is what the servo measures or is, which no reset changes.
+void reset_register(std::vector<uint8_t>& image, const Register& r) {
+    if (r.default_value) store(image, r, *r.default_value);
+    else if (r.writable()) store(image, r, 0);
+}
+
 }  // namespace
 
 ControlTable::ControlTable(const registry::ServoModel& model)
@@ -37,18 +45,14 @@ ControlTable::ControlTable(const registry::ServoModel& model)
 
 void ControlTable::reset_to_defaults(ResetKeeps keeps) {
     const int64_t id = get("id"), baud = get("baud_rate");
-    std::fill(memory_.begin(), memory_.end(), 0);
-    for (const Register& r : model_->registers)
-        if (r.default_value) store(memory_, r, *r.default_value);
+    for (const Register& r : model_->registers) reset_register(memory_, r);
     if (keeps != ResetKeeps::nothing) set("id", id);
     if (keeps == ResetKeeps::id_and_baud) set("baud_rate", baud);
 }
 
 void ControlTable::reset_ram() {
-    for (const Register& r : model_->registers) {
-        if (r.area != registry::Area::ram) continue;
-        store(memory_, r, r.default_value.value_or(0));
-    }
+    for (const Register& r : model_->registers)
+        if (r.area == registry::Area::ram) reset_register(memory_, r);
 }
 
 int64_t ControlTable::value_in(const Register& reg, const std::vector<uint8_t>& image) const {

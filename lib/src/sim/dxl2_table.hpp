@@ -22,7 +22,8 @@ public:
     explicit ControlTable(const registry::ServoModel& model);
 
     const registry::ServoModel& model() const { return *model_; }
-    //! Every register at its initial value; `keeps` names those that stay as they are.
+    //! Every register at its initial value (writable ones without one at 0; what the servo
+    //! measures stays); `keeps` names those that stay as they are.
     void reset_to_defaults(ResetKeeps keeps = ResetKeeps::nothing);
     //! Only the RAM area at its initial values (REBOOT: the EEPROM area is kept).
     void reset_ram();

@@ -264,6 +264,7 @@ TEST(Dxl2Servo, FactoryResetKeepsWhatItsOptionSays) {
 TEST(Dxl2Servo, OverheatingShutsDownUntilReboot) {
     auto s = servo(1);
     ASSERT_EQ(error_of(ask(*s, write(1, "torque_enable", 1))), 0);
+    ASSERT_TRUE(s->set_sensor("present_temperature", 81));  // above Temperature Limit 80
     s->raise_hardware_error(0x04);  // Overheating; the initial Shutdown (52 = 0x34) names it
     EXPECT_EQ(s->value("torque_enable"), 0);
     EXPECT_EQ(error_of(ask(*s, dxl2::ping(1))), kAlert);
@@ -271,6 +272,8 @@ TEST(Dxl2Servo, OverheatingShutsDownUntilReboot) {
     EXPECT_EQ(s->value("torque_enable"), 0);  // only REBOOT brings the torque back
     EXPECT_EQ(error_of(ask(*s, dxl2::reboot(1))), kAlert);  // the status goes out before the reboot
     EXPECT_EQ(s->value("hardware_error_status"), 0);
+    EXPECT_EQ(s->value("present_temperature"), 81);  // a reboot does not cool the servo
+    EXPECT_EQ(s->value("model_number"), 1020);
     EXPECT_EQ(error_of(ask(*s, write(1, "torque_enable", 1))), 0);
     EXPECT_EQ(s->value("torque_enable"), 1);
 }
