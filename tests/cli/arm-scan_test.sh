@@ -50,6 +50,18 @@ timeout 60 "$B/arm-scan" --port "$PTY" -q --json --first-id 2 --last-id 5 -b 576
 python3 -c "import json,sys; f=json.load(open('$T/ids.json')); sys.exit(0 if [x['id'] for x in f]==[2,5] else f'ids: {f}')" ||
     fail "--first-id/--last-id"
 
+# An echoing adapter: each 1.0 PING comes back and reads as a status (error bit 0x01) from every
+# id; --echo takes the echoes out.
+SCAN_PTY=$PTY
+start_sim echo --servos 'RX-64:7' --echo
+timeout 60 "$B/arm-scan" --port "$PTY" -q --json --protocol 1 -b 1000000 --last-id 20 --echo > "$T/echo.json"
+python3 -c "import json,sys; f=json.load(open('$T/echo.json')); sys.exit(0 if [x['id'] for x in f]==[7] else f'--echo: {f}')" ||
+    fail "--echo"
+timeout 60 "$B/arm-scan" --port "$PTY" -q --json --protocol 1 -b 1000000 --last-id 20 > "$T/noecho.json"
+python3 -c "import json,sys; f=json.load(open('$T/noecho.json')); sys.exit(0 if len(f) > 1 else f'without --echo: {f}')" ||
+    fail "without --echo the echoes should read as servos (the case --echo is for)"
+PTY=$SCAN_PTY
+
 # Exit statuses.
 set +e
 timeout 60 "$B/arm-scan" --port "$PTY" -q -b 9600 > /dev/null; rc=$?

@@ -118,7 +118,9 @@ int main(int argc, char** argv) {
             }
             if (n == 0) break;
             dec.feed(std::span<const uint8_t>(buf.data(), size_t(n)), out.buf());
-            if (interactive) dec.detect_now(out.buf());
+            // A read shorter than asked for is a live stream that paused (a pipe from socat, a
+            // terminal): the format is decided from the lines that have come, not after 4 KiB.
+            if (interactive || size_t(n) < buf.size()) dec.detect_now(out.buf());
             if (!(interactive ? out.flush() : out.maybe_flush())) {
                 report.error("cannot write to standard output");
                 return armcli::kExitIo;

@@ -1,4 +1,6 @@
 // arm-scan: every Dynamixel servo on a line, across baud rates and both protocols.
+#include <fmt/ranges.h>
+
 #include <algorithm>
 
 #include "arm/connect/connect.hpp"
@@ -16,7 +18,7 @@ struct Options {
     std::string protocol = "both";
     int first_id = 0, last_id = 252;
     double margin_ms = 20;
-    bool json = false, quiet = false;
+    bool json = false, quiet = false, echo = false;
 };
 
 void print_text(const std::vector<arm::scan::Found>& found) {
@@ -50,8 +52,9 @@ int main(int argc, char** argv) {
     Options opt;
     app.add_option("-p,--port", opt.port, "Serial port, pty, or sim[:MODEL] (the simulated bus in this process)")
         ->required()->type_name("PORT");
-    app.add_option("-b,--baud", opt.bauds, "Scan only this rate [bit/s] (repeatable; default: 9600 19200 57600 "
-                                           "115200 1000000 2000000 3000000 4000000 4500000)")
+    app.add_option("-b,--baud", opt.bauds,
+                   fmt::format("Scan only this rate [bit/s] (repeatable; default: {})",
+                               fmt::join(arm::scan::kDefaultRates, " ")))
         ->check(CLI::Range(300, 4500000))->type_name("BPS");
     app.add_option("--protocol", opt.protocol, "Which protocols to scan for")
         ->check(CLI::IsMember({"1", "2", "both"}))->capture_default_str();
@@ -60,8 +63,10 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 253))->capture_default_str();
     app.add_option("--margin-ms", opt.margin_ms,
                    "How long replies may take to reach this computer after their time on the wire: the "
-                   "adapter's and the system's latency (waited once per sweep and rate)")
+                   "adapter's and the system's latency (waited once per sweep and rate, and for each "
+                   "1.0 servo's model number)")
         ->check(armcli::in_range(kMarginMs))->type_name("MS")->capture_default_str();
+    app.add_flag("--echo", opt.echo, "The adapter echoes what is sent (some RS-485 adapters): skip the echoes");
     app.add_flag("--json", opt.json, "One JSON array of the servos found");
     app.add_flag("-q,--quiet", opt.quiet, "No progress on standard error");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
@@ -76,6 +81,7 @@ int main(int argc, char** argv) {
                                  : opt.bauds;
     so.protocol1 = opt.protocol != "2";
     so.protocol2 = opt.protocol != "1";
+    so.echo = opt.echo;
     so.first_id = opt.first_id;
     so.last_id = opt.last_id;
     so.reply_margin = static_cast<arm::Nanos>(opt.margin_ms * 1e6);

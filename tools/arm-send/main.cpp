@@ -595,7 +595,7 @@ int main(int argc, char** argv) {
                    "sim / sim:MODEL (the simulated bus in-process)")
         ->type_name("PATH|sim|sim:MODEL");
     app.add_option("--baud", opt.baud, "Line rate [bit/s] (default: the model's, 1000000 for ai-arm)")
-        ->check(CLI::Range(300, 4000000));
+        ->check(CLI::Range(300, 4500000));
     app.add_option("--input", opt.input,
                    "Input format: bin (raw packets) or hex (hex text, one packet a line; a line "
                    "ending in t=MS is sent MS ms after the first timed one)")

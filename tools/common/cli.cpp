@@ -43,7 +43,8 @@ void add_model_options(CLI::App& app, ModelOptions& opts) {
     opts.option = app.add_option("-m,--model", opts.model,
                                  fmt::format("Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or "
                                              "a TOML model file; default ${}, else {}",
-                                             kModelVariable, opts.model))
+                                             kModelVariable,
+                                             opts.model.empty() ? "none (both protocols, ids as ids)" : opts.model))
                       ->type_name("NAME|FILE");
     app.add_flag("--list-models", opts.list_models, "Print the built-in model names and exit");
 }

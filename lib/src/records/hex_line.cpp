@@ -44,6 +44,12 @@ bool HexTextReader::line(std::string_view text, std::vector<uint8_t>& out, std::
     }
     const size_t before = out.size();
     const auto bad = append_hex_line(time.rest, out);
+    if (!bad && time.t_ms && out.size() == before) {
+        // A time belongs to the packet its line starts: with no bytes it would pass to the next
+        // line's packet, which carries (or lacks) a time of its own.
+        error = "line " + std::to_string(line_number_) + ": t= without the packet bytes it times";
+        return false;
+    }
     if (!bad) {
         if (time.t_ms) times_.push_back({bytes_, *time.t_ms});
         bytes_ += out.size() - before;

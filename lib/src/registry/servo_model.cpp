@@ -245,10 +245,9 @@ uint16_t ServoModel::table_size() const {
 }
 
 namespace {
-// e-manual, the baud-rate includes: "Less than 3% of the baud rate error margin will not affect
-// to UART communication"; the margin is taken of the servo's own rate, as sim/bus.cpp does.
+// The margin is taken of the servo's own rate, as sim/bus.cpp does.
 bool within_margin(int bps, int servo_bps) {
-    return 100 * std::llabs(int64_t{bps} - servo_bps) <= int64_t{3} * servo_bps;
+    return double(std::llabs(int64_t{bps} - servo_bps)) <= kBaudTolerance * servo_bps;
 }
 }  // namespace
 

@@ -24,6 +24,18 @@ constexpr Nanos kStepNs = 1'000'000;
 // A shaft at rest in the simulator: the temperature it reads [deg C].
 constexpr int kRestTemperatureC = 30;
 
+// Whether `heard` can be the start of a combined fast-read reply: the header, the broadcast id,
+// any LEN, the status instruction.
+bool starts_fast_reply(const std::vector<uint8_t>& heard) {
+    constexpr size_t kIdAt = 4, kInstructionAt = 7;
+    for (size_t i = 0; i < heard.size() && i <= kInstructionAt; ++i) {
+        if (i < dxl2::kHeader.size() && heard[i] != dxl2::kHeader[i]) return false;
+        if (i == kIdAt && heard[i] != dxl2::kBroadcastId) return false;
+        if (i == kInstructionAt && heard[i] != static_cast<uint8_t>(dxl2::Instruction::status)) return false;
+    }
+    return true;
+}
+
 }  // namespace
 
 Dxl2Servo::Dxl2Servo(const registry::ServoModel& model, uint8_t id, int baud, int position, bool honor_return_delay)
@@ -124,6 +136,9 @@ void Dxl2Servo::on_byte(uint8_t byte, Nanos t) {
     // running CRC covers it), so that traffic that never ends a request cannot grow it.
     if (std::any_of(turns_.begin(), turns_.end(), [](const Turn& turn) { return turn.kind == Turn::Kind::after_bytes; })) {
         heard_.push_back(byte);
+        // What it counts is the combined reply, FF FF FD 00 FE LEN LEN 55 ...: bytes that do not
+        // start one (the host's next request, a retry) start the count over.
+        if (!starts_fast_reply(heard_)) heard_.clear();
         hear_byte(t);
     }
     rx_.push_back(byte);
@@ -170,6 +185,8 @@ std::vector<uint8_t> Dxl2Servo::take_tx(Nanos t) {
     if (turns_.empty() || turns_.front().kind != Turn::Kind::at_time || t < turns_.front().at) return {};
     Turn turn = std::move(turns_.front());
     turns_.pop_front();
+    // A later slot whose reply so far is no longer all heard (a new request came) is not sent.
+    if (turn.fast && !turn.first && heard_.size() < turn.previous_bytes) return {};
     std::vector<uint8_t> out = turn.fast ? fast_slot_bytes(turn) : std::move(turn.bytes);
     finish(turn.then);
     return out;

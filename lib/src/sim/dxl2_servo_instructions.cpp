@@ -20,8 +20,6 @@ uint16_t u16(std::span<const uint8_t> p, size_t at) { return static_cast<uint16_
 // Bytes of the combined fast-read reply before its first slot (header, id, LEN, INST), and
 // each slot's bytes besides its data (error, id, CRC 2).
 constexpr size_t kFastReplyHead = 8, kSlotOverhead = 4;
-// Bytes of a PING's status packet, the size of one servo's slot in a broadcast PING.
-constexpr int kPingStatusBytes = 14;
 
 //! One servo's part of a multi-servo read: where it is in the request and what it reads.
 struct ReadPart {
@@ -76,7 +74,9 @@ void Dxl2Servo::execute(std::span<const uint8_t> packet, Nanos t) {
     // Every request starts afresh: bytes heard before it are not part of its replies, and a
     // servo still waiting for its turn in an earlier multi-servo read gives up.
     heard_.clear();
-    std::erase_if(turns_, [](const Turn& turn) { return turn.kind != Turn::Kind::at_time; });
+    std::erase_if(turns_, [](const Turn& turn) {
+        return turn.kind != Turn::Kind::at_time || (turn.fast && !turn.first);
+    });
     const uint8_t my_id = static_cast<uint8_t>(table_->get("id"));
     const int64_t secondary = table_->get("secondary_id");
     const uint8_t to = r.frame.id;
@@ -107,7 +107,7 @@ void Dxl2Servo::execute(std::span<const uint8_t> packet, Nanos t) {
                 // Every servo answers a broadcast PING, in ID order: each in the slot of its ID,
                 // one ping status long (at least 1 ns, so that an untimed bus keeps the order).
                 const Nanos status_ns = line_rate_ > 0 && honor_return_delay_
-                                            ? Nanos(kPingStatusBytes) * 10'000'000'000LL / line_rate_
+                                            ? Nanos(dxl2::kPingStatusSize) * 10'000'000'000LL / line_rate_
                                             : 1;
                 reply(0, data, t + Nanos(my_id) * status_ns);
             }
@@ -127,7 +127,7 @@ void Dxl2Servo::execute(std::span<const uint8_t> packet, Nanos t) {
             if (broadcast) do_multi_write(r.frame.instruction, p);
             return;
         case Instruction::factory_reset:
-            do_factory_reset(p, broadcast, t);
+            do_factory_reset(p, broadcast, answers_all, t);
             return;
         case Instruction::reboot:
             if (answers_all) reply(0, {}, t, Turn::Then::reboot);
@@ -169,6 +169,9 @@ void Dxl2Servo::do_multi_read(uint8_t code, std::span<const uint8_t> p, Nanos t)
     const bool sync = code == uint8_t(Instruction::sync_read) || code == uint8_t(Instruction::fast_sync_read);
     const std::optional<ReadPart> part = sync ? sync_part(p, my_id) : bulk_part(p, my_id);
     if (!part) return;
+    // A read longer than the table, or replies longer than a packet can be, is no request a
+    // servo can answer: it stays silent rather than send a LEN that does not fit.
+    if (part->length > table_->bytes().size() || part->total + dxl2::kMinPacketSize > dxl2::kMaxPacketSize) return;
     const auto data = table_->read(part->address, part->length);
     const uint8_t e = status_error(data ? 0 : err(ErrorNumber::access));
     // A failed read still fills its slot, so that the servos after it stay in step.
@@ -296,7 +299,7 @@ uint8_t Dxl2Servo::do_backup(std::span<const uint8_t> p) {
     return 0;
 }
 
-void Dxl2Servo::do_factory_reset(std::span<const uint8_t> p, bool broadcast, Nanos t) {
+void Dxl2Servo::do_factory_reset(std::span<const uint8_t> p, bool broadcast, bool answers, Nanos t) {
     using T = Turn::Then;
     const uint8_t option = p.size() == 1 ? p[0] : 0;
     T then = T::nothing;
@@ -306,7 +309,6 @@ void Dxl2Servo::do_factory_reset(std::span<const uint8_t> p, bool broadcast, Nan
     // A broadcast reset of everything is not carried out (e-manual, Factory Reset: MX(2.0) and
     // X series firmware 42 and above), so that one packet cannot give every servo ID 1.
     if (broadcast && then == T::reset_all) return;
-    const bool answers = !broadcast && table_->get("status_return_level") >= 2;
     const uint8_t e = then == T::nothing ? err(ErrorNumber::data_range) : 0;
     if (answers) reply(e, {}, t, then);
     else finish(then);

@@ -14,7 +14,6 @@ namespace {
 
 using Bytes = std::vector<uint8_t>;
 constexpr int kBitsPerByte = 10;            // 8N1
-constexpr int kPing2StatusBytes = 14;       // header 4, id, LEN 2, INST, ERR, model 2, firmware, CRC 2
 constexpr int kMaxReplies2 = 253;           // ids 0..252
 constexpr Nanos kLongestReturnDelay = 508'000;  // Return Delay Time 254 x 2 us
 constexpr int kPing1Bytes = 6 + 6;          // a 1.0 PING and its status, 6 bytes each
@@ -74,14 +73,30 @@ bool scan_protocol2(Transport& t, int baud, const Options& o, std::vector<Found>
 }
 
 // A 1.0 READ of `length` bytes at `address` of `id`, or nullopt.
-std::optional<Bytes> read1(Transport& t, int id, uint8_t address, uint8_t length, Nanos timeout) {
+std::optional<Bytes> read1(Transport& t, int id, uint8_t address, uint8_t length, Nanos timeout, bool echo) {
     t.discard_input();
-    if (t.write(dxl::read(static_cast<uint8_t>(id), address, length)).status != IoStatus::ok) return std::nullopt;
-    const size_t want = 6u + length;
-    const Bytes got = read_until(t, t.now() + timeout, [&](const Bytes& b) { return b.size() >= want; });
+    const Bytes request = dxl::read(static_cast<uint8_t>(id), address, length);
+    if (t.write(request).status != IoStatus::ok) return std::nullopt;
+    const size_t skip = echo ? request.size() : 0;
+    const size_t want = skip + 6u + length;
+    Bytes got = read_until(t, t.now() + timeout, [&](const Bytes& b) { return b.size() >= want; });
+    if (got.size() < skip) return std::nullopt;
+    got.erase(got.begin(), got.begin() + long(skip));
     const dxl::ParseResult r = dxl::parse_status(got);
     if (r.status != dxl::ParseStatus::ok || r.packet.id != id || r.packet.params.size() != length) return std::nullopt;
     return Bytes(r.packet.params.begin(), r.packet.params.end());
+}
+
+// Takes the echo of each PING sent (its exact bytes, in order) out of what came back.
+void remove_echoes(Bytes& got, int first_id, int last_id) {
+    size_t from = 0;
+    for (int id = first_id; id <= last_id; ++id) {
+        const Bytes ping = dxl::ping(static_cast<uint8_t>(id));
+        const auto at = std::search(got.begin() + long(from), got.end(), ping.begin(), ping.end());
+        if (at == got.end()) continue;
+        from = size_t(at - got.begin());
+        got.erase(at, at + long(ping.size()));
+    }
 }
 
 // Every 1.0 PING status in `got` (FF FF ID 02 ERR CKS), by id.
@@ -121,11 +136,12 @@ bool scan_protocol1(Transport& t, int baud, const Options& o, std::vector<Found>
     }
     const Bytes rest = read_until(t, t.now() + o.reply_margin, nullptr);
     got.insert(got.end(), rest.begin(), rest.end());
+    if (o.echo) remove_echoes(got, o.first_id, last);
     for (int id : status_ids1(got)) {
         if (id < o.first_id || id > last) continue;
         // Every 1.0 table starts Model Number (0, 2 bytes), Firmware Version (2).
         Found f{id, 1, baud, 0, -1, ""};
-        if (const auto head = read1(t, id, 0, 3, ping_timeout(baud, o.reply_margin))) {
+        if (const auto head = read1(t, id, 0, 3, ping_timeout(baud, o.reply_margin), o.echo)) {
             f.model_number = (*head)[0] | ((*head)[1] << 8);
             f.firmware = (*head)[2];
             f.model = model_name(f.model_number, 1);
@@ -138,19 +154,24 @@ bool scan_protocol1(Transport& t, int baud, const Options& o, std::vector<Found>
 }  // namespace
 
 Nanos broadcast_window(int baud, Nanos margin) {
-    return wire_ns(kMaxReplies2 * kPing2StatusBytes, baud) + kLongestReturnDelay + margin;
+    return wire_ns(kMaxReplies2 * int(dxl2::kPingStatusSize), baud) + kLongestReturnDelay + margin;
 }
 
 Nanos ping_timeout(int baud, Nanos margin) { return wire_ns(kPing1Bytes, baud) + kLongestReturnDelay + margin; }
 
 std::vector<Found> scan(const OpenAt& open, const Options& o, const Progress& progress, std::string& error) {
     std::vector<Found> found;
+    size_t opened = 0;
+    std::string last_error;
     for (int baud : o.rates) {
         OpenResult port = open(baud);
         if (!port.transport) {
-            error = port.error;
-            return found;
+            // Some adapters take no 4 or 4.5 Mbit/s: that rate is skipped, the others scanned.
+            last_error = port.error;
+            if (progress) progress(fmt::format("{} bit/s: skipped: {}", baud, port.error));
+            continue;
         }
+        ++opened;
         const size_t before = found.size();
         if (o.protocol2) {
             if (progress) progress(fmt::format("{} bit/s: Protocol 2.0, broadcast PING", baud));
@@ -163,6 +184,7 @@ std::vector<Found> scan(const OpenAt& open, const Options& o, const Progress& pr
         }
         if (progress) progress(fmt::format("{} bit/s: {} found", baud, found.size() - before));
     }
+    if (opened == 0) error = last_error;
     return found;
 }
 

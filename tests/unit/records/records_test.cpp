@@ -147,3 +147,13 @@ TEST(HexText, ATimedLineGivesItsTimeToThePacketThatStartsIt) {
     EXPECT_FALSE(r.feed("ff t=x\n", out, error));
     EXPECT_EQ(error, "line 4: t: 'x' is not a number in [0, 1e+12] ms");
 }
+
+TEST(HexText, ATimeWithoutBytesIsRefusedNotGivenToTheNextPacket) {
+    HexTextReader r;
+    std::vector<uint8_t> out;
+    std::string error;
+    // Before, the next line's untimed packet took this line's time.
+    EXPECT_FALSE(r.feed("t=5\nff ff 01 02 01 fb\n", out, error));
+    EXPECT_EQ(error, "line 1: t= without the packet bytes it times");
+    EXPECT_TRUE(out.empty());
+}

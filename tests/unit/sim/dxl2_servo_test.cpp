@@ -148,6 +148,22 @@ TEST(Dxl2Servo, FastSyncReadIsOneCombinedReplyWithRunningCrcs) {
     }
 }
 
+TEST(Dxl2Servo, AFastReadWhoseFirstServoIsMissingGetsNoSlotEvenOnARetry) {
+    for (const bool timed : {false, true}) {
+        SCOPED_TRACE(timed ? "timed" : "untimed");
+        Bus b = bus(timed);
+        b.add_device(std::make_unique<Dxl2Servo>(xm430(), 2, 1'000'000, 0, timed));
+        const uint8_t ids[] = {1, 2};
+        // 16 bytes: as many as id 2 waits to hear before its slot (header 8 + id 1's slot 8), so
+        // the retry must not be taken for id 1's part of the reply.
+        const Bytes request = dxl2::sync_read(132, 4, ids, true);
+        ASSERT_EQ(request.size(), 16u);
+        EXPECT_TRUE(round_trip(b, request).empty());
+        EXPECT_TRUE(round_trip(b, request).empty());
+        EXPECT_EQ(error_of(round_trip(b, dxl2::ping(2))), 0);
+    }
+}
+
 TEST(Dxl2Servo, AServoMissingFromASyncReadStopsTheServosAfterIt) {
     Bus b = bus(true);
     b.add_device(servo(1));
@@ -283,6 +299,8 @@ TEST(Dxl2Servo, SecondaryIdExecutesWithoutAnswering) {
     ASSERT_EQ(error_of(ask(*s, write(1, "secondary_id", 20))), 0);
     EXPECT_TRUE(ask(*s, write(20, "led", 1)).empty());
     EXPECT_EQ(s->value("led"), 1);
+    EXPECT_TRUE(ask(*s, dxl2::factory_reset(20, dxl2::FactoryResetOption::except_id)).empty());
+    EXPECT_EQ(s->value("led"), 0);  // carried out: LED back to its initial 0
 }
 
 TEST(Dxl2Servo, RegWriteWaitsForAction) {

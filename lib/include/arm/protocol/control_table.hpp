@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "arm/protocol/rx64_registers.hpp"
+#include "arm/registry/servo_model.hpp"
 
 namespace arm::dxl {
 
@@ -49,8 +50,8 @@ inline constexpr int direction_bit = 0x400;        //!< bit 10: 1 = CW (towards 
 inline constexpr double volts_per_unit = conversion::voltage_v_per_unit;
 inline constexpr int delay_us_per_unit = 2;        //!< return delay time (units.toml: time_2us)
 inline constexpr int baud_clock = kRx64BaudClock;  //!< baud = baud_clock / (value + 1): RX-64.toml's baud_clock
-//! A line rate within 3 % of the servo's own is understood (e-manual, the baud-rate include).
-inline constexpr double baud_tolerance = 0.03;
+//! A line rate within 3 % of the servo's own is understood (the registry's one statement of it).
+inline constexpr double baud_tolerance = registry::kBaudTolerance;
 }  // namespace units
 
 //! What a tool that sends packets (arm-send's request guard, request_guard.hpp) makes of writes to

@@ -34,7 +34,9 @@ inline constexpr uint8_t kMaxId = 0xFC;        //!< largest servo id: 252 (0xFD 
 inline constexpr uint8_t kStuffing = 0xFD;     //!< the byte inserted after FF FF FD
 //! Header (4), ID, LEN (2), INST, CRC (2): a packet without parameters.
 inline constexpr size_t kMinPacketSize = 10;
-inline constexpr uint16_t kMinLength = 3;  //!< LEN of a packet without parameters: INST + CRC
+inline constexpr uint16_t kMinLength = 3;
+//! A PING's status packet [bytes]: header 4, id, LEN 2, INST, ERR, model number 2, firmware, CRC 2.
+inline constexpr size_t kPingStatusSize = 14;  //!< LEN of a packet without parameters: INST + CRC
 //! Largest whole packet this codec builds or accepts [bytes]: DynamixelSDK's TXPACKET_MAX_LEN
 //! and RXPACKET_MAX_LEN for Protocol 2.0.
 inline constexpr size_t kMaxPacketSize = 1024;

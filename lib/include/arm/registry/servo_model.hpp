@@ -14,6 +14,10 @@
 
 namespace arm::registry {
 
+//! A line rate within 3 % of a servo's own is understood: e-manual, the baud-rate includes
+//! ("Less than 3% of the baud rate error margin will not affect to UART communication").
+inline constexpr double kBaudTolerance = 0.03;
+
 enum class Access : uint8_t { read_only, read_write };
 //! EEPROM registers keep their value over power-off and are write-locked (EepromLock says how).
 enum class Area : uint8_t { eeprom, ram };

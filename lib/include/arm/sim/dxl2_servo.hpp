@@ -109,7 +109,7 @@ private:
     uint8_t do_action();
     uint8_t do_clear(std::span<const uint8_t> params);
     uint8_t do_backup(std::span<const uint8_t> params);
-    void do_factory_reset(std::span<const uint8_t> params, bool broadcast, Nanos t);
+    void do_factory_reset(std::span<const uint8_t> params, bool broadcast, bool answers, Nanos t);
     void do_multi_read(uint8_t instruction, std::span<const uint8_t> params, Nanos t);
     void do_multi_write(uint8_t instruction, std::span<const uint8_t> params);
     void react_to_write(uint16_t address, size_t size, int64_t old_homing_offset);

@@ -31,6 +31,9 @@ inline constexpr int kDefaultRates[] = {9600, 19200, 57600, 115200, 1000000, 200
 struct Options {
     std::vector<int> rates;  //!< [bit/s], in the order scanned
     bool protocol1 = true, protocol2 = true;
+    //! The adapter echoes what is sent (some RS-485 adapters): a 1.0 PING's echo reads as a
+    //! status with the input voltage error bit, so the echo of each PING is taken out first.
+    bool echo = false;
     int first_id = 0, last_id = 252;
     //! How long replies may take to reach the host after their time on the wire: the adapter's
     //! and the host's latency [ns]. Waited once per sweep, and for each servo's model number.
@@ -49,8 +52,9 @@ Nanos broadcast_window(int baud, Nanos margin);
 //! longest return delay, the margin.
 Nanos ping_timeout(int baud, Nanos margin);
 
-//! Scans every rate of `options`; returns what answered, by rate, protocol and id. `error` is
-//! set (and the scan stops) when the port cannot be opened or fails.
+//! Scans every rate of `options`; returns what answered, by rate, protocol and id. A rate the
+//! port cannot be opened at is skipped (said in `progress`); `error` is set when it could be
+//! opened at none, or a write fails (the scan stops there).
 std::vector<Found> scan(const OpenAt& open, const Options& options, const Progress& progress, std::string& error);
 
 }  // namespace arm::scan
