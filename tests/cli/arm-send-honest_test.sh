@@ -6,24 +6,6 @@
 # a bad checksum is called that.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/sim_lib.sh"
-expect_rc() {  # expect_rc WANT COMMAND...: runs it (stdout/stderr in $T/out, $T/err)
-    local want=$1; shift
-    set +e
-    "$@" > "$T/out" 2> "$T/err"
-    local rc=$?
-    set -e
-    [ "$rc" = "$want" ] || fail "'$*' exited $rc, expected $want: $(cat "$T/err")"
-}
-# hex PACKET-SPEC...: Dynamixel packets "id instr p1 p2 ..." with the checksum computed here.
-hex() {
-    python3 - "$@" <<'PY'
-import sys
-for spec in sys.argv[1:]:
-    b = [int(x, 0) for x in spec.split()]
-    b = [b[0], len(b)] + b[1:]
-    print(" ".join(f"{x:02x}" for x in [0xFF, 0xFF] + b + [(~sum(b)) & 0xFF]))
-PY
-}
 # ms_since NS: milliseconds since the date +%s%N reading NS.
 ms_since() { echo $(( ($(date +%s%N) - $1) / 1000000 )); }
 

@@ -4,24 +4,6 @@
 # SIGTERM with --torque-off-on-exit, --rate, --echo, --keep-going, --list-ports.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/sim_lib.sh"
-expect_rc() {  # expect_rc WANT COMMAND...: runs it (stdout/stderr in $T/out, $T/err)
-    local want=$1; shift
-    set +e
-    "$@" > "$T/out" 2> "$T/err"
-    local rc=$?
-    set -e
-    [ "$rc" = "$want" ] || fail "'$*' exited $rc, expected $want: $(cat "$T/err")"
-}
-# hex PACKET-SPEC...: Dynamixel packets "id instr p1 p2 ..." with the checksum computed here.
-hex() {
-    python3 - "$@" <<'PY'
-import sys
-for spec in sys.argv[1:]:
-    b = [int(x, 0) for x in spec.split()]
-    b = [b[0], len(b)] + b[1:]
-    print(" ".join(f"{x:02x}" for x in [0xFF, 0xFF] + b + [(~sum(b)) & 0xFF]))
-PY
-}
 
 timeout 10 "$B/arm-send" --help > "$T/help" || fail "--help"
 for o in --port --sequential --rate --unsafe --dry-run --torque-off-on-exit --retries --latency-ms --echo --list-ports --baud --json --quiet; do
