@@ -304,6 +304,18 @@ Scan brute_force(const Model& m, const Eigen::Vector3d& p, const JointVector& se
     return scan;
 }
 
+// The check of every scan test: when the scan finds members of the family for `p` (`scanned`),
+// none is nearer `seed` than the solver's `answer`. Call under ASSERT_NO_FATAL_FAILURE.
+void expect_no_nearer_scanned(const Model& m, const Eigen::Vector3d& p, const JointVector& seed,
+                              const JointVector& answer, bool& scanned) {
+    const Scan scan = brute_force(m, p, seed, 3000);
+    scanned = scan.best < INFINITY;
+    if (!scanned) return;
+    ASSERT_LE((answer - seed).squaredNorm(), scan.best + 1e-10)
+        << m.name << " point " << p.transpose() << "\nseed " << seed.transpose() << "\nsolver "
+        << answer.transpose() << "\nscan " << scan.q.transpose();
+}
+
 TEST(IkPosition, RoundTrip100kRandomConfigurations) {
     std::mt19937_64 rng(7);
     double worst = 0;
@@ -341,12 +353,9 @@ TEST(IkPosition, NoScannedSolutionIsNearerTheSeed) {
         const JointVector seed = k % 4 == 0 ? JointVector::Zero() : random_inside(m, rng);
         const IkResult r = ik_position(m, p, seed);
         ASSERT_EQ(r.status, IkStatus::ok);
-        const Scan scan = brute_force(m, p, seed, 3000);
-        if (scan.best == INFINITY) continue;
-        ++compared;
-        ASSERT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10)
-            << "point " << p.transpose() << "\nseed " << seed.transpose() << "\nsolver "
-            << r.q.transpose() << "\nscan " << scan.q.transpose();
+        bool scanned = false;
+        ASSERT_NO_FATAL_FAILURE(expect_no_nearer_scanned(m, p, seed, r.q, scanned));
+        compared += scanned;
     }
     EXPECT_GT(compared, 1400);
 }
@@ -376,12 +385,9 @@ TEST(IkPosition, NearSeedsNoScannedSolutionIsNearer) {
         const IkResult r = ik_position(m, p, seed);
         ASSERT_EQ(r.status, IkStatus::ok);
         EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
-        const Scan scan = brute_force(m, p, seed, 3000);
-        if (scan.best == INFINITY) continue;
-        ++compared;
-        ASSERT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10)
-            << m.name << " point " << p.transpose() << "\nseed " << seed.transpose()
-            << "\nsolver " << r.q.transpose() << "\nscan " << scan.q.transpose();
+        bool scanned = false;
+        ASSERT_NO_FATAL_FAILURE(expect_no_nearer_scanned(m, p, seed, r.q, scanned));
+        compared += scanned;
     }
     EXPECT_GT(compared, 1400);
 }
@@ -399,12 +405,10 @@ TEST(IkPosition, StreamNoScannedSolutionIsNearer) {
         const IkResult r = ik_position(m, p, seed);
         ASSERT_EQ(r.status, IkStatus::ok) << p.transpose();
         if (k % 7 == 0) {
-            const Scan scan = brute_force(m, p, seed, 3000);
-            ASSERT_LT(scan.best, INFINITY);
+            bool scanned = false;
+            ASSERT_NO_FATAL_FAILURE(expect_no_nearer_scanned(m, p, seed, r.q, scanned));
+            ASSERT_TRUE(scanned) << p.transpose();
             ++compared;
-            ASSERT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10)
-                << "point " << p.transpose() << "\nseed " << seed.transpose() << "\nsolver "
-                << r.q.transpose() << "\nscan " << scan.q.transpose();
         }
         seed = r.q;
     }
@@ -434,12 +438,9 @@ TEST(IkPosition, NearPoleNoScannedSolutionIsNearer) {
         const IkResult r = ik_position(m, p, seed);
         ASSERT_EQ(r.status, IkStatus::ok);
         EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
-        const Scan scan = brute_force(m, p, seed, 3000);
-        if (scan.best == INFINITY) continue;
-        ++compared;
-        ASSERT_LE((r.q - seed).squaredNorm(), scan.best + 1e-10)
-            << m.name << " point " << p.transpose() << "\nseed " << seed.transpose()
-            << "\nsolver " << r.q.transpose() << "\nscan " << scan.q.transpose();
+        bool scanned = false;
+        ASSERT_NO_FATAL_FAILURE(expect_no_nearer_scanned(m, p, seed, r.q, scanned));
+        compared += scanned;
     }
     EXPECT_GT(compared, 1400);
 }
