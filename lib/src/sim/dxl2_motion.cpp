@@ -17,7 +17,6 @@ double factor(const ControlTable& t, const char* key, double fallback) {
     const auto it = c.find(key);
     return it == c.end() ? fallback : it->second;
 }
-double ticks_per_rev(const ControlTable& t) { return factor(t, "position_span_ticks", 4096); }
 //! Velocity units (0.229 rpm on the X series) to ticks/s.
 double ticks_per_s(const ControlTable& t, double units) {
     return units * factor(t, "velocity_rpm_per_unit", 0.229) / 60.0 * ticks_per_rev(t);
@@ -89,6 +88,8 @@ int profile_type(const ControlTable& t, const Shaft& s) {
 }
 
 }  // namespace
+
+double ticks_per_rev(const ControlTable& t) { return factor(t, "position_span_ticks", 4096); }
 
 bool position_limits_apply(const ControlTable& table) {
     const registry::OperatingMode* m = table.model().mode(static_cast<int>(table.get("operating_mode")));

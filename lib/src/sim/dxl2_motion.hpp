@@ -34,6 +34,9 @@ void plan_timed_profile(const ControlTable& table, Shaft& shaft);
 void step_shaft(ControlTable& table, Shaft& shaft, double dt);
 //! Writes the present values of a shaft that has not moved (at power-on, after REBOOT).
 void publish_shaft(ControlTable& table, const Shaft& shaft);
+//! Raw position ticks in one turn of the shaft (the model's position_span_ticks; 4,096 on the
+//! X series when a file lacks it).
+double ticks_per_rev(const ControlTable& table);
 //! The operating mode bounds goal_position by the position limits now (position mode).
 bool position_limits_apply(const ControlTable& table);
 

@@ -274,7 +274,7 @@ uint8_t Dxl2Servo::do_clear(std::span<const uint8_t> p) {
         return err(ErrorNumber::result_fail);
     // Only a stopped servo clears (e-manual, Clear: Result Fail while moving).
     if (table_->get("moving") != 0) return err(ErrorNumber::result_fail);
-    const double span = model_->conversion.count("position_span_ticks") ? model_->conversion.at("position_span_ticks") : 4096;
+    const double span = dxl2sim::ticks_per_rev(*table_);
     shaft_->position = std::fmod(std::fmod(shaft_->position, span) + span, span);
     table_->set("goal_position", std::llround(shaft_->position));
     dxl2sim::publish_shaft(*table_, *shaft_);
