@@ -20,6 +20,7 @@ namespace arm {
 std::string_view to_string(Protocol p) {
     switch (p) {
         case Protocol::dynamixel1: return "dynamixel1";
+        case Protocol::dynamixel2: return "dynamixel2";
         case Protocol::dc: return "dc";
     }
     return "?";

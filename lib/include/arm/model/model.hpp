@@ -27,6 +27,7 @@ using JointVector = Eigen::Matrix<double, kJointCount, 1>;  //!< joint angles q1
 
 enum class Protocol {
     dynamixel1,  //!< Dynamixel Protocol 1.0 (RX-64 servos, AI-Robot Arm)
+    dynamixel2,  //!< Dynamixel Protocol 2.0 (X series, MX with the 2.0 firmware; arm/protocol/dxl2.hpp)
     dc,          //!< the project's DC joint-controller protocol (DC-Robot Arm, docs/dc-protocol.md)
 };
 
