@@ -122,6 +122,22 @@ std::optional<double> physical_value(const ServoModel& model, const Register& re
     return number * it->second;
 }
 
+std::optional<double> return_delay_us(const ServoModel& model, int64_t value) {
+    const Register* reg = model.find("return_delay_time");
+    return reg ? physical_value(model, *reg, value) : std::nullopt;
+}
+
+double longest_return_delay_us() {
+    static const double longest = [] {
+        double us = 0;
+        for (const auto& m : servo_models())
+            if (const Register* reg = m.find("return_delay_time"))
+                us = std::max(us, return_delay_us(m, reg->max).value_or(0));
+        return us;
+    }();
+    return longest;
+}
+
 std::string servo_names() {
     std::string out;
     for (const auto& m : servo_models()) {

@@ -84,8 +84,9 @@ uint8_t Dxl2Servo::status_error(uint8_t error) const {
 }
 
 Nanos Dxl2Servo::return_delay() const {
-    // Return Delay Time (9): 2 us per unit (_includes/en/dxl/control_table_return_delay_time.md).
-    return honor_return_delay_ ? Nanos(table_->get("return_delay_time")) * 2'000 : 0;
+    // Return Delay Time (9), in the register's unit (2 us: _includes/en/dxl/control_table_return_delay_time.md).
+    if (!honor_return_delay_) return 0;
+    return Nanos(registry::return_delay_us(*model_, table_->get("return_delay_time")).value_or(0) * 1'000);
 }
 
 void Dxl2Servo::advance_to(Nanos t) {

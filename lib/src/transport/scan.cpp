@@ -15,10 +15,12 @@ namespace {
 using Bytes = std::vector<uint8_t>;
 constexpr int kBitsPerByte = 10;            // 8N1
 constexpr int kMaxReplies2 = 253;           // ids 0..252
-constexpr Nanos kLongestReturnDelay = 508'000;  // Return Delay Time 254 x 2 us
 constexpr int kPing1Bytes = 6 + 6;          // a 1.0 PING and its status, 6 bytes each
 
 Nanos wire_ns(int bytes, int baud) { return Nanos(bytes) * kBitsPerByte * 1'000'000'000LL / baud; }
+// The longest a servo can be set to wait before its status [ns] (508 us): a slower answer would
+// be taken for silence.
+Nanos longest_return_delay() { return Nanos(registry::longest_return_delay_us() * 1'000); }
 
 // Reads whatever arrives until `deadline` on the transport's clock, or until `enough` says stop.
 Bytes read_until(Transport& t, Nanos deadline, const std::function<bool(const Bytes&)>& enough) {
@@ -154,10 +156,10 @@ bool scan_protocol1(Transport& t, int baud, const Options& o, std::vector<Found>
 }  // namespace
 
 Nanos broadcast_window(int baud, Nanos margin) {
-    return wire_ns(kMaxReplies2 * int(dxl2::kPingStatusSize), baud) + kLongestReturnDelay + margin;
+    return wire_ns(kMaxReplies2 * int(dxl2::kPingStatusSize), baud) + longest_return_delay() + margin;
 }
 
-Nanos ping_timeout(int baud, Nanos margin) { return wire_ns(kPing1Bytes, baud) + kLongestReturnDelay + margin; }
+Nanos ping_timeout(int baud, Nanos margin) { return wire_ns(kPing1Bytes, baud) + longest_return_delay() + margin; }
 
 std::vector<Found> scan(const OpenAt& open, const Options& o, const Progress& progress, std::string& error) {
     std::vector<Found> found;

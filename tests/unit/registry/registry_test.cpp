@@ -116,6 +116,14 @@ TEST(Registry, ValuesAndUnitsByHand) {
     EXPECT_FALSE(physical_value(rx, *rx.find("id"), 3));  // unit none: no physical value
 }
 
+// Return Delay Time, e-manual (control_table_return_delay_time.md): 2 us per unit, 0 ~ 254, so
+// 250 (the default) is 500 us and the longest any servo waits is 254 x 2 = 508 us.
+TEST(Registry, ReturnDelaysOfTheEmanual) {
+    EXPECT_DOUBLE_EQ(*return_delay_us(*find_servo("XM430-W350"), 250), 500.0);
+    EXPECT_DOUBLE_EQ(*return_delay_us(*find_servo("AX-12A"), 1), 2.0);
+    EXPECT_DOUBLE_EQ(longest_return_delay_us(), 508.0);
+}
+
 // Baud rates as the e-manual's tables give them, worked by hand: the X-series include
 // (control_table_baudrate_2.md) lists 0 ~ 7 up to 4.5M except on the XL330 (0 ~ 6); the XL-320's
 // page its own four; Protocol 1.0 servos run at 2,000,000 / (value + 1), integer division, with

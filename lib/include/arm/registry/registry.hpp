@@ -34,6 +34,12 @@ const Unit* find_unit(std::string_view name);
 //! The physical value of a register's number: number x factor, in the unit's symbol; nullopt
 //! for a unit without a factor (none).
 std::optional<double> physical_value(const ServoModel& model, const Register& reg, int64_t number);
+//! A model's wait before its status packets [µs] when return_delay_time holds `value`, through
+//! the register's unit (2 µs per unit on every model so far); nullopt for a model without one.
+std::optional<double> return_delay_us(const ServoModel& model, int64_t value);
+//! The longest such wait any registry model can be set to [µs]: its return_delay_time's largest
+//! value in its unit (254 x 2 µs = 508 µs). What a master waits for before it calls a line quiet.
+double longest_return_delay_us();
 //! The models' names, comma-separated, for messages that list what is known.
 std::string servo_names();
 
