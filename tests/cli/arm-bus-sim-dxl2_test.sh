@@ -3,7 +3,7 @@
 # e-manual (docs/en/dxl/protocol2.md) by an independent client: its own CRC-16 (polynomial
 # 0x8005, bit by bit, as the e-manual's CRC page describes it), the manual's worked packets
 # byte for byte, broadcast PING in ID order, FAST_SYNC_READ's combined reply, a mixed bus where
-# an RX-64 answers Protocol 1.0 only, and --servos' errors (exit 2, the CLI contract's usage code).
+# the 1.0 servos (RX-64, AX-12A, MX-28) answer Protocol 1.0 only, and --servos' errors (exit 2, the CLI contract's usage code).
 set -euo pipefail
 source "$(dirname "$0")/sim_lib.sh"
 
@@ -26,9 +26,8 @@ bad "not an id" 'XM430-W350:1-300'
 bad "not an id" 'XM430-W350:4-2'
 bad "given twice" 'XM430-W350:1-3,XL330-M288:3'
 bad "names no model" '5,XM430-W350:1'
-bad "simulator has no servo" 'AX-12A:1'
 
-start_sim mixed --servos 'XM430-W350:1-3,XL330-M288:5,RX-64:7'
+start_sim mixed --servos 'XM430-W350:1-3,XL330-M288:5,RX-64:7,AX-12A:9,MX-28:10'
 cat > "$T/client.py" <<'PY'
 import os, sys, termios, time
 
@@ -113,6 +112,13 @@ got = read_for(0.3)
 check(got == bytes([0xFF, 0xFF, 7, 2, 0, (~(7 + 2)) & 0xFF]), f"1.0 ping of the RX-64: {got.hex()}")
 os.write(fd, packet1(1, 0x01))
 check(read_for(0.3) == b"", "a 2.0 servo answered a 1.0 ping")
+# The other 1.0 models: READ of Model Number (0, 2 bytes) gives their pages' numbers, AX-12A 12
+# and MX-28 29, in a status of 8 bytes (header 2, id, LEN 4, error, 2 data, checksum).
+for ident, number in ((9, 12), (10, 29)):
+    os.write(fd, packet1(ident, 0x02, [0, 2]))
+    got = read_for(0.3)
+    check(len(got) == 8 and got[2] == ident and got[5] | (got[6] << 8) == number,
+          f"1.0 READ of model number at id {ident}: {got.hex()}")
 print("all checks passed")
 PY
 PY=python3

@@ -28,7 +28,7 @@ LOCKS = ("torque_enable", "lock")
 SIZES = (1, 2, 4, 6)
 TOP_KEYS = {"name": str, "model_number": int, "protocol": int, "source": str, "source_commit": str,
             "eeprom_lock": str, "conversion": dict, "registers": list, "baud_rates": dict}
-OPTIONAL_TOP_KEYS = {"baud_clock": int, "operating_modes": list}
+OPTIONAL_TOP_KEYS = {"baud_clock": int, "operating_modes": list, "no_load_speed": dict}
 REG_KEYS = {"name": str, "address": int, "size": int, "access": str, "area": str, "min": int, "max": int,
             "unit": str}
 OPTIONAL_REG_KEYS = {"default": int, "encoding": str, "description": str, "limit": str, "limit_min": str,
@@ -232,6 +232,7 @@ class Checker:
         self.check_limits(fname, regs)
         self.check_bauds(fname, doc, regs)
         self.check_modes(fname, doc, regs)
+        self.check_no_load_speed(fname, doc)
         mn = regs.get("model_number")
         if mn is not None and mn.get("default") != doc["model_number"]:
             self.err(fname, f"default {mn.get('default')} differs from model_number {doc['model_number']}",
@@ -287,6 +288,20 @@ class Checker:
                 rate = self.baud_of(doc, regs, value)
                 if rate is None or abs(standard - rate) > BAUD_MARGIN * rate:
                     self.err(fname, f"baud_rate {value}: {rate} bit/s, the e-manual's {standard} is not within 3 % of it")
+
+    def check_no_load_speed(self, fname, doc):
+        speed = doc.get("no_load_speed")
+        if speed is None:
+            if doc["protocol"] == 1:
+                self.err(fname, "missing: a Protocol 1.0 model needs no_load_speed = { rpm = R, volts = V } "
+                                "(moving_speed 0 turns at it)", "no_load_speed")
+            return
+        if set(speed) != {"rpm", "volts"}:
+            self.err(fname, f"no_load_speed has keys {sorted(speed)}; it takes exactly rpm and volts")
+        for key in ("rpm", "volts"):
+            v = speed.get(key)
+            if not isinstance(v, (int, float)) or isinstance(v, bool) or v <= 0:
+                self.err(fname, f"no_load_speed.{key} must be a positive number")
 
     def check_modes(self, fname, doc, regs):
         reg = regs.get("operating_mode")

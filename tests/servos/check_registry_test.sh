@@ -148,6 +148,14 @@ rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
 plant "$rx" '/^baud_clock = /d'
 expect_fault "1.0 model without baud_clock" '^RX-64\.toml: a Protocol 1\.0 model needs baud_clock'
 
+rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
+plant "$rx" '/^no_load_speed = /d'
+expect_fault "1.0 model without its no-load speed" '^RX-64\.toml: no_load_speed: missing: a Protocol 1\.0 model needs no_load_speed'
+
+rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
+plant "$rx" 's/^no_load_speed = \{ rpm = 64,/no_load_speed = { rpm = 0,/'
+expect_fault "no-load speed not positive" '^RX-64\.toml: no_load_speed\.rpm must be a positive number'
+
 if [ $fail -ne 0 ]; then
     echo "check_registry_test: FAILED" >&2
     exit 1

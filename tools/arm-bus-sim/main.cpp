@@ -39,8 +39,8 @@ struct Options {
 int main(int argc, char** argv) {
     CLI::App app{
         "Simulated arm bus on a pseudo terminal: the model's RX-64 servos (ai-arm) or DC joint "
-        "controllers running the firmware core (dc-arm), or with --servos any Protocol 2.0 "
-        "servos of the registry (X series, MX 2.0) and RX-64s on one line, answering any "
+        "controllers running the firmware core (dc-arm), or with --servos any servos of the "
+        "registry, Protocol 2.0 (X series, MX 2.0) and 1.0 (AX, RX, MX 1.0), on one line, answering any "
         "Dynamixel or DC-protocol client that opens the pty. Prints the pty's path on the first "
         "line of standard output, then serves until SIGINT or SIGTERM.",
         "arm-bus-sim"};

@@ -305,6 +305,23 @@ std::vector<Unit> parse_units_toml(std::string_view text, const std::string& ori
     return units;
 }
 
+namespace {
+// no_load_speed = { rpm = R, volts = V }: both positive.
+void parse_no_load_speed(const toml::table& doc, ServoModel& m, const std::string& origin) {
+    const auto* node = doc.get("no_load_speed");
+    if (!node) return;
+    const auto* t = node->as_table();
+    const auto rpm = t ? (*t)["rpm"].value<double>() : std::nullopt;
+    const auto volts = t ? (*t)["volts"].value<double>() : std::nullopt;
+    if (!rpm || !volts || !(*rpm > 0) || !(*volts > 0) || t->size() != 2)
+        throw RegistryError(fmt::format("{}: 'no_load_speed' must be {{ rpm = R, volts = V }}, both positive",
+                                        where(origin, *node)));
+    m.no_load_rpm = *rpm;
+    m.no_load_volts = *volts;
+}
+
+}  // namespace
+
 ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
                             std::span<const Unit> units) {
     const toml::table doc = parse_toml(text, origin);
@@ -333,6 +350,7 @@ ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
     check_limits(m, origin);
     parse_bauds(doc, m, origin);
     parse_modes(doc, m, origin);
+    parse_no_load_speed(doc, m, origin);
     for (const auto& r : m.registers) {
         const auto unit = std::find_if(units.begin(), units.end(), [&](const Unit& u) { return u.name == r.unit; });
         if (!unit->conversion_key.empty() && !m.conversion.count(unit->conversion_key))

@@ -10,7 +10,7 @@
 #include "arm/protocol/dxl2.hpp"
 #include "arm/registry/registry.hpp"
 #include "arm/sim/dxl2_servo.hpp"
-#include "arm/sim/rx64.hpp"
+#include "arm/sim/dxl1_servo.hpp"
 
 namespace arm::sim {
 namespace {
@@ -70,8 +70,8 @@ bool add_item(std::string_view item, std::vector<ServoGroup>& groups, std::strin
             return false;
         }
         if (!servo_simulated(*m)) {
-            error = fmt::format("{} is a Protocol 1.0 model the simulator has no servo for (of the 1.0 models it "
-                                "simulates the RX-64)", m->name);
+            error = fmt::format("{} is a model the simulator has no servo for (its registry file gives no "
+                                "no_load_speed)", m->name);
             return false;
         }
         groups.push_back({m, {}});
@@ -93,7 +93,8 @@ bool add_item(std::string_view item, std::vector<ServoGroup>& groups, std::strin
 
 }  // namespace
 
-bool servo_simulated(const registry::ServoModel& model) { return model.protocol == 2 || model.name == "RX-64"; }
+// A 1.0 servo turns at its no-load speed when told no speed, so the simulator needs that fact.
+bool servo_simulated(const registry::ServoModel& model) { return model.protocol == 2 || model.no_load_rpm > 0; }
 
 std::vector<ServoGroup> parse_servo_list(std::string_view text, std::string& error) {
     std::vector<ServoGroup> groups;
@@ -126,7 +127,7 @@ std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const
             if (g.model->protocol == 2) {
                 bus->add_device(std::make_unique<Dxl2Servo>(*g.model, static_cast<uint8_t>(id), baud, center, options.timed));
             } else {
-                bus->add_device(std::make_unique<Rx64Servo>(static_cast<uint8_t>(id), center, baud, options.timed));
+                bus->add_device(std::make_unique<Dxl1Servo>(*g.model, static_cast<uint8_t>(id), center, baud, options.timed));
             }
         }
     }

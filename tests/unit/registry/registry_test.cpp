@@ -288,6 +288,18 @@ TEST(Registry, RefusesBadBaudModeAndLimitKeys) {
     EXPECT_TRUE(says(error_of(modes_with("goal = \"goal_velocity\" },", "goal = \"goal_velocity\" },\n  { value = 1, name = \"pwm\", goal = \"goal_velocity\" },")),
                      "operating mode 1: listed twice"));
     EXPECT_TRUE(says(error_of(modes_with("protocol = 2", "protocol = 2\nbaud_clock = -5")), "'baud_clock' must be a positive integer"));
+    EXPECT_TRUE(says(error_of(modes_with("protocol = 2", "protocol = 2\nno_load_speed = { rpm = 0, volts = 12 }")),
+                     "'no_load_speed' must be { rpm = R, volts = V }, both positive"));
+}
+
+// No Load Speed, as the pages' specification tables give it: AX-12A 59 rpm at 12 V (ax-12a.md),
+// RX-64 64 rpm at 18.5 V (rx-64.md), MX-106 45 rpm at 12 V (the MX data file of the e-manual).
+TEST(Registry, NoLoadSpeedsOfTheEmanual) {
+    EXPECT_DOUBLE_EQ(find_servo("AX-12A")->no_load_rpm, 59);
+    EXPECT_DOUBLE_EQ(find_servo("AX-12A")->no_load_volts, 12);
+    EXPECT_DOUBLE_EQ(find_servo("RX-64")->no_load_rpm, 64);
+    EXPECT_DOUBLE_EQ(find_servo("RX-64")->no_load_volts, 18.5);
+    EXPECT_DOUBLE_EQ(find_servo("MX-106")->no_load_rpm, 45);
 }
 
 TEST(Registry, RefusesBadFilesNamingTheProblem) {

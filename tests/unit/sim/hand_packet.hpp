@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "arm/sim/dxl1_servo.hpp"
 #include "arm/sim/rx64.hpp"
 
 namespace arm::sim {
@@ -23,12 +24,12 @@ inline Bytes hand_packet(std::uint8_t id, std::uint8_t instr, std::vector<std::u
 }
 
 // Feeds a request to one servo and returns its reply (untimed: at once).
-inline Bytes ask(Rx64Servo& s, const Bytes& request, Nanos t = 0) {
+inline Bytes ask(Dxl1Servo& s, const Bytes& request, Nanos t = 0) {
     s.advance_to(t);
     for (auto b : request) s.on_byte(b, t);
     return s.take_tx(t);
 }
 
-inline int reg16(const Rx64Servo& s, int a) { return s.memory()[a] | (s.memory()[a + 1] << 8); }
+inline int reg16(const Dxl1Servo& s, int a) { return s.memory()[a] | (s.memory()[a + 1] << 8); }
 
 }  // namespace arm::sim

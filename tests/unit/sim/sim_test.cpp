@@ -61,8 +61,9 @@ TEST(Rx64, SpeedZeroIsFullSpeed) {
     Rx64Servo s(1, 0, 1000000, false);
     ask(s, hand_packet(1, 0x03, {30, 0xFF, 0x03}));
     s.advance_to(100'000'000);
-    // 0.157 s per 60° (thesis Table 2.1): 382.2 deg/s, 38.2° in 0.1 s = 130.3 units.
-    EXPECT_NEAR(s.position(), 60.0 / 0.157 * 0.1 * 1023.0 / 300.0, 1e-6);
+    // The e-manual's no-load speed, 64 rpm (at 18.5 V): 384 deg/s, 38.4° in 0.1 s = 130.9 units.
+    // (The thesis's Table 2.1 gives 0.157 s per 60° at 18 V, 382.2 deg/s: 0.5 % slower.)
+    EXPECT_NEAR(s.position(), 64 * 6.0 * 0.1 * 1023.0 / 300.0, 1e-6);
 }
 
 TEST(Rx64, RegWriteWaitsForAction) {

@@ -74,6 +74,10 @@ struct ServoModel {
     //! For Protocol 1.0 models: bit/s = baud_clock / (value + 1) for any value (0 = none: only the list).
     int baud_clock = 0;
     std::vector<OperatingMode> operating_modes;  //!< empty for models without operating_mode
+    //! The e-manual's No Load Speed [rpm] and the supply voltage it is given at [V]: the speed of
+    //! a Protocol 1.0 moving_speed of 0 (no speed control), which no other value exceeds. 0 = not given.
+    double no_load_rpm = 0;
+    double no_load_volts = 0;
 
     //! By name (goal_position; also "Goal Position", "goal-position"), or nullptr.
     const Register* find(std::string_view name) const;

@@ -27,7 +27,8 @@ struct ServoGroup {
 //! servo for, a rate the model does not list).
 std::vector<ServoGroup> parse_servo_list(std::string_view text, std::string& error);
 
-//! Whether the simulator has a servo for `model`: every Protocol 2.0 model, and the RX-64.
+//! Whether the simulator has a servo for `model`: every Protocol 2.0 model, and every 1.0 model
+//! whose registry file gives its no-load speed (all of data/servos/).
 bool servo_simulated(const registry::ServoModel& model);
 
 //! A bus holding the groups' servos, each resting in the middle of its position span, torque
