@@ -32,7 +32,9 @@ OPTIONAL_TOP_KEYS = {"baud_clock": int, "operating_modes": list, "no_load_speed"
 REG_KEYS = {"name": str, "address": int, "size": int, "access": str, "area": str, "min": int, "max": int,
             "unit": str}
 OPTIONAL_REG_KEYS = {"default": int, "encoding": str, "description": str, "limit": str, "limit_min": str,
-                     "limit_max": str}
+                     "limit_max": str, "flags": dict}
+# Registers of bit flags: each must name its bits (flags = { BIT = "name" }), as its page lists them.
+FLAG_REGISTERS = ("shutdown", "hardware_error_status", "alarm_led")
 MODE_KEYS = {"value": int, "name": str, "goal": str}
 OPTIONAL_MODE_KEYS = {"position_limits": bool}
 MODE_NAMES = ("current", "velocity", "position", "extended_position", "current_based_position", "pwm")
@@ -230,6 +232,7 @@ class Checker:
         if doc["eeprom_lock"] == "lock" and "lock" not in regs:
             self.err(fname, "eeprom_lock is 'lock' but the file has no register 'lock'", "lock")
         self.check_limits(fname, regs)
+        self.check_flags(fname, regs)
         self.check_bauds(fname, doc, regs)
         self.check_modes(fname, doc, regs)
         self.check_no_load_speed(fname, doc)
@@ -288,6 +291,29 @@ class Checker:
                 rate = self.baud_of(doc, regs, value)
                 if rate is None or abs(standard - rate) > BAUD_MARGIN * rate:
                     self.err(fname, f"baud_rate {value}: {rate} bit/s, the e-manual's {standard} is not within 3 % of it")
+
+    def check_flags(self, fname, regs):
+        """Bit names: bits the register holds, snake_case, each once; the flag registers carry them,
+        and every bit set in a default is named."""
+        for rname, reg in regs.items():
+            flags = reg.get("flags")
+            if flags is None:
+                if rname in FLAG_REGISTERS:
+                    self.err(fname, "missing: a register of bit flags names its bits (flags = { BIT = \"name\" })", rname)
+                continue
+            names = list(flags.values())
+            for key, name in flags.items():
+                if not key.isdigit() or int(key) >= 8 * reg.get("size", 1):
+                    self.err(fname, f"flags: '{key}' is not a bit of a {reg.get('size')}-byte register", rname)
+                if not isinstance(name, str) or not SNAKE.match(name):
+                    self.err(fname, f"flags.{key}: the name must be snake_case text", rname)
+                elif names.count(name) > 1:
+                    self.err(fname, f"flags: '{name}' names more than one bit", rname)
+            default = reg.get("default")
+            if isinstance(default, int):
+                unnamed = [b for b in range(8 * reg.get("size", 1)) if default >> b & 1 and str(b) not in flags]
+                if unnamed:
+                    self.err(fname, f"default {default} sets bit {unnamed[0]}, which flags does not name", rname)
 
     def check_no_load_speed(self, fname, doc):
         speed = doc.get("no_load_speed")

@@ -138,6 +138,15 @@ expect_fault "position limits on a goal without them" '^XM430-W350\.toml: operat
 fresh; plant "$xm" '/^operating_modes = \[/,/^\]/d'
 expect_fault "operating_modes missing" '^XM430-W350\.toml: operating_modes: missing: the model has operating_mode'
 
+fresh; plant "$xm" 's/(name = "hardware_error_status", .*unit = "none"), flags = \{[^}]*\}/\1/'
+expect_fault "flags missing" '^XM430-W350\.toml: hardware_error_status: missing: a register of bit flags names its bits'
+
+fresh; plant "$xm" 's/(name = "shutdown", .*)3 = "motor_encoder"/\13 = "overload"/'
+expect_fault "one name for two bits" "^XM430-W350\.toml: shutdown: flags: 'overload' names more than one bit"
+
+fresh; plant "$xm" 's/(name = "shutdown", .*)2 = "overheating", /\1/'
+expect_fault "default sets an unnamed bit" '^XM430-W350\.toml: shutdown: default 52 sets bit 2, which flags does not name'
+
 # Protocol 1.0 faults, on a copy of the RX-64's file.
 rx=$d/RX-64.toml
 rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"

@@ -78,6 +78,32 @@ std::string optional_string(const toml::table& table, std::string_view key, cons
     throw RegistryError(fmt::format("{}: '{}' must be a string", context, key));
 }
 
+// flags = { BIT = "name", ... }: bits the register holds, names in snake_case, each once.
+std::map<int, std::string> parse_flags(const toml::table& entry, const std::string& context, int size) {
+    std::map<int, std::string> flags;
+    const auto* node = entry.get("flags");
+    if (!node) return flags;
+    const auto* t = node->as_table();
+    if (!t) throw RegistryError(fmt::format("{}: 'flags' must be a table of BIT = \"name\"", context));
+    for (const auto& [key, value] : *t) {
+        const std::string k(key.str());
+        char* end = nullptr;
+        const long bit = std::strtol(k.c_str(), &end, 10);
+        const auto name = value.value<std::string>();
+        if (k.empty() || *end != '\0' || bit < 0 || bit >= 8 * size)
+            throw RegistryError(fmt::format("{}: flags.{}: not a bit of a {}-byte register", context, k, size));
+        if (!name || name->empty() || !std::all_of(name->begin(), name->end(), [](char c) {
+                return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_';
+            }))
+            throw RegistryError(fmt::format("{}: flags.{}: the name must be snake_case text", context, k));
+        for (const auto& [other, other_name] : flags)
+            if (other_name == *name)
+                throw RegistryError(fmt::format("{}: flags: '{}' names bits {} and {}", context, *name, other, bit));
+        flags.emplace(static_cast<int>(bit), *name);
+    }
+    return flags;
+}
+
 Register parse_register(const toml::table& entry, const std::string& origin,
                         std::span<const Unit> units) {
     Register r;
@@ -106,6 +132,7 @@ Register parse_register(const toml::table& entry, const std::string& origin,
         throw RegistryError(fmt::format("{}: 'limit_min' and 'limit_max' go together (one bounds each end)", context));
     if (!r.limit.empty() && !r.limit_min.empty())
         throw RegistryError(fmt::format("{}: 'limit' (+-one register) and 'limit_min'/'limit_max' exclude each other", context));
+    r.flags = parse_flags(entry, context, r.size);
     if (std::none_of(units.begin(), units.end(), [&](const Unit& u) { return u.name == r.unit; }))
         throw RegistryError(fmt::format("{}: unknown unit '{}'", context, r.unit));
     // Six-byte registers (a few model-information fields) are read as bytes, never as numbers.
@@ -358,6 +385,18 @@ ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
                                             origin, r.name, r.unit, unit->conversion_key));
     }
     return m;
+}
+
+std::string flag_text(const Register& reg, int64_t value) {
+    if (value == 0) return "none";
+    std::string out;
+    for (int bit = 0; bit < 64; ++bit) {
+        if (!((static_cast<uint64_t>(value) >> bit) & 1)) continue;
+        if (!out.empty()) out += '|';
+        const auto it = reg.flags.find(bit);
+        out += it != reg.flags.end() ? it->second : fmt::format("bit{}", bit);
+    }
+    return out;
 }
 
 std::optional<int64_t> decode_value(const Register& reg, std::span<const uint8_t> bytes) {

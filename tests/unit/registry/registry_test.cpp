@@ -292,6 +292,23 @@ TEST(Registry, RefusesBadBaudModeAndLimitKeys) {
                      "'no_load_speed' must be { rpm = R, volts = V }, both positive"));
 }
 
+// Bit flags as the Shutdown include (control_table_shutdown.md) and the XL-320 page list them: the
+// X series' Shutdown default 52 is overheating, electrical shock and overload; bit 3 is the motor
+// encoder on an XM430 but unnamed on an XL330; the 1.0 models' Alarm LED default 36 is
+// overheating and overload; the XL-320's Shutdown bits are its own (0 overload, 1 overheating).
+TEST(Registry, FlagsOfTheEmanual) {
+    const auto flags = [](const char* model, const char* reg, int64_t value) {
+        return flag_text(*find_servo(model)->find(reg), value);
+    };
+    EXPECT_EQ(flags("XM430-W350", "shutdown", 52), "overheating|electrical_shock|overload");
+    EXPECT_EQ(flags("XM430-W350", "hardware_error_status", 0x08), "motor_encoder");
+    EXPECT_EQ(flags("XL330-M288", "hardware_error_status", 0x08), "bit3");
+    EXPECT_EQ(flags("AX-12A", "alarm_led", 36), "overheating|overload");
+    EXPECT_EQ(flags("RX-64", "shutdown", 0x40), "instruction");
+    EXPECT_EQ(flags("XL-320", "shutdown", 3), "overload|overheating");
+    EXPECT_EQ(flags("MX-28(2.0)", "hardware_error_status", 0), "none");
+}
+
 // No Load Speed, as the pages' specification tables give it: AX-12A 59 rpm at 12 V (ax-12a.md),
 // RX-64 64 rpm at 18.5 V (rx-64.md), MX-106 45 rpm at 12 V (the MX data file of the e-manual).
 TEST(Registry, NoLoadSpeedsOfTheEmanual) {
@@ -305,6 +322,13 @@ TEST(Registry, NoLoadSpeedsOfTheEmanual) {
 TEST(Registry, RefusesBadFilesNamingTheProblem) {
     EXPECT_EQ(error_of(std::string(kGoodModel)), "");
     EXPECT_NE(error_of(with("address = 116", "address = 7")).find("overlaps id"), std::string::npos);
+    const auto with_flags = [](std::string_view flags) {
+        return with("max = 252, unit = \"none\" }", std::string("max = 252, unit = \"none\", flags = ") + std::string(flags) + " }");
+    };
+    EXPECT_EQ(error_of(with_flags("{ 0 = \"a\", 7 = \"b\" }")), "");
+    EXPECT_NE(error_of(with_flags("{ 8 = \"overload\" }")).find("flags.8: not a bit of a 1-byte register"), std::string::npos);
+    EXPECT_NE(error_of(with_flags("{ 1 = \"Overload\" }")).find("flags.1: the name must be snake_case"), std::string::npos);
+    EXPECT_NE(error_of(with_flags("{ 1 = \"a\", 2 = \"a\" }")).find("flags: 'a' names bits 1 and 2"), std::string::npos);
     EXPECT_NE(error_of(with("default = 1,", "default = 300,")).find("register id: default 300 is outside 0..252"),
               std::string::npos);
     EXPECT_NE(error_of(with("unit = \"position\"", "unit = \"furlongs\"")).find("unknown unit 'furlongs'"),

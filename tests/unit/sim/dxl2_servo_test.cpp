@@ -130,6 +130,27 @@ TEST(Dxl2Servo, BroadcastPingIsAnsweredByEveryServoInIdOrder) {
     }
 }
 
+// Return Delay Time (9): 2 us per unit (control_table_return_delay_time.md), counted from the
+// request's last byte. At 1 Mbit/s a byte takes 10 us: a PING (10 bytes) ends 100 us after it
+// starts, and the status's first byte 10 us after the delay. Default 250: 500 us, so the first
+// byte is in at 610 us; written 10 (20 us): at 130 us.
+TEST(Dxl2Servo, StatusWaitsTheReturnDelayAfterTheRequest) {
+    Bus b = bus(true);
+    b.add_device(std::make_unique<Dxl2Servo>(xm430(), 1, 1'000'000, 0, true));
+    const auto first_reply_byte_after = [&](const Bytes& request) {
+        const Nanos t0 = b.now();
+        b.host_send(request, t0);
+        b.run_until(t0 + 20'000'000);
+        const Nanos in = b.next_host_rx() - t0;
+        Bytes drained;
+        b.take_host_rx(b.now(), drained);
+        return in;
+    };
+    EXPECT_NEAR(first_reply_byte_after(dxl2::ping(1)), 610'000, 1'000);
+    first_reply_byte_after(write(1, "return_delay_time", 10));
+    EXPECT_NEAR(first_reply_byte_after(dxl2::ping(1)), 130'000, 1'000);
+}
+
 TEST(Dxl2Servo, FastSyncReadIsOneCombinedReplyWithRunningCrcs) {
     for (const bool timed : {false, true}) {
         SCOPED_TRACE(timed ? "timed" : "untimed");

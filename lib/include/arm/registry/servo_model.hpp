@@ -50,6 +50,9 @@ struct Register {
     //! [-limit, +limit] (limit) or [limit_min, limit_max] get the data-limit error. "" = none.
     std::string limit;
     std::string limit_min, limit_max;
+    //! A register of bit flags (Shutdown, Hardware Error Status, Alarm LED): each named bit,
+    //! bit number -> name ("overheating"), as the model's page lists them. Empty otherwise.
+    std::map<int, std::string> flags;
     bool writable() const { return access == Access::read_write; }
 };
 
@@ -123,6 +126,9 @@ std::optional<int64_t> decode_value(const Register& reg, std::span<const uint8_t
 //! The signed number a value stands for, what the unit's factor multiplies: sign_bit10 and
 //! offset_2048 unpacked, other encodings unchanged.
 int64_t signed_number(const Register& reg, int64_t value);
+//! A flags register's value as its bits' names, lowest bit first, joined by '|'
+//! ("overheating|overload"), a set bit the page does not name as "bitN"; "none" for 0.
+std::string flag_text(const Register& reg, int64_t value);
 //! The raw bytes that hold `value`, little-endian; nullopt when it is outside min..max.
 std::optional<std::vector<uint8_t>> encode_value(const Register& reg, int64_t value);
 
