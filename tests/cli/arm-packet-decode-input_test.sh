@@ -21,7 +21,7 @@ printf '0 0 0 0 0\n10 20 30 40 50\n-10 0 10 0 -10\n5 5 5 5 5\n0 45 -45 0 0\nping
     "$ENC" --model ai-arm --format bin > "$tmp/dxl.bin" || fail "encode dxl"
 "$DEC" --model dc-arm < "$tmp/dxl.bin" > "$tmp/out" 2> "$tmp/err"; status=$?
 [ "$status" = 0 ] || fail "dxl as dc: exit $status (a warning is not a bad record)"
-[ "$(cat "$tmp/err")" = "arm-packet-decode: warning: 5 of 6 packets on standard input read as Dynamixel 1.0, not as the DC protocol (model dc-arm); decode them with --protocol dxl" ] ||
+[ "$(cat "$tmp/err")" = "arm-packet-decode: warning: 5 of 6 packets on standard input read as Dynamixel 1.0, not as the DC protocol (model dc-arm); decode them with --protocol dxl1" ] ||
     fail "dxl as dc: stderr '$(cat "$tmp/err")'"
 # The advice is right: with it, the six packets decode and nothing is warned of.
 "$DEC" --model dc-arm --protocol dxl < "$tmp/dxl.bin" > "$tmp/out" 2> "$tmp/err" || fail "dxl with --protocol dxl"

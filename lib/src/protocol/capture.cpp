@@ -311,7 +311,9 @@ Decoder::Decoder(Format format, stream::Protocols protocols, text::Options optio
       to_device_(protocols),
       from_device_(protocols),
       unknown_(protocols) {
-    if (protocols != stream::Protocols::both) witness_.emplace(protocols);
+    if (protocols == stream::Protocols::dynamixel || protocols == stream::Protocols::dc ||
+        protocols == stream::Protocols::dynamixel2)
+        witness_.emplace(protocols);
 }
 
 Decoder::Side& Decoder::side(text::Direction d) {

@@ -78,6 +78,49 @@ inline __attribute__((always_inline)) uint8_t ff_readings(std::span<const uint8_
     return readings;
 }
 
+// Protocol 2.0's byte stuffing held in INST .. last parameter: every FF FF FD is followed by
+// the FD the sender inserts (dxl2.hpp). Bodies are short; a plain scan.
+bool stuffing_holds(std::span<const uint8_t> body) {
+    for (size_t i = 0; i + 2 < body.size(); ++i) {
+        if (body[i] != 0xFF || body[i + 1] != 0xFF || body[i + 2] != dxl2::kStuffing) continue;
+        if (i + 3 >= body.size() || body[i + 3] != dxl2::kStuffing) return false;
+        i += 3;  // past the inserted FD
+    }
+    return true;
+}
+
+// A Protocol 2.0 candidate: b starts FF FF FD 00. The CRC-16 covers the header to the last
+// parameter; LEN (little-endian) counts INST, the parameters and the CRC.
+Candidate evaluate_dxl2(std::span<const uint8_t> b, bool at_end) {
+    constexpr size_t kLenAt = 5, kInstAt = 7;
+    if (b.size() < kInstAt) return need_more_or_truncated(at_end);
+    const uint8_t id = b[4];
+    const size_t len = le16(&b[kLenAt]);
+    if ((id > dxl2::kMaxId && id != dxl2::kBroadcastId) || len < dxl2::kMinLength ||
+        len + kInstAt > dxl2::kMaxPacketSize)
+        return reject(Reject::none);
+    const size_t total = len + kInstAt;
+    if (b.size() < total) return need_more_or_truncated(at_end);
+    const auto frame = b.first(total);
+    const uint16_t expected = dxl2::crc16(frame.first(total - 2));
+    const uint16_t got = le16(&frame[total - 2]);
+    if (got != expected) {
+        Candidate c = reject(Reject::bad_checksum, total);
+        c.checksum = got;
+        c.expected = expected;
+        return c;
+    }
+    const uint8_t code = frame[kInstAt];
+    const bool status = code == uint8_t(dxl2::Instruction::status);
+    uint8_t readings = 0;
+    if (status && len >= dxl2::kMinLength + 1) readings = kDxl2Status;  // with its error byte
+    else if (!status && dxl2::instruction_from_byte(code)) readings = kDxl2Instruction;
+    const bool fast_reply = status && id == dxl2::kBroadcastId;  // never stuffed
+    if (!readings || (!fast_reply && !stuffing_holds(frame.subspan(kInstAt, total - 2 - kInstAt))))
+        return reject(Reject::bad_fields, total);
+    return accept(total, readings);
+}
+
 // Inlined into the framer's fast path: it runs once per packet.
 inline __attribute__((always_inline)) Candidate evaluate_ff(std::span<const uint8_t> b,
                                                             Protocols protocols, bool at_end) {
@@ -87,6 +130,9 @@ inline __attribute__((always_inline)) Candidate evaluate_ff(std::span<const uint
     if (b.size() < 3) return need_more_or_truncated(at_end);
     if (b[2] == dxl::kHeader) return reject(Reject::none);  // no id is FF: the real header may be next
     if (b.size() < 4) return need_more_or_truncated(at_end);
+    // FF FF FD 00: LEN 0 is no 1.0 or DC packet, so this is Protocol 2.0's header or nothing.
+    if (b[2] == dxl2::kHeader[2] && b[3] == dxl2::kHeader[3])
+        return has(protocols, Protocols::dynamixel2) ? evaluate_dxl2(b, at_end) : reject(Reject::none);
     const uint8_t len = b[3];
     const bool dxl = has(protocols, Protocols::dynamixel);
     const bool dc = has(protocols, Protocols::dc);

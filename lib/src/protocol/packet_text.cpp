@@ -71,12 +71,12 @@ void put_errors(Buf& out, uint8_t err, bool dc) {
 // Counters for --stats, one per packet kind.
 enum KindIndex : size_t {
     kPing, kRead, kWrite, kRegWrite, kAction, kReset, kSyncWrite, kBulkRead, kDxlStatus,
-    kDcWrite, kDcRead, kDcStatus, kDcArm, kKindCount
+    kDcWrite, kDcRead, kDcStatus, kDcArm, kDxl2Instruction, kDxl2Status, kKindCount
 };
 constexpr std::string_view kKindNames[kKindCount] = {
     "dxl ping", "dxl read", "dxl write", "dxl reg_write", "dxl action", "dxl reset",
     "dxl sync_write", "dxl bulk_read", "dxl status", "dc joint_write", "dc joint_read",
-    "dc status", "dc arm"};
+    "dc status", "dc arm", "dxl2 instruction", "dxl2 status"};
 
 size_t dxl_kind_index(uint8_t code) {
     switch (code) {
@@ -289,7 +289,8 @@ struct Raw {
 
 }  // namespace
 
-Printer::Printer(Options opt) : opt_(opt), prefer_dc_(opt.model && opt.model->protocol == Protocol::dc) {}
+Printer::Printer(Options opt)
+    : opt_(opt), prefer_dc_(opt.model && opt.model->protocol == Protocol::dc), dxl2_(opt.json, opt.servo) {}
 
 void Printer::angle(double rad, Buf& out) const {
     const double v = opt_.rad ? rad : rad_to_deg(rad);
@@ -524,7 +525,22 @@ void Printer::remember_request(Kind kind, std::span<const uint8_t> b) {
     }
 }
 
+// A Protocol 2.0 packet: its instruction byte says which way it went (0x55 = status).
+void Printer::dxl2_frame(const stream::Event& ev, const Origin& o, Buf& out) {
+    const bool request = (ev.readings & stream::kDxl2Instruction) != 0;
+    Direction d = o.direction;
+    if (d == Direction::unknown) d = request ? Direction::to_device : Direction::from_device;
+    prefix(o, d, out);
+    ++packets_;
+    ++kind_counts_[request ? kDxl2Instruction : kDxl2Status];
+    if (request) dxl2_.instruction(ev.bytes, out);
+    else dxl2_.status(ev.bytes, out);
+    put(out, opt_.json ? ",\"checksum\":\"ok\"}\n" : " checksum=ok\n");
+    expected_head_ = expected_len_ = 0;  // a 2.0 packet answers no 1.0 or DC request
+}
+
 void Printer::frame(const stream::Event& ev, const Origin& o, Buf& out) {
+    if (ev.readings & (stream::kDxl2Instruction | stream::kDxl2Status)) return dxl2_frame(ev, o, out);
     const Kind kind = classify(ev, o.direction);
     const auto b = ev.bytes;
     const bool is_request = kind == Kind::dxl_instruction || kind == Kind::dc_request ||

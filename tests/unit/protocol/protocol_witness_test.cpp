@@ -41,7 +41,7 @@ TEST(ProtocolWitness, DynamixelTrafficReadAsDc) {
     EXPECT_TRUE(w.mismatch());
     EXPECT_EQ(w.warning("standard input", "model dc-arm"),
               "warning: 2 of 3 packets on standard input read as Dynamixel 1.0, not as the DC "
-              "protocol (model dc-arm); decode them with --protocol dxl");
+              "protocol (model dc-arm); decode them with --protocol dxl1");
 }
 
 TEST(ProtocolWitness, DcTrafficReadAsDynamixel) {
@@ -77,4 +77,23 @@ TEST(ProtocolWitness, AFewStrayFramesDoNotOutweighTheChosenProtocol) {
     EXPECT_EQ(w.foreign(), 1u);
     EXPECT_EQ(w.own(), 3u);
     EXPECT_FALSE(w.mismatch());
+}
+
+// Protocol 2.0 (DynamixelSDK's bytes, tests/vectors/dxl2-sdk-instructions.txt): PING id 1 and
+// READ id 1 present_position (132, 4), read by no 1.0 or DC rule (LEN 0 after FF FF FD).
+const Bytes kDxl2Ping{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x03, 0x00, 0x01, 0x19, 0x4E};
+const Bytes kDxl2Read{0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x02, 0x84, 0x00, 0x04, 0x00, 0x1D, 0x15};
+
+TEST(ProtocolWitness, Dynamixel2TrafficReadAs1AndTheOtherWayRound) {
+    const auto w = witness(Protocols::dynamixel, text::Direction::unknown, {kDxl2Ping, kDxl2Read, kDxlWrite});
+    EXPECT_TRUE(w.mismatch());
+    EXPECT_EQ(w.warning("cap.bin", "--protocol dxl1"),
+              "warning: 2 of 3 packets on cap.bin read as Dynamixel 2.0, not as Dynamixel 1.0 "
+              "(--protocol dxl1); decode them with --protocol dxl2");
+    const auto v = witness(Protocols::dynamixel2, text::Direction::to_device, {kDcJointWrite, kDcArm, kDxl2Ping});
+    EXPECT_TRUE(v.mismatch());
+    EXPECT_EQ(v.warning("x", "servo XM430-W350"),
+              "warning: 2 of 3 packets on x read as the DC protocol, not as Dynamixel 2.0 "
+              "(servo XM430-W350); decode them with --protocol dc");
+    EXPECT_FALSE(witness(Protocols::dynamixel2, text::Direction::unknown, {kDxl2Ping, kDxl2Read, kDxlWrite}).mismatch());
 }

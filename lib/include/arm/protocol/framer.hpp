@@ -1,7 +1,8 @@
-// Streaming framer for captured or live serial traffic: Dynamixel 1.0 and DC protocol packets
-// mixed with garbage. Feed chunks of any size; pull frames and junk spans, each with its offset
+// Streaming framer for captured or live serial traffic: Dynamixel 1.0, Dynamixel 2.0 and DC
+// protocol packets mixed with garbage. Feed chunks of any size; pull frames and junk spans, each with its offset
 // in the stream. The resynchronisation rule is docs/dc-protocol.md's: at each offset look for FF FF
-// (or 05 when the DC protocol is enabled) and accept the candidate only when its length, field
+// (or 05 when the DC protocol is enabled; FF FF FD 00 starts a Protocol 2.0 candidate, which no
+// 1.0 or DC packet can: their LEN is never 0) and accept the candidate only when its length, field
 // ranges and checksum all hold; otherwise skip one byte, which becomes junk.
 //
 // Memory is constant (one carry buffer of the largest packet plus a junk preview); a packet
@@ -16,11 +17,15 @@
 
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
+#include "arm/protocol/dxl2.hpp"
 
 namespace arm::stream {
 
-//! Which protocols' packets are accepted.
-enum class Protocols : uint8_t { dynamixel = 1, dc = 2, both = 3 };
+//! Which protocols' packets are accepted (bits: Dynamixel 1.0, DC, Dynamixel 2.0). `both` is
+//! the two FF FF protocols of one header (1.0 and DC), `all` every one.
+enum class Protocols : uint8_t { dynamixel = 1, dc = 2, both = 3, dynamixel2 = 4, all = 7 };
+//! Whether `p` includes every protocol of `bit`.
+constexpr bool includes(Protocols p, Protocols bit) { return (uint8_t(p) & uint8_t(bit)) == uint8_t(bit); }
 
 //! Readings of an accepted frame that hold (a bit set). FF FF frames may hold several: e.g. a
 //! DC READ request `FF FF 03 02 01 F9` is also a Dynamixel PING, and any instruction whose code
@@ -31,19 +36,23 @@ enum Reading : uint8_t {
     kDcRequest = 0x04,  //!< joint WRITE or READ
     kDcStatus = 0x08,
     kDcArm = 0x10,      //!< 05 ... arm packet
+    //! FF FF FD 00 with a good CRC-16, a LEN within 3..1017, an id (0..252, 254) and the body
+    //! stuffed (no FF FF FD not followed by FD; a combined fast-read reply is never stuffed).
+    kDxl2Instruction = 0x20,  //!< an instruction code of dxl2::Instruction
+    kDxl2Status = 0x40,       //!< instruction 0x55 with its error byte
 };
 
 //! Why a candidate at a header byte was not accepted (the first one in a junk span is kept).
 enum class Reject : uint8_t {
     none,
     bad_checksum,  //!< framing held, checksum did not
-    bad_fields,    //!< framing and checksum held, but no protocol accepts the fields
+    bad_fields,    //!< framing and checksum held, but no protocol accepts the fields (or 2.0 stuffing)
     truncated,     //!< the stream ended inside the candidate
 };
 std::string_view to_string(Reject r);
 
 inline constexpr size_t kJunkPreview = 16;  //!< junk bytes kept for display
-inline constexpr size_t kMaxFrame = dxl::kMaxPacketSize;
+inline constexpr size_t kMaxFrame = dxl2::kMaxPacketSize;  //!< the longest of the protocols' packets [bytes]
 
 struct Event {
     enum class Type : uint8_t { frame, junk };
@@ -57,8 +66,8 @@ struct Event {
     // Junk only: the first rejected candidate inside the span, if any.
     Reject reject = Reject::none;
     uint64_t reject_offset = 0;
-    uint8_t reject_checksum = 0;   //!< bad_checksum: the checksum byte received
-    uint8_t reject_expected = 0;   //!< bad_checksum: what the bytes add up to
+    uint16_t reject_checksum = 0;  //!< bad_checksum: the checksum received (2.0: the CRC-16)
+    uint16_t reject_expected = 0;  //!< bad_checksum: what the bytes add up to
 };
 
 //! Verdict on a candidate packet starting at bytes[0].
@@ -68,7 +77,7 @@ struct Candidate {
     size_t size = 0;        //!< accept: packet size; reject with a known frame size: that size
     uint8_t readings = 0;   //!< accept
     Reject reason = Reject::none;  //!< reject
-    uint8_t checksum = 0, expected = 0;
+    uint16_t checksum = 0, expected = 0;  //!< 1.0 and DC: a byte; 2.0: the CRC-16
 };
 //! The rule applied at one offset; `at_end` turns need_more into a truncated reject.
 Candidate evaluate(std::span<const uint8_t> bytes, Protocols protocols, bool at_end);
@@ -121,7 +130,7 @@ private:
     std::array<uint8_t, kJunkPreview> junk_preview_{};
     Reject junk_reject_ = Reject::none;
     uint64_t junk_reject_offset_ = 0;
-    uint8_t junk_reject_checksum_ = 0, junk_reject_expected_ = 0;
+    uint16_t junk_reject_checksum_ = 0, junk_reject_expected_ = 0;
     std::array<uint64_t, 4> rejected_{};
     // A frame found after a junk run: reported right after the junk.
     bool pending_frame_ = false;

@@ -14,7 +14,9 @@
 #include <string_view>
 
 #include "arm/model/model.hpp"
+#include "arm/protocol/dxl2_text.hpp"
 #include "arm/protocol/framer.hpp"
+#include "arm/registry/servo_model.hpp"
 
 namespace arm::text {
 
@@ -26,6 +28,9 @@ struct Options {
     bool rad = false;       //!< joint angles in radians
     int precision = 3;      //!< decimals of joint angles (docs/cli.md default)
     const Model* model = nullptr;  //!< ids as joints, positions as joint angles
+    //! Protocol 2.0 (and 1.0 without a model): the registry servo whose table names registers
+    //! and units; nullptr = the servo a PING reply names, else addresses and bytes.
+    const registry::ServoModel* servo = nullptr;
     //! Common packets' text lines through a faster writer (same characters); false = always the
     //! general path (the tests compare the two).
     bool fast = true;
@@ -62,6 +67,7 @@ private:
     bool fast_text(const stream::Event& ev, Kind kind, const Origin& o, Direction d,
                    fmt::memory_buffer& out);
     void frame(const stream::Event& ev, const Origin& o, fmt::memory_buffer& out);
+    void dxl2_frame(const stream::Event& ev, const Origin& o, fmt::memory_buffer& out);
     // The general path's text (or JSON) of each kind of packet, after the prefix.
     void dxl_instruction_text(std::span<const uint8_t> b, fmt::memory_buffer& out);
     void dxl_read_text(const dxl::PacketView& p, fmt::memory_buffer& out) const;
@@ -82,6 +88,7 @@ private:
 
     Options opt_;
     bool prefer_dc_;
+    Dxl2Text dxl2_;  //!< Protocol 2.0 packets and their conversation
     // Replies the conversation waits for, in order (a BULK_READ or arm packet names several).
     std::array<uint8_t, 256> expected_{};
     size_t expected_head_ = 0, expected_len_ = 0;
