@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 
@@ -14,6 +13,8 @@
 #include "arm/protocol/dxl.hpp"
 #include "arm/records/record_ranges.hpp"
 #include "arm/records/tokens.hpp"
+#include "command_parse.hpp"
+#include "command_servo.hpp"
 
 namespace arm::motion {
 
@@ -30,6 +31,15 @@ std::string_view to_string(Kind k) {
         case Kind::reset: return "reset";
         case Kind::sync_write: return "sync-write";
         case Kind::torque: return "torque";
+        case Kind::sync_read: return "sync-read";
+        case Kind::fast_sync_read: return "fast-sync-read";
+        case Kind::bulk_read: return "bulk-read";
+        case Kind::fast_bulk_read: return "fast-bulk-read";
+        case Kind::bulk_write: return "bulk-write";
+        case Kind::reboot: return "reboot";
+        case Kind::factory_reset: return "factory-reset";
+        case Kind::clear: return "clear";
+        case Kind::backup: return "backup";
     }
     return "?";
 }
@@ -49,48 +59,10 @@ bool parse_double(std::string_view t, double& v) {
     return t.size() <= 64 && records::parse_number(t, v);
 }
 
-bool parse_long(std::string_view t, long& v) {
-    int base = 10;
-    bool neg = false;
-    if (!t.empty() && (t[0] == '-' || t[0] == '+')) {
-        neg = t[0] == '-';
-        t.remove_prefix(1);
-    }
-    if (t.size() > 2 && t[0] == '0' && (t[1] == 'x' || t[1] == 'X')) {
-        base = 16;
-        t.remove_prefix(2);
-    }
-    if (t.empty()) return false;
-    auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v, base);
-    if (ec != std::errc() || p != t.data() + t.size()) return false;
-    if (neg) v = -v;
-    return true;
-}
-
-std::optional<std::string> parse_id(std::string_view t, int& id, bool allow_broadcast) {
-    long v = 0;
-    const long max_id = allow_broadcast ? dxl::kBroadcastId : dxl::kMaxId;
-    if (!parse_long(t, v) || v < 0 || v > max_id)
-        return fmt::format("'{}' is not a device id (expected 0..{})", t,
-                           allow_broadcast ? "254 (254 = broadcast)" : "253");
-    id = int(v);
-    return std::nullopt;
-}
-
-// One record being parsed: its words (options taken off), the angle unit and the result.
-struct Parse {
-    std::span<const std::string_view> a;  //!< a[0] is the command word
-    bool rad = false;
-    double to_rad = 1.0;  //!< record angle unit -> rad
-    Command& out;
-
-    std::string count_error(std::string_view usage) const {
-        return fmt::format("'{}' takes {} (got {} argument{})", a[0], usage, a.size() - 1,
-                           a.size() == 2 ? "" : "s");
-    }
-};
-
-using Result = std::optional<std::string>;
+using detail::parse_id;
+using detail::parse_long;
+using detail::Parse;
+using detail::Result;
 
 // One trailing key=value option (speed=, arm=, t=) into the command.
 Result parse_option(std::string_view t, std::string_view key, std::string_view val, bool rad,
@@ -179,11 +151,10 @@ Result parse_gripper(const Parse& p) {
     return std::nullopt;
 }
 
-Result parse_ping_or_reset(const Parse& p) {
+Result parse_reset(const Parse& p) {
     if (p.a.size() != 2) return p.count_error("ID");
-    const bool reset = p.a[0] == "reset";
-    p.out.kind = reset ? Kind::reset : Kind::ping;
-    return parse_id(p.a[1], p.out.id, reset);
+    p.out.kind = Kind::reset;
+    return parse_id(p.a[1], p.out.id, true);
 }
 
 Result parse_action(const Parse& p) {
@@ -254,11 +225,20 @@ struct Verb {
 };
 constexpr Verb kVerbs[] = {
     {"move", true, parse_move},           {"joint", true, parse_joint},
-    {"gripper", true, parse_gripper},     {"ping", false, parse_ping_or_reset},
-    {"reset", false, parse_ping_or_reset}, {"action", false, parse_action},
+    {"gripper", true, parse_gripper},     {"ping", false, detail::parse_ping},
+    {"reset", false, parse_reset},        {"action", false, parse_action},
     {"read", false, parse_read},          {"write", false, parse_write},
     {"reg-write", false, parse_write},    {"sync-write", false, parse_sync_write},
     {"torque", false, parse_torque},
+    {"sync-read", false, detail::parse_sync_read},
+    {"fast-sync-read", false, detail::parse_sync_read},
+    {"bulk-read", false, detail::parse_bulk_read},
+    {"fast-bulk-read", false, detail::parse_bulk_read},
+    {"bulk-write", false, detail::parse_bulk_write},
+    {"reboot", false, detail::parse_one_id},
+    {"clear", false, detail::parse_one_id},
+    {"factory-reset", false, detail::parse_factory_reset},
+    {"backup", false, detail::parse_backup},
 };
 
 const Verb* find_verb(std::string_view word) {
@@ -287,7 +267,9 @@ std::optional<std::string> parse_command(std::string_view record, bool rad, Comm
     if (!verb)
         return fmt::format(
             "{} is not a motion command (expected 5 joint angles, move, joint, gripper, ping, "
-            "read, write, reg-write, action, reset, sync-write or torque)",
+            "read, write, reg-write, action, reset, sync-write, torque, sync-read, "
+            "fast-sync-read, bulk-read, fast-bulk-read, bulk-write, reboot, factory-reset, clear "
+            "or backup)",
             printable_quote(w));
     return verb->parse(p);
 }
@@ -311,7 +293,7 @@ std::string to_record(const Command& c, bool rad) {
             else if (c.gripper == GripperTarget::close) s += " close";
             else num(c.angle * k);
             break;
-        case Kind::ping: s = fmt::format("ping {}", c.id); break;
+        case Kind::ping: s = c.all ? "ping all" : fmt::format("ping {}", c.id); break;
         case Kind::reset: s = fmt::format("reset {}", c.id); break;
         case Kind::action: s = "action"; break;
         case Kind::read:
@@ -331,6 +313,7 @@ std::string to_record(const Command& c, bool rad) {
             s = c.all ? "torque all" : fmt::format("torque {}", c.id);
             s += c.on ? " on" : " off";
             break;
+        default: s = detail::multi_record(c); break;
     }
     if (c.speed) s += fmt::format(" speed={:.17g}", *c.speed * k);
     if (c.arm != Side::unspecified) s += c.arm == Side::right ? " arm=right" : " arm=left";
@@ -491,7 +474,8 @@ std::optional<std::string> encode_dxl_raw(const Command& c, Bytes& out, std::vec
     Bytes p;
     switch (c.kind) {
         case Kind::ping: p = dxl::ping(uint8_t(c.id)); break;
-        case Kind::reset: p = dxl::reset(uint8_t(c.id)); break;
+        case Kind::reset:
+        case Kind::factory_reset: p = dxl::reset(uint8_t(c.id)); break;
         case Kind::action: p = dxl::action(); break;
         case Kind::read: {
             const int len = c.length ? c.length : reg->size;
@@ -526,7 +510,9 @@ std::optional<std::string> encode_dxl_raw(const Command& c, Bytes& out, std::vec
             p = dxl::write(uint8_t(c.id), dxl::addr::torque_enable, v);
             break;
         }
-        default: return "not a raw command";
+        default:
+            return fmt::format("'{}' is not an RX-64 instruction (BULK_READ is the MX series')",
+                               to_string(c.kind));
     }
     out.insert(out.end(), p.begin(), p.end());
     if (ends) ends->push_back(out.size());
@@ -639,8 +625,12 @@ std::optional<std::string> encode(const Model& model, const Command& c, Bytes& o
                             model.name);
         else if (c.kind == Kind::move || c.kind == Kind::joint || c.kind == Kind::gripper)
             e = encode_dxl_motion(model, c, out, packet_ends);
-        else
+        else if (!(e = detail::in_protocol1(c)))
             e = encode_dxl_raw(c, out, packet_ends);
+    } else if (model.protocol == Protocol::dynamixel2) {
+        e = fmt::format("model {} speaks Protocol 2.0, but model files do not name their joints' "
+                        "servo models yet; send raw commands with --protocol dxl2 --servo MODEL",
+                        model.name);
     } else {
         e = encode_dc(model, c, out, packet_ends);
     }
@@ -661,6 +651,30 @@ std::optional<std::string> encode(const Model& model, const Command& c, Bytes& o
         if (packet_ends) packet_ends->resize(ends_before);
     }
     return e;
+}
+
+std::optional<std::string> encode_raw(Protocol protocol, const registry::ServoModel* servo,
+                                      const Command& c, Bytes& out,
+                                      std::vector<size_t>* packet_ends) {
+    if (c.kind == Kind::move || c.kind == Kind::joint || c.kind == Kind::gripper)
+        return fmt::format("'{}' moves an arm's joints; name the arm with --model (without one, "
+                           "raw commands only)",
+                           to_string(c.kind));
+    if (protocol == Protocol::dc) {
+        // The DC raw commands (joint READ and WRITE by controller id) do not depend on the arm.
+        static const Model dc_arm = *builtin_model("dc-arm");
+        return encode_dc(dc_arm, c, out, packet_ends);
+    }
+    if (!servo)
+        return fmt::format("Protocol {} registers are named from a servo model: give --servo MODEL",
+                           protocol == Protocol::dynamixel1 ? "1.0" : "2.0");
+    Bytes p;
+    auto e = protocol == Protocol::dynamixel1 ? detail::encode_dxl1(*servo, c, p)
+                                              : detail::encode_dxl2(*servo, c, p);
+    if (e) return e;
+    out.insert(out.end(), p.begin(), p.end());
+    if (packet_ends) packet_ends->push_back(out.size());
+    return std::nullopt;
 }
 
 // ---- targets of a packet -----------------------------------------------------------------

@@ -226,7 +226,7 @@ TEST(MotionTargets, TandemDisagreementIsAnError) {
 TEST(MotionProperty, RecordRoundTrip) {
     std::mt19937 rng(12345);
     std::uniform_real_distribution<double> ang(-3, 3);
-    std::uniform_int_distribution<int> id(0, 253), kind(0, 10), val(0, 1023);
+    std::uniform_int_distribution<int> id(0, 253), kind(0, int(Kind::backup)), val(0, 1023);
     for (int n = 0; n < 3000; ++n) {
         Command c;
         c.kind = static_cast<Kind>(kind(rng));
@@ -237,8 +237,34 @@ TEST(MotionProperty, RecordRoundTrip) {
                 c.gripper = static_cast<motion::GripperTarget>(id(rng) % 3);
                 if (c.gripper == motion::GripperTarget::angle) c.angle = ang(rng);
                 break;
-            case Kind::ping: c.id = id(rng); break;
+            case Kind::ping:
+                c.all = n % 7 == 0;
+                c.id = c.all ? 254 : id(rng);
+                break;
             case Kind::reset: c.id = id(rng); break;
+            case Kind::sync_read:
+            case Kind::fast_sync_read:
+                c.reg = n % 2 ? "present_position" : "132";
+                for (int k = 0; k <= n % 4; ++k) c.ids.push_back(id(rng));
+                break;
+            case Kind::bulk_read:
+            case Kind::fast_bulk_read:
+            case Kind::bulk_write:
+                for (int k = 0; k <= n % 3; ++k)
+                    c.bulk.push_back({id(rng), k % 2 ? "goal_position" : "116",
+                                      c.kind == Kind::bulk_write ? 0 : id(rng) % 3,
+                                      c.kind == Kind::bulk_write ? val(rng) - 512 : 0});
+                break;
+            case Kind::reboot:
+            case Kind::clear: c.id = n % 9 ? id(rng) : 254; break;
+            case Kind::factory_reset:
+                c.id = id(rng);
+                c.scope = static_cast<motion::ResetScope>(n % 3);
+                break;
+            case Kind::backup:
+                c.id = id(rng);
+                c.backup = n % 2 ? motion::BackupOp::store : motion::BackupOp::restore;
+                break;
             case Kind::action: c.id = 254; break;
             case Kind::read: c.id = id(rng); c.reg = "goal_position"; c.length = id(rng) % 3; break;
             case Kind::write:

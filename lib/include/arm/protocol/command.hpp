@@ -5,9 +5,16 @@
 //   q1 q2 q3 q4 q5 | move q1 .. q5       all joints
 //   joint J DEG                          joint J (1..5) alone
 //   gripper open|close|DEG
-//   ping ID | read ID REG [LEN] | write ID REG VALUE | reg-write ID REG VALUE | action |
+//   ping ID|all | read ID REG [LEN] | write ID REG VALUE | reg-write ID REG VALUE | action |
 //   reset ID | sync-write REG ID=VALUE ... | torque ID|all on|off
+//   Protocol 2.0 (and bulk-read on 1.0):
+//   sync-read REG ID ... | fast-sync-read REG ID ... | bulk-read ID:REG[:LEN] ... |
+//   fast-bulk-read ID:REG[:LEN] ... | bulk-write ID:REG=VALUE ... | reboot ID |
+//   factory-reset ID [all|except-id|except-id-and-baud] | clear ID | backup ID store|restore
 //   trailing, any order: speed=DEG_PER_S  arm=right|left  t=MS
+//
+// REG is a register name of the servo's registry table (goal_position) or the address where one
+// starts (116, 0x74). Parsing knows no protocol; the encoder refuses what its protocol lacks.
 //
 // Angles are degrees unless `rad`; speed= is deg/s (rad/s with `rad`). t= (arm-traj's timestamp
 // for arm-send --rate) is carried in the command and ignored by the encoder.
@@ -22,6 +29,7 @@
 #include <vector>
 
 #include "arm/model/model.hpp"
+#include "arm/registry/servo_model.hpp"
 
 namespace arm::motion {
 
@@ -30,11 +38,25 @@ using Bytes = std::vector<uint8_t>;
 enum class Kind : uint8_t {
     move, joint, gripper,  // motion
     ping, read, write, reg_write, action, reset, sync_write, torque,  // raw protocol commands
+    sync_read, fast_sync_read, bulk_read, fast_bulk_read, bulk_write,  // multi-servo (2.0)
+    reboot, factory_reset, clear, backup,                              // servo upkeep (2.0)
 };
 std::string_view to_string(Kind k);  //!< the record keyword: "move", "reg-write", ...
 
 enum class GripperTarget : uint8_t { open, close, angle };
 enum class Side : uint8_t { unspecified, right, left };
+//! factory-reset's option: what the servo keeps (e-manual, protocol2.md, Factory Reset).
+enum class ResetScope : uint8_t { all, except_id, except_id_and_baud };
+enum class BackupOp : uint8_t { store, restore };
+
+//! One ID:REG[:LEN] (bulk-read) or ID:REG=VALUE (bulk-write) entry.
+struct BulkEntry {
+    int id = 0;
+    std::string reg;  //!< as written
+    int length = 0;   //!< bulk-read: LEN, 0 = the register's size
+    long value = 0;   //!< bulk-write
+    bool operator==(const BulkEntry&) const = default;
+};
 
 struct Command {
     Kind kind = Kind::move;
@@ -53,6 +75,10 @@ struct Command {
     long value = 0;      //!< write / reg-write
     std::vector<std::pair<int, long>> sync;  //!< sync-write ID=VALUE pairs in record order
     bool on = false;     //!< torque on
+    std::vector<int> ids;          //!< sync-read / fast-sync-read ids in record order
+    std::vector<BulkEntry> bulk;   //!< bulk-read / fast-bulk-read / bulk-write entries
+    ResetScope scope = ResetScope::all;  //!< factory-reset
+    BackupOp backup = BackupOp::store;   //!< backup
     bool operator==(const Command&) const = default;
 };
 
@@ -83,6 +109,14 @@ inline constexpr uint8_t kDcDefaultSpeed = 32;
 //! SPEED 0 (hold: no motion) and POS 360.
 std::optional<std::string> encode(const Model& model, const Command& c, Bytes& out,
                                   std::vector<size_t>* packet_ends = nullptr);
+
+//! Raw commands when there is no arm: for `protocol` (dynamixel1, dynamixel2 or dc), registers
+//! named from `servo`'s registry table (required for Dynamixel, ignored for DC). Motion records
+//! are refused (they need an arm's joints), as is a command the protocol does not have; values
+//! are checked against the register's range and access. Otherwise as encode().
+std::optional<std::string> encode_raw(Protocol protocol, const registry::ServoModel* servo,
+                                      const Command& c, Bytes& out,
+                                      std::vector<size_t>* packet_ends = nullptr);
 
 //! What a packet would make the arm do, in joint terms. Unset = not touched by the packet.
 struct Targets {
