@@ -9,6 +9,7 @@
 
 #include "arm/protocol/capture.hpp"
 #include "cli.hpp"
+#include "servo_cli.hpp"
 
 namespace {
 
@@ -16,7 +17,7 @@ struct Options {
     armcli::ModelOptions model{""};  // no model unless one is named: both protocols
     armcli::FormatOptions format;
     std::string input = "auto";
-    std::string protocol;  // dxl | dc | both; default: the model's, else both
+    armcli::ServoOptions servo;  // servo.protocol: dxl1 | dxl2 | dc | auto; default: the model's, else auto
     bool stats = false;
     bool swap = false;
     std::vector<std::string> files;
@@ -26,8 +27,8 @@ struct Options {
 
 int main(int argc, char** argv) {
     CLI::App app{
-        "Decodes captured serial traffic: Dynamixel 1.0 and DC-protocol packets mixed with "
-        "garbage. Prints one line per packet (direction '>' to the device or '<' from it, "
+        "Decodes captured serial traffic: Dynamixel 1.0, Dynamixel 2.0 and DC-protocol packets "
+        "mixed with garbage, found in one stream. Prints one line per packet (direction '>' to the device or '<' from it, "
         "@offset or the capture's timestamp, protocol, instruction or status, id, fields by "
         "name with units, checksum verdict) and one line per junk span; a packet with a bad "
         "checksum is shown as junk, never as a packet. Input: raw bytes, hex text, socat -x/-v "
@@ -35,7 +36,11 @@ int main(int argc, char** argv) {
         "default) or named with --input. Traffic of the other protocol than the one --model or "
         "--protocol chose is warned of, once per input. Without a "
         "direction in the input, replies are told from requests by the conversation. With "
-        "--model, ids are shown as joints and positions as joint angles.",
+        "--model, ids are shown as joints and positions as joint angles. Protocol 2.0 packets "
+        "show instruction names, registers with values and units from --servo's control table "
+        "(else from the model a PING reply named), the status error with the alert bit, "
+        "SYNC/BULK replies by the request before them and the FAST reads' combined reply slot "
+        "by slot.",
         "arm-packet-decode"};
     armcli::configure_app(app, "arm-packet-decode");
     Options opt;
@@ -48,11 +53,13 @@ int main(int argc, char** argv) {
         ->capture_default_str()
         ->check(CLI::IsMember({"bin", "binary", "hex", "socat", "interceptty", "auto"}))
         ->type_name("FORMAT");
-    app.add_option("--protocol", opt.protocol,
-                   "Packets to look for: dxl, dc or both (default: the --model's protocol, "
-                   "else both)")
-        ->check(CLI::IsMember({"dxl", "dc", "both"}))
-        ->type_name("dxl|dc|both");
+    app.add_option("--protocol", opt.servo.protocol,
+                   "Packets to look for: dxl1 (Dynamixel 1.0), dxl2 (Dynamixel 2.0), dc or auto "
+                   "(all three; default: the --model's protocol, else --servo's, else auto). The "
+                   "old names still work: dxl is dxl1, both is dxl1 and dc")
+        ->check(CLI::IsMember({"dxl1", "dxl2", "dc", "auto", "dxl", "both"}))
+        ->type_name("dxl1|dxl2|dc|auto");
+    armcli::add_servo_option(app, opt.servo);
     app.add_flag("--stats", opt.stats,
                  "At the end, print a summary: packets per kind, bad checksums, junk bytes, "
                  "error bits seen");
@@ -72,24 +79,38 @@ int main(int argc, char** argv) {
         model = armcli::load_model("arm-packet-decode", opt.model);
         if (!model) return armcli::kExitUsage;
     }
-    arm::stream::Protocols protocols = arm::stream::Protocols::both;
-    if (opt.protocol == "dxl")
+    bool bad_servo = false;
+    const arm::registry::ServoModel* servo = armcli::servo_of("arm-packet-decode", opt.servo, bad_servo);
+    if (bad_servo) return armcli::kExitUsage;
+    const std::string& named = opt.servo.protocol;
+    arm::stream::Protocols protocols = arm::stream::Protocols::all;
+    if (named == "dxl1" || named == "dxl")
         protocols = arm::stream::Protocols::dynamixel;
-    else if (opt.protocol == "dc")
+    else if (named == "dxl2")
+        protocols = arm::stream::Protocols::dynamixel2;
+    else if (named == "dc")
         protocols = arm::stream::Protocols::dc;
-    else if (opt.protocol.empty() && model)
-        protocols = model->protocol == arm::Protocol::dc ? arm::stream::Protocols::dc
-                                                         : arm::stream::Protocols::dynamixel;
+    else if (named == "both")
+        protocols = arm::stream::Protocols::both;
+    else if (named.empty() && model)
+        protocols = model->protocol == arm::Protocol::dc           ? arm::stream::Protocols::dc
+                    : model->protocol == arm::Protocol::dynamixel2 ? arm::stream::Protocols::dynamixel2
+                                                                   : arm::stream::Protocols::dynamixel;
+    else if (named.empty() && servo)
+        protocols = servo->protocol == 2 ? arm::stream::Protocols::dynamixel2
+                                         : arm::stream::Protocols::dynamixel;
 
     arm::text::Options topt;
     topt.json = opt.format.json;
     topt.rad = opt.format.rad;
     topt.precision = opt.format.precision;
     topt.model = model ? &*model : nullptr;
-    // What chose a single protocol, for the warning on traffic of the other one.
-    const std::string chosen_by = !opt.protocol.empty() ? "--protocol " + opt.protocol
-                                  : model                ? "model " + model->name
-                                                         : "";
+    topt.servo = servo;
+    // What chose a single protocol, for the warning on traffic of another one.
+    const std::string chosen_by = !named.empty() ? "--protocol " + named
+                                  : model        ? "model " + model->name
+                                  : servo        ? "servo " + servo->name
+                                                 : "";
 
     armcli::Output out;
     out.set_line_buffered(isatty(STDOUT_FILENO) && isatty(STDIN_FILENO));

@@ -7,17 +7,70 @@
 #include "arm/records/time_field.hpp"
 #include "cli.hpp"
 #include "records.hpp"
+#include "servo_cli.hpp"
 
 namespace {
 
 struct Options {
     armcli::ModelOptions model;
+    armcli::ServoOptions servo;
     bool rad = false;
     std::string format;  // bin | hex; default: hex on a terminal, binary otherwise
     bool keep_going = false;
     bool explain = false;
     std::vector<std::string> record;
 };
+
+// What the records are encoded for: the model's arm, or (with --protocol or --servo) a protocol
+// and a registry servo without an arm. Returns false after the usage message.
+struct Target {
+    std::optional<arm::Model> model;
+    std::optional<arm::Protocol> protocol;  //!< set when there is no arm
+    const arm::registry::ServoModel* servo = nullptr;
+};
+
+bool choose_target(const Options& opt, Target& t) {
+    constexpr std::string_view tool = "arm-packet-encode";
+    bool bad = false;
+    t.servo = armcli::servo_of(tool, opt.servo, bad);
+    if (bad) return false;
+    if (opt.servo.protocol.empty() && !t.servo) {
+        t.model = armcli::load_model(tool, opt.model);
+        return t.model.has_value();
+    }
+    if (opt.model.option && opt.model.option->count() > 0) {
+        fmt::print(stderr, "{}: --protocol and --servo are for raw commands without an arm; "
+                           "--model's arm has its own protocol and servos (give one or the other)\n",
+                   tool);
+        return false;
+    }
+    t.protocol = !opt.servo.protocol.empty() ? armcli::protocol_named(opt.servo.protocol)
+                 : t.servo->protocol == 2    ? arm::Protocol::dynamixel2
+                                             : arm::Protocol::dynamixel1;
+    const char* why = nullptr;
+    if (*t.protocol == arm::Protocol::dc && t.servo)
+        why = "the DC protocol's joint controllers are no registry servo: leave out --servo";
+    else if (*t.protocol != arm::Protocol::dc && !t.servo)
+        why = "Dynamixel registers are named from a servo's control table: give --servo MODEL";
+    else if (t.servo && (t.servo->protocol == 2) != (*t.protocol == arm::Protocol::dynamixel2))
+        why = "that servo speaks the other protocol (an MX has a 1.0 and a 2.0 firmware: MX-28, "
+              "MX-28(2.0))";
+    if (why) {
+        fmt::print(stderr, "{}: --protocol {}{}{}: {}\n", tool, opt.servo.protocol,
+                   t.servo ? " --servo " : "", t.servo ? t.servo->name : "", why);
+        return false;
+    }
+    return true;
+}
+
+arm::stream::Protocols protocols_of(arm::Protocol p) {
+    switch (p) {
+        case arm::Protocol::dynamixel1: return arm::stream::Protocols::dynamixel;
+        case arm::Protocol::dynamixel2: return arm::stream::Protocols::dynamixel2;
+        case arm::Protocol::dc: return arm::stream::Protocols::dc;
+    }
+    return arm::stream::Protocols::all;
+}
 
 // One packet a line; a record's t=MS follows the bytes of each of its packets (docs/cli.md
 // "Timed packets"), for arm-send to send them at that time.
@@ -42,7 +95,15 @@ int main(int argc, char** argv) {
         "'joint J DEG', 'gripper open|close|DEG', each with optional speed=DEG_PER_S (and "
         "arm=right|left, t=MS from other tools); raw: 'ping ID', 'read ID REG [LEN]', "
         "'write ID REG VALUE', 'reg-write ID REG VALUE', 'action', 'reset ID', "
-        "'sync-write REG ID=VALUE ...', 'torque ID|all on|off'. Writes raw bytes to a pipe or "
+        "'sync-write REG ID=VALUE ...', 'torque ID|all on|off', and Protocol 2.0's 'ping all', "
+        "'sync-read REG ID ...', 'fast-sync-read REG ID ...', 'bulk-read ID:REG[:LEN] ...' (also "
+        "1.0, MX series), 'fast-bulk-read ID:REG[:LEN] ...', 'bulk-write ID:REG=VALUE ...', "
+        "'reboot ID', 'factory-reset ID [all|except-id|except-id-and-baud]', 'clear ID', "
+        "'backup ID store|restore'. REG is a register name or the address where one starts. "
+        "Without an arm, --protocol dxl1|dxl2|dc and --servo MODEL (a registry servo such as "
+        "XM430-W350) encode raw commands only, registers, ranges and access from that servo's "
+        "control table; a command the protocol lacks is refused. "
+        "Writes raw bytes to a pipe or "
         "file and hex text (one packet a line) to a terminal. A record with t=MS (arm-traj's "
         "samples) needs hex: each of its packet lines ends in t=MS, the time arm-send --input hex "
         "sends it at; raw bytes cannot carry it, so such a record is rejected with --format bin. "
@@ -53,6 +114,12 @@ int main(int argc, char** argv) {
     armcli::configure_app(app, "arm-packet-encode");
     Options opt;
     armcli::add_model_options(app, opt.model);
+    app.add_option("--protocol", opt.servo.protocol,
+                   "Raw commands without an arm: dxl1 (Protocol 1.0), dxl2 (Protocol 2.0) or dc; "
+                   "with --servo for Dynamixel (default: the --servo's protocol). Not with --model")
+        ->check(CLI::IsMember({"dxl1", "dxl2", "dc"}))
+        ->type_name("dxl1|dxl2|dc");
+    armcli::add_servo_option(app, opt.servo);
     app.add_flag("--rad", opt.rad, "Angles (and speed=) in radians (default degrees)");
     app.add_option("--format", opt.format,
                    "Output: bin (raw bytes) or hex (one packet a line); default hex on a "
@@ -70,8 +137,8 @@ int main(int argc, char** argv) {
         armcli::print_model_list(stdout);
         return armcli::kExitOk;
     }
-    auto model = armcli::load_model("arm-packet-encode", opt.model);
-    if (!model) return armcli::kExitUsage;
+    Target target;
+    if (!choose_target(opt, target)) return armcli::kExitUsage;
     const bool hex = opt.format.empty() ? isatty(STDOUT_FILENO) != 0 : opt.format == "hex";
 
     armcli::Reporter report("arm-packet-encode");
@@ -80,10 +147,10 @@ int main(int argc, char** argv) {
     arm::motion::Bytes packets;
     std::vector<size_t> ends;
     arm::text::Options explain_opt;
-    explain_opt.model = &*model;
+    explain_opt.model = target.model ? &*target.model : nullptr;
+    explain_opt.servo = target.servo;
     explain_opt.rad = opt.rad;
-    const auto protocols = model->protocol == arm::Protocol::dc ? arm::stream::Protocols::dc
-                                                                 : arm::stream::Protocols::dynamixel;
+    const auto protocols = protocols_of(target.model ? target.model->protocol : *target.protocol);
 
     // Returns false when the tool must stop (a bad record without --keep-going).
     auto one = [&](std::string_view record, long line) {
@@ -94,7 +161,10 @@ int main(int argc, char** argv) {
         if (!err && cmd.t_ms && !hex)
             err = "t=MS cannot be carried by raw packets (--format bin); write the timed packet "
                   "lines of --format hex (for arm-send --input hex), or leave out t=";
-        if (!err) err = arm::motion::encode(*model, cmd, packets, &ends);
+        if (!err)
+            err = target.model ? arm::motion::encode(*target.model, cmd, packets, &ends)
+                               : arm::motion::encode_raw(*target.protocol, target.servo, cmd,
+                                                         packets, &ends);
         if (err) {
             report.bad_record(line, *err);
             return opt.keep_going;
