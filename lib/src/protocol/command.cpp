@@ -13,8 +13,8 @@
 #include "arm/protocol/dxl.hpp"
 #include "arm/records/record_ranges.hpp"
 #include "arm/records/tokens.hpp"
-#include "command_parse.hpp"
-#include "command_servo.hpp"
+#include "protocol/command_parse.hpp"
+#include "protocol/command_servo.hpp"
 
 namespace arm::motion {
 

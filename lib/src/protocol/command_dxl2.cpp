@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "arm/protocol/dxl2.hpp"
-#include "command_servo.hpp"
-#include "servo_registers.hpp"
+#include "protocol/command_servo.hpp"
+#include "protocol/servo_registers.hpp"
 
 namespace arm::motion::detail {
 

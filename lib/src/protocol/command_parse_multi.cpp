@@ -4,7 +4,7 @@
 // the encoder's business (command_dxl2.cpp, command_servo.cpp).
 #include <fmt/format.h>
 
-#include "command_parse.hpp"
+#include "protocol/command_parse.hpp"
 
 namespace arm::motion::detail {
 

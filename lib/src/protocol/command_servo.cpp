@@ -4,8 +4,8 @@
 
 #include <stdexcept>
 
-#include "command_servo.hpp"
-#include "servo_registers.hpp"
+#include "protocol/command_servo.hpp"
+#include "protocol/servo_registers.hpp"
 
 namespace arm::motion::detail {
 

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "arm/registry/servo_model.hpp"
-#include "command_parse.hpp"
+#include "protocol/command_parse.hpp"
 
 namespace arm::motion::detail {
 

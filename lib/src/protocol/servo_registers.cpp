@@ -1,10 +1,10 @@
-#include "servo_registers.hpp"
+#include "protocol/servo_registers.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 
-#include "command_parse.hpp"
+#include "protocol/command_parse.hpp"
 
 namespace arm::motion::detail {
 

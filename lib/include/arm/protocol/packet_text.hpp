@@ -28,8 +28,9 @@ struct Options {
     bool rad = false;       //!< joint angles in radians
     int precision = 3;      //!< decimals of joint angles (docs/cli.md default)
     const Model* model = nullptr;  //!< ids as joints, positions as joint angles
-    //! Protocol 2.0 (and 1.0 without a model): the registry servo whose table names registers
-    //! and units; nullptr = the servo a PING reply names, else addresses and bytes.
+    //! Protocol 2.0: the registry servo whose table names registers and units; nullptr = the
+    //! servo a PING reply named for the id, else addresses and bytes. (1.0 packets are named
+    //! from the RX-64's table, control_table.hpp.)
     const registry::ServoModel* servo = nullptr;
     //! Common packets' text lines through a faster writer (same characters); false = always the
     //! general path (the tests compare the two).
