@@ -1,8 +1,10 @@
 // Packet protocol benchmarks: the framer alone, the framer + text printer (what
 // arm-packet-decode does per byte), and record parsing + encoding (arm-packet-encode per
-// record). Also writes the mixed-traffic capture that scripts/bench feeds to the real tools:
+// record), on Protocol 1.0 + DC traffic and on Protocol 2.0 traffic (the *2 benchmarks). Also
+// writes the captures that scripts/bench feeds to the real tools:
 //
-//   protocol_bench --generate-capture FILE BYTES     (then exits)
+//   protocol_bench --generate-capture FILE BYTES     (1.0 + DC; then exits)
+//   protocol_bench --generate-capture2 FILE BYTES    (Protocol 2.0; then exits)
 //   protocol_bench --generate-records FILE COUNT     (motion-command records, then exits)
 #include <benchmark/benchmark.h>
 
@@ -17,7 +19,9 @@
 #include "arm/protocol/command.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
+#include "arm/protocol/dxl2.hpp"
 #include "arm/protocol/framer.hpp"
+#include "arm/registry/registry.hpp"
 
 using namespace arm;
 
@@ -62,6 +66,58 @@ void append_traffic(std::vector<uint8_t>& out, std::mt19937& rng) {
     }
 }
 
+// A Protocol 2.0 control loop on one bus of six XM430s, as DynamixelSDK drives one: a
+// SYNC_WRITE of goal_position (4 bytes each), a FAST_SYNC_READ of present_position and the
+// servos' combined reply, now and then a READ of present_current and its status, a BULK_READ
+// and its six replies; line noise (3 %) and a corrupted packet (bad CRC) now and then.
+void append_traffic2(std::vector<uint8_t>& out, std::mt19937& rng) {
+    std::uniform_int_distribution<int> byte(0, 255), pos(0, 4095);
+    const uint8_t ids[] = {1, 2, 3, 4, 5, 6};
+    std::vector<dxl2::SyncWriteEntry> goals;
+    std::vector<dxl2::Reply> slots;
+    for (uint8_t id : ids) {
+        goals.push_back({id, dxl2::value_bytes(uint32_t(pos(rng)), 4)});
+        slots.push_back({id, 0, dxl2::value_bytes(uint32_t(pos(rng)), 4)});
+    }
+    auto put = [&](const dxl2::Bytes& b) { out.insert(out.end(), b.begin(), b.end()); };
+    put(dxl2::sync_write(116, 4, goals));
+    put(dxl2::sync_read(132, 4, ids, true));
+    put(dxl2::fast_read_reply(slots));
+    if (byte(rng) < 64) {
+        const uint8_t id = ids[byte(rng) % 6];
+        put(dxl2::read(id, 126, 2));
+        put(dxl2::status(id, 0, dxl2::value_bytes(uint32_t(byte(rng)), 2)));
+    }
+    if (byte(rng) < 32) {
+        std::vector<dxl2::BulkReadEntry> e;
+        for (uint8_t id : ids) e.push_back({id, 128, 8});  // present_velocity and position
+        put(dxl2::bulk_read(e));
+        for (uint8_t id : ids) {
+            dxl2::Bytes d = dxl2::value_bytes(uint32_t(byte(rng)), 4);
+            const auto p = dxl2::value_bytes(uint32_t(pos(rng)), 4);
+            d.insert(d.end(), p.begin(), p.end());
+            put(dxl2::status(id, 0, d));
+        }
+    }
+    if (byte(rng) < 8)
+        for (int k = 0; k < 3; ++k) out.push_back(uint8_t(byte(rng)));
+    if (byte(rng) < 4) {
+        auto bad = dxl2::ping(uint8_t(byte(rng) % 200));
+        bad.back() ^= 0x5A;
+        put(bad);
+    }
+}
+
+const std::vector<uint8_t>& traffic2() {
+    static const std::vector<uint8_t> t = [] {
+        std::vector<uint8_t> v;
+        std::mt19937 rng(2);
+        while (v.size() < (16u << 20)) append_traffic2(v, rng);
+        return v;
+    }();
+    return t;
+}
+
 const std::vector<uint8_t>& traffic() {
     static const std::vector<uint8_t> t = [] {
         std::vector<uint8_t> v;
@@ -76,11 +132,10 @@ const std::vector<uint8_t>& traffic() {
 // size). Every event is consumed as a caller would: its type, size and first byte are read.
 // The events must tile the input (frame + junk bytes = input bytes) and hold the frames that
 // a one-chunk pass finds, or the run is an error, so a framer that skips work cannot look fast.
-void BM_Framer(benchmark::State& state) {
-    const auto& t = traffic();
+void framer_bench(benchmark::State& state, const std::vector<uint8_t>& t, stream::Protocols protocols) {
     const size_t chunk = 1 << 16;
     auto run = [&](size_t chunk_size, uint64_t& frames, uint64_t& bytes, uint64_t& first) {
-        stream::Framer f(stream::Protocols::both);
+        stream::Framer f(protocols);
         stream::Event ev;
         auto take = [&] {
             frames += ev.type == stream::Event::Type::frame;
@@ -110,13 +165,19 @@ void BM_Framer(benchmark::State& state) {
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(t.size()));
     state.SetItemsProcessed(int64_t(state.iterations()) * int64_t(frames));
 }
+void BM_Framer(benchmark::State& state) { framer_bench(state, traffic(), stream::Protocols::both); }
 BENCHMARK(BM_Framer)->Unit(benchmark::kMillisecond);
+// Protocol 2.0 traffic, every protocol looked for (arm-packet-decode's default).
+void BM_Framer2(benchmark::State& state) { framer_bench(state, traffic2(), stream::Protocols::all); }
+BENCHMARK(BM_Framer2)->Unit(benchmark::kMillisecond);
 
-void BM_DecodeToText(benchmark::State& state) {
-    const auto& t = traffic();
+void decode_bench(benchmark::State& state, const std::vector<uint8_t>& t, stream::Protocols protocols,
+                  const registry::ServoModel* servo) {
     const size_t chunk = 1 << 20;
+    text::Options opt;
+    opt.servo = servo;
     for (auto _ : state) {
-        capture::Decoder d(capture::Format::binary, stream::Protocols::both, text::Options{});
+        capture::Decoder d(capture::Format::binary, protocols, opt);
         fmt::memory_buffer out;
         for (size_t i = 0; i < t.size(); i += chunk) {
             d.feed(std::span(t).subspan(i, std::min(chunk, t.size() - i)), out);
@@ -127,7 +188,13 @@ void BM_DecodeToText(benchmark::State& state) {
     }
     state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(t.size()));
 }
+void BM_DecodeToText(benchmark::State& state) { decode_bench(state, traffic(), stream::Protocols::both, nullptr); }
 BENCHMARK(BM_DecodeToText)->Unit(benchmark::kMillisecond);
+// Protocol 2.0, registers named and in units (--servo XM430-W350).
+void BM_DecodeToText2(benchmark::State& state) {
+    decode_bench(state, traffic2(), stream::Protocols::all, registry::find_servo("XM430-W350"));
+}
+BENCHMARK(BM_DecodeToText2)->Unit(benchmark::kMillisecond);
 
 std::string record(std::mt19937& rng) {
     std::uniform_real_distribution<double> q(-140, 140);
@@ -153,7 +220,7 @@ void BM_EncodeRecords(benchmark::State& state) {
 }
 BENCHMARK(BM_EncodeRecords)->Arg(0)->Arg(1);
 
-int generate_capture(const char* file, const char* bytes) {
+int generate_capture(const char* file, const char* bytes, void (*traffic)(std::vector<uint8_t>&, std::mt19937&)) {
     const unsigned long long want = std::strtoull(bytes, nullptr, 10);
     std::FILE* f = std::fopen(file, "wb");
     if (!f) return 3;
@@ -162,7 +229,7 @@ int generate_capture(const char* file, const char* bytes) {
     unsigned long long done = 0;
     while (done < want) {
         buf.clear();
-        while (buf.size() < (1u << 20)) append_traffic(buf, rng);
+        while (buf.size() < (1u << 20)) traffic(buf, rng);
         const size_t n = size_t(std::min<unsigned long long>(buf.size(), want - done));
         if (std::fwrite(buf.data(), 1, n, f) != n) return 3;
         done += n;
@@ -183,7 +250,9 @@ int generate_records(const char* file, const char* count) {
 
 int main(int argc, char** argv) {
     if (argc == 4 && std::strcmp(argv[1], "--generate-capture") == 0)
-        return generate_capture(argv[2], argv[3]);
+        return generate_capture(argv[2], argv[3], append_traffic);
+    if (argc == 4 && std::strcmp(argv[1], "--generate-capture2") == 0)
+        return generate_capture(argv[2], argv[3], append_traffic2);
     if (argc == 4 && std::strcmp(argv[1], "--generate-records") == 0)
         return generate_records(argv[2], argv[3]);
     benchmark::Initialize(&argc, argv);

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <stdexcept>
 
 namespace arm::dxl2 {
@@ -101,16 +102,31 @@ std::string error_text(uint8_t error) {
     return number == 0 ? std::string("alert") : "alert|" + what;
 }
 
-uint16_t crc16(std::span<const uint8_t> bytes, uint16_t crc) {
-    // Bit by bit, most significant first: 8 shifts per byte. The packets are short (tens of
-    // bytes) and this keeps the polynomial visible; a table would trade 512 bytes for speed.
-    constexpr uint16_t kPolynomial = 0x8005;
-    for (uint8_t b : bytes) {
-        crc ^= static_cast<uint16_t>(b << 8);
+namespace {
+
+// CRC-16 with polynomial 0x8005, most significant bit first: the table holds, for each value of
+// the top byte, what its eight shifts XOR into the register (built from the polynomial at compile
+// time). A byte then costs one lookup instead of eight shifts: the framer checks every 2.0
+// packet of a capture, at well above 1 GB/s wanted (docs/performance.md).
+constexpr uint16_t kPolynomial = 0x8005;
+constexpr std::array<uint16_t, 256> crc_table() {
+    std::array<uint16_t, 256> t{};
+    for (int top = 0; top < 256; ++top) {
+        uint16_t crc = static_cast<uint16_t>(top << 8);
         for (int bit = 0; bit < 8; ++bit)
             crc = (crc & 0x8000) ? static_cast<uint16_t>((crc << 1) ^ kPolynomial)
                                  : static_cast<uint16_t>(crc << 1);
+        t[size_t(top)] = crc;
     }
+    return t;
+}
+constexpr std::array<uint16_t, 256> kCrcTable = crc_table();
+
+}  // namespace
+
+uint16_t crc16(std::span<const uint8_t> bytes, uint16_t crc) {
+    for (uint8_t b : bytes)
+        crc = static_cast<uint16_t>((crc << 8) ^ kCrcTable[((crc >> 8) ^ b) & 0xFF]);
     return crc;
 }
 
