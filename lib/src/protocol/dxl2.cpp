@@ -104,29 +104,45 @@ std::string error_text(uint8_t error) {
 
 namespace {
 
-// CRC-16 with polynomial 0x8005, most significant bit first: the table holds, for each value of
-// the top byte, what its eight shifts XOR into the register (built from the polynomial at compile
-// time). A byte then costs one lookup instead of eight shifts: the framer checks every 2.0
-// packet of a capture, at well above 1 GB/s wanted (docs/performance.md).
+// CRC-16 with polynomial 0x8005, most significant bit first. kCrcTables[0][x] is what the eight
+// shifts of x in the register's top byte XOR into it (built from the polynomial at compile time);
+// kCrcTables[k][x] is the same x carried k bytes further, which lets four bytes be taken at once
+// ("slicing"): the CRC is linear, so four lookups XORed give what four steps of one lookup do,
+// with a dependency chain a quarter as long. The framer checks every 2.0 packet of a capture,
+// at 1 GB/s wanted (docs/performance.md).
 constexpr uint16_t kPolynomial = 0x8005;
-constexpr std::array<uint16_t, 256> crc_table() {
-    std::array<uint16_t, 256> t{};
+using CrcTables = std::array<std::array<uint16_t, 256>, 4>;
+constexpr CrcTables crc_tables() {
+    CrcTables t{};
     for (int top = 0; top < 256; ++top) {
         uint16_t crc = static_cast<uint16_t>(top << 8);
         for (int bit = 0; bit < 8; ++bit)
             crc = (crc & 0x8000) ? static_cast<uint16_t>((crc << 1) ^ kPolynomial)
                                  : static_cast<uint16_t>(crc << 1);
-        t[size_t(top)] = crc;
+        t[0][size_t(top)] = crc;
     }
+    for (size_t k = 1; k < t.size(); ++k)
+        for (size_t x = 0; x < 256; ++x) {
+            const uint16_t prev = t[k - 1][x];
+            t[k][x] = static_cast<uint16_t>((prev << 8) ^ t[0][prev >> 8]);
+        }
     return t;
 }
-constexpr std::array<uint16_t, 256> kCrcTable = crc_table();
+constexpr CrcTables kCrcTables = crc_tables();
 
 }  // namespace
 
 uint16_t crc16(std::span<const uint8_t> bytes, uint16_t crc) {
-    for (uint8_t b : bytes)
-        crc = static_cast<uint16_t>((crc << 8) ^ kCrcTable[((crc >> 8) ^ b) & 0xFF]);
+    const auto& t = kCrcTables;
+    size_t i = 0;
+    for (; i + 4 <= bytes.size(); i += 4) {
+        // The register XOR the first two bytes, then two bytes that meet a zero register.
+        const uint16_t top = static_cast<uint16_t>(crc ^ ((bytes[i] << 8) | bytes[i + 1]));
+        crc = static_cast<uint16_t>(t[3][top >> 8] ^ t[2][top & 0xFF] ^ t[1][bytes[i + 2]] ^
+                                    t[0][bytes[i + 3]]);
+    }
+    for (; i < bytes.size(); ++i)
+        crc = static_cast<uint16_t>((crc << 8) ^ t[0][((crc >> 8) ^ bytes[i]) & 0xFF]);
     return crc;
 }
 

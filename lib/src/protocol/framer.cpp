@@ -79,12 +79,18 @@ inline __attribute__((always_inline)) uint8_t ff_readings(std::span<const uint8_
 }
 
 // Protocol 2.0's byte stuffing held in INST .. last parameter: every FF FF FD is followed by
-// the FD the sender inserts (dxl2.hpp). Bodies are short; a plain scan.
+// the FD the sender inserts (dxl2.hpp). memchr finds the rare FD bytes; each is looked at.
 bool stuffing_holds(std::span<const uint8_t> body) {
-    for (size_t i = 0; i + 2 < body.size(); ++i) {
-        if (body[i] != 0xFF || body[i + 1] != 0xFF || body[i + 2] != dxl2::kStuffing) continue;
-        if (i + 3 >= body.size() || body[i + 3] != dxl2::kStuffing) return false;
-        i += 3;  // past the inserted FD
+    const uint8_t* const begin = body.data();
+    const uint8_t* const end = begin + body.size();
+    const uint8_t* p = begin + std::min<size_t>(2, body.size());
+    while (p < end && (p = static_cast<const uint8_t*>(std::memchr(p, dxl2::kStuffing, size_t(end - p))))) {
+        if (p[-1] == 0xFF && p[-2] == 0xFF) {
+            if (p + 1 >= end || p[1] != dxl2::kStuffing) return false;
+            p += 2;  // past the inserted FD
+        } else {
+            ++p;
+        }
     }
     return true;
 }
