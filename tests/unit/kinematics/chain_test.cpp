@@ -15,39 +15,14 @@
 #include <random>
 
 #include "arm/kinematics/fk.hpp"
+#include "kdl_peer.hpp"
 #include "ur5_chain.hpp"
 
 namespace arm {
 namespace {
 
+using test::kdl_chain;
 using test::ur5;
-
-KDL::Frame kdl_frame(const Eigen::Isometry3d& t) {
-    const Eigen::Matrix3d& r = t.linear();
-    return KDL::Frame(KDL::Rotation(r(0, 0), r(0, 1), r(0, 2), r(1, 0), r(1, 1), r(1, 2), r(2, 0),
-                                    r(2, 1), r(2, 2)),
-                      KDL::Vector(t.translation().x(), t.translation().y(), t.translation().z()));
-}
-
-// The same chain built the KDL way. A KDL segment moves its joint first and then applies its
-// tip frame: standard DH is one segment per joint; modified DH puts the fixed link transform
-// before the joint, so it is a fixed segment followed by the joint with an identity tip.
-KDL::Chain kdl_chain(const SerialChain& c) {
-    KDL::Chain k;
-    k.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), kdl_frame(c.base)));
-    for (const ChainJoint& j : c.joints) {
-        const KDL::Joint joint(j.type == JointType::revolute ? KDL::Joint::RotZ : KDL::Joint::TransZ);
-        if (c.convention == DhConvention::standard) {
-            k.addSegment(KDL::Segment(joint, KDL::Frame::DH(j.dh.a, j.dh.alpha, j.dh.d, j.dh.theta_offset)));
-        } else {
-            k.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None),
-                                      KDL::Frame::DH_Craig1989(j.dh.a, j.dh.alpha, j.dh.d, j.dh.theta_offset)));
-            k.addSegment(KDL::Segment(joint, KDL::Frame::Identity()));
-        }
-    }
-    k.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), kdl_frame(c.tool)));
-    return k;
-}
 
 Eigen::Isometry3d random_pose(std::mt19937_64& rng) {
     std::uniform_real_distribution<double> u(-1, 1);
@@ -123,6 +98,32 @@ TEST(Chain, FkAndJacobianAgreeWithKdlOn5000RandomConfigurations) {
     EXPECT_LT(worst_mm, 1e-9);
     EXPECT_LT(worst_rot, 1e-12);
     EXPECT_LT(worst_jac, 1e-9);
+}
+
+// Every chain the project ships (the UR5 and each built-in model's chain_of_model), inside its
+// limits, against KDL built from the same rows: 5,000 configurations each.
+TEST(Chain, EveryBuiltInChainAgreesWithKdlOn5000Configurations) {
+    std::vector<std::pair<std::string, SerialChain>> chains{{"ur5", ur5()}};
+    for (const std::string& name : builtin_model_names()) chains.emplace_back(name, chain_of_model(*builtin_model(name)));
+    ASSERT_GE(chains.size(), 4u);  // ur5, ai-arm, dc-arm, dc-arm-left
+    std::mt19937_64 rng(5000);
+    for (const auto& [name, c] : chains) {
+        const KDL::Chain kc = kdl_chain(c);
+        KDL::ChainFkSolverPos_recursive fk(kc);
+        double worst_mm = 0, worst_rot = 0;
+        for (int k = 0; k < 5000; ++k) {
+            ChainVector q(static_cast<Eigen::Index>(c.joints.size()));
+            for (size_t i = 0; i < c.joints.size(); ++i)
+                q[static_cast<Eigen::Index>(i)] = std::uniform_real_distribution<double>(c.joints[i].min, c.joints[i].max)(rng);
+            KDL::Frame f;
+            ASSERT_GE(fk.JntToCart(test::kdl_joints(c, q), f), 0);
+            const Eigen::Isometry3d t = chain_fk(c, q), peer = test::eigen_pose(f);
+            worst_mm = std::max(worst_mm, (t.translation() - peer.translation()).norm());
+            worst_rot = std::max(worst_rot, (t.linear() - peer.linear()).cwiseAbs().maxCoeff());
+        }
+        EXPECT_LT(worst_mm, 1e-9) << name;
+        EXPECT_LT(worst_rot, 1e-12) << name;
+    }
 }
 
 TEST(Chain, ThesisArmsAgreeWithTheirClosedForm) {
