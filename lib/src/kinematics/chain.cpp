@@ -5,30 +5,13 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "kinematics/dh_transform.hpp"
+
 namespace arm {
 
 namespace {
 
 bool finite(const Eigen::Isometry3d& t) { return t.matrix().allFinite(); }
-
-// The transform one joint contributes at joint value q, in the chain's convention.
-Eigen::Isometry3d joint_transform(DhConvention convention, const ChainJoint& joint, double q) {
-    const bool revolute = joint.type == JointType::revolute;
-    const double theta = joint.dh.theta_offset + (revolute ? q : 0.0);
-    const double d = joint.dh.d + (revolute ? 0.0 : q);
-    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
-    if (convention == DhConvention::standard) {
-        t.rotate(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()));
-        t.translate(Eigen::Vector3d(joint.dh.a, 0, d));
-        t.rotate(Eigen::AngleAxisd(joint.dh.alpha, Eigen::Vector3d::UnitX()));
-    } else {
-        t.rotate(Eigen::AngleAxisd(joint.dh.alpha, Eigen::Vector3d::UnitX()));
-        t.translate(Eigen::Vector3d(joint.dh.a, 0, 0));
-        t.rotate(Eigen::AngleAxisd(theta, Eigen::Vector3d::UnitZ()));
-        t.translate(Eigen::Vector3d(0, 0, d));
-    }
-    return t;
-}
 
 }  // namespace
 
@@ -54,53 +37,26 @@ std::optional<std::string> chain_problem(const SerialChain& chain) {
 }
 
 Eigen::Isometry3d chain_fk(const SerialChain& chain, const ChainVector& q) {
-    Eigen::Isometry3d t = chain.base;
-    for (size_t i = 0; i < chain.joints.size(); ++i)
-        t = t * joint_transform(chain.convention, chain.joints[i], q[static_cast<Eigen::Index>(i)]);
-    return t * chain.tool;
+    return detail::isometry_of(detail::walk(detail::dh_links(chain), q, nullptr));
 }
 
 void chain_frames(const SerialChain& chain, const ChainVector& q,
                   std::vector<Eigen::Isometry3d>& frames) {
     frames.clear();
-    Eigen::Isometry3d t = chain.base;
-    for (size_t i = 0; i < chain.joints.size(); ++i) {
-        t = t * joint_transform(chain.convention, chain.joints[i], q[static_cast<Eigen::Index>(i)]);
-        frames.push_back(t);
+    const detail::DhLinks links = detail::dh_links(chain);
+    detail::Rigid t = links.base;
+    for (int i = 0; i < links.count; ++i) {
+        t = detail::compose(t, detail::dh_transform(links.convention, links.link[i], q[i]));
+        frames.push_back(detail::isometry_of(t));
     }
-    frames.push_back(t * chain.tool);
+    frames.push_back(detail::isometry_of(detail::compose(t, links.tool)));
 }
 
 ChainJacobian chain_jacobian(const SerialChain& chain, const ChainVector& q,
                              Eigen::Isometry3d* pose) {
-    const auto n = static_cast<Eigen::Index>(chain.joints.size());
-    ChainJacobian jacobian(6, n);
-    // The axis each joint moves about or along, and a point on it, in the world frame: for
-    // standard DH the z axis of the frame before the joint; for modified DH the joint's own
-    // frame, whose z axis Rot(z, θ) and Trans(z, d) leave in place.
-    Eigen::Isometry3d before = chain.base;
-    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kMaxChainJoints> axes(3, n), points(3, n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-        const ChainJoint& joint = chain.joints[static_cast<size_t>(i)];
-        const Eigen::Isometry3d after = before * joint_transform(chain.convention, joint, q[i]);
-        const Eigen::Isometry3d& axis_frame = chain.convention == DhConvention::standard ? before : after;
-        axes.col(i) = axis_frame.linear().col(2);
-        points.col(i) = axis_frame.translation();
-        before = after;
-    }
-    const Eigen::Isometry3d tool = before * chain.tool;
-    if (pose) *pose = tool;
-    const Eigen::Vector3d tip = tool.translation();
-    for (Eigen::Index i = 0; i < n; ++i) {
-        const Eigen::Vector3d z = axes.col(i);
-        if (chain.joints[static_cast<size_t>(i)].type == JointType::revolute) {
-            jacobian.block<3, 1>(0, i) = z.cross(tip - points.col(i));
-            jacobian.block<3, 1>(3, i) = z;
-        } else {
-            jacobian.block<3, 1>(0, i) = z;
-            jacobian.block<3, 1>(3, i).setZero();
-        }
-    }
+    ChainJacobian jacobian;
+    const detail::Rigid tool = detail::walk(detail::dh_links(chain), q, &jacobian);
+    if (pose) *pose = detail::isometry_of(tool);
     return jacobian;
 }
 

@@ -26,7 +26,7 @@ struct NumericIkOptions {
     double position_tolerance_mm = 1e-2;     //!< |p - target| at most this [mm] (1e-5 m)
     double orientation_tolerance_rad = 1e-4; //!< rotation angle (or approach-axis angle) [rad]
     double timeout_ms = 5;                   //!< budget for one target, restarts included [ms]
-    int max_iterations = 60;                 //!< per descent, before a restart
+    int max_iterations = 30;                 //!< per descent, before a restart
     //! Also stop after this many restarts (-1: the time budget alone). A count gives the same
     //! answers on any machine at any load (the tests count successes with it).
     int max_restarts = -1;
