@@ -49,6 +49,7 @@ arm_part(simhost DEPS base model protocol transport sim PRIVATE_LIBS Threads::Th
 arm_part(connect DEPS base model transport simhost NO_IO)
 arm_part(planning DEPS base model kinematics NO_IO)
 arm_part(plot DEPS base model kinematics planning NO_IO)
+arm_part(urdf DEPS base model kinematics PRIVATE_LIBS urdfdom::urdfdom_model NO_IO)  # urdfdom parses the text
 # The registry's data files, compiled in as text (lib/src/registry/embedded_files.hpp).
 file(GLOB ARM_SERVO_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/data/servos/*.toml)
 set(ARM_SERVO_FILES_CPP ${CMAKE_CURRENT_BINARY_DIR}/generated/servo_files.cpp)

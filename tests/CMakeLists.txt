@@ -5,12 +5,13 @@ file(GLOB_RECURSE ARM_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/u
 add_executable(arm_unit_tests ${ARM_UNIT_TESTS})
 arm_target_warnings(arm_unit_tests)
 target_link_libraries(arm_unit_tests PRIVATE arm armcli GTest::gtest GTest::gtest_main
-                                             ${orocos_kdl_LIBRARIES})
-target_include_directories(arm_unit_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS}
+                                             ${orocos_kdl_LIBRARIES} ${ARM_KDL_PARSER_LIBRARY})
+target_include_directories(arm_unit_tests PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${ARM_KDL_PARSER_INCLUDE_DIR}
                                                   ${CMAKE_SOURCE_DIR}/lib/src
                                                   ${CMAKE_CURRENT_SOURCE_DIR}/vectors
                                                   ${CMAKE_CURRENT_SOURCE_DIR}/unit)
-target_compile_definitions(arm_unit_tests PRIVATE ARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(arm_unit_tests PRIVATE ARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                   ARM_CHECK_URDF="${ARM_CHECK_URDF}")
 gtest_discover_tests(arm_unit_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES ENVIRONMENT "ARM_SRC=${CMAKE_SOURCE_DIR}")
 
