@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cmath>
 
 #include "arm/kinematics/chain.hpp"
@@ -81,7 +82,9 @@ struct DhLinks {
 inline DhLinks dh_links(const SerialChain& chain) {
     DhLinks l;
     l.convention = chain.convention;
-    l.count = static_cast<int>(chain.joints.size());
+    // A chain of more joints fails chain_problem, and its q cannot hold them; at most the array's
+    // worth is read, so that such a chain gives a wrong pose instead of overwriting the stack.
+    l.count = std::min(static_cast<int>(chain.joints.size()), kMaxChainJoints);
     for (int i = 0; i < l.count; ++i) l.link[i] = dh_link(chain.joints[static_cast<size_t>(i)]);
     l.base = rigid_of(chain.base);
     l.tool = rigid_of(chain.tool);
