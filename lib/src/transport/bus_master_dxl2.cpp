@@ -73,19 +73,6 @@ bool carried_out(const TransactionResult& result) {
     });
 }
 
-// The longest Return Delay Time any 2.0 model of the registry can be set to [ns].
-Nanos longest_return_delay_ns() {
-    static const Nanos longest = [] {
-        double us = 0;
-        for (const registry::ServoModel& m : registry::servo_models()) {
-            const registry::Register* r = m.protocol == 2 ? m.find("return_delay_time") : nullptr;
-            if (r) us = std::max(us, registry::physical_value(m, *r, r->max).value_or(0));
-        }
-        return static_cast<Nanos>(us * 1e3);
-    }();
-    return longest;
-}
-
 }  // namespace
 
 std::vector<ExpectedReply> BusMaster::expected_replies_dxl2(std::span<const std::uint8_t> packet) const {
@@ -141,7 +128,8 @@ const registry::ServoModel* BusMaster::servo_model(int id) const {
 }
 
 Nanos BusMaster::broadcast_quiet_ns() const {
-    return longest_return_delay_ns() + wire_time_ns(dxl2::kPingStatusSize, options_.timing.baud) +
+    const auto longest_delay = static_cast<Nanos>(registry::longest_return_delay_us() * 1e3);
+    return longest_delay + wire_time_ns(dxl2::kPingStatusSize, options_.timing.baud) +
            static_cast<Nanos>(options_.timing.latency_ms * 1e6);
 }
 

@@ -26,22 +26,12 @@ constexpr size_t kPlainStatus1 = 6, kPlainStatus2 = 11;
 
 Protocol protocol_of(int p) { return p == 2 ? Protocol::dynamixel2 : Protocol::dynamixel1; }
 
-// The longest Return Delay Time of the registry's models of `protocol` [us]: the servo's own is
-// not known before it has been read, so every reply is given that long.
-double longest_return_delay_us(int protocol) {
-    double us = 0;
-    for (const registry::ServoModel& m : registry::servo_models()) {
-        const registry::Register* r = m.protocol == protocol ? m.find("return_delay_time") : nullptr;
-        if (r) us = std::max(us, registry::physical_value(m, *r, r->max).value_or(0));
-    }
-    return us;
-}
-
 BusMasterOptions master_options(int protocol, int baud, const LinkOptions& o, const registry::ServoModel* model) {
     BusMasterOptions m;
     m.protocol = protocol_of(protocol);
     m.timing.baud = baud;
-    m.timing.return_delay_us = longest_return_delay_us(protocol);
+    // The servo's own delay is not known before it has been read: every reply gets the longest.
+    m.timing.return_delay_us = registry::longest_return_delay_us();
     m.timing.latency_ms = o.latency_ms;
     m.retries = o.retries;
     m.echo = o.echo;

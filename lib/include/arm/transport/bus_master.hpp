@@ -139,7 +139,7 @@ public:
     //! options().servo_model.
     const registry::ServoModel* servo_model(int id) const;
     //! Protocol 2.0 broadcast PING: the replies end once nothing has arrived for this long [ns]:
-    //! the longest Return Delay Time of the registry's 2.0 models (254 x 2 us), one PING status
+    //! the longest Return Delay Time of the registry's models (254 x 2 us), one PING status
     //! on the wire, and the latency margin.
     Nanos broadcast_quiet_ns() const;
     //! Every transaction so far, summed.
