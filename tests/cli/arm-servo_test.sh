@@ -9,7 +9,10 @@ source "$(dirname "$0")/sim_lib.sh"
 
 man -l "${ARM_SRC:?}/man/arm-servo.1" > /dev/null 2>&1 || fail "man/arm-servo.1 does not render"
 start_sim servo --servos 'XM430-W350:1-2@57600,RX-64:7@1000000'
-S() { timeout 60 "$B/arm-servo" --port "$PTY" "$@"; }
+# A generous latency margin: on a loaded machine (2 cores, many builds) the simulator's process can
+# be kept waiting for tens of ms, and a run of three 25 ms timeouts then reads as no reply (seen
+# once in 17 runs at load 10 with the default 20 ms).
+S() { timeout 60 "$B/arm-servo" --port "$PTY" --latency-ms 100 "$@"; }
 
 # info: what the registry says of model number 1020, at the rate it answers.
 expect_rc 0 S -b 57600 -i 1 info
