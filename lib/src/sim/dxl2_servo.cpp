@@ -188,6 +188,13 @@ std::vector<uint8_t> Dxl2Servo::take_tx(Nanos t) {
     // A later slot whose reply so far is no longer all heard (a new request came) is not sent.
     if (turn.fast && !turn.first && heard_.size() < turn.previous_bytes) return {};
     std::vector<uint8_t> out = turn.fast ? fast_slot_bytes(turn) : std::move(turn.bytes);
+    // A servo does not hear its own transmission, but its slot is part of the combined reply
+    // that its receiver is taking in: counted there, the reply ends where it ends on the line,
+    // instead of the next request's first bytes completing it (and that request being lost).
+    if (turn.fast) {
+        rx_.insert(rx_.end(), out.begin(), out.end());
+        last_byte_ = t;
+    }
     finish(turn.then);
     return out;
 }

@@ -148,6 +148,30 @@ TEST(Dxl2Servo, FastSyncReadIsOneCombinedReplyWithRunningCrcs) {
     }
 }
 
+TEST(Dxl2Servo, BackToBackFastReadsAreEachAnsweredWhole) {
+    // A control loop asks again as soon as a reply is in: DynamixelSDK's GroupFastSyncRead, 2 ms
+    // apart here, well inside the 5 ms after which a servo drops a packet it heard only part of.
+    // A servo does not hear its own slot on the line, yet must know where the combined reply
+    // ends: else the next request's first bytes complete it in its parser and that request is
+    // lost to it (found by scripts/sdk-check: every second FAST_SYNC_READ had only its first slot).
+    for (const bool timed : {false, true}) {
+        SCOPED_TRACE(timed ? "timed" : "untimed");
+        Bus b = bus(timed);
+        const std::vector<std::pair<uint8_t, int>> servos = {{1, 1111}, {2, 1222}, {3, 1333}};
+        for (auto [id, pos] : servos) b.add_device(std::make_unique<Dxl2Servo>(xm430(), id, 1'000'000, pos, timed));
+        const uint8_t ids[] = {1, 2, 3};
+        const std::vector<dxl2::Reply> want = {{1, 0, dxl2::value_bytes(1111, 4)},
+                                               {2, 0, dxl2::value_bytes(1222, 4)},
+                                               {3, 0, dxl2::value_bytes(1333, 4)}};
+        // Timed: request 19 bytes + reply 32 bytes at 10 us each, after id 1's 500 us return
+        // delay, is about 1 ms of the 2 ms.
+        for (int cycle = 0; cycle < 4; ++cycle) {
+            SCOPED_TRACE(cycle);
+            EXPECT_EQ(round_trip(b, dxl2::sync_read(132, 4, ids, true), 2'000'000), dxl2::fast_read_reply(want));
+        }
+    }
+}
+
 TEST(Dxl2Servo, AFastReadWhoseFirstServoIsMissingGetsNoSlotEvenOnARetry) {
     for (const bool timed : {false, true}) {
         SCOPED_TRACE(timed ? "timed" : "untimed");
