@@ -46,6 +46,7 @@ if(ARM_SANITIZE)
 endif()
 
 include(ArmDependencies)
+include(ArmDynamixelSdk)
 include(GNUInstallDirs)
 
 # The firmware first: the library's DC-arm simulator links its portable core (armfw_core).

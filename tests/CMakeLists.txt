@@ -41,6 +41,11 @@ set_tests_properties(arch.self_contained PROPERTIES
   ENVIRONMENT "ARM_SRC=${CMAKE_SOURCE_DIR}"
   TIMEOUT 60)
 
+# DynamixelSDK as the client of the simulator (scripts/sdk-check), when the SDK is given.
+if(TARGET arm_dynamixel_sdk)
+  add_subdirectory(sdk)
+endif()
+
 # Fuzz corpus replay: tests/fuzz/CMakeLists.txt builds the fuzz targets' replay drivers.
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/CMakeLists.txt)
   add_subdirectory(fuzz)
