@@ -10,18 +10,12 @@
 #include <benchmark/benchmark.h>
 #include <fcntl.h>
 #include <poll.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/syscall.h>
-#include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
-#include <filesystem>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -32,48 +26,11 @@
 #include "arm/simhost/simhost.hpp"
 #include "arm/transport/bus_master.hpp"
 #include "arm/transport/port.hpp"
-
-extern char** environ;
+#include "sim_process.hpp"
 
 namespace {
 
-// arm-bus-sim as a child process; its first line is the pty path.
-class SimProcess {
-public:
-    explicit SimProcess(std::vector<std::string> args) {
-        const auto exe = std::filesystem::read_symlink("/proc/self/exe").parent_path() / "arm-bus-sim";
-        args.insert(args.begin(), exe.string());
-        args.push_back("-q");
-        std::vector<char*> argv;
-        for (auto& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        int fds[2];
-        if (pipe(fds) != 0) throw std::runtime_error("pipe");
-        posix_spawn_file_actions_t fa;
-        posix_spawn_file_actions_init(&fa);
-        posix_spawn_file_actions_adddup2(&fa, fds[1], STDOUT_FILENO);
-        posix_spawn_file_actions_addclose(&fa, fds[0]);
-        if (posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ) != 0)
-            throw std::runtime_error("cannot start " + exe.string());
-        posix_spawn_file_actions_destroy(&fa);
-        close(fds[1]);
-        FILE* out = fdopen(fds[0], "r");
-        char line[256] = {};
-        if (!fgets(line, sizeof line, out)) throw std::runtime_error("arm-bus-sim printed no path");
-        fclose(out);
-        path_ = line;
-        while (!path_.empty() && path_.back() == '\n') path_.pop_back();
-    }
-    ~SimProcess() {
-        kill(pid_, SIGTERM);
-        waitpid(pid_, nullptr, 0);
-    }
-    const std::string& path() const { return path_; }
-
-private:
-    pid_t pid_ = -1;
-    std::string path_;
-};
+using armbench::SimProcess;
 
 double percentile(std::vector<double> v, double p) {
     std::sort(v.begin(), v.end());
