@@ -189,6 +189,10 @@ std::vector<uint8_t> Dxl2Servo::take_tx(Nanos t) {
     // A later slot whose reply so far is no longer all heard (a new request came) is not sent.
     if (turn.fast && !turn.first && heard_.size() < turn.previous_bytes) return {};
     std::vector<uint8_t> out = turn.fast ? fast_slot_bytes(turn) : std::move(turn.bytes);
+    // A servo does not hear its own bytes on the line, but its slot is part of the combined
+    // reply that the other servos' bytes continue: its parser takes the slot too, so that the
+    // reply parses whole instead of its LEN swallowing the next request as the reply's rest.
+    if (turn.fast) rx_.insert(rx_.end(), out.begin(), out.end());
     finish(turn.then);
     return out;
 }
