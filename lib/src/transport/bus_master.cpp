@@ -10,9 +10,16 @@
 #include "arm/protocol/control_table.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
+#include "arm/protocol/dxl2.hpp"
 #include "arm/protocol/reply_errors.hpp"
+#include "transport/collected.hpp"
 
 namespace arm {
+
+namespace {
+// A broadcast PING is answered by at most this many servos (ids 0..252).
+constexpr size_t kMaxPingReplies = 253;
+}  // namespace
 
 Nanos wire_time_ns(size_t bytes, int baud) {
     if (baud <= 0) return 0;
@@ -21,8 +28,11 @@ Nanos wire_time_ns(size_t bytes, int baud) {
 
 Nanos reply_timeout_ns(const BusTiming& t, size_t request_bytes, std::span<const ExpectedReply> replies) {
     Nanos total = wire_time_ns(request_bytes, t.baud);
-    for (const ExpectedReply& r : replies)
-        total += wire_time_ns(r.size, t.baud) + static_cast<Nanos>((t.return_delay_us + t.slot_us) * 1e3);
+    for (const ExpectedReply& r : replies) {
+        const size_t count = r.every_id ? kMaxPingReplies : 1;
+        total += wire_time_ns(count * (r.size + r.stuffing_margin), t.baud) +
+                 static_cast<Nanos>((t.return_delay_us + t.slot_us) * 1e3);
+    }
     return total + static_cast<Nanos>(t.latency_ms * 1e6);
 }
 
@@ -41,8 +51,14 @@ BusMaster::BusMaster(Transport& transport, BusMasterOptions options)
 
 int BusMaster::status_return_level(int id) const {
     if (auto it = status_return_level_.find(id); it != status_return_level_.end()) return it->second;
-    if (auto it = status_return_level_.find(dxl::kBroadcastId); it != status_return_level_.end())
-        return it->second;
+    const int broadcast = options_.protocol == Protocol::dynamixel2 ? dxl2::kBroadcastId : dxl::kBroadcastId;
+    if (auto it = status_return_level_.find(broadcast); it != status_return_level_.end()) return it->second;
+    if (options_.protocol == Protocol::dynamixel2) {
+        // The model's initial value (2 on every 2.0 page of the registry), 2 for an unknown model.
+        const registry::ServoModel* m = servo_model(id);
+        const registry::Register* r = m ? m->find("status_return_level") : nullptr;
+        return r && r->default_value ? static_cast<int>(*r->default_value) : 2;
+    }
     // The RX-64 factory default: every instruction answered.
     return *dxl::register_at(dxl::addr::status_return_level)->default_value;
 }
@@ -60,6 +76,7 @@ std::vector<ExpectedReply> BusMaster::expected_replies(std::span<const std::uint
         if (d.ok() && dc::expects_reply(d.value)) out.push_back({d.value.id, dc::status_size(d.value.instr)});
         return out;
     }
+    if (options_.protocol == Protocol::dynamixel2) return expected_replies_dxl2(packet);
     const dxl::ParseResult r = dxl::parse_instruction(packet);
     if (r.status != dxl::ParseStatus::ok) return out;
     // A unicast ACTION is answered too (DynamixelSDK does not wait for it, which leaves the
@@ -99,7 +116,10 @@ void BusMaster::note_sent(std::span<const std::uint8_t> packet) {
 TransactionResult BusMaster::send(std::span<const std::uint8_t> packet) {
     const std::vector<ExpectedReply> expected = expected_replies(packet);
     TransactionResult r = transact(packet, expected);
-    if (r.status == TransactionStatus::ok) note_sent(packet);
+    if (r.status == TransactionStatus::ok) {
+        if (options_.protocol == Protocol::dynamixel2) note_sent_dxl2(packet, r);
+        else note_sent(packet);
+    }
     return r;
 }
 
@@ -117,34 +137,9 @@ TransactionStatus io_status(const IoResult& io) {
     return io.status == IoStatus::gone ? TransactionStatus::gone : TransactionStatus::io_error;
 }
 
-// What the attempts of one transaction have received: the replies of the current attempt and
-// the counts over all of them.
-struct Collected {
-    explicit Collected(size_t expected) : got(expected), have(expected) {}
-    std::vector<Reply> got;  //!< got[k]: the reply to expected[k] when have[k]
-    std::vector<bool> have;
-    size_t received = 0;
-    std::vector<std::uint8_t> rx;  //!< bytes read and not yet taken
-    size_t echo_left = 0, echo_pos = 0;  //!< the adapter's echo of the request still to come
-    bool echo_bad = false;
-    bool corrupt_in_attempt = false;
-    int total_corrupt = 0, total_echoes = 0, wrong_shape = 0, request_corrupt = 0;
-
-    void start_attempt(size_t echo_bytes) {
-        rx.clear();
-        std::fill(have.begin(), have.end(), false);
-        received = 0;
-        echo_left = echo_bytes;
-        echo_pos = 0;
-        echo_bad = false;
-        corrupt_in_attempt = false;
-    }
-    int missing_id(std::span<const ExpectedReply> expected) const {
-        for (size_t k = 0; k < expected.size(); ++k)
-            if (!have[k]) return expected[k].id;
-        return -1;
-    }
-};
+using detail::awaited_from;
+using detail::Collected;
+using detail::open_ended;
 
 // The adapter's echo of the request comes first: checks it byte for byte.
 void take_echo(std::span<const std::uint8_t> request, Collected& c) {
@@ -161,13 +156,6 @@ void take_echo(std::span<const std::uint8_t> request, Collected& c) {
         else ++c.total_echoes;
         c.echo_pos = 0;
     }
-}
-
-// The reply still awaited from `id`, or expected.size() when none is.
-size_t awaited_from(int id, std::span<const ExpectedReply> expected, const Collected& c) {
-    for (size_t k = 0; k < expected.size(); ++k)
-        if (!c.have[k] && expected[k].id == id) return k;
-    return expected.size();
 }
 
 // A framed packet with a good checksum: an undeclared echo, the reply one of `expected` waits
@@ -192,7 +180,10 @@ void take_packet(const dxl::PacketView& p, std::span<const std::uint8_t> request
         return;
     }
     c.have[k] = true;
-    c.got[k] = {p.id, p.code, std::vector<std::uint8_t>(p.bytes.begin(), p.bytes.end())};
+    // A DC status's fields are no Dynamixel parameters: its data stays empty (dc::decode_status reads it).
+    std::vector<std::uint8_t> data;
+    if (protocol != Protocol::dc) data.assign(p.params.begin(), p.params.end());
+    c.got[k] = {p.id, p.code, std::vector<std::uint8_t>(p.bytes.begin(), p.bytes.end()), std::move(data)};
     ++c.received;
 }
 
@@ -229,36 +220,68 @@ std::string corrupt_note(int corrupt) {
                    : std::string();
 }
 
-// One attempt: flush, write, read until every expected reply came or the deadline passed.
-// nullopt when the port worked (the replies are in `c`; t0 = sent, last = last byte read), else
-// the failure.
-std::optional<TransactionResult> attempt(Transport& transport, const BusMasterOptions& options,
-                                         std::span<const std::uint8_t> request,
-                                         std::span<const ExpectedReply> expected, Nanos timeout,
+// What one transaction sends and waits for.
+struct Plan {
+    std::span<const std::uint8_t> request;
+    std::span<const ExpectedReply> expected;
+    Nanos timeout = 0;  //!< from the write to the last reply [ns]
+    Nanos quiet = 0;    //!< a 2.0 broadcast PING: the replies end after this long without a byte [ns]
+};
+
+void take_any_replies(const Plan& plan, Protocol protocol, Collected& c) {
+    if (protocol == Protocol::dynamixel2) detail::take_replies_dxl2(plan.request, plan.expected, c);
+    else take_replies(plan.request, plan.expected, protocol, c);
+}
+
+// One attempt: flush, write, read until every expected reply came (a broadcast PING: until the
+// line is quiet) or the deadline passed. nullopt when the port worked (the replies are in `c`;
+// t0 = sent, last = last byte read), else the failure.
+std::optional<TransactionResult> attempt(Transport& transport, const BusMasterOptions& options, const Plan& plan,
                                          int number, Collected& c, Nanos& t0, Nanos& last) {
     if (IoResult f = transport.discard_input(); f.status != IoStatus::ok)
         return failure(io_status(f), f, number);
     t0 = transport.now();
-    if (IoResult w = transport.write(request); w.status != IoStatus::ok)
+    if (IoResult w = transport.write(plan.request); w.status != IoStatus::ok)
         return failure(io_status(w), w, number);
-    c.start_attempt(options.echo ? request.size() : 0);
+    c.start_attempt(options.echo ? plan.request.size() : 0);
     last = transport.now();
-    const Nanos deadline = t0 + timeout;
+    const Nanos deadline = t0 + plan.timeout;
+    const bool open = open_ended(plan.expected);
     std::uint8_t buf[512];
-    while (c.received < expected.size() || c.echo_left > 0) {
-        const Nanos left = deadline - transport.now();
+    while (open || c.received < plan.expected.size() || c.echo_left > 0) {
+        const Nanos until = open ? std::min(deadline, last + plan.quiet) : deadline;
+        const Nanos left = until - transport.now();
         if (left <= 0) break;
         IoResult rd = transport.read(buf, left);
         if (rd.status == IoStatus::timeout) break;
         if (rd.status != IoStatus::ok) return failure(io_status(rd), rd, number);
         last = transport.now();
         c.rx.insert(c.rx.end(), buf, buf + rd.count);
-        take_echo(request, c);
-        take_replies(request, expected, options.protocol, c);
+        take_echo(plan.request, c);
+        take_any_replies(plan, options.protocol, c);
         // One reply expected and it came corrupt: retry now rather than wait out the timeout.
-        if (c.corrupt_in_attempt && expected.size() == 1 && c.received == 0 && c.echo_left == 0) break;
+        if (!open && c.corrupt_in_attempt && plan.expected.size() == 1 && c.received == 0 && c.echo_left == 0) break;
     }
     return std::nullopt;
+}
+
+// Whether an attempt got all it waits for: every expected reply, or for a broadcast PING at
+// least one servo and no corrupt reply that may have hidden another.
+bool complete(std::span<const ExpectedReply> expected, const Collected& c) {
+    if (open_ended(expected)) return !c.every.empty() && !c.corrupt_in_attempt;
+    return c.received == expected.size();
+}
+
+// Who a failed transaction did not hear from, for its message.
+std::string missing_text(std::span<const ExpectedReply> expected, int missing_id) {
+    if (open_ended(expected)) return "any servo (broadcast PING)";
+    for (const ExpectedReply& e : expected) {
+        if (e.id != missing_id || e.slots.empty()) continue;
+        std::string ids;
+        for (const FastSlot& s : e.slots) ids += fmt::format("{}{}", ids.empty() ? "" : " ", s.id);
+        return fmt::format("the broadcast id {} (the combined fast-read reply of ids {})", missing_id, ids);
+    }
+    return missing_id >= 0 ? fmt::format("id {}", missing_id) : std::string("the adapter");
 }
 
 }  // namespace
@@ -277,36 +300,36 @@ TransactionResult BusMaster::transact(std::span<const std::uint8_t> request,
 
 TransactionResult BusMaster::run(std::span<const std::uint8_t> request, std::span<const ExpectedReply> expected) {
     const BusTiming& timing = options_.timing;
-    Nanos timeout = reply_timeout_ns(timing, request.size(), expected);
-    if (options_.echo) timeout += wire_time_ns(request.size(), timing.baud);
+    Plan plan{request, expected, reply_timeout_ns(timing, request.size(), expected), 0};
+    if (options_.echo) plan.timeout += wire_time_ns(request.size(), timing.baud);
+    if (open_ended(expected)) plan.quiet = broadcast_quiet_ns();
     TransactionResult res;
     Collected c(expected.size());
     for (int n = 0; n <= std::max(options_.retries, 0); ++n) {
         Nanos t0 = 0, last = 0;
-        if (auto failed = attempt(transport_, options_, request, expected, timeout, n + 1, c, t0, last))
-            return *failed;
+        if (auto failed = attempt(transport_, options_, plan, n + 1, c, t0, last)) return *failed;
         res.attempts = n + 1;
         res.round_trip_ns = last - t0;
-        if (c.received == expected.size() && !(options_.echo && c.echo_bad)) {
+        // Keep what the last attempt got (a DC arm packet with one dead joint: the others).
+        res.replies = detail::accepted_replies(expected, c);
+        if (complete(expected, c) && !(options_.echo && c.echo_bad)) {
             res.status = TransactionStatus::ok;
-            res.replies = std::move(c.got);
             count_rejected(c, res);
             return res;
         }
         res.missing_id = c.missing_id(expected);
-        // Keep what the last attempt got (a DC arm packet with one dead joint: the others).
-        res.replies.clear();
-        for (size_t k = 0; k < expected.size(); ++k)
-            if (c.have[k]) res.replies.push_back(c.got[k]);
     }
-    res.status = TransactionStatus::no_reply;
     count_rejected(c, res);
-    const std::string who = res.missing_id >= 0 ? fmt::format("id {}", res.missing_id) : std::string("the adapter");
+    // A broadcast PING that some servos answered is answered, even when a corrupt reply may have
+    // hidden another (counted in `corrupt`).
+    res.status = open_ended(expected) && !res.replies.empty() ? TransactionStatus::ok : TransactionStatus::no_reply;
+    if (res.status == TransactionStatus::ok) return res;
     res.message = fmt::format("{}: no {}reply from {} after {} attempt{} (timeout {:.3f} ms{})",
-                              transport_.name(), c.total_corrupt ? "intact " : "", who, res.attempts,
-                              res.attempts == 1 ? "" : "s", static_cast<double>(timeout) * 1e-6,
+                              transport_.name(), c.total_corrupt ? "intact " : "", missing_text(expected, res.missing_id),
+                              res.attempts, res.attempts == 1 ? "" : "s", static_cast<double>(plan.timeout) * 1e-6,
                               corrupt_note(c.total_corrupt));
-    if (options_.echo && res.missing_id < 0) res.message += " (the echo of the request did not match)";
+    if (options_.echo && res.missing_id < 0 && !open_ended(expected))
+        res.message += " (the echo of the request did not match)";
     return res;
 }
 

@@ -1,7 +1,9 @@
 // The bus master: half-duplex request/reply transactions over a Transport (transport.hpp).
 // Flushes stale input, writes a packet, collects the replies the packet calls for (none for
 // broadcast and SYNC_WRITE, none when the status return level says so, one per named joint of a
-// DC arm packet, in order), and retries on a timeout or a corrupt reply. A reply is taken only
+// DC arm packet, in order; Protocol 2.0: one per servo of a SYNC or BULK READ in request order,
+// the one combined reply of a FAST read, every servo that answers a broadcast PING), and retries
+// on a timeout or a corrupt reply. A reply is taken only
 // when its checksum holds and its id and size are those the request calls for (dxl::status_shape,
 // dc::status_size) and it does not say the request arrived corrupt (the checksum error bit);
 // anything else is corrupt: counted, never data. The timeout comes from the baud rate, the bytes on the wire, the devices' return delay
@@ -18,14 +20,29 @@
 #include <vector>
 
 #include "arm/model/model.hpp"
+#include "arm/registry/servo_model.hpp"
 #include "arm/transport/port.hpp"
 
 namespace arm {
 
+//! One servo's part of a Protocol 2.0 FAST_SYNC_READ / FAST_BULK_READ combined reply.
+struct FastSlot {
+    int id = 0;
+    std::uint16_t length = 0;  //!< data bytes read from it
+};
+
 //! A reply the master waits for.
 struct ExpectedReply {
-    int id = 0;         //!< device id the reply must carry
-    size_t size = 0;    //!< the packet size it must have [bytes] (also sets the timeout)
+    int id = 0;         //!< device id the reply must carry (2.0 fast reads: the broadcast id)
+    //! The packet size it must have [bytes] (also sets the timeout); Protocol 2.0: before byte
+    //! stuffing, which can only lengthen a status on the wire (FF FF FD in its data gains an FD).
+    size_t size = 0;
+    size_t stuffing_margin = 0;  //!< 2.0: the most bytes stuffing can add (for the timeout) [bytes]
+    //! 2.0 broadcast PING: a status of `size` from every servo that answers, each id once,
+    //! collected until the line is quiet (BusMaster::broadcast_quiet_ns).
+    bool every_id = false;
+    //! 2.0 fast reads: the slots of the combined reply, in request order (empty otherwise).
+    std::vector<FastSlot> slots = {};
 };
 
 //! What timing the line has.
@@ -53,11 +70,13 @@ enum class TransactionStatus {
     io_error,  //!< another write/read failure
 };
 
-//! One accepted reply.
+//! One accepted reply. A 2.0 fast read gives one per servo, in request order, each with the
+//! combined packet as `bytes` and its own slot's id, error and data.
 struct Reply {
     int id = 0;
     std::uint8_t error = 0;             //!< the status packet's error byte
     std::vector<std::uint8_t> bytes;    //!< the whole packet
+    std::vector<std::uint8_t> data;     //!< Dynamixel: the status's data after the error byte (2.0: unstuffed)
 };
 
 struct TransactionResult {
@@ -85,10 +104,17 @@ struct BusMasterOptions {
     int retries = 2;     //!< extra attempts after a timeout or a corrupt reply
     bool echo = false;   //!< the adapter echoes every byte sent: read and check it first
     Protocol protocol = Protocol::dynamixel1;
+    //! Protocol 2.0: the registry model of a servo the master has neither been told of
+    //! (set_servo_model) nor heard answer a PING; nullptr = unknown, whose status return level
+    //! stays at 2 (every 2.0 model's initial value) whatever is written.
+    const registry::ServoModel* servo_model = nullptr;
 };
 
 //! Request/reply master over one transport. Remembers each Dynamixel servo's status return
-//! level from the WRITEs it sends (address 16), so that it waits only for replies that come.
+//! level from the WRITEs it sends (1.0: address 16; 2.0: the status_return_level register of the
+//! servo's registry model, REG_WRITE once ACTION comes, back to its initial value after REBOOT
+//! and FACTORY_RESET), so that it waits only for replies that come: 2.0 level 0 answers PING
+//! only, 1 also the reads, 2 everything.
 class BusMaster {
 public:
     BusMaster(Transport& transport, BusMasterOptions options);
@@ -107,15 +133,31 @@ public:
     const BusMasterOptions& options() const { return options_; }
     //! Status return level the master assumes for a servo (2 unless a WRITE changed it).
     int status_return_level(int id) const;
+    //! Protocol 2.0: the servo `id` is of `model` (a PING's model number says so too).
+    void set_servo_model(int id, const registry::ServoModel& model);
+    //! The model the master takes servo `id` for: told, learnt from a PING, else
+    //! options().servo_model.
+    const registry::ServoModel* servo_model(int id) const;
+    //! Protocol 2.0 broadcast PING: the replies end once nothing has arrived for this long [ns]:
+    //! the longest Return Delay Time of the registry's 2.0 models (254 x 2 us), one PING status
+    //! on the wire, and the latency margin.
+    Nanos broadcast_quiet_ns() const;
     //! Every transaction so far, summed.
     const BusTotals& totals() const { return totals_; }
 
 private:
     void note_sent(std::span<const std::uint8_t> packet);
+    // Protocol 2.0 (bus_master_dxl2.cpp).
+    std::vector<ExpectedReply> expected_replies_dxl2(std::span<const std::uint8_t> packet) const;
+    void note_sent_dxl2(std::span<const std::uint8_t> packet, const TransactionResult& result);
+    void note_write_dxl2(int id, unsigned address, std::span<const std::uint8_t> data);
+    void note_restart_dxl2(int id, bool factory_reset);
     TransactionResult run(std::span<const std::uint8_t> request, std::span<const ExpectedReply> expected);
     Transport& transport_;
     BusMasterOptions options_;
     std::map<int, int> status_return_level_;
+    std::map<int, const registry::ServoModel*> servo_models_;  //!< 2.0: told or learnt
+    std::map<int, std::vector<std::uint8_t>> registered_;      //!< 2.0: REG_WRITE packets awaiting ACTION
     BusTotals totals_;
 };
 
