@@ -31,11 +31,15 @@ constexpr Exit kScanning[] = {kExitOk, kExitUsage, kExitIo, kExitNoReply};
 constexpr Exit kTalking[] = {kExitOk,      kExitBadRecord,   kExitUsage,       kExitIo,
                              kExitNoReply, kExitDeviceError, kExitInterrupted, kExitTerminated};
 
+// arm-servo: a command refused (unsafe, or not what the servo can do), a bad option, the port,
+// no reply, an error status.
+constexpr Exit kSettingUp[] = {kExitOk, kExitBadRecord, kExitUsage, kExitIo, kExitNoReply, kExitDeviceError};
+
 struct ToolExits {
     std::string_view tool;
     std::span<const Exit> statuses;
 };
-constexpr std::array<ToolExits, 12> kToolExits{{
+constexpr std::array<ToolExits, 13> kToolExits{{
     {"arm-bus-sim", kServing},
     {"arm-calib", kComputing},
     {"arm-encoder-sim", kComputing},
@@ -47,6 +51,7 @@ constexpr std::array<ToolExits, 12> kToolExits{{
     {"arm-plot", kComputing},
     {"arm-scan", kScanning},
     {"arm-send", kTalking},
+    {"arm-servo", kSettingUp},
     {"arm-traj", kComputing},
 }};
 
