@@ -22,6 +22,7 @@
 #include "arm/records/hex_line.hpp"
 #include "arm/records/time_field.hpp"
 #include "arm/transport/bus_master.hpp"
+#include "arm/transport/latency_timer.hpp"
 #include "arm/transport/port.hpp"
 #include "arm/transport/timed_pacer.hpp"
 #include "cli.hpp"
@@ -667,6 +668,9 @@ int main(int argc, char** argv) {
 
     std::unique_ptr<arm::Transport> transport;
     if (!opt.dry_run) {
+        // A USB adapter holding every reply for its latency timer (16 ms on FTDI chips): says so,
+        // and how to lower it (latency_timer.hpp).
+        if (const std::string w = arm::latency_timer_warning(opt.port); !w.empty()) fmt::print(stderr, "{}: {}\n", kTool, w);
         arm::OpenResult r = arm::open_port(opt.port, opt.baud, *model);
         if (!r.transport) {
             fmt::print(stderr, "{}: {}\n", kTool, r.error);
