@@ -10,9 +10,11 @@
 // once, at its start), and the wire time of one cycle's bytes is the floor neither can beat.
 // Counters: cycles_per_s (cycles over the wall time of the loop), the median and p90 cycle,
 // the floor and the median's ratio to it, the fastest cycle's ratio (below 1 would mean a reply
-// came before its bytes could have crossed the wire), the slowest cycle, and failed cycles
-// (on this project's loaded VM, cycles where the client or the simulator was descheduled for
-// longer than the SDK's 35 ms timeout; the label names the first).
+// came before its bytes could have crossed the wire: with the SDK, a late reply of a timed-out
+// cycle taken for the next one's, since its input flush can run before the pty hands the late
+// bytes over), the slowest cycle, and failed cycles (on this project's loaded VM, cycles where
+// the client or the simulator was descheduled for longer than the SDK's 35 ms timeout; the
+// label names the first).
 // Run with --benchmark_repetitions=N --benchmark_enable_random_interleaving=true so that the
 // two alternate (scripts/bench control-loop).
 #include <benchmark/benchmark.h>
@@ -25,7 +27,9 @@
 #include <vector>
 
 #include "arm/protocol/dxl2.hpp"
+#include "arm/registry/registry.hpp"
 #include "arm/transport/bus_master.hpp"
+#include "arm/transport/port.hpp"
 #include "sim_process.hpp"
 
 #ifdef ARM_HAVE_DYNAMIXEL_SDK
@@ -89,6 +93,60 @@ void report(benchmark::State& state, const std::vector<double>& cycle_us, double
 double since_us(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
+
+// ---- (b) armkit ---------------------------------------------------------------------------
+
+// One cycle: the goals out (SYNC_WRITE, not answered), the positions in (FAST_SYNC_READ, the
+// master's combined-reply split into one Reply per servo). Returns "" or why it failed.
+std::string armkit_cycle(arm::BusMaster& master, long n) {
+    std::vector<arm::dxl2::SyncWriteEntry> goals;
+    for (size_t i = 0; i < kIds.size(); ++i) goals.push_back({kIds[i], arm::dxl2::value_bytes(goal(i, n), kPositionSize)});
+    if (const auto w = master.send(arm::dxl2::sync_write(kGoalPosition, kPositionSize, goals));
+        w.status != arm::TransactionStatus::ok)
+        return w.message;
+    const arm::TransactionResult r = master.send(arm::dxl2::sync_read(kPresentPosition, kPositionSize, kIds, true));
+    if (r.status != arm::TransactionStatus::ok) return r.message;
+    if (r.replies.size() != kIds.size()) return "not one slot per servo";
+    for (const arm::Reply& reply : r.replies) {
+        const auto v = arm::dxl2::value_of(reply.data);
+        if (reply.error != 0 || !v || *v > 4095) return "a slot that is not a position";
+    }
+    return "";
+}
+
+void BM_ControlLoop_Armkit(benchmark::State& state) {
+    arm::OpenResult port = arm::open_termios(simulator().path(), kBaud);
+    if (!port.transport) {
+        state.SkipWithError(port.error.c_str());
+        return;
+    }
+    arm::BusMasterOptions o;
+    o.protocol = arm::Protocol::dynamixel2;
+    o.timing.baud = kBaud;
+    o.timing.return_delay_us = 0;
+    o.servo_model = arm::registry::find_servo("XM430-W350");
+    arm::BusMaster master(*port.transport, o);
+    // Return delay 0 and torque on, by broadcast writes, as the SDK's half does.
+    const uint8_t off[] = {0}, on[] = {1};
+    master.send(arm::dxl2::write(arm::dxl2::kBroadcastId, kTorqueEnable, off));
+    master.send(arm::dxl2::write(arm::dxl2::kBroadcastId, kReturnDelay, off));
+    master.send(arm::dxl2::write(arm::dxl2::kBroadcastId, kTorqueEnable, on));
+    std::vector<double> cycle_us;
+    cycle_us.reserve(kCycles);
+    long n = 0, failed = 0;
+    const auto start = std::chrono::steady_clock::now();
+    for (auto _ : state) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const std::string why = armkit_cycle(master, n++);
+        cycle_us.push_back(since_us(t0));
+        if (!why.empty() && failed++ == 0)
+            state.SetLabel("first failure: " + why + " after " + std::to_string(cycle_us.back() * 1e-3) + " ms");
+    }
+    report(state, cycle_us, since_us(start) * 1e-6, failed);
+}
+BENCHMARK(BM_ControlLoop_Armkit)->Iterations(kCycles)->UseRealTime()->Unit(benchmark::kMicrosecond);
+
+// ---- (a) DynamixelSDK ----------------------------------------------------------------------
 
 #ifdef ARM_HAVE_DYNAMIXEL_SDK
 
