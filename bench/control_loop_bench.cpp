@@ -24,6 +24,7 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "arm/protocol/dxl2.hpp"
@@ -94,6 +95,13 @@ double since_us(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
 }
 
+// Before a benchmark's loop: the previous benchmark may have left requests the simulator has
+// not answered yet (a cycle of it that timed out while the machine stalled them), whose late
+// replies a client could take for its own. Waiting this long before the first cycle (the
+// caller then flushes its input) lets them go by [ms].
+constexpr int kSettleMs = 300;
+void settle() { std::this_thread::sleep_for(std::chrono::milliseconds(kSettleMs)); }
+
 // ---- (b) armkit ---------------------------------------------------------------------------
 
 // One cycle: the goals out (SYNC_WRITE, not answered), the positions in (FAST_SYNC_READ, the
@@ -131,6 +139,8 @@ void BM_ControlLoop_Armkit(benchmark::State& state) {
     master.send(arm::dxl2::write(arm::dxl2::kBroadcastId, kTorqueEnable, off));
     master.send(arm::dxl2::write(arm::dxl2::kBroadcastId, kReturnDelay, off));
     master.send(arm::dxl2::write(arm::dxl2::kBroadcastId, kTorqueEnable, on));
+    settle();
+    port.transport->discard_input();
     std::vector<double> cycle_us;
     cycle_us.reserve(kCycles);
     long n = 0, failed = 0;
@@ -201,6 +211,8 @@ void BM_ControlLoop_DynamixelSdk(benchmark::State& state) {
         w.addParam(kIds[i], b);
         r.addParam(kIds[i]);
     }
+    settle();
+    port->clearPort();
     std::vector<double> cycle_us;
     cycle_us.reserve(kCycles);
     long n = 0, failed = 0;
