@@ -127,11 +127,13 @@ public:
     void equal(int64_t got, int64_t want, const std::string& name) {
         check(got == want, name, "got " + std::to_string(got) + ", want " + std::to_string(want));
     }
+    void retry() { ++retries_; }
     int failures() const { return failures_; }
     int checks() const { return checks_; }
+    int retries() const { return retries_; }
 
 private:
-    int failures_ = 0, checks_ = 0;
+    int failures_ = 0, checks_ = 0, retries_ = 0;
 };
 
 // ---- the SDK's calls, with their results named -----------------------------------------------
@@ -143,10 +145,29 @@ struct Client {
 
     std::string comm(int result) const { return ph->getTxRxResult(result); }
 
-    // A register read with the SDK's sized read; nullopt-like -1 when the transaction failed.
+    // A register read with the SDK's sized read; -1 when the transaction failed. A read that
+    // timed out is tried once more, and said so: on a loaded machine the client or the simulator
+    // can be descheduled for longer than the SDK's fixed 35 ms (seen once in seven runs at load
+    // average 10); a servo that does not answer fails the second time too.
     int64_t read(uint8_t id, const Reg& r, uint8_t* error = nullptr) {
-        uint8_t err = 0;
         int rc = COMM_TX_FAIL;
+        int64_t value = read_once(id, r, error, rc);
+        if (rc == COMM_RX_TIMEOUT) {
+            std::printf("note read %s of id %d: no reply within the SDK's timeout; once more\n", r.name, id);
+            report.retry();
+            value = read_once(id, r, error, rc);
+        }
+        if (rc != COMM_SUCCESS) {
+            report.check(false, "read " + std::string(r.name) + " of id " + std::to_string(id), comm(rc));
+            return -1;
+        }
+        return value;
+    }
+
+    // One sized read: the value (signed for 4 bytes), its status's error byte, the SDK's result.
+    int64_t read_once(uint8_t id, const Reg& r, uint8_t* error, int& rc) {
+        uint8_t err = 0;
+        rc = COMM_TX_FAIL;
         int64_t value = -1;
         if (r.size == 1) {
             uint8_t v = 0;
@@ -162,10 +183,6 @@ struct Client {
             value = static_cast<int32_t>(v);  // the 4-byte registers that can be negative are signed
         }
         if (error) *error = err;
-        if (rc != COMM_SUCCESS) {
-            report.check(false, "read " + std::string(r.name) + " of id " + std::to_string(id), comm(rc));
-            return -1;
-        }
         return value;
     }
 
@@ -458,6 +475,6 @@ int main(int argc, char** argv) {
     check_factory_reset(c);
     check_status_return_level(c);
     port->closePort();
-    std::printf("%d checks, %d failed\n", report.checks(), report.failures());
+    std::printf("%d checks, %d failed (%d reads tried twice)\n", report.checks(), report.failures(), report.retries());
     return report.failures() == 0 ? 0 : 1;
 }
