@@ -47,6 +47,8 @@ import json, sys
 last = None
 for line in open(sys.argv[1]):
     t = json.loads(line)
+    # Only transaction lines carry a request; a retry adds a {"summary": ...} line at the end.
+    if "request" not in t: continue
     q = t["request"].get("targets", {}).get("q")
     if q and all(v is not None for v in q): last = q
 assert last, "no packet set all five joints"
