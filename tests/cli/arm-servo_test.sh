@@ -20,6 +20,11 @@ grep -qx 'model XM430-W350 (model number 1020)' "$T/out" || fail "info: $(cat "$
 grep -qx 'protocol 2.0' "$T/out" && grep -qx 'baud 57600 bit/s (baud_rate = 1)' "$T/out" || fail "info: $(cat "$T/out")"
 expect_rc 0 S -b 1000000 -i 7 info
 grep -qx 'model RX-64 (model number 64)' "$T/out" && grep -qx 'protocol 1.0' "$T/out" || fail "1.0 info: $(cat "$T/out")"
+# factory-reset all would move id 2 to the factory id 1, where another servo answers: refused,
+# and id 2 is still there.
+expect_rc 1 S -b 57600 -i 2 factory-reset all
+grep -q 'id 1 already answers' "$T/err" || fail "reset onto a taken id: $(cat "$T/err")"
+expect_rc 0 S -b 57600 -i 2 info
 
 # get: Present Position rests at 2048 (the middle of the span); 2048 x 0.088 deg = 180.224 deg.
 expect_rc 0 S -b 57600 -i 1 get present_position
@@ -98,6 +103,12 @@ expect_rc 0 S -b 57600 -i 2 get led
 expect_rc 0 S -b 115200 -i 3 factory-reset except-id
 [ "$(cat "$T/out")" = 'id 3 factory reset (except-id): now at 57600 bit/s' ] || fail "factory-reset: $(cat "$T/out")"
 expect_rc 0 S -b 57600 -i 3 info
+# Registers that would lose the servo or freeze its EEPROM are not set (e-manual: Protocol Type(13)
+# switches the protocol it answers; Lock 1 holds until a power cycle); 253 is no 2.0 id.
+expect_rc 1 S -b 57600 -i 3 set protocol_type 1
+grep -q 'protocol_type is not set by arm-servo' "$T/err" || fail "protocol_type: $(cat "$T/err")"
+expect_rc 1 S -b 1000000 -i 7 set lock 1
+expect_rc 2 S -b 57600 -i 253 --protocol 2 info
 
 # Protocol 1.0: no REBOOT, and RESET is all or nothing.
 expect_rc 1 S -b 1000000 -i 7 reboot

@@ -222,6 +222,12 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
     const Commands commands = add_commands(app, opt);
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
+    // 253 is an id of Protocol 1.0 only; 2.0 ids end at 252 (0xFD is part of its header).
+    const bool only2 = opt.protocol == "2";
+    if (only2 && (opt.id > arm::dxl2::kMaxId || (commands.set_id->parsed() && opt.new_id > arm::dxl2::kMaxId))) {
+        fmt::print(stderr, "{}: id 253 is no Protocol 2.0 id (0 to {})\n", kTool, arm::dxl2::kMaxId);
+        return armcli::kExitUsage;
+    }
     if (const std::string w = arm::latency_timer_warning(opt.port); !w.empty()) fmt::print(stderr, "{}: {}\n", kTool, w);
 
     const arm::Model sim_model = *arm::builtin_model("ai-arm");

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 
 #include "kinematics/dh_transform.hpp"
 
@@ -213,6 +214,11 @@ NumericIkResult numeric_ik(const SerialChain& chain, const Eigen::Isometry3d& ta
     using Clock = std::chrono::steady_clock;
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double, std::milli>(options.timeout_ms));
+    // The problem holds at most kMaxChainJoints joints (fixed arrays): a longer or broken chain is
+    // the caller's bug, refused before it is read.
+    if (const auto why = chain_problem(chain)) throw std::invalid_argument("numeric_ik: " + *why);
+    if (seed.size() != static_cast<Eigen::Index>(chain.joints.size()))
+        throw std::invalid_argument(fmt::format("numeric_ik: {} seed values for {} joints", seed.size(), chain.joints.size()));
     const Problem p = problem_of(chain, target, options.task);
     NumericIkResult result;
     const double distance = (target.translation() - chain.base.translation()).norm();

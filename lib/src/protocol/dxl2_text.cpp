@@ -130,7 +130,8 @@ void Dxl2Text::multi_text(uint8_t instruction, std::span<const uint8_t> p, Buf& 
     const bool write = ins == Instruction::sync_write || ins == Instruction::bulk_write;
     if (json_) put(out, ",\"entries\":[");
     size_t i = sync ? 4 : 0;
-    for (size_t n = 0; i < p.size(); ++n) {
+    // Each entry: ID, then for BULK its ADDR(2) LEN(2); a short tail is no entry.
+    for (size_t n = 0; i + (sync ? 1 : 5) <= p.size(); ++n) {
         const uint8_t id = p[i];
         const uint16_t address = sync ? le16(p, 0) : le16(p, i + 1);
         const uint16_t length = sync ? le16(p, 2) : le16(p, i + 3);

@@ -302,7 +302,10 @@ TransactionResult BusMaster::run(std::span<const std::uint8_t> request, std::spa
     const BusTiming& timing = options_.timing;
     Plan plan{request, expected, reply_timeout_ns(timing, request.size(), expected), 0};
     if (options_.echo) plan.timeout += wire_time_ns(request.size(), timing.baud);
-    if (open_ended(expected)) plan.quiet = broadcast_quiet_ns();
+    if (open_ended(expected)) {
+        plan.quiet = broadcast_quiet_ns();
+        plan.timeout = std::max(plan.timeout, wire_time_ns(request.size(), timing.baud) + plan.quiet);
+    }
     TransactionResult res;
     Collected c(expected.size());
     for (int n = 0; n <= std::max(options_.retries, 0); ++n) {

@@ -128,8 +128,10 @@ const registry::ServoModel* BusMaster::servo_model(int id) const {
 }
 
 Nanos BusMaster::broadcast_quiet_ns() const {
+    // Each servo answers in the slot of its id (ids 0..252, one PING status each), so a quiet
+    // line says nothing about the ids above: servos 1 and 200 leave 198 empty slots between them.
     const auto longest_delay = static_cast<Nanos>(registry::longest_return_delay_us() * 1e3);
-    return longest_delay + wire_time_ns(dxl2::kPingStatusSize, options_.timing.baud) +
+    return longest_delay + wire_time_ns((dxl2::kMaxId + 1) * dxl2::kPingStatusSize, options_.timing.baud) +
            static_cast<Nanos>(options_.timing.latency_ms * 1e6);
 }
 

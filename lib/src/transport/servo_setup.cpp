@@ -93,6 +93,12 @@ Outcome identify(Transport& transport, int baud, int id, int protocol, const Lin
         out = Servo{id, p, baud, 0, -1, nullptr};
         if (p == 2) {
             const Bytes& d = r.replies[0].data;  // model number (2 bytes), firmware version
+            // A status with an error number may come without the data (e-manual, Status Packet).
+            if (d.size() != dxl2::kPingStatusSize - kPlainStatus2)
+                return {Status::device_error,
+                        fmt::format("id {} answers PING with {} data bytes (error byte {:#04x}), not its model number "
+                                    "and firmware (3 bytes)",
+                                    id, d.size(), r.replies[0].error)};
             out.model_number = d[0] | (d[1] << 8);
             out.firmware = d[2];
         } else if (Outcome h = read_head1(m, out); !h.ok()) {
@@ -213,6 +219,12 @@ Outcome Session::write(const registry::Register& reg, int64_t value, bool torque
     if (reg.name == "id" || reg.name == "baud_rate")
         return {Status::refused, fmt::format("{} is set with set-{}, which checks the new value on the line",
                                              reg.name, reg.name == "id" ? "id" : "baud")};
+    // Protocol Type switches the protocol the servo answers (this tool would lose it); Lock 1
+    // freezes the EEPROM area until the power is cycled (e-manual, Protocol Type(13), Lock(47)).
+    if (reg.name == "protocol_type" || (reg.name == "lock" && value != 0))
+        return {Status::refused, fmt::format("{} is not set by arm-servo: {}", reg.name,
+                                             reg.name == "lock" ? "lock 1 keeps the EEPROM area read-only until the power is cycled"
+                                                                : "the servo would stop answering the protocol it is reached with")};
     const std::optional<Bytes> bytes = registry::encode_value(reg, value);
     if (!bytes)
         return {Status::refused, fmt::format("{} is outside the range of {} ({} to {}; data/servos/{}.toml, from the e-manual)",
@@ -274,6 +286,18 @@ Outcome Session::reboot() {
 
 Outcome Session::factory_reset(std::uint8_t option) {
     TransactionResult r;
+    // A reset of everything moves the servo to the factory id, 1 (e-manual, Factory Reset): with
+    // another servo there they would answer together, so that is refused as set-id refuses it.
+    // (Checked at the rate of this line; the factory rate may differ, and is checked by no one.)
+    const bool moves_id = option == static_cast<std::uint8_t>(dxl2::FactoryResetOption::all) && servo_.id != 1;
+    if (moves_id) {
+        const TransactionResult taken = master_.send(ping_packet(servo_.protocol, 1));
+        if (port_failed(taken)) return io_failure(taken);
+        if (taken.status == TransactionStatus::ok)
+            return {Status::refused, fmt::format("a reset of everything moves id {} to id 1, and id 1 already answers on "
+                                                 "{}: reset with except-id, or move the other servo first",
+                                                 servo_.id, transport_.name())};
+    }
     if (servo_.protocol == 2)
         return transact(dxl2::factory_reset(static_cast<std::uint8_t>(servo_.id), static_cast<dxl2::FactoryResetOption>(option)),
                         "factory reset", r);

@@ -128,6 +128,15 @@ TEST(NumericIk, SaysWhyItFails) {
     EXPECT_NE(n.message.find("mm and"), std::string::npos) << n.message;
 }
 
+// A chain longer than kMaxChainJoints (8), or a seed of another length, is a caller's bug: refused
+// before the solver's fixed arrays of 8 are filled from it.
+TEST(NumericIk, RefusesChainsItCannotHold) {
+    SerialChain nine = ur5();
+    while (nine.joints.size() < 9) nine.joints.push_back(nine.joints.back());
+    EXPECT_THROW(numeric_ik(nine, Eigen::Isometry3d::Identity(), ChainVector::Zero(8)), std::invalid_argument);
+    EXPECT_THROW(numeric_ik(ur5(), Eigen::Isometry3d::Identity(), ChainVector::Zero(5)), std::invalid_argument);
+}
+
 TEST(NumericIk, TheSeedIsKeptWhenItIsAnAnswer) {
     const SerialChain c = ur5();
     ChainVector q(6);

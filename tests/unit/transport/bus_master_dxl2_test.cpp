@@ -282,24 +282,23 @@ TEST(Dxl2Sim, MultiServoReadsComeInRequestOrder) {
 }
 
 TEST(Dxl2Sim, BroadcastPingCollectsEveryServoInIdOrder) {
-    SimulatedServos s({2, 4, 5});
+    SimulatedServos s({2, 4, 5, 200});
     BusMaster& m = *s.master;
     const Nanos t0 = s.port->now();
     const TransactionResult r = m.send(dxl2::ping(dxl2::kBroadcastId));
     const Nanos took = s.port->now() - t0;
     ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
-    ASSERT_EQ(r.replies.size(), 3u);
+    ASSERT_EQ(r.replies.size(), 4u);
     EXPECT_EQ(r.replies[0].id, 2);
     EXPECT_EQ(r.replies[1].id, 4);
     EXPECT_EQ(r.replies[2].id, 5);
+    EXPECT_EQ(r.replies[3].id, 200) << "195 empty slots after id 5 do not end the collection";
     EXPECT_EQ(r.attempts, 1);
-    // It waited for the line to be quiet, not for 253 servos: the last reply plus the quiet time.
-    // Quiet: 254 x 2 us (the longest Return Delay Time) + 14 bytes at 1 Mbit/s (140 us) + 1 ms.
-    EXPECT_EQ(m.broadcast_quiet_ns(), 508'000 + 140'000 + 1'000'000);
-    // Servo 5 answers after its 500 us delay and 5 slots of 140 us: the last byte by about
-    // 1.4 ms; with the quiet time the wait ends near 3 ms, where 253 slots would take 36 ms.
+    // The window: 254 x 2 us (the longest Return Delay Time) + 253 slots of 14 bytes at 1 Mbit/s
+    // (253 x 140 us = 35.42 ms) + the 1 ms margin; servo 200 answers after 500 us and 200 slots
+    // (28.5 ms), well inside it.
+    EXPECT_EQ(m.broadcast_quiet_ns(), 508'000 + 35'420'000 + 1'000'000);
     EXPECT_LE(took, r.round_trip_ns + m.broadcast_quiet_ns() + 50'000);
-    EXPECT_LT(took, 5'000'000);
     for (const Reply& rep : r.replies) EXPECT_EQ(m.servo_model(rep.id), &xm430());
     SimulatedServos empty({});
     const TransactionResult none = empty.master->send(dxl2::ping(dxl2::kBroadcastId));

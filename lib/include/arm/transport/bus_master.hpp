@@ -138,9 +138,9 @@ public:
     //! The model the master takes servo `id` for: told, learnt from a PING, else
     //! options().servo_model.
     const registry::ServoModel* servo_model(int id) const;
-    //! Protocol 2.0 broadcast PING: the replies end once nothing has arrived for this long [ns]:
-    //! the longest Return Delay Time of the registry's models (254 x 2 us), one PING status
-    //! on the wire, and the latency margin.
+    //! Protocol 2.0 broadcast PING: how long the replies may take [ns]: every servo answers in
+    //! the slot of its id, so the last slot (id 252) after the longest Return Delay Time of the
+    //! registry's models (254 x 2 us), and the latency margin.
     Nanos broadcast_quiet_ns() const;
     //! Every transaction so far, summed.
     const BusTotals& totals() const { return totals_; }
