@@ -19,6 +19,9 @@ namespace arm {
 namespace {
 // A broadcast PING is answered by at most this many servos (ids 0..252).
 constexpr size_t kMaxPingReplies = 253;
+// Status Return Level 2, every instruction answered: the initial value on every page, assumed for
+// a servo of unknown model (waiting for a reply that does not come costs a timeout, not a loss).
+constexpr int kAnswersEverything = 2;
 }  // namespace
 
 Nanos wire_time_ns(size_t bytes, int baud) {
@@ -57,7 +60,7 @@ int BusMaster::status_return_level(int id) const {
         // The model's initial value (2 on every 2.0 page of the registry), 2 for an unknown model.
         const registry::ServoModel* m = servo_model(id);
         const registry::Register* r = m ? m->find("status_return_level") : nullptr;
-        return r && r->default_value ? static_cast<int>(*r->default_value) : 2;
+        return r && r->default_value ? static_cast<int>(*r->default_value) : kAnswersEverything;
     }
     // The RX-64 factory default: every instruction answered.
     return *dxl::register_at(dxl::addr::status_return_level)->default_value;

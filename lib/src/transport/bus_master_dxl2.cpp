@@ -30,8 +30,6 @@ constexpr size_t kFastReplyHead = 8, kFastSlotOverhead = 4;
 constexpr size_t kPingData = 3;
 // Status Return Level values: the least level that answers PING, the reads, everything.
 constexpr int kAnswersReads = 1, kAnswersAll = 2;
-// A servo's level when nothing says otherwise: the e-manual's initial value on every 2.0 page.
-constexpr int kInitialLevel = 2;
 
 std::uint16_t u16(std::span<const std::uint8_t> p, size_t at) {
     return static_cast<std::uint16_t>(p[at] | (p[at + 1] << 8));
