@@ -34,7 +34,6 @@ namespace {
 constexpr arm::NumberRange kToleranceDeg = arm::above(0, 360, "deg");
 constexpr arm::NumberRange kSettleTimeoutS = arm::above(0, 86400, "s");
 constexpr arm::NumberRange kRateHz{0.01, 1e5, "Hz"};
-constexpr arm::NumberRange kLatencyMs{0, 10000, "ms"};
 
 volatile sig_atomic_t g_stop = 0;
 extern "C" void on_signal(int sig) { g_stop = sig; }
@@ -624,13 +623,7 @@ int main(int argc, char** argv) {
     app.add_flag("--torque-off-on-exit", opt.torque_off,
                  "On exit (end of input, an error, SIGINT or SIGTERM) switch off the torque of every "
                  "device addressed");
-    app.add_option("--retries", opt.retries, "Resend a packet N times after a timeout or a corrupt reply")
-        ->check(CLI::Range(0, 100))->type_name("N")->capture_default_str();
-    app.add_option("--latency-ms", opt.latency_ms,
-                   "Latency margin added to every reply timeout [ms]; FTDI USB adapters hold bytes "
-                   "up to their latency timer (16 ms by default)")
-        ->check(armcli::in_range(kLatencyMs))->type_name("MS");
-    app.add_flag("--echo", opt.echo, "The adapter echoes what it sends (some RS-485 converters): skip and check the echo");
+    armcli::add_link_options(app, opt.retries, opt.latency_ms, opt.echo);
     app.add_flag("--keep-going", opt.keep_going,
                  "Go on past refused packets, missing replies and replies with error bits; at the "
                  "end print 'N sent, M no reply, K refused, E replied with error bits' on standard "

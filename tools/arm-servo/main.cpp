@@ -14,7 +14,6 @@
 namespace {
 
 constexpr const char* kTool = "arm-servo";
-constexpr arm::NumberRange kLatencyMs{0, 10000, "ms"};
 
 struct Options {
     std::string port;
@@ -174,13 +173,7 @@ void add_options(CLI::App& app, Options& opt) {
     app.add_flag("--torque-off", opt.torque_off,
                  "Before an EEPROM write (id, baud rate, operating mode, limits, ...) switch the torque off "
                  "(the servo goes limp) instead of refusing while it is on");
-    app.add_option("--retries", opt.retries, "Resend a packet N times after a timeout or a corrupt reply")
-        ->check(CLI::Range(0, 100))->type_name("N")->capture_default_str();
-    app.add_option("--latency-ms", opt.latency_ms,
-                   "Latency margin added to every reply timeout [ms]; FTDI USB adapters hold bytes up to their "
-                   "latency timer (16 ms by default)")
-        ->check(armcli::in_range(kLatencyMs))->type_name("MS")->capture_default_str();
-    app.add_flag("--echo", opt.echo, "The adapter echoes what it sends (some RS-485 converters): skip the echo");
+    armcli::add_link_options(app, opt.retries, opt.latency_ms, opt.echo);
 }
 
 int run(const Commands& c, std::unique_ptr<arm::Transport>& port, arm::setup::Session& s, const Options& opt,

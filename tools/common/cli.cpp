@@ -30,6 +30,17 @@ int parse(CLI::App& app, int argc, char** argv) {
     return -1;
 }
 
+void add_link_options(CLI::App& app, int& retries, double& latency_ms, bool& echo) {
+    static constexpr arm::NumberRange kLatencyMs{0, 10000, "ms"};
+    app.add_option("--retries", retries, "Resend a packet N times after a timeout or a corrupt reply")
+        ->check(CLI::Range(0, 100))->type_name("N")->capture_default_str();
+    app.add_option("--latency-ms", latency_ms,
+                   "Latency margin added to every reply timeout [ms]; FTDI USB adapters hold bytes up to their "
+                   "latency timer (16 ms by default)")
+        ->check(in_range(kLatencyMs))->type_name("MS")->capture_default_str();
+    app.add_flag("--echo", echo, "The adapter echoes what it sends (some RS-485 converters): skip and check the echo");
+}
+
 CLI::Validator in_range(const arm::NumberRange& range) {
     return CLI::Validator(
         [range](std::string& text) {

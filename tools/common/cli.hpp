@@ -33,6 +33,10 @@ int parse(CLI::App& app, int argc, char** argv);
 //! --help shows the range after the option's type.
 CLI::Validator in_range(const arm::NumberRange& range);
 
+//! How a tool that talks to devices on a line waits for them (arm-send, arm-servo): --retries,
+//! --latency-ms (the margin for an adapter's latency timer) and --echo.
+void add_link_options(CLI::App& app, int& retries, double& latency_ms, bool& echo);
+
 //! The environment variable that names the model of a whole pipeline: what every tool that
 //! takes --model uses when --model is absent (docs/cli.md "Options every tool shares").
 inline constexpr const char* kModelVariable = "ARMKIT_MODEL";
