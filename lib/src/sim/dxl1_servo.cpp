@@ -9,6 +9,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "arm/protocol/control_table.hpp"
 #include "arm/protocol/dxl.hpp"
 #include "arm/registry/registry.hpp"
 
@@ -19,8 +20,8 @@ using registry::Register;
 using registry::ServoModel;
 
 // Present Speed and Moving Speed (sign_bit10): bits 0-9 the magnitude, bit 10 set = CW.
-constexpr int kMagnitudeMask = 0x3FF;
-constexpr int kDirectionBit = 0x400;
+constexpr int kMagnitudeMask = dxl::units::magnitude_mask;
+constexpr int kDirectionBit = dxl::units::direction_bit;
 constexpr std::uint8_t kRestTemperature = 32;  // °C, a servo at rest
 constexpr std::uint8_t kFirmware = 0x18;       // the firmware version the simulated servos report
 constexpr double kDegPerRev = 360.0;

@@ -18,7 +18,7 @@ namespace arm {
 
 namespace {
 // A broadcast PING is answered by at most this many servos (ids 0..252).
-constexpr size_t kMaxPingReplies = 253;
+constexpr size_t kMaxPingReplies = dxl2::kMaxId + 1;
 // Status Return Level 2, every instruction answered: the initial value on every page, assumed for
 // a servo of unknown model (waiting for a reply that does not come costs a timeout, not a loss).
 constexpr int kAnswersEverything = 2;

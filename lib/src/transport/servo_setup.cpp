@@ -143,7 +143,7 @@ Outcome Session::transact(const Bytes& packet, const std::string& what, Transact
     for (const Reply& rep : r.replies) {
         // 2.0: the alert bit alone says the servo has a hardware error; it carried the
         // instruction out, so that is a note, not a failure.
-        const std::uint8_t failing = servo_.protocol == 2 ? rep.error & 0x7F : protocol::failing_error_bits(p, rep.error);
+        const std::uint8_t failing = servo_.protocol == 2 ? static_cast<std::uint8_t>(dxl2::error_number(rep.error)) : protocol::failing_error_bits(p, rep.error);
         if (failing)
             return {Status::device_error, fmt::format("{}: id {} replied with error {:#04x} ({})", what, rep.id, rep.error,
                                                       protocol::error_names(p, rep.error))};
