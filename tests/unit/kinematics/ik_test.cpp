@@ -343,6 +343,18 @@ TEST(IkPosition, RoundTrip100kRandomConfigurations) {
     EXPECT_LT(worst, 1e-6);
 }
 
+// Solves `p` from `seed` and holds the answer to FK(IK(p)) = p (1e-6 mm) and to the scan; counts
+// in `compared` the targets the scan found members for. Call under ASSERT_NO_FATAL_FAILURE.
+void solve_and_expect_no_nearer_scanned(const Model& m, const Eigen::Vector3d& p, const JointVector& seed,
+                                        int& compared) {
+    const IkResult r = ik_position(m, p, seed);
+    ASSERT_EQ(r.status, IkStatus::ok);
+    EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
+    bool scanned = false;
+    ASSERT_NO_FATAL_FAILURE(expect_no_nearer_scanned(m, p, seed, r.q, scanned));
+    compared += scanned;
+}
+
 TEST(IkPosition, NoScannedSolutionIsNearerTheSeed) {
     std::mt19937_64 rng(42);
     const Model models[] = {model("ai-arm"), model("dc-arm"), offset_model()};
@@ -382,12 +394,7 @@ TEST(IkPosition, NearSeedsNoScannedSolutionIsNearer) {
         for (int i = 0; i < kJointCount; ++i)
             seed[i] += std::uniform_real_distribution<double>(-scale, scale)(rng);
         const Eigen::Vector3d p = fk_position(m, q);
-        const IkResult r = ik_position(m, p, seed);
-        ASSERT_EQ(r.status, IkStatus::ok);
-        EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
-        bool scanned = false;
-        ASSERT_NO_FATAL_FAILURE(expect_no_nearer_scanned(m, p, seed, r.q, scanned));
-        compared += scanned;
+        ASSERT_NO_FATAL_FAILURE(solve_and_expect_no_nearer_scanned(m, p, seed, compared));
     }
     EXPECT_GT(compared, 1400);
 }
@@ -435,12 +442,7 @@ TEST(IkPosition, NearPoleNoScannedSolutionIsNearer) {
         const JointVector q = near_pole(m);
         const JointVector seed = k % 2 ? near_pole(m) : random_inside(m, rng);
         const Eigen::Vector3d p = fk_position(m, q);
-        const IkResult r = ik_position(m, p, seed);
-        ASSERT_EQ(r.status, IkStatus::ok);
-        EXPECT_LT((fk_position(m, r.q) - p).norm(), 1e-6);
-        bool scanned = false;
-        ASSERT_NO_FATAL_FAILURE(expect_no_nearer_scanned(m, p, seed, r.q, scanned));
-        compared += scanned;
+        ASSERT_NO_FATAL_FAILURE(solve_and_expect_no_nearer_scanned(m, p, seed, compared));
     }
     EXPECT_GT(compared, 1400);
 }

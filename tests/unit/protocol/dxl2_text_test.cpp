@@ -8,6 +8,7 @@
 #include "arm/protocol/dxl2.hpp"
 #include "arm/protocol/packet_text.hpp"
 #include "arm/registry/registry.hpp"
+#include "protocol/print_frames.hpp"
 
 using namespace arm;
 using Bytes = std::vector<uint8_t>;
@@ -19,21 +20,7 @@ std::string print(const std::vector<Bytes>& packets, bool with_servo = true, boo
     text::Options o;
     o.json = json;
     o.servo = with_servo ? registry::find_servo("XM430-W350") : nullptr;
-    text::Printer printer(o);
-    fmt::memory_buffer out;
-    uint64_t offset = 0;
-    for (const auto& p : packets) {
-        stream::Event ev;
-        ev.type = stream::Event::Type::frame;
-        ev.offset = offset;
-        ev.size = p.size();
-        ev.bytes = p;
-        ev.readings = stream::evaluate(p, stream::Protocols::all, true).readings;
-        EXPECT_NE(ev.readings, 0) << "not a frame";
-        printer.event(ev, text::Origin{offset, text::Direction::unknown, {}}, out);
-        offset += p.size();
-    }
-    return std::string(out.data(), out.size());
+    return test::print_frames(packets, o, stream::Protocols::all);
 }
 
 Bytes hex(std::string_view text) {

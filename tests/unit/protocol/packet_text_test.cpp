@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "arm/protocol/packet_text.hpp"
+#include "protocol/print_frames.hpp"
 
 using namespace arm;
 using text::Direction;
@@ -18,20 +19,7 @@ std::string print(const std::vector<std::vector<uint8_t>>& packets, bool fast = 
     text::Options o;
     o.fast = fast;
     o.json = json;
-    text::Printer printer(o);
-    fmt::memory_buffer out;
-    uint64_t offset = 0;
-    for (const auto& p : packets) {
-        stream::Event ev;
-        ev.type = stream::Event::Type::frame;
-        ev.offset = offset;
-        ev.size = p.size();
-        ev.bytes = p;
-        ev.readings = stream::evaluate(p, stream::Protocols::both, true).readings;
-        printer.event(ev, text::Origin{offset, Direction::unknown, {}}, out);
-        offset += p.size();
-    }
-    return std::string(out.data(), out.size());
+    return test::print_frames(packets, o, stream::Protocols::both);
 }
 
 // READ id 1 present_position (36 = 0x24), 2 bytes: 01+04+02+24+02 = 0x2D, checksum ~0x2D = D2.
