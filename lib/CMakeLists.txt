@@ -45,6 +45,7 @@ arm_part(protocol DEPS base model records registry NO_IO)
 arm_part(registry DEPS base records PRIVATE_LIBS tomlplusplus::tomlplusplus NO_PORTS)  # toml++ parses the built-in text
 arm_part(transport DEPS base model protocol registry PRIVATE_LIBS PkgConfig::LIBSERIALPORT)
 arm_part(sim DEPS base model protocol registry PRIVATE_LIBS armfw_core NO_IO)
+arm_part(monitor DEPS base model protocol registry transport NO_IO)
 arm_part(simhost DEPS base model protocol transport sim PRIVATE_LIBS Threads::Threads)
 arm_part(connect DEPS base model transport simhost NO_IO)
 arm_part(planning DEPS base model kinematics NO_IO)

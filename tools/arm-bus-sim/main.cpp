@@ -26,6 +26,7 @@ extern "C" void on_signal(int) { g_stop = 1; }
 struct Options {
     armcli::ModelOptions model;
     std::string link, log, servos;
+    std::vector<std::string> faults;
     bool pace = false, echo = false, quiet = false;
     int baud = 0;
     double latency_credit_us = 50;
@@ -53,6 +54,12 @@ int main(int argc, char** argv) {
                    "of its Baud Rate register, set for --baud or for the @BAUD after its ids "
                    "(XM430-W350:1-2@57600)")
         ->type_name("LIST");
+    app.add_option("--fault", opt.faults,
+                   "With --servos: raise hardware error bits on a Protocol 2.0 servo at a time: ID:FLAG[+FLAG][@S], "
+                   "FLAG a bit of its hardware_error_status (overheating, overload, input_voltage, motor_encoder, "
+                   "electrical_shock), S seconds after the start (default 0); those its shutdown register names "
+                   "switch its torque off (repeatable)")
+        ->type_name("ID:FLAG[@S]");
     app.add_option("--link", opt.link, "Also make PATH a symlink to the pty (removed on exit)")
         ->type_name("PATH");
     app.add_option("--log", opt.log, "Write the traffic to FILE in socat's -x format "
@@ -103,8 +110,18 @@ int main(int argc, char** argv) {
             fmt::print(stderr, "arm-bus-sim: --servos {}: {}\n", arm::printable_quote(opt.servos), error);
             return armcli::kExitUsage;
         }
+        std::string joined;
+        for (const std::string& f : opt.faults) joined += (joined.empty() ? "" : ",") + f;
+        const auto faults = arm::sim::parse_fault_list(joined, groups, error);
+        if (!joined.empty() && faults.empty()) {
+            fmt::print(stderr, "arm-bus-sim: --fault {}\n", arm::printable_text(error));
+            return armcli::kExitUsage;
+        }
         bo.baud = opt.baud > 0 ? opt.baud : kServosDefaultBaud;
-        bus = arm::sim::make_servo_bus(groups, bo);
+        bus = arm::sim::make_servo_bus(groups, bo, faults);
+    } else if (!opt.faults.empty()) {
+        fmt::print(stderr, "arm-bus-sim: --fault needs --servos (the servos it names)\n");
+        return armcli::kExitUsage;
     } else {
         auto model = armcli::load_model("arm-bus-sim", opt.model);
         if (!model) return armcli::kExitUsage;

@@ -35,17 +35,21 @@ constexpr Exit kTalking[] = {kExitOk,      kExitBadRecord,   kExitUsage,       k
 // no reply, an error status.
 constexpr Exit kSettingUp[] = {kExitOk, kExitBadRecord, kExitUsage, kExitIo, kExitNoReply, kExitDeviceError};
 
+// arm-monitor: runs until q, --count, --duration or a signal; no servo found; the port failed.
+constexpr Exit kWatching[] = {kExitOk, kExitUsage, kExitIo, kExitNoReply, kExitInterrupted, kExitTerminated};
+
 struct ToolExits {
     std::string_view tool;
     std::span<const Exit> statuses;
 };
-constexpr std::array<ToolExits, 13> kToolExits{{
+constexpr std::array<ToolExits, 14> kToolExits{{
     {"arm-bus-sim", kServing},
     {"arm-calib", kComputing},
     {"arm-encoder-sim", kComputing},
     {"arm-fk", kComputing},
     {"arm-grasp", kComputing},
     {"arm-ik", kComputing},
+    {"arm-monitor", kWatching},
     {"arm-packet-decode", kComputing},
     {"arm-packet-encode", kComputing},
     {"arm-plot", kComputing},

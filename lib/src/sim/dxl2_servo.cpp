@@ -73,6 +73,8 @@ void Dxl2Servo::raise_hardware_error(uint8_t bits) {
     if (bits & table_->get("shutdown")) table_->set("torque_enable", 0);
 }
 
+void Dxl2Servo::raise_hardware_error_at(uint8_t bits, Nanos at) { pending_faults_.push_back({at, bits}); }
+
 bool Dxl2Servo::set_sensor(std::string_view name, int64_t raw) {
     if (!table_->has(name)) return false;
     table_->set(name, raw);
@@ -99,6 +101,11 @@ void Dxl2Servo::advance_to(Nanos t) {
         // rest of the interval needs no steps (a long idle gap costs one).
         if (shaft_->position == before.position && shaft_->velocity == 0 && !shaft_->profile_ongoing) time_ = t;
     }
+    std::erase_if(pending_faults_, [&](const PendingFault& f) {
+        if (f.at > t) return false;
+        raise_hardware_error(f.bits);
+        return true;
+    });
     // Realtime Tick (120): milliseconds, wrapping at 32,767.
     table_->set("realtime_tick", (time_ / 1'000'000) % 32768);
 }

@@ -117,7 +117,8 @@ std::vector<ServoGroup> parse_servo_list(std::string_view text, std::string& err
     return groups;
 }
 
-std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const BusOptions& options) {
+std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const BusOptions& options,
+                                    const std::vector<ServoFault>& faults) {
     auto bus = std::make_unique<Bus>(options);
     for (const ServoGroup& g : groups) {
         const auto c = g.model->conversion.find("position_center");
@@ -125,13 +126,91 @@ std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const
         const int baud = g.baud > 0 ? g.baud : options.baud;
         for (int id : g.ids) {
             if (g.model->protocol == 2) {
-                bus->add_device(std::make_unique<Dxl2Servo>(*g.model, static_cast<uint8_t>(id), baud, center, options.timed));
+                auto servo = std::make_unique<Dxl2Servo>(*g.model, static_cast<uint8_t>(id), baud, center, options.timed);
+                for (const ServoFault& f : faults)
+                    if (f.id == id) servo->raise_hardware_error_at(f.bits, f.at);
+                bus->add_device(std::move(servo));
             } else {
                 bus->add_device(std::make_unique<Dxl1Servo>(*g.model, static_cast<uint8_t>(id), center, baud, options.timed));
             }
         }
     }
     return bus;
+}
+
+namespace {
+
+const ServoGroup* group_of(const std::vector<ServoGroup>& groups, int id) {
+    for (const ServoGroup& g : groups)
+        if (g.model->protocol == 2 && std::find(g.ids.begin(), g.ids.end(), id) != g.ids.end()) return &g;
+    return nullptr;
+}
+
+//! The bits of "overheating+overload" by the names of `reg`'s flags; nullopt naming the unknown one.
+std::optional<uint8_t> flag_bits(const registry::Register& reg, std::string_view names, std::string& error) {
+    uint8_t bits = 0;
+    while (!names.empty()) {
+        const size_t plus = names.find('+');
+        const std::string_view name = names.substr(0, plus);
+        const auto it = std::find_if(reg.flags.begin(), reg.flags.end(), [&](const auto& f) { return f.second == name; });
+        if (it == reg.flags.end() || it->first > 7) {
+            std::string known;
+            for (const auto& [bit, flag] : reg.flags) known += (known.empty() ? "" : ", ") + flag;
+            error = fmt::format("'{}' is no bit of hardware_error_status (its bits: {})", name, known);
+            return std::nullopt;
+        }
+        bits = static_cast<uint8_t>(bits | (1u << it->first));
+        names = plus == std::string_view::npos ? std::string_view{} : names.substr(plus + 1);
+    }
+    return bits;
+}
+
+}  // namespace
+
+std::vector<ServoFault> parse_fault_list(std::string_view text, const std::vector<ServoGroup>& groups, std::string& error) {
+    std::vector<ServoFault> faults;
+    while (!text.empty()) {
+        const size_t comma = text.find(',');
+        const std::string_view item = text.substr(0, comma);
+        text = comma == std::string_view::npos ? std::string_view{} : text.substr(comma + 1);
+        const size_t colon = item.find(':');
+        ServoFault f;
+        const std::string_view id_text = item.substr(0, colon);
+        const auto [end, ec] = std::from_chars(id_text.data(), id_text.data() + id_text.size(), f.id);
+        if (colon == std::string_view::npos || ec != std::errc{} || end != id_text.data() + id_text.size()) {
+            error = fmt::format("'{}' is not ID:FLAG[@SECONDS]", item);
+            return {};
+        }
+        const ServoGroup* g = group_of(groups, f.id);
+        const registry::Register* reg = g ? g->model->find("hardware_error_status") : nullptr;
+        if (!reg) {
+            error = fmt::format("'{}': id {} is no Protocol 2.0 servo of --servos (1.0 servos have no hardware_error_status)",
+                                item, f.id);
+            return {};
+        }
+        std::string_view rest = item.substr(colon + 1);
+        const size_t at = rest.find('@');
+        if (at != std::string_view::npos) {
+            const std::string_view s = rest.substr(at + 1);
+            double seconds = -1;
+            const auto [e2, ec2] = std::from_chars(s.data(), s.data() + s.size(), seconds);
+            // A day at most: a fault later than that is a typing slip, not a test.
+            if (ec2 != std::errc{} || e2 != s.data() + s.size() || !(seconds >= 0 && seconds <= 86400)) {
+                error = fmt::format("'{}': '@{}' is not a time from 0 to 86400 seconds", item, s);
+                return {};
+            }
+            f.at = static_cast<Nanos>(std::llround(seconds * 1e9));
+            rest = rest.substr(0, at);
+        }
+        const std::optional<uint8_t> bits = flag_bits(*reg, rest, error);
+        if (!bits) {
+            error = fmt::format("'{}': {}", item, error);
+            return {};
+        }
+        f.bits = *bits;
+        faults.push_back(f);
+    }
+    return faults;
 }
 
 }  // namespace arm::sim

@@ -70,6 +70,9 @@ public:
     //! input voltage, 0x04 overheating, 0x08 motor encoder, 0x10 electrical shock, 0x20
     //! overload); those the Shutdown register names switch the torque off.
     void raise_hardware_error(uint8_t bits);
+    //! raise_hardware_error(bits) once the servo's clock reaches `at` [ns] (arm-bus-sim --fault):
+    //! a client sees it from its first request after that time.
+    void raise_hardware_error_at(uint8_t bits, Nanos at);
     //! Fault injection: what a sensor reads (present_temperature, present_input_voltage) in its
     //! register's raw units. Returns false for a register the model does not have.
     bool set_sensor(std::string_view register_name, int64_t raw);
@@ -124,6 +127,11 @@ private:
     std::vector<uint8_t> rx_;     //!< bytes of the packet being received
     std::vector<uint8_t> heard_;  //!< bytes on the line since the last request (fast-read slots)
     std::deque<Turn> turns_;
+    struct PendingFault {
+        Nanos at = 0;
+        uint8_t bits = 0;
+    };
+    std::vector<PendingFault> pending_faults_;  //!< raise_hardware_error_at's, in no order
     bool registered_ = false;
     uint16_t registered_address_ = 0;
     std::vector<uint8_t> registered_data_;

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "arm/base/time.hpp"
 #include "arm/registry/servo_model.hpp"
 #include "arm/sim/bus.hpp"
 
@@ -27,12 +28,26 @@ struct ServoGroup {
 //! servo for, a rate the model does not list).
 std::vector<ServoGroup> parse_servo_list(std::string_view text, std::string& error);
 
+//! A hardware error to raise on one servo at a time: arm-bus-sim --fault ID:FLAG[+FLAG...][@S].
+struct ServoFault {
+    int id = 0;
+    uint8_t bits = 0;  //!< hardware_error_status bits, by the model's flag names
+    Nanos at = 0;      //!< from the bus's start [ns]
+};
+
+//! Parses "2:overheating@1.5" (several separated by commas; flags joined by '+'; no @S: at once)
+//! against the servos of `groups`: the id must be a Protocol 2.0 servo there, each flag a name of
+//! its model's hardware_error_status bits. Empty list and `error` set when anything is wrong.
+std::vector<ServoFault> parse_fault_list(std::string_view text, const std::vector<ServoGroup>& groups, std::string& error);
+
 //! Whether the simulator has a servo for `model`: every Protocol 2.0 model, and every 1.0 model
 //! whose registry file gives its no-load speed (all of data/servos/).
 bool servo_simulated(const registry::ServoModel& model);
 
 //! A bus holding the groups' servos, each resting in the middle of its position span, torque
-//! off, its baud rate register set for its group's rate, else options.baud.
-std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const BusOptions& options);
+//! off, its baud rate register set for its group's rate, else options.baud; `faults` scheduled on
+//! their servos.
+std::unique_ptr<Bus> make_servo_bus(const std::vector<ServoGroup>& groups, const BusOptions& options,
+                                    const std::vector<ServoFault>& faults = {});
 
 }  // namespace arm::sim
