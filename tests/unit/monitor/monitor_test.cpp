@@ -213,6 +213,16 @@ TEST(RateSchedule, SkipsAndCountsTheSlotsASlowSampleOverran) {
     EXPECT_DOUBLE_EQ(r.achieved_hz(), 50.0);
 }
 
+// Sample 0 ends at 15 ms, half a period into slot 1 (due 10 ms): slot 1 is missed, not taken
+// late, and sample 2 is due at 20 ms.
+TEST(RateSchedule, ASampleEndingWithinTheNextPeriodMissesThatSlot) {
+    RateSchedule r(10'000'000);
+    r.taken(0, 15'000'000);
+    EXPECT_EQ(r.missed(), 1);
+    EXPECT_EQ(r.due(), 20'000'000);
+    EXPECT_EQ(r.next(), 2);
+}
+
 TEST(RateSchedule, ASampleEndingExactlyAtTheNextSlotMissesNothing) {
     RateSchedule r(10'000'000);
     r.taken(0, 10'000'000);
