@@ -137,6 +137,21 @@ void Dxl2Servo::hear_byte(Nanos t) {
         }
 }
 
+void Dxl2Servo::resync_on_header() {
+    // A packet's body is byte-stuffed (FF FF FD gains an FD: e-manual, protocol2.md, Byte
+    // Stuffing), so FF FF FD 00 inside the body of the packet being received is the header of
+    // the next one: what came before it was a packet cut short (a combined fast-read reply a
+    // servo never finished). Only the CRC, which is not stuffed, may hold such bytes.
+    constexpr size_t kHeaderSize = 4, kLenEnd = 7, kCrcSize = 2;
+    if (rx_.size() <= kHeaderSize || !std::equal(dxl2::kHeader.begin(), dxl2::kHeader.end(), rx_.end() - kHeaderSize))
+        return;
+    if (rx_.size() >= kLenEnd) {
+        const size_t packet_size = kLenEnd + (rx_[5] | (rx_[6] << 8));
+        if (rx_.size() > packet_size - kCrcSize) return;  // the header's bytes reach into the CRC
+    }
+    rx_.erase(rx_.begin(), rx_.end() - kHeaderSize);
+}
+
 void Dxl2Servo::on_byte(uint8_t byte, Nanos t) {
     if (!rx_.empty() && t - last_byte_ > kRxGapReset) rx_.clear();
     last_byte_ = t;
@@ -150,6 +165,7 @@ void Dxl2Servo::on_byte(uint8_t byte, Nanos t) {
         hear_byte(t);
     }
     rx_.push_back(byte);
+    resync_on_header();
     for (;;) {
         if (rx_.empty()) return;
         const dxl2::ParseResult r = dxl2::parse_packet(rx_);

@@ -295,3 +295,72 @@ TEST(FaultList, ParsesNamesTimesAndRefusesWhatIsNotThere) {
 
 }  // namespace
 }  // namespace arm::monitor
+
+// ---- PositionReader: the fewest transactions a sample of positions takes ---------------------
+
+namespace arm::monitor {
+namespace {
+
+setup::Servo servo(int id, std::string_view name) {
+    const registry::ServoModel& m = model(name);
+    return {id, m.protocol, 1'000'000, m.model_number, 0, &m};
+}
+
+// Six XM430 (present_position at 132, 4 bytes, on each): one FAST_SYNC_READ. Its packet is the
+// e-manual's layout (protocol2.md, Fast Sync Read): FF FF FD 00, id FE, LEN = 1 + 4 + 6 + 2 = 13
+// (0x0D 0x00), instruction 0x8A, address 132 = 0x84 0x00, length 4 = 0x04 0x00, the six ids.
+TEST(PositionReader, SameTablesTakeOneFastSyncRead) {
+    std::vector<setup::Servo> s;
+    for (int id = 1; id <= 6; ++id) s.push_back(servo(id, "XM430-W350"));
+    const auto plan = plan_position_reads(s, ReadPreference::fast);
+    ASSERT_EQ(plan.size(), 1u);
+    EXPECT_EQ(plan[0].kind, ReadKind::fast_sync_read);
+    const std::vector<uint8_t> head(plan[0].packet.begin(), plan[0].packet.begin() + 18);
+    EXPECT_EQ(head, (std::vector<uint8_t>{0xFF, 0xFF, 0xFD, 0x00, 0xFE, 0x0D, 0x00, 0x8A, 0x84, 0x00, 0x04, 0x00, 1, 2, 3, 4, 5, 6}));
+    EXPECT_EQ(plan[0].packet.size(), 20u) << "and the CRC";
+    EXPECT_EQ(plan_position_reads(s, ReadPreference::plain)[0].kind, ReadKind::sync_read);
+    EXPECT_EQ(plan_position_reads(s, ReadPreference::each).size(), 6u);
+}
+
+// An XL-320 keeps present_position at 37 (2 bytes; docs/en/dxl/x/xl320.md), the X series at 132:
+// one bulk read takes both; the RX-64 (1.0, no sync read) a READ of its own.
+TEST(PositionReader, MixedTablesTakeABulkReadAndProtocol1AReadEach) {
+    const std::vector<setup::Servo> s{servo(1, "XM430-W350"), servo(2, "XL-320"), servo(7, "RX-64")};
+    const auto plan = plan_position_reads(s, ReadPreference::fast);
+    ASSERT_EQ(plan.size(), 2u);
+    EXPECT_EQ(plan[0].kind, ReadKind::fast_bulk_read);
+    EXPECT_EQ(plan[0].servos, (std::vector<size_t>{0, 1}));
+    EXPECT_EQ(plan[1].kind, ReadKind::each);
+    EXPECT_EQ(plan[1].protocol, 1);
+    EXPECT_EQ(model("XL-320").find("present_position")->address, 37);
+}
+
+// Against the simulator: six XM430 at rest in the middle of the span (2048) and an RX-64 at 512
+// (servo_bus.hpp), each value the servo's own, in two transactions. A dead servo breaks the
+// fast read's combined reply: a READ of each of the six then gives the five others (1 + 6 + 1
+// transactions), and only the dead one is missing.
+TEST(PositionReader, ReadsSimulatedServosInTheFewestTransactions) {
+    for (bool dead : {false, true}) {
+        sim::BusOptions bo;
+        bo.baud = 1'000'000;
+        if (dead) bo.faults.dead = {3};
+        auto bus = sim::make_servo_bus({{&model("XM430-W350"), {1, 2, 3, 4, 5, 6}, 0}, {&model("RX-64"), {7}, 0}}, bo);
+        auto port = sim_transport(*bus, "sim");
+        std::vector<setup::Servo> s;
+        for (int id = 1; id <= 6; ++id) s.push_back(servo(id, "XM430-W350"));
+        s.push_back(servo(7, "RX-64"));
+        PositionReader reader(*port, s, setup::LinkOptions{0, 1, false});
+        const PositionSample p = reader.read();
+        EXPECT_EQ(p.transactions, dead ? 8 : 2);
+        EXPECT_FALSE(p.port_failed);
+        for (size_t i = 0; i < 6; ++i) {
+            if (dead && i == 2) EXPECT_FALSE(p.raw[i].has_value());
+            else EXPECT_EQ(p.raw[i], 2048) << "id " << i + 1;
+        }
+        EXPECT_EQ(p.raw[6], 512);
+        EXPECT_EQ(p.missing, dead ? 1 : 0);
+    }
+}
+
+}  // namespace
+}  // namespace arm::monitor

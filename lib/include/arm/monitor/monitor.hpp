@@ -9,6 +9,7 @@
 // Transport); no port or terminal header: the tool owns the terminal.
 #pragma once
 
+#include "arm/monitor/position_reader.hpp"
 #include "arm/monitor/sample.hpp"
 #include "arm/monitor/view.hpp"
 #include "arm/monitor/watcher.hpp"

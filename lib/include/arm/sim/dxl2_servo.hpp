@@ -78,6 +78,8 @@ public:
     bool set_sensor(std::string_view register_name, int64_t raw);
 
 private:
+    //! Drops a packet cut short once the next one's header arrives (on_byte).
+    void resync_on_header();
     //! A reply waiting for its moment: a time, or its turn among the servos answering one request.
     struct Turn {
         enum class Kind { at_time, after_status, after_bytes } kind = Kind::at_time;
