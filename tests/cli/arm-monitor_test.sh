@@ -10,8 +10,8 @@ command -v tmux > /dev/null || fail "tmux is not installed (scripts/setup instal
 man -l "${ARM_SRC:?}/man/arm-monitor.1" > /dev/null 2>&1 || fail "man/arm-monitor.1 does not render"
 
 # Id 2 overheats from 6 s after the simulator starts; the others stay well.
-start_sim mon --servos 'XM430-W350:1-3,XL330-M288:5,RX-64:7' --fault '2:overheating@6'
 started=$(date +%s.%N)
+start_sim mon --servos 'XM430-W350:1-3,XL330-M288:5,RX-64:7' --fault '2:overheating@6'
 # A generous latency margin: on a loaded machine the simulator's process can be kept waiting.
 M() { timeout 60 "$B/arm-monitor" --port "$PTY" --latency-ms 100 "$@"; }
 
@@ -24,7 +24,8 @@ expect_rc 0 M -n 2 -r 20 --log "$T/log.csv"
 grep -q '^t_ms=[0-9.]* id=1 model=XM430-W350 state=ok position=180.22 deg velocity=0.00 rpm current=0.0 mA voltage=[0-9.]* V temperature=[0-9]* degC moving=0 errors=' "$T/out" \
     || fail "XM430 line: $(head -1 "$T/out")"
 grep -q ' id=7 model=RX-64 state=ok position=148.48 deg .* load=0.0 % ' "$T/out" || fail "RX-64 line: $(cat "$T/out")"
-if awk -v s="$started" 'BEGIN { exit !(systime() - s < 5) }'; then
+# Only while the fault's time is surely ahead (a loaded machine may take longer to get here).
+if python3 -c "import sys, time; sys.exit(0 if time.time() - float(sys.argv[1]) < 5 else 1)" "$started"; then
     grep -q ' id=2 .* errors=none$' "$T/out" || fail "id 2 before its fault: $(cat "$T/out")"
 fi
 # The CSV: a header and 10 rows, each as many fields as the header.
@@ -32,7 +33,8 @@ head -1 "$T/log.csv" | grep -q '^t_ms,id,model,state,position\[deg\],velocity\[r
     || fail "csv header: $(head -1 "$T/log.csv")"
 [ "$(wc -l < "$T/log.csv")" = 11 ] || fail "csv rows: $(cat "$T/log.csv")"
 [ "$(awk -F, '{print NF}' "$T/log.csv" | sort -u)" = 13 ] || fail "csv fields: $(cat "$T/log.csv")"
-grep -q 'arm-monitor: 2 refreshes of 5 servos in .* 0 missed, 0 samples without a reply' "$T/err" || fail "summary: $(cat "$T/err")"
+# Missed refreshes depend on the machine's load (the simulator can be kept off the CPU): not here.
+grep -q 'arm-monitor: 2 refreshes of 5 servos in .* [0-9]* missed, 0 samples without a reply' "$T/err" || fail "summary: $(cat "$T/err")"
 
 # --id: only those, each identified by a PING; one that is not there is said and skipped.
 expect_rc 0 M -n 1 -i 1,9 --log "$T/log.jsonl"
@@ -68,7 +70,7 @@ PIDS+=("$(tm -f /dev/null new-session -d -P -F '#{pid}' -s mon -x 80 -y 24 \
     "'$B/arm-monitor' --port '$PTY' --latency-ms 100 --rate 10 -q; echo \"rc=\$?\" > '$T/tmux.rc'; sleep 30")")
 screen=""
 for _ in $(seq 200); do
-    screen=$(tm capture-pane -p -t mon)
+    screen=$(tm capture-pane -p -J -t mon)  # -J: a line the terminal wrapped comes back whole
     grep -q '^  2 XM430-W350 .* overheating *$' <<< "$screen" && break
     sleep 0.1
 done
@@ -88,7 +90,10 @@ tm kill-server 2> /dev/null || true
 # SIGINT: the refresh under way finishes, the log is flushed, the summary said, status 130.
 "$B/arm-monitor" --port "$PTY" --latency-ms 100 -r 50 -i 1 --log "$T/int.csv" > "$T/int.out" 2> "$T/int.err" &
 pid=$!
-sleep 1
+# Once it is watching (its first line is out), so that SIGINT meets the loop, not the start-up.
+for _ in $(seq 200); do [ -s "$T/int.out" ] && break; sleep 0.05; done
+[ -s "$T/int.out" ] || fail "SIGINT run: no sample: $(cat "$T/int.err")"
+sleep 0.3
 kill -INT "$pid"
 set +e
 wait "$pid"
@@ -97,6 +102,13 @@ set -e
 [ "$rc" = 130 ] || fail "SIGINT: exit $rc: $(cat "$T/int.err")"
 grep -q 'refreshes of 1 servo' "$T/int.err" || fail "SIGINT summary: $(cat "$T/int.err")"
 [ "$(wc -l < "$T/int.csv")" -eq "$(($(wc -l < "$T/int.out") + 1))" ] || fail "the log lost samples at SIGINT"
+
+# A reader that goes away: arm-monitor stops (3, a failed write) instead of running on.
+set +e
+timeout 30 "$B/arm-monitor" --port "$PTY" --latency-ms 100 -r 50 -i 1 -q 2> "$T/pipe.err" | head -1 > /dev/null
+rc=${PIPESTATUS[0]}
+set -e
+[ "$rc" = 3 ] || fail "a closed pipe: exit $rc (124: it ran on): $(cat "$T/pipe.err")"
 
 # Refusals: bad options (2), a port that is not there (3).
 expect_rc 2 "$B/arm-monitor" --port "$PTY" --rate 0

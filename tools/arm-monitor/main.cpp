@@ -90,7 +90,6 @@ void draw(const std::string& table) {
     }
     screen += "q quits\x1b[K\n\x1b[J";
     std::fwrite(screen.data(), 1, screen.size(), stdout);
-    std::fflush(stdout);
 }
 
 // The servos of --id, each identified by a PING on `port`; nullopt when the port failed.
@@ -154,7 +153,7 @@ void add_options(CLI::App& app, Options& opt) {
         ->check(armcli::in_range(kRateHz))->type_name("HZ")->capture_default_str();
     app.add_option("-n,--count", opt.count, "Stop after N refreshes (default: run until q, SIGINT or SIGTERM)")
         ->check(CLI::Range(1L, 1'000'000'000L))->type_name("N");
-    app.add_option("--duration", opt.duration_s, "Stop after S seconds")->check(armcli::in_range(kDurationS))->type_name("S");
+    app.add_option("--duration", opt.duration_s, "Stop after S seconds (0: no limit)")->check(armcli::in_range(kDurationS))->type_name("S");
     app.add_option("--log", opt.log, "Also write every sample to FILE: CSV, or JSON Lines for a name ending in .jsonl or .json")
         ->type_name("FILE");
     app.add_option("--log-format", opt.log_format, "The log's format, whatever its name")
@@ -177,16 +176,19 @@ bool open_log(const Options& opt, Log& log) {
     return true;
 }
 
-void write_log(Log& log, const std::vector<arm::monitor::WatchPlan>& plans, const std::vector<arm::monitor::Sample>& samples) {
-    if (!log.file) return;
-    for (size_t i = 0; i < samples.size(); ++i)
-        fmt::print(log.file, "{}\n", log.json ? arm::monitor::json_line(plans[i], samples[i]) : arm::monitor::csv_row(plans[i], samples[i]));
-    std::fflush(log.file);
+// The samples into the log, flushed; false when the file cannot take them (a full disk).
+bool write_log(Log& log, const std::vector<arm::monitor::WatchPlan>& plans, const std::vector<arm::monitor::Sample>& samples) {
+    if (!log.file) return true;
+    for (size_t i = 0; i < samples.size(); ++i) {
+        const std::string line = (log.json ? arm::monitor::json_line(plans[i], samples[i]) : arm::monitor::csv_row(plans[i], samples[i])) + "\n";
+        std::fwrite(line.data(), 1, line.size(), log.file);
+    }
+    return std::fflush(log.file) == 0 && !std::ferror(log.file);
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
+static int run(int argc, char** argv) {
     CLI::App app{
         "Watch every Dynamixel servo on a port: position, velocity, current or load, voltage, temperature, "
         "moving and its error bits by name, one READ per servo at --rate. On a terminal a table redrawn in "
@@ -232,8 +234,9 @@ int main(int argc, char** argv) {
     struct sigaction sa {};
     sa.sa_handler = on_signal;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    // SIGQUIT and SIGHUP too, so that no way out leaves the terminal without echo (~Keyboard).
+    for (int sig : {SIGINT, SIGTERM, SIGQUIT, SIGHUP}) sigaction(sig, &sa, nullptr);
+    // A reader that went away (arm-monitor | head) shows as a failed write, checked each refresh.
     signal(SIGPIPE, SIG_IGN);
 
     arm::monitor::Watcher watcher(*port, *servos, link);
@@ -248,7 +251,7 @@ int main(int argc, char** argv) {
     const arm::Nanos end = opt.duration_s > 0 ? static_cast<arm::Nanos>(opt.duration_s * 1e9) : 0;
     const arm::Nanos start = port->now();
     long no_reply = 0;
-    bool quit = false, port_failed = false;
+    bool quit = false, port_failed = false, output_failed = false;
     const auto stopped = [&] { return g_stop != 0 || (quit = quit || keyboard.quit_typed()); };
     while (!stopped() && (opt.count == 0 || schedule.taken_count() < opt.count)) {
         if (end && schedule.due() >= end) break;
@@ -260,7 +263,11 @@ int main(int argc, char** argv) {
             no_reply += s.state != arm::monitor::SampleState::ok;
             port_failed = port_failed || s.state == arm::monitor::SampleState::port_failed;
         }
-        write_log(log, plans, samples);
+        if (!write_log(log, plans, samples)) {
+            fmt::print(stderr, "{}: --log {}: {}\n", kTool, arm::printable_quote(opt.log), std::strerror(errno));
+            output_failed = true;
+            break;
+        }
         if (screen) {
             const arm::Nanos t = port->now() - start;
             const arm::monitor::RunStatus st{opt.port, opt.baud, opt.rate_hz, schedule.achieved_hz(), schedule.taken_count(),
@@ -268,7 +275,11 @@ int main(int argc, char** argv) {
             draw(arm::monitor::table_view(st, plans, samples, terminal_width()));
         } else {
             for (size_t i = 0; i < samples.size(); ++i) fmt::print("{}\n", arm::monitor::plain_line(plans[i], samples[i]));
-            std::fflush(stdout);
+        }
+        // glibc drops what a failed write held and lets later writes "succeed": ask each time.
+        if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+            output_failed = true;
+            break;
         }
         if (port_failed) {
             fmt::print(stderr, "{}: {}\n", kTool, arm::printable_text(samples.back().problem));
@@ -281,7 +292,19 @@ int main(int argc, char** argv) {
                    kTool, schedule.taken_count(), schedule.taken_count() == 1 ? "" : "es", plans.size(),
                    plans.size() == 1 ? "" : "s", static_cast<double>(elapsed) / 1e9, schedule.achieved_hz(), opt.rate_hz,
                    schedule.missed(), no_reply, no_reply == 1 ? "" : "s");
-    if (port_failed) return armcli::kExitIo;
-    if (g_stop) return 128 + g_stop;
+    if (port_failed || output_failed) return armcli::kExitIo;
+    if (g_stop == SIGINT || g_stop == SIGTERM) return 128 + g_stop;
+    if (g_stop) return armcli::kExitInterrupted;  // SIGQUIT, SIGHUP: stopped like SIGINT
     return armcli::kExitOk;
+}
+
+int main(int argc, char** argv) {
+    // fmt throws when a write to a closed pipe or a full disk fails: an I/O error, said, with
+    // the terminal restored on the way out (~Keyboard).
+    try {
+        return run(argc, argv);
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "{}: {}\n", kTool, arm::printable_text(e.what()));
+        return armcli::kExitIo;
+    }
 }

@@ -1,7 +1,10 @@
 #include "arm/monitor/position_reader.hpp"
 
+#include <fmt/format.h>
+
 #include "arm/protocol/dxl.hpp"
 #include "arm/protocol/dxl2.hpp"
+#include "arm/protocol/reply_errors.hpp"
 #include "arm/registry/registry.hpp"
 
 namespace arm::monitor {
@@ -115,8 +118,21 @@ bool PositionReader::take(int protocol, const std::vector<std::uint8_t>& packet,
     if (r.status != TransactionStatus::ok && out.problem.empty()) out.problem = r.message;
     // Matched by id: a transaction that lost one servo's reply may still carry the others'.
     for (const Reply& reply : r.replies)
-        for (size_t i : servos)
-            if (servos_[i].id == reply.id) out.raw[i] = registry::decode_value(present_position(servos_[i]), reply.data);
+        for (size_t i : servos) {
+            if (servos_[i].id != reply.id) continue;
+            // A servo that failed the read says so in its error byte (2.0: an error number, its
+            // slot's data zeros; 1.0: an instruction or range bit): no value. The alert bit
+            // alone (a hardware error) does not void the position.
+            const bool failed = protocol == 2 ? dxl2::error_number(reply.error) != dxl2::ErrorNumber::none
+                                              : protocol::failing_error_bits(Protocol::dynamixel1, reply.error) != 0;
+            if (failed) {
+                if (out.problem.empty())
+                    out.problem = fmt::format("id {} answered the read with error {}", reply.id,
+                                              protocol::error_names(protocol == 2 ? Protocol::dynamixel2 : Protocol::dynamixel1, reply.error));
+                continue;
+            }
+            out.raw[i] = registry::decode_value(present_position(servos_[i]), reply.data);
+        }
     return true;
 }
 

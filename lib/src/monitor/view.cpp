@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "arm/base/number_range.hpp"
 #include "arm/registry/registry.hpp"
 
 namespace arm::monitor {
@@ -27,12 +28,22 @@ std::string json_string(std::string_view text) {
     std::string out = "\"";
     for (char c : text) {
         if (c == '"' || c == '\\') out += '\\';
-        if (static_cast<unsigned char>(c) < 0x20) {
+        // Control bytes and, since a port's name or a message need not be UTF-8, every byte
+        // above 0x7F as its own code point: the line stays valid JSON whatever it carries.
+        if (static_cast<unsigned char>(c) < 0x20 || static_cast<unsigned char>(c) > 0x7E) {
             out += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
             continue;
         }
         out += c;
     }
+    return out + "\"";
+}
+
+//! RFC 4180: a field with a comma, a quote or a line break in quotes, its quotes doubled.
+std::string csv_field(std::string_view text) {
+    if (text.find_first_of(",\"\r\n") == std::string_view::npos) return std::string(text);
+    std::string out = "\"";
+    for (char c : text) out += c == '"' ? std::string("\"\"") : std::string(1, c);
     return out + "\"";
 }
 
@@ -76,14 +87,15 @@ std::string quantity_unit(std::span<const WatchPlan> plans, size_t i) {
 
 std::string errors_text(const WatchPlan& plan, const Sample& sample) {
     if (sample.state == SampleState::no_reply) return "no reply";
-    if (sample.state != SampleState::ok) return sample.problem;
+    // A problem names the port, which may hold any byte: never a control byte on a terminal.
+    if (sample.state != SampleState::ok) return printable_text(sample.problem);
     const std::string faults = fault_text(plan, sample);
     return faults.empty() ? "none" : faults;
 }
 
 std::string table_view(const RunStatus& st, std::span<const WatchPlan> plans, std::span<const Sample> samples,
                        int width) {
-    const auto w = static_cast<size_t>(std::max(width, 40));
+    const auto w = static_cast<size_t>(std::max(width, 1));
     std::string out = fit(fmt::format("arm-monitor {} {} bit/s  {:.1f} of {:.1f} Hz  sample {}  missed {}  {:.1f} s",
                                       st.port, st.baud, st.achieved_hz, st.rate_hz, st.samples, st.missed,
                                       static_cast<double>(st.t) / 1e9),
@@ -103,8 +115,9 @@ std::string table_view(const RunStatus& st, std::span<const WatchPlan> plans, st
         const std::string row =
             fmt::format(kRow, p.id, fit(p.model->name, 10), cell(p, s, 0), cell(p, s, 1), effort_text(p, s),
                         cell(p, s, kVolt), cell(p, s, kTemp), cell(p, s, quantity_index("moving")), "");
+        // The errors are cut first; a terminal narrower than the fixed columns cuts the row.
         const size_t room = w > row.size() ? w - row.size() : 0;
-        out += row + fit(errors_text(p, s), room) + "\n";
+        out += fit(row + fit(errors_text(p, s), room), w) + "\n";
     }
     return out;
 }
@@ -118,8 +131,10 @@ std::string plain_line(const WatchPlan& plan, const Sample& s) {
         const std::string unit = unit_of(plan, i);
         out += unit.empty() ? fmt::format(" {}={}", kQuantities[i].name, v) : fmt::format(" {}={} {}", kQuantities[i].name, v, unit);
     }
+    // One token (no_reply), printable, and no '=' that would read as another key.
     std::string errors = errors_text(plan, s);
-    std::replace(errors.begin(), errors.end(), ' ', '_');  // one token: "no_reply"
+    for (char& c : errors)
+        if (c == ' ' || c == '=') c = '_';
     return out + " errors=" + errors;
 }
 
@@ -133,11 +148,9 @@ std::string csv_header(std::span<const WatchPlan> plans) {
 }
 
 std::string csv_row(const WatchPlan& plan, const Sample& s) {
-    std::string out = fmt::format("{:.1f},{},{},{}", t_ms(s), plan.id, plan.model->name, to_string(s.state));
+    std::string out = fmt::format("{:.1f},{},{},{}", t_ms(s), plan.id, csv_field(plan.model->name), to_string(s.state));
     for (size_t i = 0; i < kQuantityCount; ++i) out += "," + quantity_text(plan, s, i);
-    std::string errors = errors_text(plan, s);
-    std::replace(errors.begin(), errors.end(), ',', ';');  // a problem's text stays one field
-    return out + "," + errors;
+    return out + "," + csv_field(errors_text(plan, s));
 }
 
 std::string json_line(const WatchPlan& plan, const Sample& s) {

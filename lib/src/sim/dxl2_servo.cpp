@@ -138,22 +138,25 @@ void Dxl2Servo::hear_byte(Nanos t) {
 }
 
 void Dxl2Servo::resync_on_header() {
-    // A packet's body is byte-stuffed (FF FF FD gains an FD: e-manual, protocol2.md, Byte
-    // Stuffing), so FF FF FD 00 inside the body of the packet being received is the header of
-    // the next one: what came before it was a packet cut short (a combined fast-read reply a
-    // servo never finished). Only the CRC, which is not stuffed, may hold such bytes.
-    constexpr size_t kHeaderSize = 4, kLenEnd = 7, kCrcSize = 2;
-    if (rx_.size() <= kHeaderSize || !std::equal(dxl2::kHeader.begin(), dxl2::kHeader.end(), rx_.end() - kHeaderSize))
+    // FF FF FD 00 after a pause, inside the packet being received, is the header of the next
+    // request: what came before it was a packet cut short (a combined fast-read reply that a
+    // servo never finished). A pause, because a combined reply is not byte-stuffed (e-manual,
+    // protocol2.md, Fast Sync Read) and may hold those bytes, but its slots follow each other at
+    // once, while the host sends its next request only after its reply timeout.
+    constexpr size_t kHeaderSize = 4, kLenEnd = 7;
+    if (rx_.size() <= kHeaderSize || since_pause_ != kHeaderSize ||
+        !std::equal(dxl2::kHeader.begin(), dxl2::kHeader.end(), rx_.end() - kHeaderSize))
         return;
-    if (rx_.size() >= kLenEnd) {
-        const size_t packet_size = kLenEnd + (rx_[5] | (rx_[6] << 8));
-        if (rx_.size() > packet_size - kCrcSize) return;  // the header's bytes reach into the CRC
-    }
+    // A packet whose whole LEN has come is parsed whole, bad CRC or not.
+    if (rx_.size() >= kLenEnd && rx_.size() >= kLenEnd + (rx_[5] | (rx_[6] << 8))) return;
     rx_.erase(rx_.begin(), rx_.end() - kHeaderSize);
 }
 
 void Dxl2Servo::on_byte(uint8_t byte, Nanos t) {
     if (!rx_.empty() && t - last_byte_ > kRxGapReset) rx_.clear();
+    // A byte more than two byte times after the one before it follows a pause on the line.
+    const Nanos byte_ns = line_rate_ > 0 ? 10'000'000'000 / line_rate_ : 0;
+    since_pause_ = t - last_byte_ > 2 * byte_ns ? 1 : since_pause_ + 1;
     last_byte_ = t;
     // Only a servo waiting for its slot of a combined fast-read reply keeps what it hears (the
     // running CRC covers it), so that traffic that never ends a request cannot grow it.

@@ -149,9 +149,13 @@ const ServoGroup* group_of(const std::vector<ServoGroup>& groups, int id) {
 //! The bits of "overheating+overload" by the names of `reg`'s flags; nullopt naming the unknown one.
 std::optional<uint8_t> flag_bits(const registry::Register& reg, std::string_view names, std::string& error) {
     uint8_t bits = 0;
-    while (!names.empty()) {
+    for (;;) {
         const size_t plus = names.find('+');
         const std::string_view name = names.substr(0, plus);
+        if (name.empty()) {
+            error = "a flag name is missing (ID:FLAG[+FLAG][@S])";
+            return std::nullopt;
+        }
         const auto it = std::find_if(reg.flags.begin(), reg.flags.end(), [&](const auto& f) { return f.second == name; });
         if (it == reg.flags.end() || it->first > 7) {
             std::string known;
@@ -160,7 +164,8 @@ std::optional<uint8_t> flag_bits(const registry::Register& reg, std::string_view
             return std::nullopt;
         }
         bits = static_cast<uint8_t>(bits | (1u << it->first));
-        names = plus == std::string_view::npos ? std::string_view{} : names.substr(plus + 1);
+        if (plus == std::string_view::npos) break;
+        names = names.substr(plus + 1);
     }
     return bits;
 }

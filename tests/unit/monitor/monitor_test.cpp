@@ -162,20 +162,28 @@ TEST(View, EveryModelFitsEightyColumnsAndTheCsvHeader) {
     int id = 1;
     for (const registry::ServoModel& m : registry::servo_models()) {
         plans.push_back(plan_watch(m, id++));
-        std::vector<uint8_t> d(plans.back().length, 0xFF);  // every bit set: the widest values and every error
+        // The widest values: each register at its most negative (0x80 in its top byte), every
+        // error bit set in the 1-byte registers.
+        std::vector<uint8_t> d(plans.back().length, 0xFF);
+        for (const registry::Register* r : plans.back().registers)
+            if (r && r->size > 1) {
+                for (int b = 0; b < r->size; ++b) d[r->address - plans.back().first_address + b] = b + 1 == r->size ? 0x80 : 0x00;
+            }
         samples.push_back(decode_sample(plans.back(), 0x7F, d));
     }
-    const std::string table = table_view({"/dev/serial/by-id/usb-ROBOTIS_OpenRB-150_0123456789ABCDEF-if00", 1'000'000, 10, 9.9, 42, 1, 4'200'000'000},
-                                         plans, samples, 80);
-    std::istringstream lines(table);
-    std::string line;
-    size_t rows = 0;
-    while (std::getline(lines, line)) {
-        EXPECT_LE(line.size(), 80u) << line;
-        ++rows;
+    for (int width : {80, 45, 20}) {
+        const std::string table = table_view({"/dev/serial/by-id/usb-ROBOTIS_OpenRB-150_0123456789ABCDEF-if00", 1'000'000, 10, 9.9, 42, 1, 4'200'000'000},
+                                             plans, samples, width);
+        std::istringstream lines(table);
+        std::string line;
+        size_t rows = 0;
+        while (std::getline(lines, line)) {
+            EXPECT_LE(line.size(), static_cast<size_t>(width)) << line;
+            ++rows;
+        }
+        EXPECT_EQ(rows, 3 + plans.size()) << "status, titles, units, a row per servo";
+        EXPECT_NE(table.find('~'), std::string::npos) << "some errors were cut to fit";
     }
-    EXPECT_EQ(rows, 3 + plans.size()) << "status, titles, units, a row per servo";
-    EXPECT_NE(table.find('~'), std::string::npos) << "some errors were cut to fit";
     const size_t width = fields(csv_header(plans));
     for (size_t i = 0; i < plans.size(); ++i) {
         EXPECT_EQ(fields(csv_row(plans[i], samples[i])), width) << plans[i].model->name;
@@ -185,6 +193,26 @@ TEST(View, EveryModelFitsEightyColumnsAndTheCsvHeader) {
 }
 
 // The titles' units line: what the registry's units file says position and velocity are in.
+// A problem names the port, which may hold any byte: CSV quotes it (RFC 4180), JSON escapes
+// it, plain lines keep it one token, and no control byte reaches a terminal.
+TEST(View, ProblemTextsStayOneFieldAndPrintable) {
+    const WatchPlan p = plan_watch(model("XM430-W350"), 1);
+    Sample s;
+    s.id = 1;
+    s.state = SampleState::port_failed;
+    s.problem = "/dev/tty\x1b[2J,\"x\"\n\xff=1";
+    const std::string csv = csv_row(p, s);
+    EXPECT_EQ(csv.find('\n'), std::string::npos);
+    EXPECT_NE(csv.find(",\"/dev/tty\\x1B[2J,\"\"x\"\"\\x0A\\xFF=1\""), std::string::npos) << csv;
+    const std::string json = json_line(p, s);
+    EXPECT_EQ(json.find_first_of("\n\x1b\xff"), std::string::npos) << json;
+    const std::string plain = plain_line(p, s);
+    EXPECT_EQ(plain.find(' ', plain.find("errors=")), std::string::npos) << plain;
+    EXPECT_EQ(plain.rfind('='), plain.find("errors=") + 6) << plain;
+    const std::string table = table_view({"sim", 1'000'000, 10, 10, 1, 0, 0}, std::vector<WatchPlan>{p}, std::vector<Sample>{s}, 200);
+    EXPECT_EQ(table.find('\x1b'), std::string::npos) << table;
+}
+
 TEST(View, UnitsComeFromTheRegistry) {
     const std::vector<WatchPlan> plans{plan_watch(model("XM430-W350"), 1)};
     const Sample s = decode_sample(plans[0], 0, xm430_bytes(2048, 0, 0, 120, 30, 0, 0));
@@ -287,7 +315,8 @@ TEST(FaultList, ParsesNamesTimesAndRefusesWhatIsNotThere) {
     EXPECT_EQ(f[0].at, 1'500'000'000);
     EXPECT_EQ(f[1].bits, 0x01);
     EXPECT_EQ(f[1].at, 0);
-    for (const char* bad : {"7:overheating", "3:overheating", "1:hot", "1overheating", "1:overheating@-1", "1:overheating@x"}) {
+    for (const char* bad : {"7:overheating", "3:overheating", "1:hot", "1overheating", "1:overheating@-1", "1:overheating@x", "1:",
+                            "1:@5", "1:overheating+", "1:+overload"}) {
         EXPECT_TRUE(sim::parse_fault_list(bad, groups, error).empty()) << bad;
         EXPECT_FALSE(error.empty()) << bad;
     }

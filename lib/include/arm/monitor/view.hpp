@@ -28,12 +28,12 @@ struct RunStatus {
 std::string quantity_text(const WatchPlan& plan, const Sample& sample, size_t i);
 //! The unit symbol of quantity `i` on the first plan that has it ("" for none, or no plan).
 std::string quantity_unit(std::span<const WatchPlan> plans, size_t i);
-//! What the servo reports as wrong (fault_text), "no reply" / the problem when it did not
-//! answer, "none" when all is well.
+//! What the servo reports as wrong (fault_text), "no reply" / the problem (printable_text) when
+//! it did not answer, "none" when all is well.
 std::string errors_text(const WatchPlan& plan, const Sample& sample);
 
 //! The live screen: a status line, the column titles and one row per servo, every line at most
-//! `width` columns (the errors column is cut to fit, ending in '~').
+//! `width` columns (the errors column is cut to fit first, then the row, a cut ending in '~').
 std::string table_view(const RunStatus& status, std::span<const WatchPlan> plans, std::span<const Sample> samples,
                        int width = 80);
 

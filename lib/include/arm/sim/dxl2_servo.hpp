@@ -78,7 +78,7 @@ public:
     bool set_sensor(std::string_view register_name, int64_t raw);
 
 private:
-    //! Drops a packet cut short once the next one's header arrives (on_byte).
+    //! Drops a packet cut short once the next one's header arrives after a pause (on_byte).
     void resync_on_header();
     //! A reply waiting for its moment: a time, or its turn among the servos answering one request.
     struct Turn {
@@ -125,6 +125,9 @@ private:
     bool honor_return_delay_;
     Nanos time_ = 0;
     Nanos last_byte_ = 0;
+    //! Bytes heard since the last pause on the line (this one included): a header resyncs only
+    //! when its first byte came after a pause.
+    size_t since_pause_ = 0;
     int line_rate_ = 0;
     std::vector<uint8_t> rx_;     //!< bytes of the packet being received
     std::vector<uint8_t> heard_;  //!< bytes on the line since the last request (fast-read slots)
