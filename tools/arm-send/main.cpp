@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <set>
+#include <type_traits>
 
 #include "arm/connect/open_port.hpp"
 #include "arm/kinematics/fk.hpp"
@@ -25,7 +26,12 @@
 #include "arm/transport/latency_timer.hpp"
 #include "arm/transport/port.hpp"
 #include "arm/transport/timed_pacer.hpp"
+#include "arm/sim/servo_bus.hpp"
+#include "arm/simhost/sim_port.hpp"
 #include "cli.hpp"
+#include "dxl2_session.hpp"
+#include "packet_lines.hpp"
+#include "servo_cli.hpp"
 
 namespace {
 
@@ -42,6 +48,8 @@ constexpr const char* kTool = "arm-send";
 
 struct Options {
     armcli::ModelOptions model;
+    armcli::ServoOptions servo;  //!< --protocol dxl2 and --servo: 2.0 servos without an arm
+    std::string servos;          //!< --servos MODEL:IDS,...: each id's model
     std::string port;
     int baud = 0;
     std::string input = "bin";
@@ -121,22 +129,8 @@ private:
     bool fed_ = false, finished_ = false;
 };
 
-// arm-packet-decode starts a line with the capture offset and direction ("@0 > "): arm-send's
-// own "#N >" / "#N <" prefix says both.
-std::string strip_origin(std::string s) {
-    if (s.starts_with("@")) {
-        const size_t sp = s.find(' ');
-        s.erase(0, sp == std::string::npos ? s.size() : sp + 1);
-        if (s.size() >= 2 && (s[0] == '>' || s[0] == '<') && s[1] == ' ') s.erase(0, 2);
-    }
-    return s;
-}
-
-std::string hex_of(std::span<const std::uint8_t> b) {
-    std::string s;
-    arm::records::append_hex_bytes(s, b, false);
-    return s;
-}
+using armsend::hex_of;
+using armsend::strip_origin;
 
 class Session {
 public:
@@ -577,6 +571,140 @@ private:
     arm::motion::RequestGuard guard_{model_};
 };
 
+// The packets of standard input, one transaction at a time, then what the options ask for at the
+// end; returns the exit status.
+template <class S>
+int run_session(S& session, PacketInput& input, const Options& opt) {
+    arm::stream::Event ev;
+    std::optional<double> t_ms;
+    std::string error;
+    int status = 0;
+    while (!g_stop && input.next(ev, t_ms, error)) {
+        if constexpr (std::is_same_v<S, armsend::Dxl2Session>) {
+            if (t_ms) {
+                fmt::print(stderr, "{}: packet {}: {}: a timed stream is paced on an arm model only (leave out the "
+                                   "times with --protocol dxl2)\n",
+                           kTool, session.count() + 1, arm::records::time_field(*t_ms));
+                status = armcli::kExitUsage;
+                break;
+            }
+            status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes) : session.junk(ev);
+        } else {
+            status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes, t_ms) : session.junk(ev);
+        }
+        if (status) break;
+    }
+    if (!error.empty() && !status) {
+        fmt::print(stderr, "{}: {}\n", kTool, error);
+        status = armcli::kExitBadRecord;
+    }
+    const int signal_number = g_stop;
+    if (signal_number)
+        fmt::print(stderr, "{}: {}: stopped by {} after packet {}\n", kTool, opt.port,
+                   signal_number == SIGINT ? "SIGINT" : "SIGTERM", session.count());
+    if (!status && !signal_number && opt.read_back) status = session.read_back();
+    session.summary();
+    if constexpr (!std::is_same_v<S, armsend::Dxl2Session>)
+        if (opt.torque_off) session.torque_off();
+    if (opt.keep_going) session.keep_going_summary();
+    if (!status) status = session.first_failure();
+    // Interrupted: the shell's convention, 128 + the signal number (130 SIGINT, 143 SIGTERM).
+    if (!status && signal_number) status = 128 + signal_number;
+    return status;
+}
+
+void catch_signals() {
+    struct sigaction sa {};
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, nullptr);  // no SA_RESTART: a blocked read of stdin returns EINTR
+    sigaction(SIGTERM, &sa, nullptr);
+    signal(SIGPIPE, SIG_IGN);
+}
+
+// Whether the options ask for Protocol 2.0 servos without an arm.
+bool wants_dxl2(const Options& opt) {
+    return opt.servo.protocol == "dxl2" || !opt.servo.servo.empty() || !opt.servos.empty();
+}
+
+// The servos of --protocol dxl2: --servo's model for any id, --servos' per id. Prints what is
+// wrong and returns false on a bad combination.
+bool dxl2_servos(const CLI::App& app, const Options& opt, arm::dxl2check::ServoMap& map,
+                 std::vector<arm::sim::ServoGroup>& groups) {
+    const auto usage = [&](const std::string& why) {
+        fmt::print(stderr, "{}: {}\n", kTool, why);
+        return false;
+    };
+    if (app.count("--model") || opt.port.starts_with("sim:"))
+        return usage("--protocol, --servo and --servos are for Protocol 2.0 servos without an arm; --model's arm has "
+                     "its own protocol and servos (give one or the other)");
+    if (!opt.servo.protocol.empty() && opt.servo.protocol != "dxl2")
+        return usage(fmt::format("--protocol {}: without an arm arm-send speaks Protocol 2.0 only (dxl2); Protocol "
+                                 "1.0 and DC packets go to an arm model's servos (--model)",
+                                 opt.servo.protocol));
+    if (opt.sequential || opt.rate > 0 || opt.torque_off)
+        return usage("--sequential, --rate and --torque-off-on-exit need an arm model; not with --protocol dxl2");
+    bool bad = false;
+    map.fallback = armcli::servo_of(kTool, opt.servo, bad);
+    if (bad) return false;
+    if (map.fallback && map.fallback->protocol != 2)
+        return usage(fmt::format("--servo {}: that servo speaks Protocol 1.0 (an MX has a 1.0 and a 2.0 firmware: "
+                                 "MX-28, MX-28(2.0))",
+                                 map.fallback->name));
+    if (!opt.servos.empty()) {
+        std::string error;
+        groups = arm::sim::parse_servo_list(opt.servos, error);
+        if (groups.empty()) return usage(fmt::format("--servos {}: {}", arm::printable_quote(opt.servos), error));
+        for (const auto& g : groups) {
+            if (g.model->protocol != 2)
+                return usage(fmt::format("--servos: {} speaks Protocol 1.0; arm-send --protocol dxl2 talks to 2.0 "
+                                         "servos",
+                                         g.model->name));
+            for (int id : g.ids) map.by_id[id] = g.model;
+        }
+    }
+    if (!map.fallback && groups.empty())
+        return usage("Protocol 2.0 registers are named from a servo's control table: give --servo MODEL or --servos "
+                     "MODEL:IDS");
+    // The simulated bus without --servos: one servo of --servo's model at id 1 (its factory id).
+    if (groups.empty() && opt.port == "sim") groups.push_back({map.fallback, {1}, 0});
+    return true;
+}
+
+int run_dxl2(const CLI::App& app, const Options& opt) {
+    arm::dxl2check::ServoMap servos;
+    std::vector<arm::sim::ServoGroup> groups;
+    if (!dxl2_servos(app, opt, servos, groups)) return armcli::kExitUsage;
+    const arm::registry::ServoModel* shown = servos.fallback ? servos.fallback : groups.front().model;
+    // The line rate: --baud, else the rate the servo leaves the factory at (its baud_rate default).
+    const int baud = opt.baud > 0 ? opt.baud : armsend::initial_baud(*shown);
+    std::unique_ptr<arm::Transport> transport;
+    if (!opt.dry_run) {
+        if (const std::string w = arm::latency_timer_warning(opt.port); !w.empty()) fmt::print(stderr, "{}: {}\n", kTool, w);
+        arm::OpenResult r = opt.port == "sim" ? arm::open_sim_servos(groups, baud)
+                                              : arm::open_port(opt.port, baud, *arm::builtin_model("ai-arm"));
+        if (!r.transport) {
+            fmt::print(stderr, "{}: {}\n", kTool, r.error);
+            return armcli::kExitIo;
+        }
+        transport = std::move(r.transport);
+    }
+    catch_signals();
+    armsend::Dxl2Options o;
+    o.json = opt.json;
+    o.quiet = opt.quiet;
+    o.keep_going = opt.keep_going;
+    o.unsafe = opt.unsafe;
+    o.retries = opt.retries;
+    o.latency_ms = opt.latency_ms;
+    o.echo = opt.echo;
+    o.settle_timeout_s = opt.settle_timeout_s;
+    armsend::Dxl2Session session(o, std::move(servos), shown, transport.get(),
+                                 transport ? transport->name() : opt.port);
+    PacketInput input(opt.input == "hex", arm::stream::Protocols::dynamixel2);
+    return run_session(session, input, opt);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -585,16 +713,29 @@ int main(int argc, char** argv) {
         "transaction at a time, and prints each: the request and its replies decoded as "
         "arm-packet-decode prints them, and the round-trip time. Every packet is decoded first; "
         "one that would move a joint outside the model's limits is refused (exit 1) unless "
-        "--unsafe. --port sim runs the model's simulated arm in-process.",
+        "--unsafe. --port sim runs the model's simulated arm in-process. Without an arm, "
+        "--protocol dxl2 with --servo MODEL or --servos MODEL:IDS sends Protocol 2.0 packets to "
+        "registry servos, each write checked against the servo's control table.",
         kTool};
     armcli::configure_app(app, kTool);
     Options opt;
     armcli::add_model_options(app, opt.model);
+    app.add_option("--protocol", opt.servo.protocol,
+                   "Without an arm: dxl2 (Protocol 2.0), with --servo or --servos (default: the --servo's "
+                   "protocol). Not with --model")
+        ->check(CLI::IsMember({"dxl1", "dxl2", "dc"}))->type_name("dxl2");
+    armcli::add_servo_option(app, opt.servo);
+    app.add_option("--servos", opt.servos,
+                   "Protocol 2.0: each id's registry model, MODEL:IDS[,MODEL:IDS...] as arm-bus-sim "
+                   "takes them (XM430-W350:1-4,XL330-M288:5); with --port sim, the simulated servos")
+        ->type_name("MODEL:IDS,...");
     app.add_option("--port", opt.port,
                    "Serial port (/dev/ttyUSB0: libserialport), a pty or socat link (termios), or "
                    "sim / sim:MODEL (the simulated bus in-process)")
         ->type_name("PATH|sim|sim:MODEL");
-    app.add_option("--baud", opt.baud, "Line rate [bit/s] (default: the model's, 1000000 for ai-arm)")
+    app.add_option("--baud", opt.baud,
+                   "Line rate [bit/s] (default: the model's, 1000000 for ai-arm; Protocol 2.0: the servo's "
+                   "initial rate, 57600 for an XM430-W350)")
         ->check(CLI::Range(300, 4500000));
     app.add_option("--input", opt.input,
                    "Input format: bin (raw packets) or hex (hex text, one packet a line; a line "
@@ -615,10 +756,13 @@ int main(int argc, char** argv) {
         ->check(armcli::in_range(kRateHz))->type_name("HZ");
     app.add_flag("--read-back", opt.read_back,
                  "At the end, wait for the arm to stop, read every joint's present position and "
-                 "print 'joints q1..q5' and 'position x y z' (forward kinematics)");
+                 "print 'joints q1..q5' and 'position x y z' (forward kinematics); Protocol 2.0: read "
+                 "every servo addressed and print 'id N present_position RAW = DEG deg'");
     app.add_flag("--unsafe", opt.unsafe,
                  "Send packets the safety checks refuse: joints outside the model's limits, a tandem pair "
-                 "driven apart, writes of part of a register whose other byte is unknown, id/baud writes, RESET");
+                 "driven apart, writes of part of a register whose other byte is unknown, id/baud writes, RESET; "
+                 "Protocol 2.0: writes out of a register's range or its limits (goal_position within the "
+                 "position limits), of read-only, EEPROM or part of registers, FACTORY_RESET");
     app.add_flag("--dry-run", opt.dry_run, "Decode, check and print the packets without opening the port");
     app.add_flag("--torque-off-on-exit", opt.torque_off,
                  "On exit (end of input, an error, SIGINT or SIGTERM) switch off the torque of every "
@@ -654,6 +798,7 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "{}: no --port given (a serial port, a pty, or sim; run '{} --help')\n", kTool, kTool);
         return armcli::kExitUsage;
     }
+    if (wants_dxl2(opt)) return run_dxl2(app, opt);
     // --port sim:MODEL names the model too, unless --model says otherwise (before ARMKIT_MODEL).
     const bool port_names_model = opt.port.starts_with("sim:") && app.count("--model") == 0;
     auto model = port_names_model ? armcli::load_model(kTool, opt.port.substr(4)) : armcli::load_model(kTool, opt.model);
@@ -671,39 +816,10 @@ int main(int argc, char** argv) {
         }
         transport = std::move(r.transport);
     }
-    struct sigaction sa {};
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);  // no SA_RESTART: a blocked read of stdin returns EINTR
-    sigaction(SIGTERM, &sa, nullptr);
-    signal(SIGPIPE, SIG_IGN);
-
+    catch_signals();
     Session session(opt, *model, transport.get());
     const auto protocols = model->protocol == arm::Protocol::dc ? arm::stream::Protocols::dc
                                                                  : arm::stream::Protocols::dynamixel;
     PacketInput input(opt.input == "hex", protocols);
-    arm::stream::Event ev;
-    std::optional<double> t_ms;
-    std::string error;
-    int status = 0;
-    while (!g_stop && input.next(ev, t_ms, error)) {
-        status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes, t_ms) : session.junk(ev);
-        if (status) break;
-    }
-    if (!error.empty() && !status) {
-        fmt::print(stderr, "{}: {}\n", kTool, error);
-        status = armcli::kExitBadRecord;
-    }
-    const int signal_number = g_stop;
-    if (signal_number)
-        fmt::print(stderr, "{}: {}: stopped by {} after packet {}\n", kTool, opt.port,
-                   signal_number == SIGINT ? "SIGINT" : "SIGTERM", session.count());
-    if (!status && !signal_number && opt.read_back) status = session.read_back();
-    session.summary();
-    if (opt.torque_off) session.torque_off();
-    if (opt.keep_going) session.keep_going_summary();
-    if (!status) status = session.first_failure();
-    // Interrupted: the shell's convention, 128 + the signal number (130 SIGINT, 143 SIGTERM).
-    if (!status && signal_number) status = 128 + signal_number;
-    return status;
+    return run_session(session, input, opt);
 }

@@ -75,12 +75,10 @@ private:
     std::vector<std::uint8_t> pending_, carry_;
 };
 
-}  // namespace
-
-OpenResult open_sim(const Model& model, int baud, const SimPortOptions& o) {
-    OpenResult r;
+// The simulated line of an in-process port: timed (waits cost simulated time, not wall time).
+sim::BusOptions line_options(int baud, const SimPortOptions& o) {
     sim::BusOptions opt;
-    opt.baud = baud > 0 ? baud : model.serial.baud;
+    opt.baud = baud;
     opt.timed = true;
     opt.echo = o.echo;
     opt.faults.seed = o.seed;
@@ -88,6 +86,14 @@ OpenResult open_sim(const Model& model, int baud, const SimPortOptions& o) {
     opt.faults.corrupt = o.corrupt;
     opt.faults.delay_ns = static_cast<Nanos>(o.delay_ms * 1e6);
     opt.faults.dead = o.dead;
+    return opt;
+}
+
+}  // namespace
+
+OpenResult open_sim(const Model& model, int baud, const SimPortOptions& o) {
+    OpenResult r;
+    const sim::BusOptions opt = line_options(baud > 0 ? baud : model.serial.baud, o);
     std::string error;
     auto bus = sim::make_model_bus(model, opt, error);
     if (!bus) {
@@ -96,6 +102,15 @@ OpenResult open_sim(const Model& model, int baud, const SimPortOptions& o) {
     }
     sim::Bus& line = *bus;
     r.transport = std::make_unique<SimTransport>(std::move(bus), line, "sim:" + model.name, opt.baud);
+    return r;
+}
+
+OpenResult open_sim_servos(const std::vector<sim::ServoGroup>& groups, int baud, const SimPortOptions& o) {
+    OpenResult r;
+    const sim::BusOptions opt = line_options(baud, o);
+    auto bus = sim::make_servo_bus(groups, opt);
+    sim::Bus& line = *bus;
+    r.transport = std::make_unique<SimTransport>(std::move(bus), line, "sim", opt.baud);
     return r;
 }
 

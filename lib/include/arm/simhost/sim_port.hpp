@@ -7,6 +7,7 @@
 
 #include "arm/model/model.hpp"
 #include "arm/sim/bus.hpp"
+#include "arm/sim/servo_bus.hpp"
 #include "arm/transport/port.hpp"
 
 namespace arm {
@@ -24,6 +25,10 @@ struct SimPortOptions {
 //! In-process simulator backend (transport/sim.cpp) running the model's simulated bus on a
 //! simulated clock, at the model's baud rate (or `baud` when > 0).
 OpenResult open_sim(const Model& model, int baud, const SimPortOptions& options = {});
+
+//! The same backend over registry servos (arm-bus-sim --servos' bus, sim/servo_bus.hpp) at
+//! `baud` [bit/s]; the port is named "sim".
+OpenResult open_sim_servos(const std::vector<sim::ServoGroup>& groups, int baud, const SimPortOptions& options = {});
 
 //! The same backend over a bus the caller keeps (and may look into: a test that checks the
 //! simulated servos' tables); `bus` must outlive the transport.
