@@ -118,15 +118,13 @@ std::string check_write(const ServoModel& m, const Write& w) {
     return "";
 }
 
-// A broadcast write: checked on the model of every servo the map names, and on the fallback.
+// A broadcast write: checked on the model of every servo the map names (the message naming that
+// servo), and on the fallback's for the others (naming the broadcast id).
 std::string check_broadcast(const ServoMap& servos, const Write& w) {
-    std::vector<const ServoModel*> models;
-    for (const auto& [id, m] : servos.by_id) models.push_back(m);
-    if (servos.fallback) models.push_back(servos.fallback);
-    if (models.empty()) return "a broadcast write, and no servo model given (--servo or --servos)";
-    for (const ServoModel* m : models)
-        if (std::string e = check_write(*m, w); !e.empty()) return e;
-    return "";
+    if (servos.by_id.empty() && !servos.fallback) return "a broadcast write, and no servo model given (--servo or --servos)";
+    for (const auto& [id, m] : servos.by_id)
+        if (std::string e = check_write(*m, {id, w.address, w.data}); !e.empty()) return e;
+    return servos.fallback ? check_write(*servos.fallback, w) : "";
 }
 
 }  // namespace
