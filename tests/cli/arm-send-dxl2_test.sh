@@ -90,6 +90,12 @@ expect_rc 5 timeout 10 "$B/arm-send" --protocol dxl2 --servo XM430-W350 --port s
 grep -q "^#2 < dxl2 status id=1 error=none model_number=1020" "$T/out" || fail "--keep-going stopped: $(cat "$T/out")"
 grep -q "2 sent, 0 no reply, 0 refused, 1 replied with error bits" "$T/err" || fail "--keep-going summary: $(cat "$T/err")"
 
+# docs/cli.md's pipeline: broadcast PING of the simulated bus in-process, every servo in id order.
+echo "ping all" | enc > "$T/all.bin"
+expect_rc 0 timeout 10 "$B/arm-send" --protocol dxl2 --servos 'XM430-W350:1-4,XL330-M288:5' --port sim < "$T/all.bin"
+[ "$(grep -c '^#1 < dxl2 status id=' "$T/out")" = 5 ] || fail "ping all in-process: $(cat "$T/out")"
+grep -q "^#1 < dxl2 status id=5 error=none model_number=1200 (XL330-M288)" "$T/out" || fail "ping all: the XL330-M288"
+
 # ---- refusals: exit 1, the packet named, the servo's table checked ------------------------------
 refused() {  # refused WHAT ARM-SEND-OPTIONS... < packets
     local want=$1; shift
