@@ -50,6 +50,7 @@ usage "speaks Protocol 1.0" --servo AX-12A
 usage "speaks Protocol 1.0" --servos AX-12A:1
 usage "no such servo" --servo XM999
 usage "need an arm model" --servo XM430-W350 --sequential
+usage "need an arm model" --servo XM430-W350 --rate 10
 usage "no servo model named" --servos XM999:1
 
 # ---- in-process: --port sim, one XM430-W350 at id 1 at its initial rate -----------------------------
@@ -204,6 +205,14 @@ o "^#2 < dxl2 status id=2 error=none present_position=2048" "level 1: READ"
 o "^#3 = rtt [0-9.]* ms, 1 attempt, no reply expected$" "level 1: WRITE"
 [ "$(grep -c '^#3 < ' "$T/out")" = 0 ] || fail "level 1: a WRITE answered"
 o "^#4 < dxl2 status id=2 error=none led=1" "level 1: the WRITE took"
+
+# --torque-off-on-exit: torque on, then off again at the end of input; the next run reads it 0.
+echo "write 3 torque_enable 1" | enc > "$T/torque.bin"
+expect_rc 0 timeout 30 "${SEND[@]}" --torque-off-on-exit < "$T/torque.bin"
+o "^#1 > dxl2 write id=3 torque_enable=0 checksum=ok" "torque off on exit"
+echo "read 3 torque_enable" | enc > "$T/torque-read.bin"
+expect_rc 0 timeout 30 "${SEND[@]}" < "$T/torque-read.bin"
+o "^#1 < dxl2 status id=3 error=none torque_enable=0" "torque still on after --torque-off-on-exit"
 
 # A refused packet is never sent, nor anything after it: the simulator's log gains no byte.
 before=$(wc -c < "$T/bus.log")

@@ -214,6 +214,28 @@ int Dxl2Session::read_back() {
     return flush();
 }
 
+void Dxl2Session::torque_off() {
+    if (!master_) return;
+    for (int id : addressed_) {
+        if (id > arm::dxl2::kMaxId) continue;
+        const arm::registry::ServoModel* m = servos_.model_of(id);
+        if (!m) m = master_->servo_model(id);
+        const arm::registry::Register* reg = m ? m->find("torque_enable") : nullptr;
+        const auto off = reg ? arm::registry::encode_value(*reg, 0) : std::nullopt;
+        if (!off) {
+            error(fmt::format("torque off id {}: no servo model with a torque_enable register for this id", id));
+            continue;
+        }
+        const auto bytes = arm::dxl2::write(static_cast<std::uint8_t>(id), reg->address, *off);
+        const arm::TransactionResult r = master_->send(bytes);
+        if (r.status != arm::TransactionStatus::ok)
+            error(fmt::format("torque off id {}: {}", id, r.message));
+        else if (!opt_.quiet)
+            print_transaction(bytes, r);
+    }
+    flush();
+}
+
 void Dxl2Session::summary() {
     if (!master_ || opt_.quiet) return;
     const arm::BusTotals& t = master_->totals();

@@ -43,6 +43,8 @@ public:
     int read_back();
     //! A read-back READ that gave no reading: says why, returns its exit status.
     int read_failure(int id, const arm::PositionReading& p);
+    //! --torque-off-on-exit: Torque Enable 0 on every servo addressed.
+    void torque_off();
     //! After a run that retried or rejected a reply: what the bus met.
     void summary();
     //! --keep-going: what became of the packets.

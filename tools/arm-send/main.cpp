@@ -604,8 +604,7 @@ int run_session(S& session, PacketInput& input, const Options& opt) {
                    signal_number == SIGINT ? "SIGINT" : "SIGTERM", session.count());
     if (!status && !signal_number && opt.read_back) status = session.read_back();
     session.summary();
-    if constexpr (!std::is_same_v<S, armsend::Dxl2Session>)
-        if (opt.torque_off) session.torque_off();
+    if (opt.torque_off) session.torque_off();
     if (opt.keep_going) session.keep_going_summary();
     if (!status) status = session.first_failure();
     // Interrupted: the shell's convention, 128 + the signal number (130 SIGINT, 143 SIGTERM).
@@ -642,8 +641,8 @@ bool dxl2_servos(const CLI::App& app, const Options& opt, arm::dxl2check::ServoM
         return usage(fmt::format("--protocol {}: without an arm arm-send speaks Protocol 2.0 only (dxl2); Protocol "
                                  "1.0 and DC packets go to an arm model's servos (--model)",
                                  opt.servo.protocol));
-    if (opt.sequential || opt.rate > 0 || opt.torque_off)
-        return usage("--sequential, --rate and --torque-off-on-exit need an arm model; not with --protocol dxl2");
+    if (opt.sequential || opt.rate > 0)
+        return usage("--sequential and --rate need an arm model; not with --protocol dxl2");
     bool bad = false;
     map.fallback = armcli::servo_of(kTool, opt.servo, bad);
     if (bad) return false;
