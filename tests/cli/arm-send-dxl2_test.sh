@@ -53,6 +53,8 @@ usage "need an arm model" --servo XM430-W350 --sequential
 usage "need an arm model" --servo XM430-W350 --rate 10
 usage "no servo model named" --servos XM999:1
 
+X=(--servo XM430-W350)
+
 # ---- in-process: --port sim, one XM430-W350 at id 1 at its initial rate -----------------------------
 # PING: model number 1020 (XM430-W350 page, Model Number(0)). The round trip at the initial
 # 57600 bit/s (Baud Rate(8) = 1): the 10-byte PING and the 14-byte status, 10 bits a byte, are
@@ -97,6 +99,38 @@ expect_rc 0 timeout 10 "$B/arm-send" --protocol dxl2 --servos 'XM430-W350:1-4,XL
 [ "$(grep -c '^#1 < dxl2 status id=' "$T/out")" = 5 ] || fail "ping all in-process: $(cat "$T/out")"
 grep -q "^#1 < dxl2 status id=5 error=none model_number=1200 (XL330-M288)" "$T/out" || fail "ping all: the XL330-M288"
 
+# The alert bit (bit 7 of the error byte: a hardware error, protocol2.md Status Packet) alone is a
+# failure too, by name: a scripted servo on a pty of its own answers the PING with error 0x80
+# (--latency-ms 5000: a Python script on a loaded machine answers late, never wrongly).
+cat > "$T/alert.py" <<'PY'
+import os, sys, time
+def crc16(data):
+    crc = 0
+    for b in data:
+        crc ^= b << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x8005) if crc & 0x8000 else (crc << 1)
+            crc &= 0xFFFF
+    return crc
+master, slave = os.openpty()
+open(sys.argv[1] + ".tmp", "w").write(os.ttyname(slave) + "\n")
+os.rename(sys.argv[1] + ".tmp", sys.argv[1])
+got, end = b"", time.time() + 20
+while len(got) < 10 and time.time() < end:
+    got += os.read(master, 64)
+# Status of id 1: LEN 7 = INST, ERR, model number 1020 (FC 03), firmware 0, CRC(2).
+body = bytes([0xFF, 0xFF, 0xFD, 0x00, 0x01, 0x07, 0x00, 0x55, 0x80, 0xFC, 0x03, 0x00])
+os.write(master, body + crc16(body).to_bytes(2, "little"))
+time.sleep(1)
+PY
+timeout 30 python3 "$T/alert.py" "$T/alert.pty" &
+PIDS+=($!)
+for _ in $(seq 100); do [ -s "$T/alert.pty" ] && break; sleep 0.05; done
+expect_rc 5 timeout 10 "$B/arm-send" --protocol dxl2 "${X[@]}" --port "$(cat "$T/alert.pty")" --baud 1000000 --retries 0 --latency-ms 5000 < "$T/ping.bin"
+grep -q "^#1 < dxl2 status id=1 error=alert " "$T/out" || fail "alert status: $(cat "$T/out")"
+grep -q "^#1 = error alert from id 1, rtt" "$T/out" || fail "alert line: $(cat "$T/out")"
+grep -q "id 1 replied with error 80 (alert)" "$T/err" || fail "alert message: $(cat "$T/err")"
+
 # ---- refusals: exit 1, the packet named, the servo's table checked ------------------------------
 refused() {  # refused WHAT ARM-SEND-OPTIONS... < packets
     local want=$1; shift
@@ -106,7 +140,6 @@ refused() {  # refused WHAT ARM-SEND-OPTIONS... < packets
     grep -q "(refused; --unsafe sends it)" "$T/err" || fail "refusal does not say --unsafe: $(cat "$T/err")"
     [ ! -s "$T/out" ] || fail "a refused packet was sent: $(cat "$T/out")"
 }
-X=(--servo XM430-W350)
 # goal_position (116, 4 bytes) 4096 and -1: outside Min/Max Position Limit(52, 48) defaults 0..4095.
 refused "goal_position 4096 is outside 0..4095" "${X[@]}" < <(hex2 "1 3 116 0 0x00 0x10 0 0")
 refused "goal_position -1 is outside 0..4095" "${X[@]}" < <(hex2 "1 3 116 0 0xff 0xff 0xff 0xff")
