@@ -64,7 +64,6 @@ Dxl2Session::Dxl2Session(const Dxl2Options& opt, arm::dxl2check::ServoMap servos
     : opt_(opt),
       servos_(std::move(servos)),
       printer_servo_(printer_servo),
-      transport_(transport),
       port_(std::move(port)),
       text_printer_(printer_options(false, printer_servo)),
       json_printer_(printer_options(true, printer_servo)) {

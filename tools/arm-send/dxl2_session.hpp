@@ -66,7 +66,6 @@ private:
     Dxl2Options opt_;
     arm::dxl2check::ServoMap servos_;
     const arm::registry::ServoModel* printer_servo_;
-    arm::Transport* transport_;
     std::string port_;
     std::optional<arm::BusMaster> master_;
     arm::text::Printer text_printer_, json_printer_;
