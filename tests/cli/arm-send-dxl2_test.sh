@@ -171,6 +171,12 @@ refused "id 5: goal_current 1500 is outside its range -1193..1193 (XM430-W350)" 
     < <(hex2 "0xfe 3 102 0 0xdc 0x05")
 refused "id 4: no servo model for this id" --servos XM430-W350:1-3 < <(hex2 "4 3 65 0 1")
 refused "sync_write: its entries are not ID and DATA" "${X[@]}" < <(hex2 "0xfe 0x83 116 0 4 0 1 100 0")
+# The e-manual's PING of id 1 ends in CRC 19 4E (0x4E19, little-endian); with 4F in its place it
+# is no packet: refused, both CRCs named, nothing sent.
+expect_rc 1 timeout 10 "$B/arm-send" --protocol dxl2 "${X[@]}" --port sim --input hex <<< "ff ff fd 00 01 03 00 01 19 4f"
+grep -q "packet 1: the dynamixel2 packet at offset 0 has a bad CRC: CRC 4F19, expected 4E19" "$T/err" \
+    || fail "bad CRC: $(cat "$T/err")"
+[ ! -s "$T/out" ] || fail "a packet with a bad CRC was sent"
 # What the checks pass, they send: the broadcast LED write and a goal inside the limits.
 expect_rc 0 timeout 10 "$B/arm-send" --protocol dxl2 "${X[@]}" --port sim --input hex < <(hex2 "0xfe 3 65 0 1" "1 3 116 0 0 8 0 0")
 grep -q "^#1 = rtt 0.000 ms, 1 attempt, no reply expected$" "$T/out" || fail "broadcast write: $(cat "$T/out")"
