@@ -28,7 +28,11 @@ LOCKS = ("torque_enable", "lock")
 SIZES = (1, 2, 4, 6)
 TOP_KEYS = {"name": str, "model_number": int, "protocol": int, "source": str, "source_commit": str,
             "eeprom_lock": str, "conversion": dict, "registers": list, "baud_rates": dict}
-OPTIONAL_TOP_KEYS = {"baud_clock": int, "operating_modes": list, "no_load_speed": dict}
+OPTIONAL_TOP_KEYS = {"baud_clock": int, "operating_modes": list, "no_load_speed": dict, "bulk_read": bool,
+                     "multi_turn": dict}
+# The MX series answers Protocol 1.0's BULK_READ and has the multi-turn mode (data/servos/MX-28.toml
+# cites the pages); the AX and RX do neither.
+MX_1_0_NAME = re.compile(r"MX-[0-9]+")
 REG_KEYS = {"name": str, "address": int, "size": int, "access": str, "area": str, "min": int, "max": int,
             "unit": str}
 OPTIONAL_REG_KEYS = {"default": int, "encoding": str, "description": str, "limit": str, "limit_min": str,
@@ -128,7 +132,7 @@ class Checker:
                 self.err(fname, f"key '{key}' must be a {typ.__name__}")
                 ok = False
         for key, typ in OPTIONAL_TOP_KEYS.items():
-            if key in doc and (not isinstance(doc[key], typ) or isinstance(doc[key], bool)):
+            if key in doc and (not isinstance(doc[key], typ) or (typ is not bool and isinstance(doc[key], bool))):
                 self.err(fname, f"key '{key}' must be a {typ.__name__}")
                 ok = False
         for key in doc:
@@ -236,6 +240,7 @@ class Checker:
         self.check_bauds(fname, doc, regs)
         self.check_modes(fname, doc, regs)
         self.check_no_load_speed(fname, doc)
+        self.check_mx_1_0(fname, doc, regs)
         mn = regs.get("model_number")
         if mn is not None and mn.get("default") != doc["model_number"]:
             self.err(fname, f"default {mn.get('default')} differs from model_number {doc['model_number']}",
@@ -328,6 +333,33 @@ class Checker:
             v = speed.get(key)
             if not isinstance(v, (int, float)) or isinstance(v, bool) or v <= 0:
                 self.err(fname, f"no_load_speed.{key} must be a positive number")
+
+    def check_mx_1_0(self, fname, doc, regs):
+        """bulk_read and multi_turn: Protocol 1.0 facts of the MX series, on every MX 1.0 file and no
+        other; multi_turn's angle_limits a value both angle limits hold, its goal range within
+        goal_position's, and the registers the mode uses present."""
+        mx = doc["protocol"] == 1 and MX_1_0_NAME.fullmatch(doc["name"]) is not None
+        if doc.get("bulk_read", False) != mx:
+            self.err(fname, "bulk_read = true belongs on every Protocol 1.0 MX file and no other", "bulk_read")
+        turn = doc.get("multi_turn")
+        if (turn is not None) != mx:
+            self.err(fname, "multi_turn belongs on every Protocol 1.0 MX file and no other", "multi_turn")
+        if turn is None:
+            return
+        if set(turn) != {"angle_limits", "goal_min", "goal_max"}:
+            self.err(fname, f"multi_turn has keys {sorted(turn)}; it takes angle_limits, goal_min, goal_max", "multi_turn")
+            return
+        for rname in ("cw_angle_limit", "ccw_angle_limit", "goal_position", "present_position",
+                      "multi_turn_offset", "resolution_divider"):
+            if rname not in regs:
+                self.err(fname, f"multi_turn but no register {rname}", "multi_turn")
+                return
+        for rname in ("cw_angle_limit", "ccw_angle_limit"):
+            if not regs[rname]["min"] <= turn["angle_limits"] <= regs[rname]["max"]:
+                self.err(fname, f"angle_limits {turn['angle_limits']} is outside {rname}'s range", "multi_turn")
+        goal = regs["goal_position"]
+        if not goal["min"] <= turn["goal_min"] <= turn["goal_max"] <= goal["max"]:
+            self.err(fname, f"goal range {turn['goal_min']}..{turn['goal_max']} is not within goal_position's", "multi_turn")
 
     def check_modes(self, fname, doc, regs):
         reg = regs.get("operating_mode")

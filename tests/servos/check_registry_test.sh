@@ -165,6 +165,24 @@ rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
 plant "$rx" 's/^no_load_speed = \{ rpm = 64,/no_load_speed = { rpm = 0,/'
 expect_fault "no-load speed not positive" '^RX-64\.toml: no_load_speed\.rpm must be a positive number'
 
+# The MX series' Protocol 1.0 facts: BULK_READ and the multi-turn mode (MX-28's file), on no AX/RX.
+mx=$d/MX-28.toml
+rm -rf "$d" && mkdir "$d" && cp "$data/MX-28.toml" "$data/units.toml" "$d/"
+plant "$mx" '/^bulk_read = true$/d'
+expect_fault "MX 1.0 without bulk_read" '^MX-28\.toml: bulk_read: bulk_read = true belongs on every Protocol 1\.0 MX file'
+
+rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
+plant "$rx" 's/^(baud_clock = 2000000)$/\1\nbulk_read = true/'
+expect_fault "bulk_read on an RX" '^RX-64\.toml: bulk_read: bulk_read = true belongs on every Protocol 1\.0 MX file and no other'
+
+rm -rf "$d" && mkdir "$d" && cp "$data/MX-28.toml" "$data/units.toml" "$d/"
+plant "$mx" 's/^multi_turn = \{ angle_limits = 4095,/multi_turn = { angle_limits = 4096,/'
+expect_fault "multi-turn angle limits outside their range" "^MX-28\.toml: multi_turn: angle_limits 4096 is outside cw_angle_limit's range"
+
+rm -rf "$d" && mkdir "$d" && cp "$data/MX-28.toml" "$data/units.toml" "$d/"
+plant "$mx" 's/goal_max = 28672 \}/goal_max = 28673 }/'
+expect_fault "multi-turn goal range wider than goal_position's" "^MX-28\.toml: multi_turn: goal range -28672\.\.28673 is not within goal_position's"
+
 if [ $fail -ne 0 ]; then
     echo "check_registry_test: FAILED" >&2
     exit 1

@@ -69,8 +69,12 @@ Result encode_sync_write(const ServoModel& s, const Command& c, Bytes& p) {
     return std::nullopt;
 }
 
-// BULK_READ of Protocol 1.0 (MX series; e-manual, MX-28 "Bulk Read"): 00 {LEN ID ADDR}...
+// BULK_READ of Protocol 1.0 (e-manual, docs/en/dxl/protocol1.md, Bulk Read): 00 {LEN ID ADDR}...,
+// for a model whose registry file says it answers it (the MX series; bulk_read = true).
 Result encode_bulk_read(const ServoModel& s, const Command& c, Bytes& p) {
+    if (!s.bulk_read)
+        return fmt::format("the {} does not answer Protocol 1.0's BULK_READ (data/servos/{}.toml has no bulk_read; "
+                           "the MX series does): read each servo with 'read'", s.name, s.name);
     std::vector<dxl::BulkReadEntry> entries;
     std::vector<int> ids;
     for (const auto& b : c.bulk) {

@@ -347,6 +347,43 @@ void parse_no_load_speed(const toml::table& doc, ServoModel& m, const std::strin
     m.no_load_volts = *volts;
 }
 
+// bulk_read = true | false: a Protocol 1.0 fact (every 2.0 firmware has BULK_READ).
+void parse_bulk_read(const toml::table& doc, ServoModel& m, const std::string& origin) {
+    const auto* node = doc.get("bulk_read");
+    if (!node) return;
+    const auto* v = node->as_boolean();
+    if (!v) throw RegistryError(fmt::format("{}: 'bulk_read' must be true or false", where(origin, *node)));
+    if (m.protocol != 1) throw RegistryError(fmt::format("{}: 'bulk_read' is for Protocol 1.0 models", where(origin, *node)));
+    m.bulk_read = v->get();
+}
+
+// multi_turn = { angle_limits = L, goal_min = A, goal_max = B }: L a value both angle limits can
+// hold, A..B within goal_position's range, and the registers the mode uses present.
+void parse_multi_turn(const toml::table& doc, ServoModel& m, const std::string& origin) {
+    const auto* node = doc.get("multi_turn");
+    if (!node) return;
+    const auto* t = node->as_table();
+    const auto limits = t ? (*t)["angle_limits"].value<int64_t>() : std::nullopt;
+    const auto lo = t ? (*t)["goal_min"].value<int64_t>() : std::nullopt;
+    const auto hi = t ? (*t)["goal_max"].value<int64_t>() : std::nullopt;
+    const std::string at = where(origin, *node);
+    if (!limits || !lo || !hi || t->size() != 3)
+        throw RegistryError(fmt::format("{}: 'multi_turn' must be {{ angle_limits = L, goal_min = A, goal_max = B }}", at));
+    for (const char* name : {"cw_angle_limit", "ccw_angle_limit", "goal_position", "present_position",
+                             "multi_turn_offset", "resolution_divider"})
+        if (!has_register(m, name)) throw RegistryError(fmt::format("{}: 'multi_turn' but no register {}", at, name));
+    for (const char* name : {"cw_angle_limit", "ccw_angle_limit"}) {
+        const Register* r = m.find(name);
+        if (*limits < r->min || *limits > r->max)
+            throw RegistryError(fmt::format("{}: angle_limits {} is outside {}'s range {}..{}", at, *limits, name, r->min, r->max));
+    }
+    const Register* goal = m.find("goal_position");
+    if (*lo > *hi || *lo < goal->min || *hi > goal->max)
+        throw RegistryError(fmt::format("{}: goal_min..goal_max {}..{} is not within goal_position's range {}..{}", at,
+                                        *lo, *hi, goal->min, goal->max));
+    m.multi_turn = MultiTurn{*limits, *lo, *hi};
+}
+
 }  // namespace
 
 ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
@@ -378,6 +415,8 @@ ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
     parse_bauds(doc, m, origin);
     parse_modes(doc, m, origin);
     parse_no_load_speed(doc, m, origin);
+    parse_bulk_read(doc, m, origin);
+    parse_multi_turn(doc, m, origin);
     for (const auto& r : m.registers) {
         const auto unit = std::find_if(units.begin(), units.end(), [&](const Unit& u) { return u.name == r.unit; });
         if (!unit->conversion_key.empty() && !m.conversion.count(unit->conversion_key))

@@ -84,6 +84,10 @@ Dxl1Servo::Addresses Dxl1Servo::addresses_of(const ServoModel& m) {
     a.moving = address_of(m, "moving");
     a.lock = address_of(m, "lock");
     a.firmware_version = address_of(m, "firmware_version");
+    if (m.multi_turn) {
+        a.multi_turn_offset = address_of(m, "multi_turn_offset");
+        a.resolution_divider = address_of(m, "resolution_divider");
+    }
     const auto ram = std::find_if(m.registers.begin(), m.registers.end(),
                                   [](const Register& r) { return r.area == registry::Area::ram; });
     a.ram_start = ram == m.registers.end() ? m.table_size() : ram->address;
@@ -108,7 +112,7 @@ Dxl1Servo::Dxl1Servo(const ServoModel& model, std::uint8_t id, int position, int
 }
 
 void Dxl1Servo::power_on_state() {
-    set_reg(a_.goal_position, static_cast<int>(std::lround(position_)));
+    set_reg(a_.goal_position, present_of(position_));
     // Supplied at the voltage its no-load speed is given for [0.1 V].
     memory_[a_.present_voltage] = static_cast<std::uint8_t>(std::lround(model_->no_load_volts * 10));
     memory_[a_.present_temperature] = kRestTemperature;
@@ -136,6 +140,36 @@ bool Dxl1Servo::wheel_mode(const std::vector<std::uint8_t>& image) const {
     return reg_in(image, a_.cw_angle_limit) == 0 && reg_in(image, a_.ccw_angle_limit) == 0;
 }
 
+bool Dxl1Servo::multi_turn_mode(const std::vector<std::uint8_t>& image) const {
+    const auto& mt = model_->multi_turn;
+    return mt && reg_in(image, a_.cw_angle_limit) == mt->angle_limits && reg_in(image, a_.ccw_angle_limit) == mt->angle_limits;
+}
+
+// Multi-turn mode: Present Position = Real Position / Resolution Divider + Multi-turn Offset
+// (e-manual, control_table_resolution_divider.md); the goal is read the same way back.
+double Dxl1Servo::goal_real() const {
+    const int goal = static_cast<std::int16_t>(reg(a_.goal_position));
+    if (!multi_turn_mode(memory_)) return goal;
+    const int offset = static_cast<std::int16_t>(reg(*a_.multi_turn_offset));
+    return static_cast<double>(goal - offset) * memory_[*a_.resolution_divider];
+}
+
+int Dxl1Servo::present_of(double real) const {
+    if (!multi_turn_mode(memory_)) return std::clamp(static_cast<int>(std::lround(real)), 0, position_max_);
+    const int offset = static_cast<std::int16_t>(reg(*a_.multi_turn_offset));
+    // The divider divides whole units (the e-manual's 2048 / 4 = 512): the integer quotient.
+    const int present = static_cast<int>(std::floor(real / memory_[*a_.resolution_divider])) + offset;
+    const Register* r = model_->at(a_.present_position);
+    return static_cast<int>(std::clamp<std::int64_t>(present, r->min, r->max));
+}
+
+// A whole turn is position_span_ticks over position_span_deg in multi-turn mode (4,096 over 360
+// deg on an MX); joint and wheel mode keep the joint range over its span.
+double Dxl1Servo::units_per_deg() const {
+    if (!multi_turn_mode(memory_)) return units_per_deg_;
+    return turn_units_ / conversion(*model_, "position_span_deg");
+}
+
 double Dxl1Servo::max_speed_units_per_s() const { return model_->no_load_rpm * kDegPerRev / kSecondsPerMinute * units_per_deg_; }
 
 double Dxl1Servo::speed_units_per_s() const {
@@ -143,19 +177,19 @@ double Dxl1Servo::speed_units_per_s() const {
     // 0 = no speed control: the no-load speed, which no other value exceeds (e-manual, Moving Speed).
     const double rpm_per_unit = conversion(*model_, "velocity_rpm_per_unit");
     const double rpm = s == 0 ? model_->no_load_rpm : std::min(s * rpm_per_unit, model_->no_load_rpm);
-    return rpm * kDegPerRev / kSecondsPerMinute * units_per_deg_;
+    return rpm * kDegPerRev / kSecondsPerMinute * units_per_deg();
 }
 
 void Dxl1Servo::update_motion_registers() {
     const bool wheel = wheel_mode(memory_);
     const bool torque = memory_[a_.torque_enable] != 0;
-    const int goal = reg(a_.goal_position);
+    const double goal = goal_real();
     const bool moving = torque && (wheel ? (reg(a_.moving_speed) & kMagnitudeMask) != 0 : position_ != goal);
-    set_reg(a_.present_position, std::clamp(static_cast<int>(std::lround(position_)), 0, position_max_));
+    set_reg(a_.present_position, present_of(position_));
     memory_[a_.moving] = moving ? 1 : 0;
     int speed = 0;
     if (moving) {
-        const double rpm = speed_units_per_s() / units_per_deg_ * kSecondsPerMinute / kDegPerRev;
+        const double rpm = speed_units_per_s() / units_per_deg() * kSecondsPerMinute / kDegPerRev;
         const int units = static_cast<int>(std::lround(rpm / conversion(*model_, "velocity_rpm_per_unit")));
         // Bit 10 set = turning CW, i.e. towards smaller positions.
         const bool cw = wheel ? (reg(a_.moving_speed) & kDirectionBit) != 0 : goal < position_;
@@ -177,7 +211,7 @@ void Dxl1Servo::advance_to(Nanos t) {
                 position_ = std::fmod(std::fmod(position_, turn_units_) + turn_units_, turn_units_);
             }
         } else {
-            const double goal = reg(a_.goal_position);
+            const double goal = goal_real();
             const double diff = goal - position_;
             position_ = std::abs(diff) <= step ? goal : position_ + std::copysign(step, diff);
         }
@@ -221,7 +255,23 @@ std::uint8_t Dxl1Servo::check_mode_and_lock(std::uint16_t address, std::span<con
     // takes the magnitude bits only (e-manual, Moving Speed: 0 ~ 1,023 and 0 ~ 2,047).
     if (covers(a_.moving_speed) && !wheel_mode(next) && (reg_in(next, a_.moving_speed) & ~kMagnitudeMask))
         return dxl::kErrRange;
+    if (covers(a_.goal_position)) return check_goal_in_mode(next);
     return 0;
+}
+
+// Goal Position's range in the mode the write leaves the servo in, as the range error: 0 ~ 4,095
+// in joint mode (the angle limits' range, "the same as Goal Position"), -28,672 ~ 28,672 in
+// multi-turn mode (e-manual, control_table_mx_goal_position.md); the register's own bounds are the
+// widest of them. Wheel mode does not use the goal.
+std::uint8_t Dxl1Servo::check_goal_in_mode(const std::vector<std::uint8_t>& next) const {
+    if (wheel_mode(next)) return 0;
+    const int goal = static_cast<std::int16_t>(reg_in(next, a_.goal_position));
+    const auto& mt = model_->multi_turn;
+    const bool multi = mt && reg_in(next, a_.cw_angle_limit) == mt->angle_limits &&
+                       reg_in(next, a_.ccw_angle_limit) == mt->angle_limits;
+    const std::int64_t lo = multi ? mt->goal_min : model_->at(a_.cw_angle_limit)->min;
+    const std::int64_t hi = multi ? mt->goal_max : model_->at(a_.ccw_angle_limit)->max;
+    return goal < lo || goal > hi ? dxl::kErrRange : 0;
 }
 
 std::uint8_t Dxl1Servo::apply_write(std::uint16_t address, std::span<const std::uint8_t> data) {
@@ -232,9 +282,10 @@ std::uint8_t Dxl1Servo::apply_write(std::uint16_t address, std::span<const std::
     const auto covers = [&](std::uint16_t reg) { return touches(*model_, address, data.size(), reg); };
     std::uint8_t error = 0;
     if (covers(a_.goal_position)) {
-        const int goal = reg_in(next, a_.goal_position);
+        const int goal = static_cast<std::int16_t>(reg_in(next, a_.goal_position));
         const int cw = reg_in(next, a_.cw_angle_limit), ccw = reg_in(next, a_.ccw_angle_limit);
-        if (!wheel_mode(next) && (goal < cw || goal > ccw)) {
+        // Multi-turn mode has both limits at one value: they select the mode, they bound no goal.
+        if (!wheel_mode(next) && !multi_turn_mode(next) && (goal < cw || goal > ccw)) {
             // Angle limit error: the goal is not taken; the rest of the write is.
             error |= dxl::kErrAngleLimit;
             std::copy_n(memory_.begin() + a_.goal_position, 2, next.begin() + a_.goal_position);
@@ -246,7 +297,10 @@ std::uint8_t Dxl1Servo::apply_write(std::uint16_t address, std::span<const std::
         // Max torque is copied to the torque limit (at power-on, and when written).
         std::copy_n(next.begin() + a_.max_torque, 2, next.begin() + a_.torque_limit);
     }
+    const bool was_multi_turn = multi_turn_mode(memory_);
     memory_ = std::move(next);
+    // Out of multi-turn mode the shaft's angle is read within one turn again.
+    if (was_multi_turn && !multi_turn_mode(memory_)) position_ = std::fmod(std::fmod(position_, turn_units_) + turn_units_, turn_units_);
     locked_ = locked_ || memory_[a_.lock] != 0;
     update_motion_registers();
     return error;
@@ -297,7 +351,7 @@ std::vector<std::uint8_t> Dxl1Servo::execute(std::span<const std::uint8_t> bytes
     std::uint8_t error = 0;
     std::vector<std::uint8_t> params;
     bool reset_after = false;
-    if (!instr || !dxl::rx64_supports(*instr) || dxl::check_instruction(p) != dxl::ParseStatus::ok) {
+    if (!instr || dxl::check_instruction(p) != dxl::ParseStatus::ok) {
         error |= dxl::kErrInstruction;
     } else {
         switch (*instr) {
@@ -317,7 +371,10 @@ std::vector<std::uint8_t> Dxl1Servo::execute(std::span<const std::uint8_t> bytes
                     if (v.id(i) == my_id) apply_write(v.address, v.data(i));
                 break;
             }
-            case dxl::Instruction::bulk_read: error |= dxl::kErrInstruction; break;
+            case dxl::Instruction::bulk_read:
+                if (!model_->bulk_read) error |= dxl::kErrInstruction;
+                else return bulk_read(dxl::bulk_read_view(p), t);
+                break;
         }
     }
     // Status return level: 0 answers PING only, 1 also READ, 2 everything; broadcast never.
@@ -327,6 +384,49 @@ std::vector<std::uint8_t> Dxl1Servo::execute(std::span<const std::uint8_t> bytes
     if (answer) reply = dxl::status(my_id, error, params);
     if (reset_after) factory_reset();
     return reply;
+}
+
+// BULK_READ (e-manual, docs/en/dxl/protocol1.md, Bulk Read): only an id's first entry is
+// processed; the servos answer in the order of the request, each once the status packet of the
+// servo before it has gone out. A servo whose status return level is 0 answers no read.
+std::vector<std::uint8_t> Dxl1Servo::bulk_read(const dxl::BulkReadView& v, Nanos t) {
+    const std::uint8_t my_id = memory_[a_.id];
+    std::vector<dxl::BulkReadEntry> order;  // each id's first entry, in request order
+    for (std::size_t i = 0; i < v.count; ++i) {
+        const dxl::BulkReadEntry e = v.entry(i);
+        if (std::none_of(order.begin(), order.end(), [&](const dxl::BulkReadEntry& o) { return o.id == e.id; }))
+            order.push_back(e);
+    }
+    const auto me = std::find_if(order.begin(), order.end(), [&](const dxl::BulkReadEntry& o) { return o.id == my_id; });
+    if (me == order.end() || memory_[a_.status_return_level] == 0) return {};
+    std::vector<std::uint8_t> params;
+    const std::uint8_t what[] = {me->address, me->length};
+    const std::uint8_t error = read_into(what, params);
+    std::vector<std::uint8_t> reply = dxl::status(my_id, error, params);
+    if (me == order.begin()) return reply;
+    // Given up when the one before does not answer within every earlier status's wire time plus
+    // the longest return delay each: the next request must not be taken for that status.
+    Nanos wait = 0;
+    const int bps = std::max(line_rate(), 1);
+    for (auto it = order.begin(); it != me; ++it)
+        wait += static_cast<Nanos>((dxl::kMinPacketSize + it->length) * 10.0 * 1e9 / bps +
+                                   registry::longest_return_delay_us() * 1e3);
+    const auto before = std::prev(me);
+    pending_bulk_ = PendingBulk{std::move(reply), before->id, before->length, t + wait + kRxGapReset};
+    return {};
+}
+
+// A whole packet heard on the line while a BULK_READ status waits: the status of the servo
+// listed before this one (its id, with as many parameters as it reads) lets this one go.
+void Dxl1Servo::hear_other_status(const dxl::PacketView& p, Nanos t) {
+    if (!pending_bulk_) return;
+    if (t > pending_bulk_->until) {
+        pending_bulk_.reset();
+        return;
+    }
+    if (p.id != pending_bulk_->after_id || p.params.size() != pending_bulk_->after_params) return;
+    replies_.push_back({std::move(pending_bulk_->bytes), t});
+    pending_bulk_.reset();
 }
 
 Nanos Dxl1Servo::return_delay() const {
@@ -344,6 +444,7 @@ void Dxl1Servo::on_byte(std::uint8_t byte, Nanos t) {
         if (r.status == dxl::ParseStatus::need_more) return;
         if (r.status == dxl::ParseStatus::ok || r.status == dxl::ParseStatus::bad_checksum) {
             const size_t n = r.packet.bytes.size();
+            if (r.status == dxl::ParseStatus::ok) hear_other_status(r.packet, t);
             std::vector<std::uint8_t> reply = execute(std::span(rx_).first(n), t);
             rx_.erase(rx_.begin(), rx_.begin() + static_cast<long>(n));
             // Return delay time after the request's last byte.

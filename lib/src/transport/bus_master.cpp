@@ -22,6 +22,8 @@ constexpr size_t kMaxPingReplies = dxl2::kMaxId + 1;
 // Status Return Level 2, every instruction answered: the initial value on every page, assumed for
 // a servo of unknown model (waiting for a reply that does not come costs a timeout, not a loss).
 constexpr int kAnswersEverything = 2;
+// Status Return Level 1 and above answer reads (e-manual, Status Return Level).
+constexpr int kAnswersReads = 1;
 }  // namespace
 
 Nanos wire_time_ns(size_t bytes, int baud) {
@@ -66,6 +68,26 @@ int BusMaster::status_return_level(int id) const {
     return *dxl::register_at(dxl::addr::status_return_level)->default_value;
 }
 
+namespace {
+
+// A Protocol 1.0 BULK_READ (e-manual, docs/en/dxl/protocol1.md, Bulk Read): one status per
+// listed servo, each id's first entry only, in the order of the request, each with the bytes its
+// entry reads. Each servo answers after the one before it, so a servo that answers no read
+// (status return level 0) silences the ones listed after it too.
+std::vector<ExpectedReply> expected_bulk_read_dxl1(const BusMaster& master, const dxl::PacketView& request) {
+    std::vector<ExpectedReply> out;
+    const dxl::BulkReadView v = dxl::bulk_read_view(request);
+    for (std::size_t i = 0; i < v.count; ++i) {
+        const dxl::BulkReadEntry e = v.entry(i);
+        if (std::any_of(out.begin(), out.end(), [&](const ExpectedReply& x) { return x.id == e.id; })) continue;
+        if (master.status_return_level(e.id) < kAnswersReads) break;
+        out.push_back({e.id, dxl::kMinPacketSize + e.length});
+    }
+    return out;
+}
+
+}  // namespace
+
 std::vector<ExpectedReply> BusMaster::expected_replies(std::span<const std::uint8_t> packet) const {
     std::vector<ExpectedReply> out;
     if (options_.protocol == Protocol::dc) {
@@ -82,6 +104,7 @@ std::vector<ExpectedReply> BusMaster::expected_replies(std::span<const std::uint
     if (options_.protocol == Protocol::dynamixel2) return expected_replies_dxl2(packet);
     const dxl::ParseResult r = dxl::parse_instruction(packet);
     if (r.status != dxl::ParseStatus::ok) return out;
+    if (r.packet.code == std::uint8_t(dxl::Instruction::bulk_read)) return expected_bulk_read_dxl1(*this, r.packet);
     // A unicast ACTION is answered too (DynamixelSDK does not wait for it, which leaves the
     // status as stale input that a following READ of the same id could mistake for its own reply).
     const std::optional<dxl::StatusShape> shape = dxl::status_shape(r.packet);

@@ -319,6 +319,32 @@ TEST(Registry, NoLoadSpeedsOfTheEmanual) {
     EXPECT_DOUBLE_EQ(find_servo("MX-106")->no_load_rpm, 45);
 }
 
+// The MX series' Protocol 1.0 facts (data/servos/MX-28.toml cites docs/en/dxl/protocol1.md and the
+// angle-limit include): BULK_READ answered and the multi-turn mode at both angle limits 4095 with
+// goals -28,672 ~ 28,672; the AX and RX have neither, nor has the 2.0 firmware of the MX.
+TEST(Registry, BulkReadAndMultiTurnOfTheMx10) {
+    for (const char* mx : {"MX-28", "MX-64", "MX-106"}) {
+        const ServoModel* m = find_servo(mx);
+        ASSERT_NE(m, nullptr) << mx;
+        EXPECT_TRUE(m->bulk_read) << mx;
+        ASSERT_TRUE(m->multi_turn) << mx;
+        EXPECT_EQ(m->multi_turn->angle_limits, 4095) << mx;
+        EXPECT_EQ(m->multi_turn->goal_min, -28672) << mx;
+        EXPECT_EQ(m->multi_turn->goal_max, 28672) << mx;
+    }
+    for (const char* other : {"AX-12A", "AX-18A", "RX-24F", "RX-28", "RX-64", "MX-28(2.0)"}) {
+        EXPECT_FALSE(find_servo(other)->bulk_read) << other;
+        EXPECT_FALSE(find_servo(other)->multi_turn) << other;
+    }
+    EXPECT_TRUE(says(error_of(modes_with("protocol = 2", "protocol = 2\nbulk_read = true")),
+                     "'bulk_read' is for Protocol 1.0 models"));
+    EXPECT_TRUE(says(error_of(modes_with("protocol = 2", "protocol = 2\nbulk_read = 1")), "'bulk_read' must be true or false"));
+    EXPECT_TRUE(says(error_of(modes_with("protocol = 2", "protocol = 2\nmulti_turn = { angle_limits = 4095, goal_min = 0, goal_max = 1 }")),
+                     "'multi_turn' but no register cw_angle_limit"));
+    EXPECT_TRUE(says(error_of(modes_with("protocol = 2", "protocol = 2\nmulti_turn = { angle_limits = 4095 }")),
+                     "'multi_turn' must be { angle_limits = L, goal_min = A, goal_max = B }"));
+}
+
 TEST(Registry, RefusesBadFilesNamingTheProblem) {
     EXPECT_EQ(error_of(std::string(kGoodModel)), "");
     EXPECT_NE(error_of(with("address = 116", "address = 7")).find("overlaps id"), std::string::npos);

@@ -80,13 +80,19 @@ TEST(Dxl1Servo, LockKeepsTheEepromArea) {
 }
 
 // Writes outside a register's range, to a read-only register or past the table: the range error
-// (bit 3); a goal beyond the angle limits: the angle limit error (bit 1). MX-28 joint mode: goal
-// 0 ~ 4,095 within CW/CCW Angle Limit (0 and 4,095 at the factory), so 4,096 gets bit 1, and the
-// register's multi-turn range ends at 28,672, so 28,673 gets bit 3. The AX-12A's table ends with
-// Punch (48, 2 bytes).
+// (bit 3); a goal beyond the angle limits: the angle limit error (bit 1). MX-28 joint mode takes
+// goals 0 ~ 4,095 ("0 to 4,095 (0xFFF) is available", control_table_mx_goal_position.md), so
+// 4,096 and -1 are out of the range for use (bit 3); within it, a goal outside CW/CCW Angle Limit
+// gets bit 1; the register's multi-turn range ends at 28,672, so 28,673 gets bit 3 in any mode.
+// The AX-12A's table ends with Punch (48, 2 bytes).
 TEST(Dxl1Servo, WritesOutsideTheTableAreRefused) {
     Dxl1Servo mx = servo("MX-28", 0);
-    EXPECT_EQ(ask(mx, hand_packet(1, 0x03, {30, 0x00, 0x10}))[4], 0x02);
+    EXPECT_EQ(ask(mx, hand_packet(1, 0x03, {30, 0x00, 0x10}))[4], 0x08) << "4,096: past joint mode's 0 ~ 4,095";
+    EXPECT_EQ(reg16(mx, 30), 0) << "the goal is not taken";
+    EXPECT_EQ(ask(mx, hand_packet(1, 0x03, {30, 0xFF, 0xFF}))[4], 0x08) << "-1: below joint mode's 0";
+    // Within 0 ~ 4,095 but below a CW Angle Limit of 1,000 (0x03E8): the angle limit error.
+    EXPECT_EQ(ask(mx, hand_packet(1, 0x03, {6, 0xE8, 0x03}))[4], 0);
+    EXPECT_EQ(ask(mx, hand_packet(1, 0x03, {30, 0xF4, 0x01}))[4], 0x02) << "goal 500";
     EXPECT_EQ(reg16(mx, 30), 0) << "the goal is not taken";
     EXPECT_EQ(ask(mx, hand_packet(1, 0x03, {30, 0x01, 0x70}))[4], 0x08);
     EXPECT_EQ(ask(mx, hand_packet(1, 0x03, {36, 0, 0}))[4], 0x08) << "present position is read-only";
@@ -117,6 +123,95 @@ TEST(Dxl1Servo, OnAMixedBusEachAnswersOnlyItsProtocol) {
     // XM430-W350's model number 1,020 (0x03FC), little-endian after the error byte.
     EXPECT_EQ(r.frame.params[1] | (r.frame.params[2] << 8), 1020);
     EXPECT_EQ(r.frame.size, 14u) << "one PING status, not two";
+}
+
+// Multi-turn mode (MX-28: both angle limits 4,095; control_table_mx_angle_limit.md): a goal of
+// 8,192 from 0 is two turns of 4,096 units. Moving speed 0 turns at the no-load speed, 55 rpm:
+// two turns take 2 / 55 min = 120 / 55 s = 2.1818 s; at 1.0 s the shaft is at
+// 55 / 60 rev/s x 4,096 units/rev x 1.0 s = 3,754.67 units.
+TEST(Dxl1Servo, MultiTurnGoalIsReachedAfterTwoTurns) {
+    Dxl1Servo s = servo("MX-28", 0);
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {6, 0xFF, 0x0F, 0xFF, 0x0F}))[4], 0) << "CW and CCW limits 4,095";
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {30, 0x00, 0x20}))[4], 0) << "goal 8,192 (0x2000)";
+    s.advance_to(1'000'000'000);
+    EXPECT_NEAR(s.position(), 55.0 / 60.0 * 4096.0 * 1.0, 1e-6);
+    s.advance_to(2'170'000'000);
+    EXPECT_EQ(s.memory()[46], 1) << "still moving at 2.17 s";
+    EXPECT_LT(reg16(s, 36), 8192);
+    s.advance_to(2'190'000'000);
+    EXPECT_EQ(s.memory()[46], 0) << "arrived by 2.19 s";
+    const Bytes r = ask(s, hand_packet(1, 0x02, {36, 2}), 2'190'000'000);
+    ASSERT_EQ(r.size(), 8u);
+    EXPECT_EQ(r[5] | (r[6] << 8), 8192) << "present position read back past one turn";
+    // Beyond -28,672 ~ 28,672: the range error, the goal kept.
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {30, 0x01, 0x70}), 2'190'000'000)[4], 0x08) << "28,673";
+    EXPECT_EQ(reg16(s, 30), 8192);
+    // Back in joint mode (CCW limit 4,095, CW 0) goals above 4,095 are refused again.
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {6, 0, 0}), 2'190'000'000)[4], 0);
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {30, 0x00, 0x20}), 2'190'000'000)[4], 0x08) << "8,192 in joint mode";
+}
+
+// The e-manual's examples: "a Present position of 2,048 with an offset of 1,024 will return an
+// adjusted Present position of 3,072" (control_table_multiturn_offset.md), and "a Real Position
+// of 2048 with a Resolution Divider set as 4 and Multi-turn Offset as 1024" gives
+// (2048 / 4) + 1024 = 1536 (control_table_resolution_divider.md, whose text prints 1535, an
+// arithmetic slip: 512 + 1024 is 1536). Outside multi-turn mode both registers are ignored.
+TEST(Dxl1Servo, MultiTurnOffsetAndResolutionDivider) {
+    Dxl1Servo s = servo("MX-64", 2048);
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {20, 0x00, 0x04}))[4], 0) << "offset 1,024";
+    EXPECT_EQ(reg16(s, 36), 2048) << "joint mode ignores the offset";
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {6, 0xFF, 0x0F, 0xFF, 0x0F}))[4], 0);
+    EXPECT_EQ(reg16(s, 36), 3072);
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {22, 4}))[4], 0) << "divider 4";
+    EXPECT_EQ(reg16(s, 36), 1536);
+    // A goal in the same units: 1,536 + 512 is the real position 2,048 + 4 x 512 = 4,096.
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {30, 0x00, 0x08}))[4], 0) << "goal 2,048";
+    s.advance_to(2'000'000'000);
+    EXPECT_NEAR(s.position(), 4096.0, 1e-9);
+    EXPECT_EQ(reg16(s, 36), 2048);
+}
+
+// BULK_READ, the e-manual's example request (docs/en/dxl/protocol1.md, Bulk Read): ID 1's Goal
+// Position (30, 2 bytes), ID 2's Present Position (36, 2 bytes):
+//   FF FF FE 09 92 00 02 01 1E 02 02 24 CKS, CKS = ~(FE+09+92+00+02+01+1E+02+02+24) = ~0x1E2 -> 0x1D.
+// An MX-28 id 1 and an MX-64 id 2, both resting at their position_center 2,048 (0x0800), the
+// goal set where the shaft is:
+//   ID 1: FF FF 01 04 00 00 08 CKS, CKS = ~(01+04+00+00+08) = ~0x0D = 0xF2
+//   ID 2: FF FF 02 04 00 00 08 CKS, CKS = ~(02+04+00+00+08) = ~0x0E = 0xF1
+// in the order of the request, ID 2's after ID 1's; an AX-12A listed does not answer it.
+TEST(Dxl1Servo, BulkReadIsAnsweredInTheOrderOfTheRequest) {
+    std::string error;
+    const auto groups = parse_servo_list("MX-28:1,MX-64:2,AX-12A:3", error);
+    ASSERT_EQ(groups.size(), 3u) << error;
+    BusOptions o;
+    o.baud = 1'000'000;
+    auto bus = make_servo_bus(groups, o);
+    const auto round_trip = [&](const Bytes& request) {
+        const Nanos t = bus->now();
+        bus->host_send(request, t);
+        bus->run_until(t + 50'000'000);
+        Bytes got;
+        bus->take_host_rx(bus->now(), got);
+        return got;
+    };
+    const Bytes request = {0xFF, 0xFF, 0xFE, 0x09, 0x92, 0x00, 0x02, 0x01, 0x1E, 0x02, 0x02, 0x24, 0x1D};
+    const Bytes one = {0xFF, 0xFF, 0x01, 0x04, 0x00, 0x00, 0x08, 0xF2};
+    const Bytes two = {0xFF, 0xFF, 0x02, 0x04, 0x00, 0x00, 0x08, 0xF1};
+    Bytes both = one;
+    both.insert(both.end(), two.begin(), two.end());
+    EXPECT_EQ(round_trip(request), both);
+    // Listed the other way round, ID 2 answers first:
+    //   FF FF FE 09 92 00 02 02 24 02 01 1E CKS, the same bytes summed: 0x1D.
+    const Bytes reversed = {0xFF, 0xFF, 0xFE, 0x09, 0x92, 0x00, 0x02, 0x02, 0x24, 0x02, 0x01, 0x1E, 0x1D};
+    Bytes other = two;
+    other.insert(other.end(), one.begin(), one.end());
+    EXPECT_EQ(round_trip(reversed), other);
+    // ID 3 (AX-12A) first: it does not answer BULK_READ, so neither does ID 1 waiting for it.
+    //   FF FF FE 09 92 00 02 03 24 02 01 1E CKS, FE+09+92+00+02+03+24+02+01+1E = 0x1E3 -> ~0xE3 = 0x1C.
+    const Bytes ax_first = {0xFF, 0xFF, 0xFE, 0x09, 0x92, 0x00, 0x02, 0x03, 0x24, 0x02, 0x01, 0x1E, 0x1C};
+    EXPECT_TRUE(round_trip(ax_first).empty());
+    // And the next request is answered as usual (ID 1 gave up waiting): PING 1 = FF FF 01 02 01 FB.
+    EXPECT_EQ(round_trip(hand_packet(1, 0x01, {})), (Bytes{0xFF, 0xFF, 1, 2, 0, 0xFC}));
 }
 
 TEST(Dxl1Servo, EveryRegistryModelIsSimulated) {

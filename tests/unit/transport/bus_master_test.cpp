@@ -6,6 +6,8 @@
 #include "arm/protocol/control_table.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
+#include "arm/sim/servo_bus.hpp"
+#include "arm/simhost/sim_port.hpp"
 #include "arm/transport/bus_master.hpp"
 #include "transport/scripted_transport.hpp"
 
@@ -96,6 +98,51 @@ TEST(ExpectedReplies, FollowTheProtocolAndStatusReturnLevel) {
     EXPECT_EQ(dcm.expected_replies(dc::joint_write(3, 1, 64, 540)).at(0).size, 6u);
     EXPECT_EQ(dcm.expected_replies(dc::joint_read(3)).at(0).size, 8u);
     EXPECT_TRUE(dcm.expected_replies(dc::joint_write(dc::kBroadcastId, 1, 64, 540)).empty());
+}
+
+// Protocol 1.0 BULK_READ (e-manual, docs/en/dxl/protocol1.md, Bulk Read): one status per listed
+// servo in the order of the request, each id's first entry only, of 6 + L bytes; a servo at
+// status return level 0 answers no read, nor then do the servos listed after it.
+TEST(ExpectedReplies, ABulkReadWaitsForEachListedServoInOrder) {
+    ScriptedTransport fake;
+    BusMaster m(fake, options());
+    const dxl::BulkReadEntry e[] = {{2, 7, 36}, {1, 3, 43}, {2, 7, 30}, {4, 5, 36}};
+    const auto r = m.expected_replies(dxl::bulk_read(e));
+    ASSERT_EQ(r.size(), 3u) << "id 7 listed twice answers once";
+    EXPECT_EQ(r[0].id, 7);
+    EXPECT_EQ(r[0].size, 8u);
+    EXPECT_EQ(r[1].id, 3);
+    EXPECT_EQ(r[1].size, 7u);
+    EXPECT_EQ(r[2].id, 5);
+    EXPECT_EQ(r[2].size, 10u);
+    fake.responder = [](std::span<const std::uint8_t> req, int) { return dxl::status(req[2], 0); };
+    const std::uint8_t zero[] = {0};
+    ASSERT_EQ(m.send(dxl::write(3, 16, zero)).status, TransactionStatus::ok);
+    const auto silenced = m.expected_replies(dxl::bulk_read(e));
+    ASSERT_EQ(silenced.size(), 1u) << "id 3 at level 0: ids 3 and 5 do not answer";
+    EXPECT_EQ(silenced[0].id, 7);
+}
+
+// The same through the simulated bus: an MX-28 id 1 and an MX-64 id 2 (resting at their
+// position_center 2,048) read in one BULK_READ, ID 2's present position first, then ID 1's
+// model number: 29 on the MX-28 page, 0x001D.
+TEST(Transact, BulkReadOfTwoMxServosOnTheSimulatedBus) {
+    std::string error;
+    const auto groups = sim::parse_servo_list("MX-28:1,MX-64:2", error);
+    ASSERT_EQ(groups.size(), 2u) << error;
+    sim::BusOptions bo;
+    bo.baud = 1'000'000;
+    auto bus = sim::make_servo_bus(groups, bo);
+    auto port = sim_transport(*bus, "sim");
+    BusMaster m(*port, options(0));
+    const dxl::BulkReadEntry e[] = {{2, 2, 36}, {2, 1, 0}};
+    const TransactionResult r = m.send(dxl::bulk_read(e));
+    ASSERT_EQ(r.status, TransactionStatus::ok) << r.message;
+    ASSERT_EQ(r.replies.size(), 2u);
+    EXPECT_EQ(r.replies[0].id, 2);
+    EXPECT_EQ(r.replies[0].data, (Bytes{0x00, 0x08}));
+    EXPECT_EQ(r.replies[1].id, 1);
+    EXPECT_EQ(r.replies[1].data, (Bytes{0x1D, 0x00}));
 }
 
 TEST(Transact, CorruptReplyIsRetriedNeverAccepted) {

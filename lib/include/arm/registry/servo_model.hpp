@@ -64,6 +64,14 @@ struct OperatingMode {
     bool position_limits = false;  //!< goal_position's limit_min/limit_max apply in this mode (position mode only)
 };
 
+//! The multi-turn mode of a Protocol 1.0 MX (e-manual, _includes/en/dxl/control_table_mx_angle_limit.md):
+//! in force while both angle limits hold `angle_limits`; goal_position then takes
+//! goal_min..goal_max, and multi_turn_offset and resolution_divider apply.
+struct MultiTurn {
+    int64_t angle_limits = 0;  //!< the value of cw_angle_limit and ccw_angle_limit that selects it
+    int64_t goal_min = 0, goal_max = 0;  //!< goal_position's range in the mode [raw units]
+};
+
 struct ServoModel {
     std::string name;  //!< as the e-manual writes it: "XM430-W350", "MX-28(2.0)"
     uint16_t model_number = 0;
@@ -81,6 +89,11 @@ struct ServoModel {
     //! a Protocol 1.0 moving_speed of 0 (no speed control), which no other value exceeds. 0 = not given.
     double no_load_rpm = 0;
     double no_load_volts = 0;
+    //! Protocol 1.0: whether the model answers BULK_READ (0x92), each listed servo in the order of
+    //! the request (the file's `bulk_read = true`); false for the models that answer it with the
+    //! instruction error, and for 2.0 models (whose BULK_READ is part of every 2.0 firmware).
+    bool bulk_read = false;
+    std::optional<MultiTurn> multi_turn;  //!< Protocol 1.0 MX: the multi-turn mode; nullopt elsewhere
 
     //! By name (goal_position; also "Goal Position", "goal-position"), or nullptr.
     const Register* find(std::string_view name) const;

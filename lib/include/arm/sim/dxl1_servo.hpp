@@ -5,25 +5,33 @@
 
 #include <cstdint>
 #include <deque>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "arm/protocol/dxl.hpp"
 #include "arm/registry/servo_model.hpp"
 #include "arm/sim/device.hpp"
 
 namespace arm::sim {
 
 //! A simulated Protocol 1.0 servo: the model's whole control table (defaults, access, ranges),
-//! PING, READ, WRITE, REG_WRITE + ACTION, RESET and SYNC_WRITE (BULK_READ and unknown codes get
-//! the instruction error), status return level, return delay time, the angle-limit, range,
-//! checksum and instruction error bits, and motion toward the goal at the moving speed (0: the
-//! model's no-load speed, which no speed exceeds) with Moving, Present Position and Present Speed
-//! kept current; wheel mode (both angle limits 0) turns endlessly, bit 10 of the moving speed
-//! turning CW. Lock written 1 keeps the EEPROM area (and RESET) refused with the range error
-//! until the servo is made anew (a power cycle). It hears and answers only at the rate of its
-//! Baud Rate register (line_rate; the bus drops bytes at other rates), and answers every request
-//! it hears, in order. The e-manual pages are the models' (data/servos/NAME.toml names each).
+//! PING, READ, WRITE, REG_WRITE + ACTION, RESET and SYNC_WRITE, and BULK_READ on the models whose
+//! registry file says they answer it (the MX series: each listed servo answers in the order of the
+//! request, right after the status packet of the servo listed before it; other models and unknown
+//! codes get the instruction error), status return level, return delay time, the angle-limit,
+//! range, checksum and instruction error bits, and motion toward the goal at the moving speed (0:
+//! the model's no-load speed, which no speed exceeds) with Moving, Present Position and Present
+//! Speed kept current. Modes by the angle limits: wheel mode (both 0) turns endlessly, bit 10 of
+//! the moving speed turning CW; multi-turn mode (both at the model's multi_turn.angle_limits, MX
+//! only) takes goals over several turns, Present Position = real position / resolution_divider +
+//! multi_turn_offset; joint mode otherwise, whose goals outside the angle limits' range (0 ~ 4,095
+//! on an MX) get the range error. Lock written 1 keeps the EEPROM area (and RESET) refused with
+//! the range error until the servo is made anew (a power cycle). It hears and answers only at the
+//! rate of its Baud Rate register (line_rate; the bus drops bytes at other rates), and answers
+//! every request it hears, in order. The e-manual pages are the models' (data/servos/NAME.toml
+//! names each).
 class Dxl1Servo : public Device {
 public:
     //! Servo `model` (Protocol 1.0, with a no-load speed: servo_simulated) with `id`, resting at
@@ -60,6 +68,7 @@ private:
             status_return_level, torque_enable, goal_position, moving_speed, torque_limit,
             present_position, present_speed, present_voltage, present_temperature,
             registered_instruction, moving, lock, firmware_version, ram_start;
+        std::optional<std::uint16_t> multi_turn_offset, resolution_divider;  //!< MX only
     };
     static Addresses addresses_of(const registry::ServoModel& model);
 
@@ -67,6 +76,17 @@ private:
     void set_reg(std::uint16_t address, int value);
     int reg_in(const std::vector<std::uint8_t>& image, std::uint16_t address) const;
     bool wheel_mode(const std::vector<std::uint8_t>& image) const;
+    bool multi_turn_mode(const std::vector<std::uint8_t>& image) const;
+    //! The goal register's value as a real position [raw units]: in multi-turn mode through the
+    //! offset and divider (goal = real / divider + offset), else as it is.
+    double goal_real() const;
+    int present_of(double real) const;  //!< Present Position for a real position, in the mode now
+    double units_per_deg() const;       //!< raw position units per degree of the shaft, in the mode now
+    std::uint8_t check_goal_in_mode(const std::vector<std::uint8_t>& next) const;
+    //! BULK_READ: this servo's status (now, when it is listed first, else once the servo listed
+    //! before it has answered), nothing when it is not listed.
+    std::vector<std::uint8_t> bulk_read(const dxl::BulkReadView& v, Nanos t);
+    void hear_other_status(const dxl::PacketView& p, Nanos t);
     bool refused_by_table(std::uint16_t address, std::span<const std::uint8_t> data) const;
     std::uint8_t apply_write(std::uint16_t address, std::span<const std::uint8_t> data);
     std::uint8_t register_write(std::uint16_t address, std::span<const std::uint8_t> data);  //!< REG_WRITE
@@ -99,6 +119,14 @@ private:
     bool has_registered_ = false;
     std::uint16_t registered_address_ = 0;
     std::vector<std::uint8_t> registered_data_;
+    //! A BULK_READ status waiting for the status of the servo listed before it.
+    struct PendingBulk {
+        std::vector<std::uint8_t> bytes;
+        std::uint8_t after_id = 0;      //!< the servo listed before this one
+        std::size_t after_params = 0;   //!< the parameter count of its status (what it reads)
+        Nanos until = 0;                //!< given up after this: that status did not come
+    };
+    std::optional<PendingBulk> pending_bulk_;
 };
 
 //! The factory memory of a 1.0 model: every register at its default (0 where the page gives none),
