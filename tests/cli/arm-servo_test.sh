@@ -101,7 +101,7 @@ expect_rc 0 S -b 57600 -i 2 get led
 
 # factory-reset except-id: the rate goes back to the initial 57600 bit/s (baud_rate 1), the id stays.
 expect_rc 0 S -b 115200 -i 3 factory-reset except-id
-[ "$(cat "$T/out")" = 'id 3 factory reset (except-id): now at 57600 bit/s' ] || fail "factory-reset: $(cat "$T/out")"
+[ "$(cat "$T/out")" = 'id 3 factory reset (except-id): now at id 3, 57600 bit/s (PING there answers)' ] || fail "factory-reset: $(cat "$T/out")"
 expect_rc 0 S -b 57600 -i 3 info
 # Registers that would lose the servo or freeze its EEPROM are not set (e-manual: Protocol Type(13)
 # switches the protocol it answers; Lock 1 holds until a power cycle); 253 is no 2.0 id.

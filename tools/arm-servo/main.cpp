@@ -130,12 +130,19 @@ std::uint8_t reset_option(const std::string& mode) {
     return static_cast<std::uint8_t>(o);
 }
 
-// What a factory reset leaves the servo at: the model's initial id and rate where they are reset.
-std::string after_reset(const arm::registry::ServoModel& m, const std::string& mode) {
-    const auto initial = [&](const char* name) { return m.find(name)->default_value.value_or(0); };
-    if (mode == "except-id-and-baud") return "";
-    const std::string rate = fmt::format("{} bit/s", m.baud_of(initial("baud_rate")).value_or(0));
-    return mode == "all" ? fmt::format(": now at id {}, {}", initial("id"), rate) : fmt::format(": now at {}", rate);
+// FACTORY_RESET, then a PING where the servo is now (its initial id and rate, where the mode
+// resets them), which the line names.
+int factory_reset(std::unique_ptr<arm::Transport>& port, arm::setup::Session& s, const Options& opt,
+                  const arm::setup::LinkOptions& link, const arm::setup::OpenAt& open) {
+    const arm::setup::Servo before = s.servo();
+    const std::uint8_t option = reset_option(opt.reset);
+    if (arm::setup::Outcome o = s.factory_reset(option); !o.ok()) return report(o);
+    const arm::setup::Servo after = arm::setup::servo_after_reset(before, option);
+    const arm::setup::Outcome c = arm::setup::confirm_reset(port, open, after, before.baud, link);
+    if (c.ok())
+        fmt::print("id {} factory reset ({}): now at id {}, {} bit/s (PING there answers)\n", before.id, opt.reset,
+                   after.id, after.baud);
+    return report(c);
 }
 
 struct Commands {
@@ -193,8 +200,7 @@ int run(const Commands& c, std::unique_ptr<arm::Transport>& port, arm::setup::Se
         o = s.reboot();
         if (o.ok()) fmt::print("id {} rebooted\n", v.id);
     } else {
-        o = s.factory_reset(reset_option(opt.reset));
-        if (o.ok()) fmt::print("id {} factory reset ({}){}\n", v.id, opt.reset, after_reset(*v.model, opt.reset));
+        return factory_reset(port, s, opt, link, open);
     }
     return report(o);
 }

@@ -9,6 +9,7 @@
 #include "arm/protocol/dxl2.hpp"
 #include "arm/protocol/reply_errors.hpp"
 #include "arm/registry/registry.hpp"
+#include "arm/transport/scan.hpp"
 
 namespace arm::setup {
 namespace {
@@ -230,6 +231,7 @@ Outcome Session::write(const registry::Register& reg, int64_t value, bool torque
         return {Status::refused, fmt::format("{} is outside the range of {} ({} to {}; data/servos/{}.toml, from the e-manual)",
                                              value, reg.name, reg.min, reg.max, servo_.model->name)};
     if (Outcome o = check_eeprom(reg, torque_off); !o.ok()) return o;
+    if (reg.name == "status_return_level") return write_level(reg, value, *bytes);
     Outcome o = send_write(reg, *bytes);
     if (!o.ok() || master_.status_return_level(servo_.id) < 1) return o;
     int64_t back = 0;
@@ -237,6 +239,43 @@ Outcome Session::write(const registry::Register& reg, int64_t value, bool torque
     if (back != value)
         return {Status::device_error, fmt::format("wrote {} = {}, and it reads back {}", reg.name, value, back)};
     return o;
+}
+
+// Status Return Level (e-manual, the 1.0 and 2.0 includes): 0 answers PING only, 1 also the
+// reads, 2 every instruction. The WRITE is answered at the level in force when it arrives.
+Outcome Session::write_level(const registry::Register& reg, int64_t value, const Bytes& bytes) {
+    int64_t now = 0;
+    Outcome before = read(reg, now);
+    if (before.status == Status::io_error) return before;
+    // No READ answered after a PING: the servo is at level 0 already.
+    master_.set_status_return_level(servo_.id, before.status == Status::no_reply ? 0 : static_cast<int>(now));
+    if (Outcome o = send_write(reg, bytes); !o.ok()) return o;
+    if (value == 0) return confirm_level_zero(reg);
+    int64_t back = 0;
+    if (Outcome rb = read(reg, back); !rb.ok()) return rb;
+    if (back != value) return {Status::device_error, fmt::format("wrote {} = {}, and it reads back {}", reg.name, value, back)};
+    return {};
+}
+
+// Level 0: the value cannot be read back; what still works says it took: a PING is answered and
+// a READ is not.
+Outcome Session::confirm_level_zero(const registry::Register& reg) {
+    const TransactionResult ping = master_.send(ping_packet(servo_.protocol, servo_.id));
+    if (port_failed(ping)) return io_failure(ping);
+    if (ping.status != TransactionStatus::ok)
+        return {Status::no_reply, fmt::format("wrote {} = 0, but id {} no longer answers a PING (which level 0 still "
+                                              "answers): {}", reg.name, servo_.id, ping.message)};
+    const size_t status = (servo_.protocol == 2 ? kPlainStatus2 : kPlainStatus1) + reg.size;
+    const TransactionResult rd = master_.transact(read_packet(servo_, reg.address, reg.size), std::vector<ExpectedReply>{{servo_.id, status}});
+    if (port_failed(rd)) return io_failure(rd);
+    if (rd.status == TransactionStatus::ok)
+        return {Status::device_error, fmt::format("wrote {} = 0, but id {} still answers a READ: the level did not change",
+                                                  reg.name, servo_.id)};
+    return {Status::ok, fmt::format("{} = 0 confirmed by what still works: id {} answers a PING and no longer a READ "
+                                    "(level 0 answers PING only){}", reg.name, servo_.id,
+                                    servo_.protocol == 1 ? "; arm-servo finds a 1.0 servo's model by a READ, so it cannot "
+                                                           "reach this one until the level is raised again"
+                                                         : "")};
 }
 
 Outcome Session::set_id(int new_id, bool torque_off) {
@@ -305,6 +344,46 @@ Outcome Session::factory_reset(std::uint8_t option) {
         return {Status::refused, "Protocol 1.0's RESET resets everything, the id and the baud rate among it: "
                                  "ask for 'factory-reset all'"};
     return transact(dxl::reset(static_cast<std::uint8_t>(servo_.id)), "factory reset", r);
+}
+
+Servo servo_after_reset(const Servo& servo, std::uint8_t option) {
+    using O = dxl2::FactoryResetOption;
+    Servo after = servo;
+    const auto initial = [&](const char* name) -> std::optional<int64_t> {
+        const registry::Register* r = servo.model ? servo.model->find(name) : nullptr;
+        return r ? r->default_value : std::nullopt;
+    };
+    const bool all = servo.protocol == 1 || option == static_cast<std::uint8_t>(O::all);
+    const bool keeps_baud = !all && option == static_cast<std::uint8_t>(O::except_id_and_baud);
+    if (const auto id = initial("id"); all && id) after.id = static_cast<int>(*id);
+    if (const auto value = initial("baud_rate"); !keeps_baud && value) {
+        // The standard rate the value serves (34 serves 57,600 within the 3 % margin on a 1.0
+        // model, whose own rate is 2,000,000 / 35), else the value's own rate.
+        const auto standard = std::find_if(std::begin(scan::kDefaultRates), std::end(scan::kDefaultRates),
+                                           [&](int bps) { return servo.model->baud_value_for(bps) == *value; });
+        after.baud = standard != std::end(scan::kDefaultRates) ? *standard : servo.model->baud_of(*value).value_or(servo.baud);
+    }
+    return after;
+}
+
+Outcome confirm_reset(std::unique_ptr<Transport>& port, const OpenAt& open, const Servo& after, int line_baud,
+                      const LinkOptions& options) {
+    const std::string name = port ? port->name() : std::string("the port");
+    if (after.baud != line_baud) {
+        port.reset();  // a pty or a serial port opens once at a time
+        OpenResult r = open(after.baud);
+        if (!r.transport)
+            return {Status::io_error, fmt::format("cannot open the port at {} bit/s to find the reset servo ({})", after.baud, r.error)};
+        port = std::move(r.transport);
+    }
+    BusMaster m(*port, master_options(after.protocol, after.baud, options, after.model));
+    const TransactionResult ping = m.send(ping_packet(after.protocol, after.id));
+    if (port_failed(ping)) return io_failure(ping);
+    if (ping.status != TransactionStatus::ok)
+        return {Status::no_reply, fmt::format("the reset was acknowledged, but no PING answer from id {} at {} bit/s, where "
+                                              "the reset servo should be: 'arm-scan --port {}' finds it", after.id,
+                                              after.baud, name)};
+    return {};
 }
 
 Outcome confirm_baud(std::unique_ptr<Transport>& port, const OpenAt& open, const Servo& servo, int bps,

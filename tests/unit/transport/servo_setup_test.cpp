@@ -71,5 +71,26 @@ TEST(ServoSetup, RefusalsSendNothingThatWrites) {
     EXPECT_TRUE(fake.sent.empty());
 }
 
+// Where a factory reset leaves a servo, from the pages' initial values: the MX-28 (1.0, mx-28.md)
+// ID 1 and Baud Rate 34, 2,000,000 / 35 = 57,142 bit/s, which serves 57,600 (0.794 %); the
+// XM430-W350 ID 1 and Baud Rate 1 = 57,600 bit/s. Protocol 1.0's RESET resets everything.
+TEST(ServoSetup, AResetServoIsWhereItsInitialIdAndRateSay) {
+    using O = dxl2::FactoryResetOption;
+    const Servo mx{4, 1, 1'000'000, 29, 24, registry::find_servo("MX-28")};
+    const Servo mx_after = servo_after_reset(mx, static_cast<std::uint8_t>(O::all));
+    EXPECT_EQ(mx_after.id, 1);
+    EXPECT_EQ(mx_after.baud, 57'600);
+    const Servo x = xm(3);
+    const Servo all = servo_after_reset(Servo{3, 2, 115'200, 1020, 45, &xm430()}, static_cast<std::uint8_t>(O::all));
+    EXPECT_EQ(all.id, 1);
+    EXPECT_EQ(all.baud, 57'600);
+    const Servo keep_id = servo_after_reset(Servo{3, 2, 115'200, 1020, 45, &xm430()}, static_cast<std::uint8_t>(O::except_id));
+    EXPECT_EQ(keep_id.id, 3);
+    EXPECT_EQ(keep_id.baud, 57'600);
+    const Servo keep_both = servo_after_reset(x, static_cast<std::uint8_t>(O::except_id_and_baud));
+    EXPECT_EQ(keep_both.id, 3);
+    EXPECT_EQ(keep_both.baud, x.baud);
+}
+
 }  // namespace
 }  // namespace arm::setup

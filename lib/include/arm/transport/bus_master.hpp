@@ -133,6 +133,9 @@ public:
     const BusMasterOptions& options() const { return options_; }
     //! Status return level the master assumes for a servo (2 unless a WRITE changed it).
     int status_return_level(int id) const;
+    //! Tells the master servo `id`'s status return level (read from the servo, or inferred from
+    //! what it answers), so that it waits only for the replies that level sends.
+    void set_status_return_level(int id, int level) { status_return_level_[id] = level; }
     //! Protocol 2.0: the servo `id` is of `model` (a PING's model number says so too).
     void set_servo_model(int id, const registry::ServoModel& model);
     //! The model the master takes servo `id` for: told, learnt from a PING, else

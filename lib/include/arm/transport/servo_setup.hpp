@@ -79,7 +79,10 @@ public:
     Outcome read_table(std::vector<std::uint8_t>& bytes);
     //! Writes `value` (checked against the register's access and range, and for the EEPROM area
     //! its lock: with torque on, refused unless `torque_off`, which switches it off first), then
-    //! reads it back where the status return level lets the servo answer.
+    //! reads it back where the status return level lets the servo answer. status_return_level
+    //! itself: the level in force is read first (none answered: 0), so that the WRITE waits only
+    //! for the status that level sends; a new level 0, where no READ is answered, is confirmed by
+    //! what still works: a PING answered and a READ not (the message says so).
     Outcome write(const registry::Register& reg, int64_t value, bool torque_off);
     //! Writes a new ID, refused when a servo answers a PING at it; confirmed by a PING there.
     Outcome set_id(int new_id, bool torque_off);
@@ -95,6 +98,8 @@ private:
     Outcome transact(const std::vector<std::uint8_t>& packet, const std::string& what, TransactionResult& result);
     Outcome check_eeprom(const registry::Register& reg, bool torque_off);
     Outcome send_write(const registry::Register& reg, const std::vector<std::uint8_t>& bytes);
+    Outcome write_level(const registry::Register& reg, int64_t value, const std::vector<std::uint8_t>& bytes);
+    Outcome confirm_level_zero(const registry::Register& reg);
     Transport& transport_;
     Servo servo_;
     BusMaster master_;
@@ -104,6 +109,18 @@ private:
 //! answers; else the message says where the servo may be and how to get it back.
 Outcome confirm_baud(std::unique_ptr<Transport>& port, const OpenAt& open, const Servo& servo, int bps,
                      const LinkOptions& options);
+
+//! Where a factory reset with `option` (dxl2::FactoryResetOption; Protocol 1.0 resets everything)
+//! leaves `servo`: the model's initial id unless the option keeps the id, the rate of its initial
+//! baud_rate unless it keeps the rate (the standard rate that value serves, 57,600 bit/s for
+//! value 34 on a 1.0 model), else as it was.
+Servo servo_after_reset(const Servo& servo, std::uint8_t option);
+
+//! After factory_reset: PINGs the servo where servo_after_reset says it is now, reopening the
+//! port at that rate when it differs from the line's. ok only when it answers there; else the
+//! message says where it may be and how to find it.
+Outcome confirm_reset(std::unique_ptr<Transport>& port, const OpenAt& open, const Servo& after, int line_baud,
+                      const LinkOptions& options);
 
 //! The rates the model's baud_rate register lists, "9600, 57600, ..." [bit/s].
 std::string baud_list(const registry::ServoModel& model);
