@@ -68,6 +68,21 @@ a=$("$ENC" --format hex --rad joint 2 0.5235987755982988)
 b=$("$ENC" --format hex joint 2 30)
 [ "$a" = "$b" ] || fail "--rad: '$a' vs '$b'"
 
+# Protocol 1.0 BULK_READ, the e-manual's example (docs/en/dxl/protocol1.md, Bulk Read): ID 1's
+# Goal Position (30 = 0x1E), ID 2's Present Position (36 = 0x24), 2 bytes each; LEN = 3 x 2 + 3 = 9;
+# CKS = ~(FE+09+92+00+02+01+1E+02+02+24) = ~0x1E2 -> 0x1D. The MX series answers it; the RX-64 does
+# not (its registry file has no bulk_read): refused, exit 1.
+out=$(echo 'bulk-read 1:goal_position 2:present_position' | "$ENC" --protocol dxl1 --servo MX-28 --format hex) ||
+    fail "1.0 bulk-read exit $?"
+[ "$out" = "FF FF FE 09 92 00 02 01 1E 02 02 24 1D" ] || fail "1.0 bulk-read bytes: $out"
+echo 'bulk-read 1:goal_position 2:present_position' | "$ENC" --protocol dxl1 --servo RX-64 --format hex > "$tmp/out" 2> "$tmp/err"
+rc=$?
+[ $rc -eq 1 ] && [ ! -s "$tmp/out" ] && grep -q "the RX-64 does not answer Protocol 1.0's BULK_READ" "$tmp/err" ||
+    fail "RX-64 bulk-read: exit $rc, $(cat "$tmp/err")"
+dec=$(echo "$out" | "$BIN/arm-packet-decode" --protocol dxl1 --servo MX-28 --input hex) || fail "decode exit $?"
+[ "$dec" = "@0 > dxl bulk_read id=254 [id=1 address=30 length=2] [id=2 address=36 length=2] checksum=ok" ] ||
+    fail "1.0 bulk-read decoded for the MX-28: $dec"
+
 # Usage errors exit 2.
 "$ENC" --format xml ping 1 > /dev/null 2>&1; [ $? -eq 2 ] || fail "bad --format should exit 2"
 "$ENC" --model no-such-arm ping 1 > /dev/null 2>&1; [ $? -eq 2 ] || fail "bad --model should exit 2"

@@ -613,13 +613,16 @@ void Printer::dxl_sync_write_text(const dxl::PacketView& p, Buf& out) const {
     if (json) out.push_back(']');
 }
 
-// A BULK_READ's entries (the RX-64 does not support it: said so).
+// A BULK_READ's entries; a servo that does not answer it (the RX-64 of 1.0 packets without
+// --servo, or a --servo whose registry file has no bulk_read) is said so.
 void Printer::dxl_bulk_read_text(const dxl::PacketView& p, Buf& out) const {
     const bool json = opt_.json;
     auto it = fmt::appender(out);
     auto v = dxl::bulk_read_view(p);
-    if (json) put(out, ",\"note\":\"the RX-64 does not support BULK_READ\",\"entries\":[");
-    else put(out, " (the RX-64 does not support BULK_READ)");
+    const bool answered = opt_.servo && opt_.servo->protocol == 1 && opt_.servo->bulk_read;
+    const std::string_view who = opt_.servo && opt_.servo->protocol == 1 ? std::string_view(opt_.servo->name) : "RX-64";
+    if (json) fmt::format_to(it, ",{}\"entries\":[", answered ? "" : fmt::format("\"note\":\"the {} does not support BULK_READ\",", who));
+    else if (!answered) fmt::format_to(it, " (the {} does not support BULK_READ)", who);
     for (size_t i = 0; i < v.count; ++i) {
         auto e = v.entry(i);
         if (json)
