@@ -6,6 +6,8 @@
 //   protocol_bench --generate-capture FILE BYTES     (1.0 + DC; then exits)
 //   protocol_bench --generate-capture2 FILE BYTES    (Protocol 2.0; then exits)
 //   protocol_bench --generate-records FILE COUNT     (motion-command records, then exits)
+//   protocol_bench --generate-capture-mixed FILE BYTES  (1.0, DC and every kind of 2.0 packet:
+//                                                     for comparing the decoder's output)
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -106,6 +108,128 @@ void append_traffic2(std::vector<uint8_t>& out, std::mt19937& rng) {
         bad.back() ^= 0x5A;
         put(bad);
     }
+}
+
+// Every kind of Protocol 2.0 packet the text decoder words, for comparing its output before and
+// after a change (not timed): PING and its replies (registry models and an unknown number),
+// READ / WRITE / REG_WRITE at any address with random bytes (stuffing, signed values, gaps,
+// registers cut short), the upkeep instructions with good and bad options, unknown codes, SYNC
+// and BULK reads and writes with their replies, FAST reads with fitting and misfitting combined
+// replies, error bytes of every value, statuses without an error byte.
+void append_traffic2_variety(std::vector<uint8_t>& out, std::mt19937& rng) {
+    std::uniform_int_distribution<int> byte(0, 255), kind(0, 15), addr(0, 700), len(0, 9);
+    auto put = [&](const dxl2::Bytes& b) { out.insert(out.end(), b.begin(), b.end()); };
+    auto random_bytes = [&](size_t n) {
+        dxl2::Bytes d(n);
+        for (auto& b : d) b = uint8_t(byte(rng) < 32 ? (byte(rng) & 1 ? 0xFF : 0xFD) : byte(rng));
+        return d;
+    };
+    auto id = [&] { return uint8_t(byte(rng) % 12); };
+    static const std::vector<uint16_t> numbers = [] {
+        std::vector<uint16_t> v{0xBEEF};
+        for (const auto& m : registry::servo_models()) v.push_back(m.model_number);
+        return v;
+    }();
+    const uint8_t error = byte(rng) < 200 ? 0 : uint8_t(byte(rng));
+    switch (kind(rng)) {
+        case 0: {
+            const uint8_t i = id();
+            const uint16_t n = numbers[size_t(byte(rng)) % numbers.size()];
+            put(dxl2::ping(i));
+            put(dxl2::status(i, error, dxl2::Bytes{uint8_t(n), uint8_t(n >> 8), uint8_t(byte(rng))}));
+            break;
+        }
+        case 1:
+        case 2: {
+            const uint8_t i = id();
+            const auto a = uint16_t(byte(rng) < 128 ? 64 + byte(rng) % 100 : addr(rng));
+            const auto l = uint16_t(1 + len(rng));
+            put(dxl2::read(i, a, l));
+            put(dxl2::status(i, error, random_bytes(byte(rng) < 230 ? l : size_t(len(rng)))));
+            break;
+        }
+        case 3: put(dxl2::write(id(), uint16_t(64 + byte(rng) % 100), random_bytes(size_t(len(rng))))); break;
+        case 4: put(dxl2::reg_write(id(), uint16_t(addr(rng)), random_bytes(size_t(len(rng))))); break;
+        case 5: {
+            const uint8_t codes[] = {0x05, 0x06, 0x08, 0x10, 0x20, 0x07, 0x77, 0x55, 0x01};
+            const uint8_t code = codes[size_t(byte(rng)) % std::size(codes)];
+            dxl2::append_packet(out, id(), code, random_bytes(size_t(len(rng) % 3)));
+            break;
+        }
+        case 6: {
+            const dxl2::FactoryResetOption o[] = {dxl2::FactoryResetOption::all, dxl2::FactoryResetOption::except_id,
+                                                  dxl2::FactoryResetOption::except_id_and_baud};
+            put(dxl2::factory_reset(id(), o[byte(rng) % 3]));
+            put(dxl2::control_table_backup(id(), byte(rng) & 1 ? dxl2::BackupOperation::store
+                                                                : dxl2::BackupOperation::restore));
+            put(dxl2::clear_multi_turn(id()));
+            put(dxl2::action(id()));
+            put(dxl2::reboot(id()));
+            break;
+        }
+        case 7:
+        case 8: {
+            const bool fast = kind(rng) & 1;
+            const auto a = uint16_t(64 + byte(rng) % 100);
+            const auto l = uint16_t(1 + len(rng) % 8);
+            std::vector<uint8_t> ids;
+            for (int k = 0, n = 1 + byte(rng) % 6; k < n; ++k) ids.push_back(id());
+            put(dxl2::sync_read(a, l, ids, fast));
+            std::vector<dxl2::Reply> slots;
+            for (uint8_t i : ids) {
+                if (fast) slots.push_back({i, error, random_bytes(l)});
+                else put(dxl2::status(i, error, random_bytes(byte(rng) < 230 ? l : size_t(len(rng)))));
+            }
+            if (fast) {
+                if (byte(rng) < 20) slots.pop_back();  // a reply that does not fit the request
+                if (!slots.empty()) put(dxl2::fast_read_reply(slots));
+            }
+            break;
+        }
+        case 9:
+        case 10: {
+            const bool fast = kind(rng) & 1;
+            std::vector<dxl2::BulkReadEntry> e;
+            for (int k = 0, n = 1 + byte(rng) % 5; k < n; ++k)
+                e.push_back({id(), uint16_t(byte(rng) < 200 ? 64 + byte(rng) % 100 : addr(rng)), uint16_t(1 + len(rng))});
+            put(dxl2::bulk_read(e, fast));
+            std::vector<dxl2::Reply> slots;
+            for (const auto& x : e) {
+                if (fast) slots.push_back({x.id, error, random_bytes(x.length)});
+                else put(dxl2::status(x.id, error, random_bytes(x.length)));
+            }
+            if (fast) put(dxl2::fast_read_reply(slots));
+            break;
+        }
+        case 11: {
+            const uint16_t l = uint16_t(1 << (byte(rng) % 3));
+            std::vector<dxl2::SyncWriteEntry> e;
+            for (int k = 0, n = 1 + byte(rng) % 6; k < n; ++k) e.push_back({id(), random_bytes(l)});
+            put(dxl2::sync_write(uint16_t(64 + byte(rng) % 100), l, e));
+            break;
+        }
+        case 12: {
+            std::vector<dxl2::BulkWriteEntry> e;
+            for (int k = 0, n = 1 + byte(rng) % 4; k < n; ++k)
+                e.push_back({id(), uint16_t(64 + byte(rng) % 100), random_bytes(size_t(1 + len(rng)))});
+            put(dxl2::bulk_write(e));
+            break;
+        }
+        case 13:  // a combined reply with no FAST read before it, a status without an error byte
+            put(dxl2::fast_read_reply(std::vector<dxl2::Reply>{{id(), error, random_bytes(4)}}));
+            dxl2::append_packet(out, id(), uint8_t(dxl2::Instruction::status), {});
+            break;
+        case 14: put(dxl2::write(id(), uint16_t(addr(rng)), random_bytes(size_t(byte(rng) % 200)))); break;
+        default: append_traffic2(out, rng); break;
+    }
+}
+
+// 1.0 + DC traffic, the 2.0 control loop and every kind of 2.0 packet, interleaved.
+void append_traffic_mixed(std::vector<uint8_t>& out, std::mt19937& rng) {
+    const int k = int(rng() % 4);
+    if (k == 0) append_traffic(out, rng);
+    else if (k == 1) append_traffic2(out, rng);
+    else append_traffic2_variety(out, rng);
 }
 
 const std::vector<uint8_t>& traffic2() {
@@ -253,6 +377,8 @@ int main(int argc, char** argv) {
         return generate_capture(argv[2], argv[3], append_traffic);
     if (argc == 4 && std::strcmp(argv[1], "--generate-capture2") == 0)
         return generate_capture(argv[2], argv[3], append_traffic2);
+    if (argc == 4 && std::strcmp(argv[1], "--generate-capture-mixed") == 0)
+        return generate_capture(argv[2], argv[3], append_traffic_mixed);
     if (argc == 4 && std::strcmp(argv[1], "--generate-records") == 0)
         return generate_records(argv[2], argv[3]);
     benchmark::Initialize(&argc, argv);
