@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <stdexcept>
 
@@ -159,13 +160,16 @@ void append_stuffed(Bytes& out, std::span<const uint8_t> body) {
     }
 }
 
-Bytes unstuffed(std::span<const uint8_t> body) {
-    Bytes out;
-    out.reserve(body.size());
+namespace {
+
+// Writes `body` without the FD after each FF FF FD to `out` (room for body.size() bytes);
+// returns how many bytes it wrote. The one unstuffing of unstuffed() and view_packet().
+size_t unstuff_into(std::span<const uint8_t> body, uint8_t* out) {
+    size_t n = 0;
     int ff_run = 0;
     for (size_t i = 0; i < body.size(); ++i) {
         const uint8_t b = body[i];
-        out.push_back(b);
+        out[n++] = b;
         if (b == kStuffing && ff_run >= 2) {
             if (i + 1 < body.size() && body[i + 1] == kStuffing) ++i;  // the inserted FD
             ff_run = 0;
@@ -173,6 +177,21 @@ Bytes unstuffed(std::span<const uint8_t> body) {
             ff_run = b == 0xFF ? ff_run + 1 : 0;
         }
     }
+    return n;
+}
+
+// Whether `body` holds FF FF FD anywhere, i.e. whether unstuffing could change it.
+bool has_stuffing_pattern(std::span<const uint8_t> body) {
+    for (size_t i = 2; i < body.size(); ++i)
+        if (body[i] == kStuffing && body[i - 1] == 0xFF && body[i - 2] == 0xFF) return true;
+    return false;
+}
+
+}  // namespace
+
+Bytes unstuffed(std::span<const uint8_t> body) {
+    Bytes out(body.size());
+    out.resize(unstuff_into(body, out.data()));
     return out;
 }
 
@@ -324,25 +343,50 @@ ParseResult parse_packet(std::span<const uint8_t> bytes) {
     return r;
 }
 
+PacketView view_packet(std::span<const uint8_t> bytes, std::array<uint8_t, kMaxPacketSize>& scratch) {
+    // parse_packet's checks of the header and LEN, without its CRC.
+    if (bytes.size() < kInstructionAt || !std::equal(kHeader.begin(), kHeader.end(), bytes.begin())) return {};
+    const uint16_t length = u16_at(bytes, kLengthAt);
+    const size_t size = kInstructionAt + length;
+    if (length < kMinLength || size > kMaxPacketSize || bytes.size() < size) return {};
+    PacketView v;
+    v.id = bytes[kIdAt];
+    v.instruction = bytes[kInstructionAt];
+    v.params = bytes.subspan(kParamsAt, size - kParamsAt - kCrcSize);
+    // The combined fast-read reply is sent without stuffing (e-manual, Fast Sync Read).
+    if (!v.is_fast_read_reply() && has_stuffing_pattern(v.params))
+        v.params = std::span<const uint8_t>(scratch.data(), unstuff_into(v.params, scratch.data()));
+    return v;
+}
+
 std::optional<Reply> status_reply(const Frame& frame) {
     if (!frame.is_status() || frame.params.empty()) return std::nullopt;
     return Reply{frame.id, frame.params[0], Bytes(frame.params.begin() + 1, frame.params.end())};
 }
 
-std::optional<std::vector<Reply>> fast_read_slots(const Frame& frame,
-                                                  std::span<const uint16_t> lengths) {
-    if (!frame.is_fast_read_reply() || lengths.empty()) return std::nullopt;
+bool fast_read_slot_views(std::span<const uint8_t> params, std::span<const uint16_t> lengths,
+                          std::span<ReplyView> slots) {
+    if (lengths.empty() || slots.size() < lengths.size()) return false;
     // Each slot: error, id, data, CRC (2); the last slot's CRC is the packet's, not in params.
     size_t want = 0;
     for (uint16_t l : lengths) want += 4 + l;
-    if (frame.params.size() + kCrcSize != want) return std::nullopt;
-    std::vector<Reply> slots;
+    if (params.size() + kCrcSize != want) return false;
     size_t at = 0;
-    for (uint16_t l : lengths) {
-        const auto* p = frame.params.data() + at;
-        slots.push_back(Reply{p[1], p[0], Bytes(p + 2, p + 2 + l)});
-        at += 4 + l;
+    for (size_t i = 0; i < lengths.size(); ++i) {
+        const auto p = params.subspan(at);
+        slots[i] = ReplyView{p[1], p[0], p.subspan(2, lengths[i])};
+        at += 4 + size_t(lengths[i]);
     }
+    return true;
+}
+
+std::optional<std::vector<Reply>> fast_read_slots(const Frame& frame,
+                                                  std::span<const uint16_t> lengths) {
+    if (!frame.is_fast_read_reply()) return std::nullopt;
+    std::vector<ReplyView> views(lengths.size());
+    if (!fast_read_slot_views(frame.params, lengths, views)) return std::nullopt;
+    std::vector<Reply> slots;
+    for (const ReplyView& v : views) slots.push_back(Reply{v.id, v.error, Bytes(v.data.begin(), v.data.end())});
     return slots;
 }
 

@@ -1,10 +1,11 @@
 #include "arm/protocol/dxl2_text.hpp"
 
-#include <cstring>
+#include <string>
 
 #include "arm/protocol/dxl2.hpp"
 #include "arm/records/hex_line.hpp"
 #include "arm/registry/registry.hpp"
+#include "protocol/text_put.hpp"
 
 namespace arm::text {
 
@@ -15,10 +16,34 @@ using dxl2::Instruction;
 
 uint16_t le16(std::span<const uint8_t> b, size_t i) { return uint16_t(b[i] | (b[i + 1] << 8)); }
 
-void put(Buf& out, std::string_view s) { out.append(s.data(), s.data() + s.size()); }
+using put_text::put;
+using put_text::put_fixed;
+using put_text::put_hex2;
+using put_text::put_i;
+using put_text::put_u;
 
-// The parameters of a framed packet with the stuffing removed (the framer checked the CRC).
-dxl2::Frame frame_of(std::span<const uint8_t> packet) { return dxl2::parse_packet(packet).frame; }
+// Each instruction byte's name ("unknown" for codes 2.0 does not define), from dxl2's table once.
+std::string_view instruction_name(uint8_t code) {
+    static const std::array<std::string_view, 256> kNames = [] {
+        std::array<std::string_view, 256> names{};
+        for (size_t c = 0; c < names.size(); ++c) {
+            const auto ins = dxl2::instruction_from_byte(uint8_t(c));
+            names[c] = ins ? dxl2::to_string(*ins) : "unknown";
+        }
+        return names;
+    }();
+    return kNames[code];
+}
+
+// Each error byte's text (dxl2::error_text), made once instead of once per status.
+std::string_view error_text(uint8_t error) {
+    static const std::array<std::string, 256> kTexts = [] {
+        std::array<std::string, 256> texts;
+        for (size_t e = 0; e < texts.size(); ++e) texts[e] = dxl2::error_text(uint8_t(e));
+        return texts;
+    }();
+    return kTexts[error];
+}
 
 std::string_view reset_option_name(uint8_t option) {
     switch (option) {
@@ -43,7 +68,17 @@ std::string_view option_text(uint8_t instruction, std::span<const uint8_t> param
 
 }  // namespace
 
-const registry::ServoModel* Dxl2Text::servo_for(uint8_t id) const { return servo_ ? servo_ : pinged_[id]; }
+Dxl2Text::Dxl2Text(bool json, const registry::ServoModel* servo) : json_(json) { servo_ = index_of(servo); }
+
+const registry::RegisterIndex* Dxl2Text::index_of(const registry::ServoModel* model) {
+    if (!model) return nullptr;
+    for (const auto& index : indexes_)
+        if (&index->model() == model) return index.get();
+    indexes_.push_back(std::make_shared<const registry::RegisterIndex>(*model));
+    return indexes_.back().get();
+}
+
+const registry::RegisterIndex* Dxl2Text::registers_of(uint8_t id) const { return servo_ ? servo_ : pinged_[id]; }
 
 const Dxl2Text::Asked* Dxl2Text::asked_of(uint8_t id) const {
     for (size_t i = 0; i < asked_count_; ++i)
@@ -74,31 +109,56 @@ void Dxl2Text::remember(uint8_t instruction, uint8_t id, std::span<const uint8_t
 // a byte no register of the servo starts at (or no servo known) as "byteA=0xHH".
 void Dxl2Text::data_fields(uint8_t id, uint16_t address, std::span<const uint8_t> data, Buf& out,
                            bool first_space) const {
-    auto it = fmt::appender(out);
-    const registry::ServoModel* s = servo_for(id);
+    const registry::RegisterIndex* s = registers_of(id);
     if (json_) put(out, ",\"fields\":[");
     for (size_t i = 0; i < data.size();) {
         const unsigned a = address + i;
-        const registry::Register* r = s && a <= 0xFFFF ? s->at(uint16_t(a)) : nullptr;
+        const registry::RegisterIndex::Entry* e = s ? s->at(a) : nullptr;
+        const registry::Register* r = e ? e->reg : nullptr;
         const bool whole = r && i + r->size <= data.size();
         const auto bytes = data.subspan(i, whole ? r->size : 1);
         const auto value = whole ? registry::decode_value(*r, bytes) : std::nullopt;
-        const auto physical = value ? registry::physical_value(*s, *r, *value) : std::nullopt;
-        const registry::Unit* unit = r ? registry::find_unit(r->unit) : nullptr;
+        const auto physical = value ? e->physical(*value) : std::nullopt;
         if (json_) {
             if (i) out.push_back(',');
+            put(out, "{\"address\":");
+            put_u(out, a);
             if (value) {
-                fmt::format_to(it, "{{\"address\":{},\"name\":\"{}\",\"value\":{}", a, r->name, *value);
-                if (physical) fmt::format_to(it, ",\"physical\":{:.3f},\"unit\":\"{}\"", *physical, unit->symbol);
-                out.push_back('}');
+                put(out, ",\"name\":\"");
+                put(out, r->name);
+                put(out, "\",\"value\":");
+                put_i(out, *value);
+                if (physical) {
+                    put(out, ",\"physical\":");
+                    put_fixed<3>(out, *physical);
+                    put(out, ",\"unit\":\"");
+                    put(out, e->unit->symbol);
+                    out.push_back('"');
+                }
             } else {
-                fmt::format_to(it, "{{\"address\":{},\"byte\":{}}}", a, bytes[0]);
+                put(out, ",\"byte\":");
+                put_u(out, bytes[0]);
             }
-        } else if (value) {
-            fmt::format_to(it, "{}{}={}", i || first_space ? " " : "", r->name, *value);
-            if (physical) fmt::format_to(it, " ({:.1f} {})", *physical, unit->symbol);
+            out.push_back('}');
         } else {
-            fmt::format_to(it, "{}byte{}=0x{:02X}", i || first_space ? " " : "", a, bytes[0]);
+            if (i || first_space) out.push_back(' ');
+            if (value) {
+                put(out, r->name);
+                out.push_back('=');
+                put_i(out, *value);
+                if (physical) {
+                    put(out, " (");
+                    put_fixed<1>(out, *physical);
+                    out.push_back(' ');
+                    put(out, e->unit->symbol);
+                    out.push_back(')');
+                }
+            } else {
+                put(out, "byte");
+                put_u(out, a);
+                put(out, "=0x");
+                put_hex2(out, bytes[0]);
+            }
         }
         i += bytes.size();
     }
@@ -107,23 +167,29 @@ void Dxl2Text::data_fields(uint8_t id, uint16_t address, std::span<const uint8_t
 
 // A read's register: "present_position/4" (JSON: address, register, length).
 void Dxl2Text::register_field(uint8_t id, uint16_t address, uint16_t length, Buf& out) const {
-    auto it = fmt::appender(out);
-    const registry::ServoModel* s = servo_for(id);
-    const registry::Register* r = s ? s->at(address) : nullptr;
+    const registry::RegisterIndex* s = registers_of(id);
+    const registry::RegisterIndex::Entry* e = s ? s->at(address) : nullptr;
     if (json_) {
-        fmt::format_to(it, "\"address\":{},\"length\":{}", address, length);
-        if (r) fmt::format_to(it, ",\"register\":\"{}\"", r->name);
-    } else if (r) {
-        fmt::format_to(it, "{}/{}", r->name, length);
-    } else {
-        fmt::format_to(it, "{}/{}", address, length);
+        put(out, "\"address\":");
+        put_u(out, address);
+        put(out, ",\"length\":");
+        put_u(out, length);
+        if (e) {
+            put(out, ",\"register\":\"");
+            put(out, e->reg->name);
+            out.push_back('"');
+        }
+        return;
     }
+    if (e) put(out, e->reg->name);
+    else put_u(out, address);
+    out.push_back('/');
+    put_u(out, length);
 }
 
 // SYNC_READ, SYNC_WRITE, BULK_READ, BULK_WRITE and the FAST reads: one entry per servo, as the
 // records write them ("1:present_position/4", "2:goal_position=100").
 void Dxl2Text::multi_text(uint8_t instruction, std::span<const uint8_t> p, Buf& out) const {
-    auto it = fmt::appender(out);
     const auto ins = static_cast<Instruction>(instruction);
     const bool sync = ins == Instruction::sync_read || ins == Instruction::fast_sync_read ||
                       ins == Instruction::sync_write;
@@ -137,10 +203,20 @@ void Dxl2Text::multi_text(uint8_t instruction, std::span<const uint8_t> p, Buf& 
         const uint16_t length = sync ? le16(p, 2) : le16(p, i + 3);
         i += sync ? 1 : 5;
         if (write && i + length > p.size()) break;  // the framer's CRC held, the layout did not
-        if (json_) fmt::format_to(it, "{}{{\"id\":{},", n ? "," : "", id);
-        else fmt::format_to(it, " {}:", id);
+        if (json_) {
+            put(out, n ? ",{\"id\":" : "{\"id\":");
+            put_u(out, id);
+            out.push_back(',');
+        } else {
+            out.push_back(' ');
+            put_u(out, id);
+            out.push_back(':');
+        }
         if (write) {
-            if (json_) fmt::format_to(it, "\"address\":{}", address);
+            if (json_) {
+                put(out, "\"address\":");
+                put_u(out, address);
+            }
             data_fields(id, address, p.subspan(i, length), out, false);
             i += length;
         } else {
@@ -152,15 +228,18 @@ void Dxl2Text::multi_text(uint8_t instruction, std::span<const uint8_t> p, Buf& 
 }
 
 void Dxl2Text::instruction(std::span<const uint8_t> packet, Buf& out) {
-    auto it = fmt::appender(out);
-    const dxl2::Frame f = frame_of(packet);
-    const auto ins = dxl2::instruction_from_byte(f.instruction);
-    const std::string_view name = ins ? dxl2::to_string(*ins) : "unknown";
-    if (json_)
-        fmt::format_to(it, ",\"protocol\":\"dxl2\",\"type\":\"instruction\",\"instruction\":\"{}\",\"id\":{}",
-                       name, f.id);
-    else
-        fmt::format_to(it, "dxl2 {} id={}", name, f.id);
+    const dxl2::PacketView f = dxl2::view_packet(packet, scratch_);
+    const std::string_view name = instruction_name(f.instruction);
+    if (json_) {
+        put(out, ",\"protocol\":\"dxl2\",\"type\":\"instruction\",\"instruction\":\"");
+        put(out, name);
+        put(out, "\",\"id\":");
+    } else {
+        put(out, "dxl2 ");
+        put(out, name);
+        put(out, " id=");
+    }
+    put_u(out, f.id);
     const std::span<const uint8_t> p = f.params;
     const auto code = static_cast<Instruction>(f.instruction);
     if (code == Instruction::read && p.size() == 4) {
@@ -171,32 +250,36 @@ void Dxl2Text::instruction(std::span<const uint8_t> packet, Buf& out) {
     } else if (uint8_t(code) >= uint8_t(Instruction::sync_read) && code != Instruction::status) {
         multi_text(f.instruction, p, out);
     } else if (const std::string_view o = option_text(f.instruction, p); !o.empty()) {
-        if (json_) fmt::format_to(it, ",\"option\":\"{}\"", o);
-        else fmt::format_to(it, " {}", o);
+        put(out, json_ ? ",\"option\":\"" : " ");
+        put(out, o);
+        if (json_) out.push_back('"');
     }
     remember(f.instruction, f.id, p);
 }
 
 void Dxl2Text::error_fields(uint8_t error, Buf& out) const {
-    auto it = fmt::appender(out);
-    if (json_)
-        fmt::format_to(it, ",\"error\":{},\"error_text\":\"{}\",\"alert\":{}", error,
-                       dxl2::error_text(error), dxl2::alert(error) ? "true" : "false");
-    else
-        fmt::format_to(it, " error={}", dxl2::error_text(error));
+    if (json_) {
+        put(out, ",\"error\":");
+        put_u(out, error);
+        put(out, ",\"error_text\":\"");
+        put(out, error_text(error));
+        put(out, dxl2::alert(error) ? "\",\"alert\":true" : "\",\"alert\":false");
+    } else {
+        put(out, " error=");
+        put(out, error_text(error));
+    }
 }
 
 // The combined reply of a FAST read: one slot per servo, in the request's order.
 void Dxl2Text::fast_reply(std::span<const uint8_t> packet, Buf& out) {
-    auto it = fmt::appender(out);
-    const dxl2::Frame f = frame_of(packet);
-    std::array<uint16_t, 256> lengths{};
+    const dxl2::PacketView f = dxl2::view_packet(packet, scratch_);
+    std::array<uint16_t, 256> lengths;
     for (size_t i = 0; i < asked_count_; ++i) lengths[i] = asked_[i].length;
-    const auto slots = fast_ ? dxl2::fast_read_slots(f, std::span(lengths.data(), asked_count_))
-                             : std::nullopt;
-    if (json_) fmt::format_to(it, ",\"protocol\":\"dxl2\",\"type\":\"fast_read_reply\",\"id\":{}", f.id);
-    else fmt::format_to(it, "dxl2 fast_read_reply id={}", f.id);
-    if (!slots) {
+    const bool fits = fast_ && f.is_fast_read_reply() &&
+                      dxl2::fast_read_slot_views(f.params, std::span(lengths.data(), asked_count_), slots_);
+    put(out, json_ ? ",\"protocol\":\"dxl2\",\"type\":\"fast_read_reply\",\"id\":" : "dxl2 fast_read_reply id=");
+    put_u(out, f.id);
+    if (!fits) {
         // No FAST read before it, or slots of other lengths: the bytes as they came.
         if (json_) put(out, ",\"params\":\"");
         else put(out, " (no fast read before it) params=");
@@ -205,10 +288,11 @@ void Dxl2Text::fast_reply(std::span<const uint8_t> packet, Buf& out) {
         return;
     }
     if (json_) put(out, ",\"slots\":[");
-    for (size_t i = 0; i < slots->size(); ++i) {
-        const dxl2::Reply& r = (*slots)[i];
-        if (json_) fmt::format_to(it, "{}{{\"id\":{}", i ? "," : "", r.id);
-        else fmt::format_to(it, " [{}", r.id);
+    for (size_t i = 0; i < asked_count_; ++i) {
+        const dxl2::ReplyView& r = slots_[i];
+        if (json_) put(out, i ? ",{\"id\":" : "{\"id\":");
+        else put(out, " [");
+        put_u(out, r.id);
         error_fields(r.error, out);
         data_fields(r.id, asked_[i].address, r.data, out);
         out.push_back(json_ ? '}' : ']');
@@ -218,24 +302,27 @@ void Dxl2Text::fast_reply(std::span<const uint8_t> packet, Buf& out) {
 }
 
 void Dxl2Text::status(std::span<const uint8_t> packet, Buf& out) {
-    auto it = fmt::appender(out);
     if (packet[4] == dxl2::kBroadcastId) return fast_reply(packet, out);
-    const dxl2::Frame f = frame_of(packet);
-    const auto reply = dxl2::status_reply(f);
-    if (json_) fmt::format_to(it, ",\"protocol\":\"dxl2\",\"type\":\"status\",\"id\":{}", f.id);
-    else fmt::format_to(it, "dxl2 status id={}", f.id);
-    if (!reply) return;
-    error_fields(reply->error, out);
-    const std::span<const uint8_t> d = reply->data;
+    const dxl2::PacketView f = dxl2::view_packet(packet, scratch_);
+    put(out, json_ ? ",\"protocol\":\"dxl2\",\"type\":\"status\",\"id\":" : "dxl2 status id=");
+    put_u(out, f.id);
+    // dxl2::status_reply's test: a status with its error byte.
+    if (!f.is_status() || f.params.empty()) return;
+    const uint8_t error = f.params[0];
+    const std::span<const uint8_t> d = f.params.subspan(1);
+    error_fields(error, out);
     if (ping_ && d.size() == 3) {
         // PING's reply: model number (2 bytes) and firmware version.
         const uint16_t number = le16(d, 0);
-        pinged_[f.id] = registry::servo_by_number(number);
-        const std::string_view model = pinged_[f.id] ? std::string_view(pinged_[f.id]->name) : "unknown";
-        if (json_)
-            fmt::format_to(it, ",\"model_number\":{},\"model\":\"{}\",\"firmware\":{}", number, model, d[2]);
-        else
-            fmt::format_to(it, " model_number={} ({}) firmware={}", number, model, d[2]);
+        const registry::ServoModel* m = registry::servo_by_number(number);
+        pinged_[f.id] = index_of(m);
+        const std::string_view model = m ? std::string_view(m->name) : "unknown";
+        put(out, json_ ? ",\"model_number\":" : " model_number=");
+        put_u(out, number);
+        put(out, json_ ? ",\"model\":\"" : " (");
+        put(out, model);
+        put(out, json_ ? "\",\"firmware\":" : ") firmware=");
+        put_u(out, d[2]);
         return;
     }
     if (d.empty()) return;

@@ -10,6 +10,7 @@
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
 #include "arm/records/hex_line.hpp"
+#include "protocol/text_put.hpp"
 
 namespace arm::text {
 
@@ -17,12 +18,8 @@ namespace {
 
 using Buf = fmt::memory_buffer;
 
-// Appends without a library call per piece: inlined, a literal's memcpy has a constant size.
-inline __attribute__((always_inline)) void put(Buf& out, std::string_view s) {
-    const size_t n = out.size();
-    out.resize(n + s.size());
-    std::memcpy(out.data() + n, s.data(), s.size());
-}
+using put_text::put;
+using put_text::put_u;
 
 void put_json_string(Buf& out, std::string_view s) {
     out.push_back('"');
@@ -93,20 +90,7 @@ size_t dxl_kind_index(uint8_t code) {
 
 uint16_t le16(std::span<const uint8_t> b, size_t i) { return uint16_t(b[i] | (b[i + 1] << 8)); }
 
-// Integers and tenths without fmt's format-string machinery: the decoder prints millions of
-// them a second.
-inline __attribute__((always_inline)) void put_u(Buf& out, uint64_t v) {
-    char tmp[20];
-    char* e = tmp + sizeof tmp;
-    char* p = e;
-    do {
-        *--p = char('0' + v % 10);
-        v /= 10;
-    } while (v);
-    const size_t n = out.size(), k = size_t(e - p);
-    out.resize(n + k);
-    std::memcpy(out.data() + n, p, k);
-}
+// Tenths without fmt's format-string machinery: the decoder prints millions of them a second.
 // `tenths` / 10 with one decimal; `plus` prints '+' for values >= 0 (DC positions).
 void put_tenths(Buf& out, long tenths, bool plus = false) {
     if (tenths < 0) {

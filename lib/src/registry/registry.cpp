@@ -111,15 +111,20 @@ const Unit* find_unit(std::string_view name) {
     return nullptr;
 }
 
-std::optional<double> physical_value(const ServoModel& model, const Register& reg, int64_t value) {
+std::optional<double> unit_factor(const ServoModel& model, const Register& reg) {
     const Unit* unit = find_unit(reg.unit);
     if (!unit) return std::nullopt;
-    const double number = static_cast<double>(signed_number(reg, value));
-    if (unit->fixed_factor) return number * *unit->fixed_factor;
+    if (unit->fixed_factor) return *unit->fixed_factor;
     if (unit->conversion_key.empty()) return std::nullopt;
     const auto it = model.conversion.find(unit->conversion_key);
     if (it == model.conversion.end()) return std::nullopt;
-    return number * it->second;
+    return it->second;
+}
+
+std::optional<double> physical_value(const ServoModel& model, const Register& reg, int64_t value) {
+    const auto factor = unit_factor(model, reg);
+    if (!factor) return std::nullopt;
+    return static_cast<double>(signed_number(reg, value)) * *factor;
 }
 
 std::optional<double> return_delay_us(const ServoModel& model, int64_t value) {

@@ -399,15 +399,6 @@ std::string flag_text(const Register& reg, int64_t value) {
     return out;
 }
 
-std::optional<int64_t> decode_value(const Register& reg, std::span<const uint8_t> bytes) {
-    if (bytes.size() != reg.size || reg.size > 4) return std::nullopt;
-    uint64_t raw = 0;
-    for (size_t i = 0; i < bytes.size(); ++i) raw |= static_cast<uint64_t>(bytes[i]) << (8 * i);
-    if (reg.encoding != Encoding::signed_int) return static_cast<int64_t>(raw);
-    const uint64_t sign = uint64_t{1} << (8 * reg.size - 1);
-    return static_cast<int64_t>(raw ^ sign) - static_cast<int64_t>(sign);
-}
-
 int64_t signed_number(const Register& reg, int64_t value) {
     switch (reg.encoding) {
         case Encoding::sign_bit10: return (value & 0x400) ? -(value & 0x3FF) : (value & 0x3FF);

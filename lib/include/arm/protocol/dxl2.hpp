@@ -183,6 +183,21 @@ struct ParseResult {
 //! Parses the packet at the start of `bytes` (trailing bytes are ignored).
 ParseResult parse_packet(std::span<const uint8_t> bytes);
 
+//! A packet's fields without copies, for a reader of packets the framer has checked (the
+//! text decoder): `params` are parse_packet's frame's params, viewed in the packet when it holds
+//! no stuffing, else unstuffed into the caller's scratch room.
+struct PacketView {
+    uint8_t id = 0;
+    uint8_t instruction = 0;
+    std::span<const uint8_t> params;
+    bool is_status() const { return instruction == static_cast<uint8_t>(Instruction::status); }
+    bool is_fast_read_reply() const { return is_status() && id == kBroadcastId; }
+};
+//! The packet at the start of `bytes`, its CRC not checked again: parse_packet's frame of it
+//! when the bytes hold a whole packet, else an empty view (id 0, instruction 0, no params), as
+//! parse_packet's frame is then. The view's params may point into `scratch`.
+PacketView view_packet(std::span<const uint8_t> bytes, std::array<uint8_t, kMaxPacketSize>& scratch);
+
 // ---- status replies ------------------------------------------------------------------------
 
 //! A servo's answer: its id, error byte and data.
@@ -201,6 +216,18 @@ std::optional<Reply> status_reply(const Frame& frame);
 //! and its running CRC, the last slot's CRC being the packet's own).
 std::optional<std::vector<Reply>> fast_read_slots(const Frame& frame,
                                                   std::span<const uint16_t> lengths);
+
+//! A servo's answer viewed in the packet that holds it.
+struct ReplyView {
+    uint8_t id = 0;
+    uint8_t error = 0;
+    std::span<const uint8_t> data;
+};
+//! fast_read_slots over a combined reply's parameters without copies: fills the first
+//! lengths.size() of `slots` (which must have room) and returns true when the parameters fit
+//! the lengths, else false.
+bool fast_read_slot_views(std::span<const uint8_t> params, std::span<const uint16_t> lengths,
+                          std::span<ReplyView> slots);
 
 //! Builds a status packet (for the simulated servo and for tests): stuffed unless `stuff` is
 //! false. A fast-read reply is built by fast_read_reply instead.

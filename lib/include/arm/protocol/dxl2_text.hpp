@@ -10,15 +10,19 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <vector>
 
+#include "arm/protocol/dxl2.hpp"
+#include "arm/registry/register_index.hpp"
 #include "arm/registry/servo_model.hpp"
 
 namespace arm::text {
 
 class Dxl2Text {
 public:
-    Dxl2Text(bool json, const registry::ServoModel* servo) : json_(json), servo_(servo) {}
+    Dxl2Text(bool json, const registry::ServoModel* servo);
     //! An instruction packet (whole, as framed): its fields; remembers what it asks for.
     void instruction(std::span<const uint8_t> packet, fmt::memory_buffer& out);
     //! A status packet: id, error text with the alert bit, and its data as registers.
@@ -31,7 +35,10 @@ private:
         uint16_t address = 0;
         uint16_t length = 0;
     };
-    const registry::ServoModel* servo_for(uint8_t id) const;
+    //! The registers of the servo at `id`: --servo's, else the model its PING reply named.
+    const registry::RegisterIndex* registers_of(uint8_t id) const;
+    //! The index of `model`, built the first time it is asked for.
+    const registry::RegisterIndex* index_of(const registry::ServoModel* model);
     void remember(uint8_t instruction, uint8_t id, std::span<const uint8_t> params);
     //! `first_space`: a space before the first field (not after "ID:" in a multi-servo entry).
     void data_fields(uint8_t id, uint16_t address, std::span<const uint8_t> data,
@@ -43,8 +50,15 @@ private:
     const Asked* asked_of(uint8_t id) const;
 
     bool json_;
-    const registry::ServoModel* servo_;
-    std::array<const registry::ServoModel*, 256> pinged_{};  //!< the model a PING reply named, by id
+    //! Each model's index, once: shared, so that a copied printer's pointers stay valid.
+    std::vector<std::shared_ptr<const registry::RegisterIndex>> indexes_;
+    const registry::RegisterIndex* servo_ = nullptr;  //!< --servo's
+    //! The model a PING reply named, by id (nullptr: none or unknown).
+    std::array<const registry::RegisterIndex*, 256> pinged_{};
+    //! Room for the parameters of a packet that holds stuffing (dxl2::view_packet).
+    std::array<uint8_t, dxl2::kMaxPacketSize> scratch_{};
+    //! A combined reply's slots (a member: 6 KB set up once, not per reply).
+    std::array<dxl2::ReplyView, 256> slots_{};
     std::array<Asked, 256> asked_{};
     size_t asked_count_ = 0;
     bool fast_ = false;  //!< the last read was a FAST one: one combined reply

@@ -34,6 +34,9 @@ const Unit* find_unit(std::string_view name);
 //! The physical value of a register's number: number x factor, in the unit's symbol; nullopt
 //! for a unit without a factor (none).
 std::optional<double> physical_value(const ServoModel& model, const Register& reg, int64_t number);
+//! The factor physical_value multiplies a register's signed number by: the unit's fixed factor
+//! or the model's conversion entry; nullopt for a unit without one.
+std::optional<double> unit_factor(const ServoModel& model, const Register& reg);
 //! A model's wait before its status packets [µs] when return_delay_time holds `value`, through
 //! the register's unit (2 µs per unit on every model so far); nullopt for a model without one.
 std::optional<double> return_delay_us(const ServoModel& model, int64_t value);

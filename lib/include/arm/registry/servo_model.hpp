@@ -122,7 +122,15 @@ ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
 //! The value a register's raw bytes hold, the one its min..max bound: two's complement for a
 //! signed register, the raw bits otherwise; nullopt when `bytes` is not `size` long (or the
 //! register is longer than 4 bytes).
-std::optional<int64_t> decode_value(const Register& reg, std::span<const uint8_t> bytes);
+//! Inline: the decoders call it for every register of every packet.
+inline std::optional<int64_t> decode_value(const Register& reg, std::span<const uint8_t> bytes) {
+    if (bytes.size() != reg.size || reg.size > 4) return std::nullopt;
+    uint64_t raw = 0;
+    for (size_t i = 0; i < bytes.size(); ++i) raw |= static_cast<uint64_t>(bytes[i]) << (8 * i);
+    if (reg.encoding != Encoding::signed_int) return static_cast<int64_t>(raw);
+    const uint64_t sign = uint64_t{1} << (8 * reg.size - 1);
+    return static_cast<int64_t>(raw ^ sign) - static_cast<int64_t>(sign);
+}
 //! The signed number a value stands for, what the unit's factor multiplies: sign_bit10 and
 //! offset_2048 unpacked, other encodings unchanged.
 int64_t signed_number(const Register& reg, int64_t value);
