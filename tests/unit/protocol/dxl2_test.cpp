@@ -281,3 +281,54 @@ TEST(Dxl2Build, RefusesCallerBugs) {
 }
 
 }  // namespace
+
+// view_packet is parse_packet's frame without the copy: the same id, instruction and params
+// (unstuffed; a combined fast-read reply as sent) for random packets full of FF and FD, and an
+// empty view for bytes that hold no whole packet.
+TEST(Dxl2View, AsParsePacketsFrame) {
+    std::mt19937 rng(16);
+    std::uniform_int_distribution<int> byte(0, 255), len(0, 40);
+    std::array<uint8_t, kMaxPacketSize> scratch{};
+    for (int i = 0; i < 20000; ++i) {
+        Bytes data(size_t(len(rng)));
+        for (auto& b : data) b = uint8_t(byte(rng) < 160 ? (byte(rng) & 1 ? 0xFF : 0xFD) : byte(rng));
+        const Bytes p = i % 3 == 0   ? write(uint8_t(byte(rng) % 253), uint16_t(byte(rng)), data)
+                        : i % 3 == 1 ? status(uint8_t(byte(rng) % 253), uint8_t(byte(rng)), data)
+                                     : fast_read_reply(std::vector<Reply>{{1, 0, data}});
+        const ParseResult r = parse_packet(p);
+        ASSERT_EQ(r.status, ParseStatus::ok);
+        const PacketView v = view_packet(p, scratch);
+        EXPECT_EQ(v.id, r.frame.id);
+        EXPECT_EQ(v.instruction, r.frame.instruction);
+        EXPECT_EQ(Bytes(v.params.begin(), v.params.end()), r.frame.params);
+        // Cut short, or with a LEN below 3: no packet.
+        EXPECT_TRUE(view_packet(std::span(p).first(p.size() - 1), scratch).params.empty());
+        Bytes bad = p;
+        bad[5] = 2;
+        bad[6] = 0;
+        EXPECT_EQ(view_packet(bad, scratch).instruction, 0);
+    }
+}
+
+// The slots' views: the e-manual's Fast Bulk Read reply (lengths 4, 2, 1), and lengths that do
+// not fit refused.
+TEST(Dxl2View, FastReadSlotViews) {
+    const Bytes wire = hex("FF FF FD 00 FE 14 00 55 00 03 A6 00 00 00 67 A4 "
+                           "00 07 A5 01 24 74 00 04 1F D9 C1");
+    std::array<uint8_t, kMaxPacketSize> scratch{};
+    const PacketView v = view_packet(wire, scratch);
+    ASSERT_TRUE(v.is_fast_read_reply());
+    std::array<ReplyView, 3> slots;
+    const uint16_t lengths[] = {4, 2, 1};
+    ASSERT_TRUE(fast_read_slot_views(v.params, lengths, slots));
+    EXPECT_EQ(slots[0].id, 3);
+    EXPECT_EQ(value_of(slots[0].data), 166u);
+    EXPECT_EQ(slots[1].id, 7);
+    EXPECT_EQ(value_of(slots[1].data), 421u);
+    EXPECT_EQ(slots[2].id, 4);
+    EXPECT_EQ(value_of(slots[2].data), 31u);
+    const uint16_t longer[] = {4, 2, 2}, shorter[] = {4, 2};
+    EXPECT_FALSE(fast_read_slot_views(v.params, longer, slots));
+    EXPECT_FALSE(fast_read_slot_views(v.params, shorter, slots));
+    EXPECT_FALSE(fast_read_slot_views(v.params, std::span<const uint16_t>(), slots));
+}

@@ -118,3 +118,40 @@ TEST(Dxl2Text, UpkeepOptionsAndBulkWrite) {
     // 100 x 0.088 = 8.8 deg.
     EXPECT_NE(s.find("dxl2 bulk_write id=254 1:goal_position=100 (8.8 deg)"), std::string::npos) << s;
 }
+
+// A WRITE whose data holds FF FF FD is sent stuffed (FF FF FD FD); the text shows the data as
+// written: FF FF FD 00 at goal_position (116) is 0x00FDFFFF = 16646143, x 0.088 deg =
+// 1464860.584 deg, 1464860.6 with one decimal.
+TEST(Dxl2Text, StuffedWriteShowsTheUnstuffedValue) {
+    const Bytes w = dxl2::write(1, 116, Bytes{0xFF, 0xFF, 0xFD, 0x00});
+    ASSERT_EQ(w.size(), 17u);  // header 4, id, LEN 2, INST, ADDR 2, data 4, the stuffed FD, CRC 2
+    EXPECT_EQ(print({w}), "@0 > dxl2 write id=1 goal_position=16646143 (1464860.6 deg) checksum=ok\n");
+}
+
+// A signed register's negative value and its physical value: present_current 0xFFFD = -3,
+// x 2.69 mA = -8.07 mA (JSON -8.070).
+TEST(Dxl2Text, NegativeValues) {
+    const auto s = print({dxl2::read(1, 126, 2), dxl2::status(1, 0, dxl2::value_bytes(0xFFFD, 2))});
+    EXPECT_NE(s.find("present_current=-3 (-8.1 mA)"), std::string::npos) << s;
+    const auto j = print({dxl2::read(1, 126, 2), dxl2::status(1, 0, dxl2::value_bytes(0xFFFD, 2))}, true, true);
+    EXPECT_NE(j.find("{\"address\":126,\"name\":\"present_current\",\"value\":-3,\"physical\":-8.070,\"unit\":\"mA\"}"),
+              std::string::npos)
+        << j;
+}
+
+// Combined replies whose size does not fit the FAST read before it are shown as bytes: two
+// slots of 4 asked for, one sent.
+TEST(Dxl2Text, FastReplyOfTheWrongSizeAsBytes) {
+    const uint8_t ids[] = {1, 2};
+    const Bytes reply = dxl2::fast_read_reply(std::vector<dxl2::Reply>{{1, 0, dxl2::value_bytes(7, 4)}});
+    const auto s = print({dxl2::sync_read(132, 4, ids, true), reply});
+    EXPECT_NE(s.find("< dxl2 fast_read_reply id=254 (no fast read before it) params=00 01 07 00 00 00 checksum=ok"),
+              std::string::npos)
+        << s;
+    // A SYNC_READ (not FAST) of one servo before it: the size fits, but no combined reply was asked for.
+    const uint8_t one[] = {1};
+    const auto t = print({dxl2::sync_read(132, 4, one), reply});
+    EXPECT_NE(t.find("< dxl2 fast_read_reply id=254 (no fast read before it) params=00 01 07 00 00 00 checksum=ok"),
+              std::string::npos)
+        << t;
+}
