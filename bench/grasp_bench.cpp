@@ -57,14 +57,14 @@ void BM_PlanTrayBothArms(benchmark::State& state) {
 }
 
 void BM_ArmClearance(benchmark::State& state) {
-    arm::JointVector q;
+    arm::JointVector q(arm::kThesisJointCount);
     q << 0.7, 1.4, -1.9, -1.9, -0.5;
     for (auto _ : state) benchmark::DoNotOptimize(arm::arm_clearance(dc(), q, cal().obstacles));
 }
 
 void BM_TrapezoidSegmentPlanAndSample100(benchmark::State& state) {
     const arm::JointLimits l = arm::model_limits(dc());
-    arm::JointVector a = arm::JointVector::Zero(), b;
+    arm::JointVector a = arm::JointVector::Zero(arm::kThesisJointCount), b(arm::kThesisJointCount);
     b << 0.7, 1.4, -1.9, -1.9, -0.5;
     for (auto _ : state) {
         arm::Segment s = arm::plan_segment(a, b, l, arm::Profile::trapezoid, 0, 0.01);

@@ -40,9 +40,9 @@ KDL::Chain kdl_chain(double scale) {
 const std::vector<JointVector>& configs() {
     static const std::vector<JointVector> qs = [] {
         std::mt19937_64 rng(2011);
-        std::vector<JointVector> v(4096);
+        std::vector<JointVector> v(4096, JointVector::Zero(arm::kThesisJointCount));
         for (auto& q : v)
-            for (int i = 0; i < arm::kJointCount; ++i)
+            for (int i = 0; i < arm::kThesisJointCount; ++i)
                 q[i] = std::uniform_real_distribution<double>(model().joints[i].min,
                                                               model().joints[i].max)(rng);
         return v;
@@ -64,9 +64,9 @@ void BM_Fk_Kdl(benchmark::State& state) {
     const KDL::Chain chain = kdl_chain(1.0);
     KDL::ChainFkSolverPos_recursive solver(chain);
     const auto& qs = configs();
-    std::vector<KDL::JntArray> jq(qs.size(), KDL::JntArray(arm::kJointCount));
+    std::vector<KDL::JntArray> jq(qs.size(), KDL::JntArray(arm::kThesisJointCount));
     for (size_t k = 0; k < qs.size(); ++k)
-        for (int i = 0; i < arm::kJointCount; ++i) jq[k](i) = qs[k][i];
+        for (int i = 0; i < arm::kThesisJointCount; ++i) jq[k](i) = qs[k][i];
     KDL::Frame f;
     size_t k = 0;
     for (auto _ : state) {
@@ -100,7 +100,7 @@ void BM_PoseIk_Armkit(benchmark::State& state) {
     size_t k = 0;
     long tried = 0, ok = 0;
     for (auto _ : state) {
-        const arm::IkResult r = arm::ik_pose(model(), ps[k], JointVector::Zero());
+        const arm::IkResult r = arm::ik_pose(model(), ps[k], JointVector::Zero(arm::kThesisJointCount));
         benchmark::DoNotOptimize(r.q);
         ++tried;
         ok += r.status == arm::IkStatus::ok;
@@ -109,7 +109,7 @@ void BM_PoseIk_Armkit(benchmark::State& state) {
     // Success checked outside the timed loop, on every pose.
     long verified = 0;
     for (const auto& T : ps) {
-        const arm::IkResult r = arm::ik_pose(model(), T, JointVector::Zero());
+        const arm::IkResult r = arm::ik_pose(model(), T, JointVector::Zero(arm::kThesisJointCount));
         verified += r.status == arm::IkStatus::ok &&
                     reproduces(T, arm::forward_kinematics(model(), r.q), 1e-6, 1e-9);
     }
@@ -132,7 +132,7 @@ void BM_PoseIk_KdlLma(benchmark::State& state) {
         }
         targets.push_back(f);
     }
-    KDL::JntArray init(arm::kJointCount), out(arm::kJointCount);  // the zero seed, as armkit's
+    KDL::JntArray init(arm::kThesisJointCount), out(arm::kThesisJointCount);  // the zero seed, as armkit's
     size_t k = 0;
     long tried = 0, ok = 0;
     for (auto _ : state) {
@@ -180,7 +180,7 @@ const std::vector<Eigen::Vector3d>& points() {
 
 void BM_PositionIk_Stream(benchmark::State& state) {
     const auto& pts = path();
-    JointVector seed = JointVector::Zero();
+    JointVector seed = JointVector::Zero(arm::kThesisJointCount);
     size_t k = 0;
     long ok = 0, tried = 0;
     for (auto _ : state) {
@@ -208,7 +208,7 @@ void BM_PositionIk_ZeroSeed(benchmark::State& state) {
     const auto& pts = points();
     size_t k = 0;
     for (auto _ : state) {
-        benchmark::DoNotOptimize(arm::ik_position(model(), pts[k], JointVector::Zero()).q);
+        benchmark::DoNotOptimize(arm::ik_position(model(), pts[k], JointVector::Zero(arm::kThesisJointCount)).q);
         k = (k + 1) & (pts.size() - 1);
     }
 }
@@ -220,7 +220,7 @@ void BM_PositionIk_PinnedSwivel(benchmark::State& state) {
     o.swivel = 0.5;
     size_t k = 0;
     for (auto _ : state) {
-        benchmark::DoNotOptimize(arm::ik_position(model(), pts[k], JointVector::Zero(), o).q);
+        benchmark::DoNotOptimize(arm::ik_position(model(), pts[k], JointVector::Zero(arm::kThesisJointCount), o).q);
         k = (k + 1) & (pts.size() - 1);
     }
 }

@@ -39,7 +39,7 @@ endfunction()
 
 arm_part(base NO_IO)
 arm_part(records DEPS base NO_PORTS)
-arm_part(model DEPS base LIBS Eigen3::Eigen fmt::fmt PRIVATE_LIBS tomlplusplus::tomlplusplus NO_PORTS)
+arm_part(model DEPS base registry LIBS Eigen3::Eigen fmt::fmt PRIVATE_LIBS tomlplusplus::tomlplusplus NO_PORTS)
 arm_part(kinematics DEPS base model NO_IO)
 arm_part(protocol DEPS base model records registry NO_IO)
 arm_part(registry DEPS base records PRIVATE_LIBS tomlplusplus::tomlplusplus NO_PORTS)  # toml++ parses the built-in text

@@ -175,10 +175,10 @@ public:
             const int id = mem[dxl::addr::id];
             if (id != ids_[i]) return fmt::format("servo {} now answers to id {}", ids_[i], id);
             const std::optional<int> joint = joint_of_device(model_, id);
-            const int index = *joint < 0 ? kJointCount : *joint;
-            const Actuator& act = index < kJointCount ? model_.joints[index].actuator : model_.gripper.actuator;
-            const double min = index < kJointCount ? model_.joints[index].min : model_.gripper.min;
-            const double max = index < kJointCount ? model_.joints[index].max : model_.gripper.max;
+            const int index = *joint < 0 ? kThesisJointCount : *joint;
+            const Actuator& act = index < kThesisJointCount ? model_.joints[index].actuator : model_.gripper.actuator;
+            const double min = index < kThesisJointCount ? model_.joints[index].min : model_.gripper.min;
+            const double max = index < kThesisJointCount ? model_.joints[index].max : model_.gripper.max;
             const BusDevice& dev = *std::find_if(act.devices.begin(), act.devices.end(),
                                                  [&](const BusDevice& d) { return d.id == id; });
             const int goal = mem[dxl::addr::goal_position] | (mem[dxl::addr::goal_position + 1] << 8);

@@ -7,7 +7,7 @@
 namespace arm::test {
 
 inline JointVector deg(double a, double b, double c, double d, double e) {
-    JointVector q;
+    JointVector q(kThesisJointCount);
     q << deg_to_rad(a), deg_to_rad(b), deg_to_rad(c), deg_to_rad(d), deg_to_rad(e);
     return q;
 }

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
         bus = arm::sim::make_servo_bus(groups, bo);
     } else {
         auto model = armcli::load_model("arm-bus-sim", opt.model);
-        if (!model) return armcli::kExitUsage;
+        if (!model || armcli::refuse_model("arm-bus-sim", *model, armcli::ModelNeed::bus)) return armcli::kExitUsage;
         bo.baud = opt.baud > 0 ? opt.baud : model->serial.baud;
         bus = arm::sim::make_model_bus(*model, bo, error);
         if (!bus) {

@@ -92,7 +92,7 @@ int main(int argc, char** argv) {
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     const char* tool = "arm-calib";
     int status = 0;
-    auto model = armcli::model_prelude(tool, opt.model, status);
+    auto model = armcli::model_prelude(tool, opt.model, status, armcli::ModelNeed::thesis);
     if (!model) return status;
     armcli::Reporter report(tool);
     auto angle = [&](double v) { return opt.rad ? v : arm::deg_to_rad(v); };
@@ -104,10 +104,10 @@ int main(int argc, char** argv) {
                       [](size_t) -> size_t { return 0; }, opt.rad)) return armcli::kExitBadRecord;
         std::vector<arm::JointVector> cmd, meas;
         for (auto& r : rows) {
-            arm::JointVector c, m;
-            for (int j = 0; j < arm::kJointCount; ++j) {
+            arm::JointVector c(arm::kThesisJointCount), m(arm::kThesisJointCount);
+            for (int j = 0; j < arm::kThesisJointCount; ++j) {
                 c[j] = angle(r[j]);
-                m[j] = angle(r[j + arm::kJointCount]);
+                m[j] = angle(r[j + arm::kThesisJointCount]);
             }
             cmd.push_back(c);
             meas.push_back(m);
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
                    "# To correct, command (wanted - offset), or put zero_units in the model file.\n",
                    f.samples, model->name);
         fmt::print("# joint  name  offset_{0}  rms_{0}  zero_units  (was)\n", unit);
-        for (int j = 0; j < arm::kJointCount; ++j) {
+        for (int j = 0; j < arm::kThesisJointCount; ++j) {
             const arm::Actuator& a = model->joints[j].actuator;
             const double off_deg = arm::rad_to_deg(f.offset[j]);
             // Raw r moves the joint to (r - zero)/(dir·u) + offset: shifting zero by dir·u·offset
@@ -146,8 +146,8 @@ int main(int argc, char** argv) {
         if (r.size() == 6) {
             base.emplace_back(r[3], r[4], r[5]);
         } else {
-            arm::JointVector q;
-            for (int j = 0; j < arm::kJointCount; ++j) q[j] = angle(r[3 + j]);
+            arm::JointVector q(arm::kThesisJointCount);
+            for (int j = 0; j < arm::kThesisJointCount; ++j) q[j] = angle(r[3 + j]);
             base.push_back(arm::fk_position(*model, q));
         }
     }

@@ -180,7 +180,7 @@ int main(int argc, char** argv) {
     app.add_option("--precision", o.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     int status = 0;
-    auto model = armcli::model_prelude(kTool, o.model, status);
+    auto model = armcli::model_prelude(kTool, o.model, status, armcli::ModelNeed::bus);
     if (!model) return status;
     armcli::Reporter rep(kTool);
     auto drive = arm::drive_of_joint(*model, o.joint);

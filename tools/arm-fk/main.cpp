@@ -1,5 +1,6 @@
 // arm-fk: joint records in, tool positions (or poses, or every frame origin) out.
 
+#include "arm/kinematics/chain.hpp"
 #include "arm/kinematics/fk.hpp"
 #include "cli.hpp"
 #include "record_loop.hpp"
@@ -12,6 +13,7 @@ struct Options {
     armcli::FormatOptions format;
     bool pose = false;
     bool frames = false;
+    bool jacobian = false;
     bool check_limits = false;
     std::string print_model;
     std::vector<std::string> record;
@@ -38,31 +40,62 @@ void append_pose(fmt::memory_buffer& out, const Eigen::Isometry3d& T, int precis
     }
 }
 
+// The base-frame Jacobian (6 x n, row by row) and then the manipulability: of all six rows for
+// six joints or more, of the three position rows for fewer (chain.hpp's manipulability).
+void append_jacobian(fmt::memory_buffer& out, const arm::ChainJacobian& J, int precision, bool json) {
+    const char sep = json ? ',' : ' ';
+    for (int r = 0; r < 6; ++r) {
+        if (json) out.push_back(r ? ',' : '[');
+        if (json) out.push_back('[');
+        for (int c = 0; c < J.cols(); ++c) {
+            if (c || (!json && r)) out.push_back(sep);
+            armcli::append_number(out, J(r, c), precision + 6);
+        }
+        if (json) out.push_back(']');
+    }
+    if (json) fmt::format_to(std::back_inserter(out), "],\"manipulability\":");
+    else out.push_back(' ');
+    armcli::append_number(out, arm::manipulability(J, J.cols() >= 6 ? 6 : 3), precision + 6);
+}
+
+// The joint record's numbers, one per joint, inside the record ranges: a revolute joint's in
+// degrees (radians with --rad), a prismatic joint's in mm.
+bool read_joints(const arm::Model& model, const Options& opt, std::string_view record,
+                 std::vector<double>& values, arm::JointVector& q, std::string& error) {
+    const std::string wanted = armcli::joint_record_text(model);
+    if (auto e = armcli::parse_numbers(record, values)) {
+        error = *e + " (expected " + wanted + ")";
+        return false;
+    }
+    if (values.size() != model.joints.size()) {
+        error = fmt::format("expected {}, got {} number{}", wanted, values.size(), values.size() == 1 ? "" : "s");
+        return false;
+    }
+    for (size_t i = 0; i < values.size(); ++i) {
+        const bool mm = model.joints[i].type == arm::JointType::prismatic;
+        if (auto e = arm::range_error("value " + std::to_string(i + 1), values[i],
+                                      mm ? arm::records::kLengthMm : arm::records::angle_range(opt.format.rad))) {
+            error = *e + " (expected " + wanted + ")";
+            return false;
+        }
+    }
+    q = armcli::joint_values(model, values, opt.format.rad);
+    return true;
+}
+
 // Formats one record's answer; returns false with `error` set for a bad record.
 bool answer(const arm::Model& model, const Options& opt, std::string_view record,
             std::vector<double>& values, fmt::memory_buffer& out, std::string& error) {
-    if (auto e = armcli::parse_numbers(record, values)) {
-        error = *e + " (expected 5 joint angles q1 q2 q3 q4 q5)";
-        return false;
-    }
-    if (values.size() != arm::kJointCount) {
-        error = fmt::format("expected 5 joint angles q1 q2 q3 q4 q5, got {} number{}",
-                            values.size(), values.size() == 1 ? "" : "s");
-        return false;
-    }
-    if (auto e = arm::records::values_outside(values, arm::records::angle_range(opt.format.rad))) {
-        error = *e + " (expected 5 joint angles q1 q2 q3 q4 q5)";
-        return false;
-    }
     arm::JointVector q;
-    for (int i = 0; i < arm::kJointCount; ++i)
-        q[i] = opt.format.rad ? values[i] : arm::deg_to_rad(values[i]);
+    if (!read_joints(model, opt, record, values, q, error)) return false;
     if (opt.check_limits) {
         if (auto j = arm::first_joint_outside_limits(model, q)) {
-            const arm::Joint& jt = model.joints[*j];
-            error = fmt::format("joint {} ({}) = {:.3f} deg is outside its limits {:.1f}..{:.1f} deg",
-                                *j + 1, jt.name, arm::rad_to_deg(q[*j]), arm::rad_to_deg(jt.min),
-                                arm::rad_to_deg(jt.max));
+            const arm::Joint& jt = model.joints[static_cast<size_t>(*j)];
+            const bool mm = jt.type == arm::JointType::prismatic;
+            auto v = [&](double x) { return mm ? x : arm::rad_to_deg(x); };
+            error = fmt::format("joint {} ({}) = {:.3f} {} is outside its limits {:.1f}..{:.1f} {}",
+                                *j + 1, jt.name, v(q[*j]), mm ? "mm" : "deg", v(jt.min), v(jt.max),
+                                mm ? "mm" : "deg");
             return false;
         }
     }
@@ -71,7 +104,7 @@ bool answer(const arm::Model& model, const Options& opt, std::string_view record
     auto it = std::back_inserter(out);
     if (json) {
         fmt::format_to(it, "{{\"q\":[");
-        for (int i = 0; i < arm::kJointCount; ++i) {
+        for (size_t i = 0; i < values.size(); ++i) {
             if (i) out.push_back(',');
             armcli::append_number(out, values[i], prec);
         }
@@ -86,7 +119,7 @@ bool answer(const arm::Model& model, const Options& opt, std::string_view record
         if (opt.frames) {
             fmt::format_to(it, ",\"frames\":[");
             auto origins = arm::frame_origins(model, q);
-            for (size_t i = 0; i < origins.size(); ++i) {
+            for (int i = 0; i < origins.size(); ++i) {
                 if (i) out.push_back(',');
                 out.push_back('[');
                 append_vec(out, origins[i], prec, true);
@@ -94,12 +127,18 @@ bool answer(const arm::Model& model, const Options& opt, std::string_view record
             }
             out.push_back(']');
         }
+        if (opt.jacobian) {
+            fmt::format_to(it, ",\"jacobian\":");
+            append_jacobian(out, arm::chain_jacobian(arm::chain_of_model(model), q), prec, true);
+        }
         fmt::format_to(it, "}}\n");
         return true;
     }
-    if (opt.frames) {
+    if (opt.jacobian) {
+        append_jacobian(out, arm::chain_jacobian(arm::chain_of_model(model), q), prec, false);
+    } else if (opt.frames) {
         auto origins = arm::frame_origins(model, q);
-        for (size_t i = 0; i < origins.size(); ++i) {
+        for (int i = 0; i < origins.size(); ++i) {
             if (i) out.push_back(' ');
             append_vec(out, origins[i], prec, false);
         }
@@ -116,9 +155,11 @@ bool answer(const arm::Model& model, const Options& opt, std::string_view record
 
 int main(int argc, char** argv) {
     CLI::App app{
-        "Forward kinematics: reads joint records (q1 q2 q3 q4 q5, degrees unless --rad) and "
-        "writes the tool position 'x y z' in mm, or with --pose the 12-number pose record, or "
-        "with --frames the origins of frames 0..5. One record may be given as arguments.",
+        "Forward kinematics of any model: reads joint records (q1 .. qn, one per joint of the "
+        "model; degrees unless --rad, mm for a prismatic joint) and writes the tool position "
+        "'x y z' in mm, or with --pose the 12-number pose record, or with --frames the origins "
+        "of frames 0..n (and the tool's, given a tool offset), or with --jacobian the 6 x n "
+        "Jacobian and the manipulability. One record may be given as arguments.",
         "arm-fk"};
     armcli::configure_app(app, "arm-fk");
     Options opt;
@@ -126,15 +167,22 @@ int main(int argc, char** argv) {
     armcli::add_format_options(app, opt.format);
     auto* pose = app.add_flag("--pose", opt.pose,
                               "Write the pose record: r11 r12 r13 x r21 r22 r23 y r31 r32 r33 z");
-    app.add_flag("--frames", opt.frames,
-                 "Write the origins of frames 0 (base) to 5 (tool): 18 numbers, x y z each")
-        ->excludes(pose);
+    auto* frames = app.add_flag("--frames", opt.frames,
+                                "Write the origins of frames 0 (base) to n, then the tool's when "
+                                "the model has a tool offset: x y z each (18 numbers for the thesis arms)")
+                       ->excludes(pose);
+    app.add_flag("--jacobian", opt.jacobian,
+                 "Write the base-frame Jacobian of the tool origin, 6 rows of n (vx vy vz in mm per "
+                 "rad or per mm, wx wy wz in rad per rad, 0 for a prismatic joint), then the "
+                 "manipulability sqrt(det(J J^T)) (of the 3 position rows for fewer than 6 joints)")
+        ->excludes(pose)
+        ->excludes(frames);
     app.add_flag("--check-limits", opt.check_limits,
                  "Reject records with a joint outside the model's limits");
     app.add_option("--print-model", opt.print_model,
                    "Print a built-in model (or a model file) as a TOML model file and exit")
         ->type_name("NAME|FILE");
-    app.add_option("joints", opt.record, "One joint record as arguments: q1 q2 q3 q4 q5");
+    app.add_option("joints", opt.record, "One joint record as arguments: q1 .. qn");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
 
     if (!opt.print_model.empty() && !opt.model.list_models) {

@@ -112,7 +112,7 @@ int main(int argc, char** argv) {
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     const char* tool = "arm-grasp";
     int status = 0;
-    auto model = armcli::model_prelude(tool, opt.model, status);
+    auto model = armcli::model_prelude(tool, opt.model, status, armcli::ModelNeed::thesis);
     if (!model) return status;
     auto calib = armcli::load_calibration(tool, opt.calib, *model);
     if (!calib) return armcli::kExitUsage;
@@ -165,7 +165,8 @@ int main(int argc, char** argv) {
                 return armcli::kExitUsage;
             }
             left_model = armcli::load_model(tool, opt.left_model);
-            if (!left_model) return armcli::kExitUsage;
+            if (!left_model || armcli::refuse_model(tool, *left_model, armcli::ModelNeed::thesis))
+                return armcli::kExitUsage;
             left_calib = armcli::load_calibration(tool, opt.left_calib, *left_model);
             if (!left_calib) return armcli::kExitUsage;
         }

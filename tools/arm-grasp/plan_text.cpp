@@ -58,7 +58,7 @@ void append_step_records(fmt::memory_buffer& out, const ArmPlan& a, size_t i, co
             [[fallthrough]];
         default:
             fmt::format_to(it, "move");
-            for (int j = 0; j < arm::kJointCount; ++j) {
+            for (int j = 0; j < arm::kThesisJointCount; ++j) {
                 out.push_back(' ');
                 append_angle(out, s.q[j], opt);
             }
@@ -97,7 +97,7 @@ std::string explain(const ArmPlan& a, const std::string& kind, const arm::GraspO
     for (size_t i = 0; i < p.steps.size(); ++i) {
         const arm::PlanStep& s = p.steps[i];
         fmt::format_to(it, "  {:>2}  {:<14}", i + 1, arm::step_label(s));
-        for (int j = 0; j < arm::kJointCount; ++j) fmt::format_to(it, " {:8.2f}", tidy(arm::rad_to_deg(s.q[j]), 2));
+        for (int j = 0; j < arm::kThesisJointCount; ++j) fmt::format_to(it, " {:8.2f}", tidy(arm::rad_to_deg(s.q[j]), 2));
         fmt::format_to(it, "  {:8.1f} {:8.1f} {:8.1f}", tidy(s.position.x(), 1), tidy(s.position.y(), 1),
                        tidy(s.position.z(), 1));
         if (std::isfinite(s.clearance))

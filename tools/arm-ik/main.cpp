@@ -28,7 +28,7 @@ struct Context {
 };
 
 void append_joints(fmt::memory_buffer& out, const arm::JointVector& q, const Context& c, bool json) {
-    for (int i = 0; i < arm::kJointCount; ++i) {
+    for (int i = 0; i < arm::kThesisJointCount; ++i) {
         if (i) out.push_back(json ? ',' : ' ');
         armcli::append_number(out, q[i] * c.angle_scale, c.opt.format.precision);
     }
@@ -194,7 +194,7 @@ int main(int argc, char** argv) {
     armcli::add_format_options(app, opt.format);
     app.add_option("--seed", opt.seed,
                    "Joint angles the first record's answer should be nearest to (default 0 0 0 0 0)")
-        ->expected(arm::kJointCount)
+        ->expected(arm::kThesisJointCount)
         ->allow_extra_args(false)
         ->type_name("Q1..Q5")
         ->check(armcli::in_range(arm::records::kAngleOption));
@@ -214,14 +214,14 @@ int main(int argc, char** argv) {
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
 
     int status = 0;
-    auto model = armcli::model_prelude("arm-ik", opt.model, status);
+    auto model = armcli::model_prelude("arm-ik", opt.model, status, armcli::ModelNeed::thesis);
     if (!model) return status;
 
     const double to_rad = opt.format.rad ? 1.0 : arm::kPi / 180.0;
     Context ctx{*model, opt, {}, 1.0 / to_rad};
     if (opt.swivel) ctx.ik.swivel = *opt.swivel * to_rad;
     if (opt.roll) ctx.ik.roll = *opt.roll * to_rad;
-    arm::JointVector seed = arm::JointVector::Zero();
+    arm::JointVector seed = arm::JointVector::Zero(arm::kThesisJointCount);
     for (size_t i = 0; i < opt.seed.size(); ++i) seed[static_cast<int>(i)] = opt.seed[i] * to_rad;
 
     armcli::Reporter report("arm-ik");

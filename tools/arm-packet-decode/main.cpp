@@ -77,7 +77,8 @@ int main(int argc, char** argv) {
     std::optional<arm::Model> model;
     if (armcli::model_named(opt.model)) {
         model = armcli::load_model("arm-packet-decode", opt.model);
-        if (!model) return armcli::kExitUsage;
+        if (!model || armcli::refuse_model("arm-packet-decode", *model, armcli::ModelNeed::bus))
+            return armcli::kExitUsage;
     }
     bool bad_servo = false;
     const arm::registry::ServoModel* servo = armcli::servo_of("arm-packet-decode", opt.servo, bad_servo);

@@ -36,7 +36,7 @@ bool choose_target(const Options& opt, Target& t) {
     if (bad) return false;
     if (opt.servo.protocol.empty() && !t.servo) {
         t.model = armcli::load_model(tool, opt.model);
-        return t.model.has_value();
+        return t.model.has_value() && !armcli::refuse_model(tool, *t.model, armcli::ModelNeed::bus);
     }
     if (opt.model.option && opt.model.option->count() > 0) {
         fmt::print(stderr, "{}: --protocol and --servo are for raw commands without an arm; "
@@ -68,6 +68,7 @@ arm::stream::Protocols protocols_of(arm::Protocol p) {
         case arm::Protocol::dynamixel1: return arm::stream::Protocols::dynamixel;
         case arm::Protocol::dynamixel2: return arm::stream::Protocols::dynamixel2;
         case arm::Protocol::dc: return arm::stream::Protocols::dc;
+        case arm::Protocol::none: break;  // refused when the model is loaded (no bus)
     }
     return arm::stream::Protocols::all;
 }

@@ -25,7 +25,7 @@ struct Options {
 
 // One arm's records as they come: the pose each motion record reaches, and its time.
 struct ArmRecords {
-    arm::JointVector q = arm::JointVector::Zero();
+    arm::JointVector q = arm::JointVector::Zero(arm::kThesisJointCount);
     std::vector<arm::JointVector> poses;
     std::vector<double> times;  // [s]
 };
@@ -49,7 +49,7 @@ void take_record(const Options& opt, armcli::Reporter& report, std::string_view 
         return;
     ArmRecords& a = is_left && opt.arm_side.empty() ? r.left : r.right;
     if (c.kind == arm::motion::Kind::move) {
-        for (int j = 0; j < arm::kJointCount; ++j) a.q[j] = c.q[j];
+        for (int j = 0; j < arm::kThesisJointCount; ++j) a.q[j] = c.q[j];
     } else if (c.kind == arm::motion::Kind::joint) {
         a.q[c.joint - 1] = c.angle;
     } else {
@@ -73,7 +73,7 @@ std::optional<arm::PoseScene> pose_scene(const Options& opt, const Records& r, c
     if (two) {
         // Where the left arm's base is follows from the two arms' camera-to-base transforms.
         left_model = armcli::load_model(kTool, opt.left_model);
-        if (!left_model) return std::nullopt;
+        if (!left_model || armcli::refuse_model(kTool, *left_model, armcli::ModelNeed::records)) return std::nullopt;
         auto left_calib = armcli::load_calibration(kTool, opt.left_calib, *left_model);
         auto right_calib = calib ? calib : armcli::load_calibration(kTool, opt.calib, model);
         if (!left_calib || !right_calib) return std::nullopt;
@@ -134,7 +134,7 @@ int main(int argc, char** argv) {
     app.add_option("record", opt.record, "One joint record as arguments: q1 q2 q3 q4 q5");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     int status = 0;
-    auto model = armcli::model_prelude(kTool, opt.model, status);
+    auto model = armcli::model_prelude(kTool, opt.model, status, armcli::ModelNeed::records);
     if (!model) return status;
     std::optional<arm::Calibration> calib;
     if (!opt.calib.empty() || arm::builtin_calibration(model->name) || !opt.target.empty()) {

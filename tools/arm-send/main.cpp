@@ -227,8 +227,8 @@ public:
                 }
             }
         }
-        arm::JointVector q;
-        for (int j = 0; j < arm::kJointCount; ++j) {
+        arm::JointVector q(arm::kThesisJointCount);
+        for (int j = 0; j < arm::kThesisJointCount; ++j) {
             arm::JointReadResult r = read_joint(*master_, model_, j);
             if (!r.ok()) return bus_failure(r.transaction, fmt::format("read-back of joint {}", j + 1));
             q[j] = r.reading.angle;
@@ -239,7 +239,7 @@ public:
             fmt::format_to(it, "{{\"port\":");
             armcli::append_json_string(out_.buf(), port());
             fmt::format_to(it, ",\"joints\":[");
-            for (int j = 0; j < arm::kJointCount; ++j) {
+            for (int j = 0; j < arm::kThesisJointCount; ++j) {
                 if (j) out_.buf().push_back(',');
                 armcli::append_number(out_.buf(), arm::rad_to_deg(q[j]), 3);
             }
@@ -251,7 +251,7 @@ public:
             fmt::format_to(it, "]}}\n");
         } else {
             fmt::format_to(it, "joints");
-            for (int j = 0; j < arm::kJointCount; ++j) {
+            for (int j = 0; j < arm::kThesisJointCount; ++j) {
                 out_.buf().push_back(' ');
                 armcli::append_number(out_.buf(), arm::rad_to_deg(q[j]), 3);
             }
@@ -474,9 +474,9 @@ private:
             return failed(armcli::kExitDeviceError);
         }
         if (targets.moves()) {
-            for (int j = 0; j < arm::kJointCount; ++j)
+            for (int j = 0; j < arm::kThesisJointCount; ++j)
                 if (targets.q[j]) goals_[j] = targets.q[j];
-            if (targets.gripper) goals_[arm::kJointCount] = targets.gripper;
+            if (targets.gripper) goals_[arm::kThesisJointCount] = targets.gripper;
         }
         return 0;
     }
@@ -509,27 +509,27 @@ private:
     };
 
     SettleOutcome settle(const arm::motion::Targets& t, const std::string& desc) {
-        std::array<std::optional<double>, arm::kJointCount + 1> goals;
-        for (int j = 0; j < arm::kJointCount; ++j) goals[j] = t.q[j];
-        goals[arm::kJointCount] = t.gripper;
+        std::array<std::optional<double>, arm::kThesisJointCount + 1> goals;
+        for (int j = 0; j < arm::kThesisJointCount; ++j) goals[j] = t.q[j];
+        goals[arm::kThesisJointCount] = t.gripper;
         // A DC packet for the other arm on the same link (arm=left with --model dc-arm) is
         // polled on that arm's controllers, through that arm's model.
         return settle_goals(goals, fmt::format("packet {} ({})", count_, desc), true,
                             arm::motion::model_for_side(model_, t.side));
     }
 
-    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals,
+    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kThesisJointCount + 1>& goals,
                                const std::string& what, bool report) {
         return settle_goals(goals, what, report, model_);
     }
 
-    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kJointCount + 1>& goals,
+    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kThesisJointCount + 1>& goals,
                                const std::string& what, bool report, const arm::Model& model) {
         const auto s = arm::wait_until_settled(*master_, model, goals, arm::deg_to_rad(opt_.tolerance_deg),
                                                static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9), 20'000'000);
         if (s.status == arm::SettleResult::Status::bus_error) return {bus_failure(s.transaction, what), false};
         if (s.status == arm::SettleResult::Status::timeout) {
-            const std::string joint = s.joint < arm::kJointCount
+            const std::string joint = s.joint < arm::kThesisJointCount
                                           ? fmt::format("joint {} ({})", s.joint + 1, model.joints[s.joint].name)
                                           : std::string("the gripper");
             error(fmt::format("{}: {}: {} did not settle within {:g} s (at {:.2f} deg, goal {:.2f} deg, tolerance {:g} deg)",
@@ -573,7 +573,7 @@ private:
     arm::motion::TimedStream timed_;
     std::optional<arm::TimedPacer> pacer_;
     std::set<int> addressed_;
-    std::array<std::optional<double>, arm::kJointCount + 1> goals_;
+    std::array<std::optional<double>, arm::kThesisJointCount + 1> goals_;
     arm::motion::RequestGuard guard_{model_};
 };
 
@@ -657,7 +657,7 @@ int main(int argc, char** argv) {
     // --port sim:MODEL names the model too, unless --model says otherwise (before ARMKIT_MODEL).
     const bool port_names_model = opt.port.starts_with("sim:") && app.count("--model") == 0;
     auto model = port_names_model ? armcli::load_model(kTool, opt.port.substr(4)) : armcli::load_model(kTool, opt.model);
-    if (!model) return armcli::kExitUsage;
+    if (!model || armcli::refuse_model(kTool, *model, armcli::ModelNeed::bus)) return armcli::kExitUsage;
 
     std::unique_ptr<arm::Transport> transport;
     if (!opt.dry_run) {

@@ -32,7 +32,7 @@ struct Options {
 };
 
 struct ArmState {
-    arm::JointVector q = arm::JointVector::Zero();
+    arm::JointVector q = arm::JointVector::Zero(arm::kThesisJointCount);
     double gripper = 0;
 };
 
@@ -42,7 +42,7 @@ public:
         if (opt_.csv) {
             fmt::format_to(std::back_inserter(out_.buf()), "t_ms,arm");
             for (const char* k : {"q", "v", "a"})
-                for (int j = 1; j <= arm::kJointCount; ++j) fmt::format_to(std::back_inserter(out_.buf()), ",{}{}", k, j);
+                for (int j = 1; j <= arm::kThesisJointCount; ++j) fmt::format_to(std::back_inserter(out_.buf()), ",{}{}", k, j);
             out_.buf().push_back('\n');
         }
     }
@@ -64,11 +64,11 @@ public:
         if (opt_.csv) {
             time(t_s);
             fmt::format_to(std::back_inserter(b), ",{}", tag);
-            for (int j = 0; j < arm::kJointCount; ++j) angle(st.q[j], true);
-            for (int j = 0; j < arm::kJointCount; ++j) angle(st.v[j], true);
-            for (int j = 0; j < arm::kJointCount; ++j) angle(st.a[j], true);
+            for (int j = 0; j < arm::kThesisJointCount; ++j) angle(st.q[j], true);
+            for (int j = 0; j < arm::kThesisJointCount; ++j) angle(st.v[j], true);
+            for (int j = 0; j < arm::kThesisJointCount; ++j) angle(st.a[j], true);
         } else {
-            for (int j = 0; j < arm::kJointCount; ++j) {
+            for (int j = 0; j < arm::kThesisJointCount; ++j) {
                 if (j) b.push_back(' ');
                 armcli::append_number(b, opt_.rad ? st.q[j] : arm::rad_to_deg(st.q[j]), opt_.precision);
             }
@@ -149,7 +149,7 @@ struct Timer {
     bool move(const arm::motion::Command& c, const std::string& tag, ArmState& st, long line) {
         arm::JointVector goal = st.q;
         if (c.kind == arm::motion::Kind::move)
-            for (int j = 0; j < arm::kJointCount; ++j) goal[j] = c.q[j];
+            for (int j = 0; j < arm::kThesisJointCount; ++j) goal[j] = c.q[j];
         else
             goal[c.joint - 1] = c.angle;
         if (auto j = arm::first_joint_outside_limits(model, goal)) {
@@ -161,7 +161,7 @@ struct Timer {
         }
         arm::JointLimits limits = base_limits;
         if (c.speed)
-            for (int j = 0; j < arm::kJointCount; ++j) limits.max_speed[j] = std::min(limits.max_speed[j], *c.speed);
+            for (int j = 0; j < arm::kThesisJointCount; ++j) limits.max_speed[j] = std::min(limits.max_speed[j], *c.speed);
         arm::Segment seg = arm::plan_segment(st.q, goal, limits, profile, 0, quantum);
         const double samples = seg.duration / quantum;
         if (!(samples <= arm::kMaxSamplesPerMove)) {  // NaN too
@@ -212,10 +212,10 @@ int main(int argc, char** argv) {
     app.add_option("--precision", opt.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     int status = 0;
-    auto model = armcli::model_prelude("arm-traj", opt.model, status);
+    auto model = armcli::model_prelude("arm-traj", opt.model, status, armcli::ModelNeed::records);
     if (!model) return status;
     arm::JointLimits base_limits = arm::model_limits(*model);
-    for (int j = 0; j < arm::kJointCount; ++j) {
+    for (int j = 0; j < arm::kThesisJointCount; ++j) {
         if (opt.max_speed) base_limits.max_speed[j] = std::min(base_limits.max_speed[j], arm::deg_to_rad(*opt.max_speed));
         if (opt.max_accel) base_limits.max_accel[j] = std::min(base_limits.max_accel[j], arm::deg_to_rad(*opt.max_accel));
     }

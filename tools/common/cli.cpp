@@ -7,6 +7,8 @@
 #include <cstdlib>
 #include <system_error>
 
+#include "arm/base/units.hpp"
+
 namespace armcli {
 
 std::string version_string(std::string_view tool) {
@@ -98,16 +100,75 @@ std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& 
     }
 }
 
+std::string model_refusal(const arm::Model& model, ModelNeed need) {
+    switch (need) {
+        case ModelNeed::any: return {};
+        case ModelNeed::thesis:
+            if (arm::has_thesis_structure(model)) return {};
+            return fmt::format("model {} is not of the thesis's joint structure, which this tool needs ({})",
+                               model.name, arm::thesis_structure_problem(model));
+        case ModelNeed::records:
+            if (arm::joint_count(model) == arm::kThesisJointCount) return {};
+            return fmt::format("motion-command records carry five joint angles; model {} has {} joints, "
+                               "which this tool does not support yet",
+                               model.name, arm::joint_count(model));
+        case ModelNeed::bus: return arm::bus_motion_problem(model);
+    }
+    return {};
+}
+
+bool refuse_model(std::string_view tool, const arm::Model& model, ModelNeed need) {
+    const std::string why = model_refusal(model, need);
+    if (why.empty()) return false;
+    fmt::print(stderr, "{}: {}\n", tool, arm::printable_text(why));
+    return true;
+}
+
 std::optional<arm::Model> model_prelude(std::string_view tool, const ModelOptions& opts,
-                                        int& exit_status) {
+                                        int& exit_status, ModelNeed need) {
     if (opts.list_models) {
         print_model_list(stdout);
         exit_status = kExitOk;
         return std::nullopt;
     }
     auto model = load_model(tool, opts);
-    if (!model) exit_status = kExitUsage;
+    if (!model) {
+        exit_status = kExitUsage;
+        return model;
+    }
+    if (refuse_model(tool, *model, need)) {
+        exit_status = kExitUsage;
+        return std::nullopt;
+    }
     return model;
+}
+
+std::string joint_record_text(const arm::Model& model) {
+    const int n = arm::joint_count(model);
+    bool prismatic = false;
+    std::string names;
+    for (int i = 0; i < n; ++i) {
+        names += fmt::format(" q{}", i + 1);
+        prismatic |= model.joints[static_cast<size_t>(i)].type == arm::JointType::prismatic;
+    }
+    return fmt::format("{} joint {}{}{}", n, prismatic ? "values" : n == 1 ? "angle" : "angles", names,
+                       prismatic ? ", mm for a prismatic joint" : "");
+}
+
+arm::JointVector joint_values(const arm::Model& model, const std::vector<double>& values, bool rad) {
+    const int n = std::min(arm::joint_count(model), static_cast<int>(values.size()));
+    arm::JointVector q(n);
+    for (int i = 0; i < n; ++i) {
+        const bool mm = model.joints[static_cast<size_t>(i)].type == arm::JointType::prismatic;
+        const double v = values[static_cast<size_t>(i)];
+        q[i] = mm || rad ? v : arm::deg_to_rad(v);
+    }
+    return q;
+}
+
+double joint_value_out(const arm::Model& model, int joint, double q, bool rad) {
+    const bool mm = model.joints[static_cast<size_t>(joint)].type == arm::JointType::prismatic;
+    return mm || rad ? q : arm::rad_to_deg(q);
 }
 
 void add_format_options(CLI::App& app, FormatOptions& opts, bool with_rad) {

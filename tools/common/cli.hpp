@@ -71,11 +71,30 @@ std::optional<arm::Model> load_model(std::string_view tool, const std::string& n
 //! Resolves model_choice(opts); a bad $ARMKIT_MODEL is reported as "TOOL: ARMKIT_MODEL: message".
 std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts);
 
+//! What a tool can do with a model: any (kinematics), one of the thesis's joint structure (the
+//! grasp planner, the calibration fits), one of five joints (the motion-command records: arm-traj,
+//! arm-plot), or one the bus code drives (arm::bus_motion_problem: five joints and a gripper on a bus).
+enum class ModelNeed { any, thesis, records, bus };
+
 //! What a model-aware tool does first, after parsing its options: with --list-models, prints
 //! the list and returns nullopt with `exit_status` 0; else the model of model_choice, or nullopt
-//! with `exit_status` 2 (after load_model's message).
+//! with `exit_status` 2 (after load_model's message, or "TOOL: why" when the model is not one
+//! `need` allows).
 std::optional<arm::Model> model_prelude(std::string_view tool, const ModelOptions& opts,
-                                        int& exit_status);
+                                        int& exit_status, ModelNeed need = ModelNeed::any);
+//! Why `need` refuses the model ("" when it does not).
+std::string model_refusal(const arm::Model& model, ModelNeed need);
+//! Prints "TOOL: why" and returns true when `need` refuses the model (the tool exits 2).
+bool refuse_model(std::string_view tool, const arm::Model& model, ModelNeed need);
+
+//! The joint record a model reads, for messages: "5 joint angles q1 q2 q3 q4 q5" (or "N joint
+//! values q1 .. qN, mm for a prismatic joint").
+std::string joint_record_text(const arm::Model& model);
+//! A joint record's numbers as joint values: degrees (radians with `rad`) for revolute joints,
+//! mm for prismatic ones. `values` has one per joint.
+arm::JointVector joint_values(const arm::Model& model, const std::vector<double>& values, bool rad);
+//! A joint value for output: degrees (radians with `rad`) for a revolute joint, mm for a prismatic one.
+double joint_value_out(const arm::Model& model, int joint, double q, bool rad);
 
 //! Output format options shared by the computing tools.
 struct FormatOptions {

@@ -83,23 +83,32 @@ JointOffsetFit fit_joint_offsets(const std::vector<JointVector>& commanded,
         fit.message = "no samples: give pairs of commanded and measured joint records";
         return fit;
     }
+    const Eigen::Index joints = commanded[0].size();
+    for (size_t i = 0; i < commanded.size(); ++i)
+        if (commanded[i].size() != joints || measured[i].size() != joints) {
+            fit.message = fmt::format("sample {} has {} commanded and {} measured joints, not {}", i + 1,
+                                      commanded[i].size(), measured[i].size(), joints);
+            return fit;
+        }
     const double n = static_cast<double>(commanded.size());
     auto wrap = [](double a) { return std::remainder(a, 2 * kPi); };
     // Mean of wrapped differences, taken relative to the first difference so that offsets
     // near ±180° do not average to 0.
-    JointVector ref, sum = JointVector::Zero();
-    for (int j = 0; j < kJointCount; ++j) ref[j] = wrap(measured[0][j] - commanded[0][j]);
+    JointVector ref(joints), sum = JointVector::Zero(joints);
+    fit.offset = JointVector::Zero(joints);
+    fit.rms_residual = JointVector::Zero(joints);
+    for (Eigen::Index j = 0; j < joints; ++j) ref[j] = wrap(measured[0][j] - commanded[0][j]);
     for (size_t i = 0; i < commanded.size(); ++i)
-        for (int j = 0; j < kJointCount; ++j)
+        for (Eigen::Index j = 0; j < joints; ++j)
             sum[j] += wrap(measured[i][j] - commanded[i][j] - ref[j]);
-    for (int j = 0; j < kJointCount; ++j) fit.offset[j] = wrap(ref[j] + sum[j] / n);
-    JointVector sq = JointVector::Zero();
+    for (Eigen::Index j = 0; j < joints; ++j) fit.offset[j] = wrap(ref[j] + sum[j] / n);
+    JointVector sq = JointVector::Zero(joints);
     for (size_t i = 0; i < commanded.size(); ++i)
-        for (int j = 0; j < kJointCount; ++j) {
+        for (Eigen::Index j = 0; j < joints; ++j) {
             double r = wrap(measured[i][j] - commanded[i][j] - fit.offset[j]);
             sq[j] += r * r;
         }
-    for (int j = 0; j < kJointCount; ++j) fit.rms_residual[j] = std::sqrt(sq[j] / n);
+    for (Eigen::Index j = 0; j < joints; ++j) fit.rms_residual[j] = std::sqrt(sq[j] / n);
     fit.samples = static_cast<int>(commanded.size());
     fit.ok = true;
     return fit;

@@ -70,11 +70,24 @@ double manipulability(const ChainJacobian& jacobian, int rows) {
     return Eigen::JacobiSVD<Rows>(j).singularValues().prod();
 }
 
+Eigen::Isometry3d tool_transform(const ToolOffset& tool) {
+    Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+    t.translation() = tool.xyz;
+    t.linear() = (Eigen::AngleAxisd(tool.rpy.z(), Eigen::Vector3d::UnitZ()) *
+                  Eigen::AngleAxisd(tool.rpy.y(), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(tool.rpy.x(), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    return t;
+}
+
 SerialChain chain_of_model(const Model& model) {
     SerialChain chain;
+    chain.convention = model.convention;
+    chain.tool = tool_transform(model.tool);
     for (const Joint& j : model.joints) {
         ChainJoint c;
         c.name = j.name;
+        c.type = j.type;
         c.dh = j.dh;
         c.min = j.min;
         c.max = j.max;

@@ -71,9 +71,10 @@ std::vector<LinkSegment> link_segments(const Model& model, const JointVector& q)
     return links;
 }
 
-std::string link_name(const LinkSegment& link) {
-    if (link.to_frame == 3) return "upper arm";
-    if (link.to_frame == kJointCount) return "forearm";
+std::string link_name(const Model& model, const LinkSegment& link) {
+    // The thesis arms' two links (Table 3.1: d3 the upper arm, d5 the forearm) by their names.
+    if (has_thesis_structure(model) && link.to_frame == 3) return "upper arm";
+    if (has_thesis_structure(model) && link.to_frame == kThesisJointCount) return "forearm";
     return fmt::format("link to frame {}", link.to_frame);
 }
 
@@ -87,7 +88,7 @@ Clearance arm_clearance(const Model& model, const JointVector& q, const std::vec
                 best.distance = d;
                 best.link_to_frame = link.to_frame;
                 best.obstacle = static_cast<int>(k);
-                best.link = link_name(link);
+                best.link = link_name(model, link);
             }
         }
     }

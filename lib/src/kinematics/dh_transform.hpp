@@ -91,6 +91,21 @@ inline DhLinks dh_links(const SerialChain& chain) {
     return l;
 }
 
+//! A model's links (model.hpp: the same fields as a chain's, without building one, so no heap
+//! allocation): its convention, its joints' rows and types, its tool offset; the base is frame 0.
+inline DhLinks dh_links(const Model& model) {
+    DhLinks l;
+    l.convention = model.convention;
+    l.count = std::min(static_cast<int>(model.joints.size()), kMaxChainJoints);
+    for (int i = 0; i < l.count; ++i) {
+        const Joint& j = model.joints[static_cast<size_t>(i)];
+        l.link[i] = {std::cos(j.dh.alpha), std::sin(j.dh.alpha), j.dh.a, j.dh.d, j.dh.theta_offset,
+                     j.type == JointType::revolute};
+    }
+    l.tool = rigid_of(tool_transform(model.tool));
+    return l;
+}
+
 //! The tool pose at q, and the geometric Jacobian when `jacobian` is not null (chain.hpp's
 //! ChainJacobian: the axis each joint moves about or along, and a point on it, in the world
 //! frame: for standard DH the z axis of the frame before the joint; for modified DH the joint's

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "kinematics/dh_transform.hpp"
 #include "kinematics/fast_trig.hpp"
 #include "kinematics/multiversion.hpp"
 
@@ -11,36 +12,25 @@ namespace arm {
 
 namespace {
 
-// Accumulates one DH step, T ← T · Rot(z,θ) · Trans(z,d) · Trans(x,a) · Rot(x,α), on a rotation
-// matrix and an origin kept apart: 27 multiplications for the rotation, no 4x4 products.
-inline void dh_step(Eigen::Matrix3d& R, Eigen::Vector3d& p, const DhRow& row, double q) {
-    const double th = q + row.theta_offset;
-    const double ct = std::cos(th), st = std::sin(th);
-    const double ca = std::cos(row.alpha), sa = std::sin(row.alpha);
-    // Columns of Rot(z,θ)·Rot(x,α): x' = (ct, st, 0), y' = (-st ca, ct ca, sa), z' = (st sa, -ct sa, ca).
-    const Eigen::Vector3d x = R.col(0) * ct + R.col(1) * st;
-    const Eigen::Vector3d y = -R.col(0) * st + R.col(1) * ct;  // Rot(z,θ) y axis, before Rot(x,α)
-    // Translation: d along the old z axis, a along the new x axis.
-    p += R.col(2) * row.d + x * row.a;
-    const Eigen::Vector3d z = R.col(2);
-    R.col(0) = x;
-    R.col(1) = y * ca + z * sa;
-    R.col(2) = -y * sa + z * ca;
-}
-
-// The thesis's structure (Table 3.1: twists -90, 90, -90, 90, 0, every a = 0, d1 = d2 = d4 = 0),
-// which every validated model has. Then Rot(x, -90°) Rot(z, θ) Rot(x, 90°) = Rot(y, θ) and the
+// The thesis's structure (Table 3.1: five revolute joints in standard DH, twists -90, 90, -90,
+// 90, 0, every a = 0, d1 = d2 = d4 = 0, no tool offset; model.hpp's has_thesis_structure, whose
+// d3, d5 > 0 the closed form does not need). Then Rot(x, -90°) Rot(z, θ) Rot(x, 90°) = Rot(y, θ) and the
 // chain is R = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4) Rz(θ5), p = d3 u + d5 a (docs/kinematics.md).
 ARM_INLINE bool thesis_structure(const Model& m) {
+    if (m.joints.size() != static_cast<size_t>(kThesisJointCount) ||
+        m.convention != DhConvention::standard || !m.tool.xyz.isZero(0) || !m.tool.rpy.isZero(0))
+        return false;
     constexpr double kHalfPi = kPi / 2;
-    const double alpha[kJointCount] = {-kHalfPi, kHalfPi, -kHalfPi, kHalfPi, 0};
+    const double alpha[kThesisJointCount] = {-kHalfPi, kHalfPi, -kHalfPi, kHalfPi, 0};
     // Branch-free, since FK runs it on every call (ten compare-and-jumps before): `off` collects
     // every failed test, and zero lengths are tested on the bits without the sign (-0 is zero).
     // A NaN twist fails.
     bool off = false;
     std::uint64_t length_bits = 0;
-    for (int i = 0; i < kJointCount; ++i) {
-        const DhRow& r = m.joints[i].dh;
+    for (int i = 0; i < kThesisJointCount; ++i) {
+        const Joint& j = m.joints[static_cast<size_t>(i)];
+        const DhRow& r = j.dh;
+        off |= j.type != JointType::revolute;
         off |= !(std::abs(r.alpha - alpha[i]) <= 1e-15);
         length_bits |= std::bit_cast<std::uint64_t>(r.a) << 1;
         if (i == 0 || i == 1 || i == 3) length_bits |= std::bit_cast<std::uint64_t>(r.d) << 1;
@@ -49,14 +39,14 @@ ARM_INLINE bool thesis_structure(const Model& m) {
 }
 
 struct Trig {
-    double c[kJointCount], s[kJointCount];
+    double c[kThesisJointCount], s[kThesisJointCount];
 };
 // The sines and cosines of the first n DH angles (n <= the lanes of V), in one pass over the
 // lanes; the rest of t is left unset.
 template <class V>
 ARM_INLINE Trig trig(const Model& m, const JointVector& q, int n) {
     V th{}, s, c;
-    for (int i = 0; i < n; ++i) th[i] = q[i] + m.joints[i].dh.theta_offset;
+    for (int i = 0; i < n; ++i) th[i] = q[i] + m.joints[static_cast<size_t>(i)].dh.theta_offset;
     fast::sincos_lanes(th, s, c);
     Trig t;
     for (int i = 0; i < n; ++i) t.s[i] = s[i], t.c[i] = c[i];
@@ -74,7 +64,7 @@ ARM_INLINE Eigen::Vector3d shoulder(const Trig& t, double vx, double vy, double 
 ARM_HOT_CLONES Eigen::Isometry3d forward_kinematics(const Model& model, const JointVector& q) {
     Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
     if (thesis_structure(model)) {
-        const Trig t = trig<fast::Vec8>(model, q, kJointCount);
+        const Trig t = trig<fast::Vec8>(model, q, kThesisJointCount);
         const double c3 = t.c[2], s3 = t.s[2], c4 = t.c[3], s4 = t.s[3], c5 = t.c[4], s5 = t.s[4];
         // Columns of Rz(θ3) Ry(θ4) Rz(θ5), then turned by the shoulder.
         const double x0 = c4 * c5, x1 = s5, y0 = -c4 * s5, y1 = c5;
@@ -85,12 +75,7 @@ ARM_HOT_CLONES Eigen::Isometry3d forward_kinematics(const Model& model, const Jo
         T.translation() = model.joints[2].dh.d * shoulder(t, 0, 0, 1) + model.joints[4].dh.d * a;
         return T;
     }
-    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    for (int i = 0; i < kJointCount; ++i) dh_step(R, p, model.joints[i].dh, q[i]);
-    T.linear() = R;
-    T.translation() = p;
-    return T;
+    return detail::isometry_of(detail::walk(detail::dh_links(model), q, nullptr));
 }
 
 ARM_HOT_CLONES Eigen::Vector3d fk_position(const Model& model, const JointVector& q) {
@@ -100,21 +85,21 @@ ARM_HOT_CLONES Eigen::Vector3d fk_position(const Model& model, const JointVector
         const Eigen::Vector3d a = shoulder(t, t.c[2] * t.s[3], t.s[2] * t.s[3], t.c[3]);
         return model.joints[2].dh.d * shoulder(t, 0, 0, 1) + model.joints[4].dh.d * a;
     }
-    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    for (int i = 0; i < kJointCount; ++i) dh_step(R, p, model.joints[i].dh, q[i]);
-    return p;
+    return detail::walk(detail::dh_links(model), q, nullptr).p;
 }
 
-std::array<Eigen::Vector3d, kJointCount + 1> frame_origins(const Model& model, const JointVector& q) {
-    std::array<Eigen::Vector3d, kJointCount + 1> out;
-    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
-    Eigen::Vector3d p = Eigen::Vector3d::Zero();
-    out[0] = p;
-    for (int i = 0; i < kJointCount; ++i) {
-        dh_step(R, p, model.joints[i].dh, q[i]);
-        out[i + 1] = p;
+FrameOrigins frame_origins(const Model& model, const JointVector& q) {
+    const detail::DhLinks links = detail::dh_links(model);
+    FrameOrigins out;
+    detail::Rigid t = links.base;
+    out.point[0] = t.p;
+    for (int i = 0; i < links.count; ++i) {
+        t = detail::compose(t, detail::dh_transform(links.convention, links.link[i], q[i]));
+        out.point[static_cast<size_t>(i + 1)] = t.p;
     }
+    out.count = links.count + 1;
+    if (!model.tool.xyz.isZero(0))
+        out.point[static_cast<size_t>(out.count++)] = detail::compose(t, links.tool).p;
     return out;
 }
 

@@ -52,14 +52,14 @@ inline double sq(double x) { return x * x; }
 // The model's link lengths, offsets and limits in θ space.
 struct Chain {
     double d3 = 0, d5 = 0;
-    std::array<double, kJointCount> off{}, lo{}, hi{};
+    std::array<double, kThesisJointCount> off{}, lo{}, hi{};
 };
 
 ARM_INLINE Chain chain_of(const Model& m, bool limited) {
     Chain c;
     c.d3 = m.joints[2].dh.d;
     c.d5 = m.joints[4].dh.d;
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         c.off[i] = m.joints[i].dh.theta_offset;
         c.lo[i] = limited ? m.joints[i].min + c.off[i] : -kInf;
         c.hi[i] = limited ? m.joints[i].max + c.off[i] : kInf;
@@ -138,8 +138,26 @@ Mat3 rot_y(double t) {
 
 std::string fmt_point(const Vec3& p) { return fmt::format("({}, {}, {})", p.x(), p.y(), p.z()); }
 
+// The closed form is derived for the thesis's structure (model.hpp, has_thesis_structure) and
+// reads five joints of the model and the seed; any other model or seed is refused, not read past.
+bool closed_form_applies(const Model& m, const JointVector& seed) {
+    return seed.size() == kThesisJointCount && has_thesis_structure(m);
+}
+
+IkResult wrong_structure(const Model& m, const JointVector& seed) {
+    IkResult res;
+    res.status = IkStatus::wrong_structure;
+    res.message = seed.size() != kThesisJointCount
+                      ? fmt::format("the seed has {} joint values, the closed form {}", seed.size(),
+                                    kThesisJointCount)
+                      : fmt::format("model {} is not of the thesis's joint structure, which the "
+                                    "closed-form IK needs ({}): use the numeric IK",
+                                    m.name, thesis_structure_problem(m));
+    return res;
+}
+
 std::string limit_message(const Model& m, const JointVector& q) {
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         const Joint& j = m.joints[i];
         if (q[i] < j.min - 1e-9 || q[i] > j.max + 1e-9)
             return fmt::format("joint {} ({}) would be {:.1f} deg, its limits are {:.1f} to {:.1f} deg",
@@ -193,10 +211,11 @@ void sort_by_seed(std::array<JointVector, 4>& solutions, int n, const JointVecto
 
 // Joint values from DH angles: each the representative inside the limits nearest the seed,
 // else in (-π, π]. True when every joint is inside.
-ARM_INLINE bool to_joints(const Chain& lim, const double (&th)[kJointCount],
-                          const std::array<double, kJointCount>& s, JointVector& q) {
+ARM_INLINE bool to_joints(const Chain& lim, const double (&th)[kThesisJointCount],
+                          const std::array<double, kThesisJointCount>& s, JointVector& q) {
+    q.resize(kThesisJointCount);  // within JointVector's fixed capacity: no allocation
     bool inside = true;
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         double v;
         if (nearest_rep(th[i], s[i], lim.lo[i], lim.hi[i], v)) {
             q[i] = v - lim.off[i];
@@ -233,7 +252,7 @@ struct PoseSetup {
     Vec3 e;     // the elbow point, |e| = ne (= d3 within kPoseSlack)
     double ne;
     Vec3 u;                             // e / ne: the upper arm's direction
-    std::array<double, kJointCount> s;  // the seed in DH angles
+    std::array<double, kThesisJointCount> s;  // the seed in DH angles
 };
 
 // The DH angles of one solution when neither s2 nor s4 is zero (the usual case, no singular
@@ -278,21 +297,21 @@ ARM_INLINE bool regular_pose_angles(const PoseSetup& pose, fast::Vec8& t, double
 // branches where that is inside the limits for every joint, `dist` their squared distance from the
 // seed. The other branches are finished by to_joints (branch_joints).
 struct PoseBranches {
-    fast::Vec4 th[kJointCount];   // DH angles as computed, per joint
-    fast::Vec4 rep[kJointCount];  // the representatives nearest the seed
+    fast::Vec4 th[kThesisJointCount];   // DH angles as computed, per joint
+    fast::Vec4 rep[kThesisJointCount];  // the representatives nearest the seed
     fast::Mask4 inside;
     fast::Vec4 dist;
 };
 ARM_INLINE PoseBranches pose_branches(const Chain& lim, const PoseSetup& pose, const fast::Vec8& t) {
     using fast::Vec4;
-    static constexpr Vec4 kSign[kJointCount] = {
+    static constexpr Vec4 kSign[kThesisJointCount] = {
         {1, 1, 1, 1}, {1, 1, -1, -1}, {1, 1, 1, 1}, {1, -1, 1, -1}, {1, 1, 1, 1}};
-    static constexpr Vec4 kShift[kJointCount] = {
+    static constexpr Vec4 kShift[kThesisJointCount] = {
         {0, 0, kPi, kPi}, {0, 0, 0, 0}, {0, kPi, kPi, 0}, {0, 0, 0, 0}, {0, kPi, 0, kPi}};
     PoseBranches branches;
     branches.inside = ~fast::Mask4{};
     branches.dist = Vec4{};
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         const Vec4 v = kSign[i] * t[i] + kShift[i];
         Vec4 turns;
         fast::round_lanes((pose.s[i] - v) * (1 / kTwoPi), turns);
@@ -309,10 +328,11 @@ ARM_INLINE PoseBranches pose_branches(const Chain& lim, const PoseSetup& pose, c
 ARM_INLINE bool branch_joints(const Chain& lim, const PoseSetup& pose, const PoseBranches& branches, int k,
                               JointVector& q) {
     if (branches.inside[k]) {
-        for (int i = 0; i < kJointCount; ++i) q[i] = branches.rep[i][k] - lim.off[i];
+        q.resize(kThesisJointCount);
+        for (int i = 0; i < kThesisJointCount; ++i) q[i] = branches.rep[i][k] - lim.off[i];
         return true;
     }
-    const double th[kJointCount] = {branches.th[0][k], branches.th[1][k], branches.th[2][k], branches.th[3][k], branches.th[4][k]};
+    const double th[kThesisJointCount] = {branches.th[0][k], branches.th[1][k], branches.th[2][k], branches.th[3][k], branches.th[4][k]};
     return to_joints(lim, th, pose.s, q);
 }
 
@@ -332,7 +352,7 @@ ARM_INLINE bool pose_setup(const Chain& lim, const Eigen::Isometry3d& target,
     pose.ne = pose.e.norm();
     if (!(std::abs(pose.ne - lim.d3) <= kPoseSlack) || pose.ne == 0) return false;
     pose.u = pose.e / pose.ne;
-    for (int i = 0; i < kJointCount; ++i) pose.s[i] = seed[i] + lim.off[i];
+    for (int i = 0; i < kThesisJointCount; ++i) pose.s[i] = seed[i] + lim.off[i];
     return true;
 }
 
@@ -343,7 +363,7 @@ int singular_pose_solutions(const Chain& lim, const PoseSetup& pose, const Joint
     const Mat3& R = pose.R;
     const Vec3& a = pose.a;
     const Vec3& u = pose.u;
-    const std::array<double, kJointCount>& s = pose.s;
+    const std::array<double, kThesisJointCount>& s = pose.s;
     int n = 0;
     // One solution from θ1, θ2 and the sign of s4; `t3_fixed` when a singular rule chose θ3.
     auto solve_rest = [&](double t1, double t2, int s4, const double* t3_fixed) {
@@ -370,7 +390,7 @@ int singular_pose_solutions(const Chain& lim, const PoseSetup& pose, const Joint
                      : clamp_to(s[2], lim.lo[2], lim.hi[2]);
         }
         const double t5 = solve_theta5(R, t1, t2, t3, t4);
-        const double th[kJointCount] = {t1, t2, t3, t4, t5};
+        const double th[kThesisJointCount] = {t1, t2, t3, t4, t5};
         to_joints(lim, th, s, solutions[n++]);
     };
 
@@ -412,6 +432,7 @@ int singular_pose_solutions(const Chain& lim, const PoseSetup& pose, const Joint
 
 ARM_HOT_CLONES int ik_pose_all(const Model& model, const Eigen::Isometry3d& target,
                                const JointVector& seed, std::array<JointVector, 4>& solutions) {
+    if (!closed_form_applies(model, seed)) return 0;
     const Chain lim = chain_of(model, true);
     PoseSetup pose;
     if (!pose_setup(lim, target, seed, pose)) return 0;
@@ -427,6 +448,7 @@ ARM_HOT_CLONES int ik_pose_all(const Model& model, const Eigen::Isometry3d& targ
 
 ARM_HOT_CLONES IkResult ik_pose(const Model& model, const Eigen::Isometry3d& target,
                                 const JointVector& seed) {
+    if (!closed_form_applies(model, seed)) return wrong_structure(model, seed);
     IkResult res;
     const Chain lim = chain_of(model, true);
     PoseSetup pose;
@@ -580,7 +602,7 @@ void atan2_level_points(const Sinusoid& X, const Sinusoid& Y, double lambda, dou
 
 struct Family {
     Chain lim;
-    std::array<double, kJointCount> s{};  // seed, θ space
+    std::array<double, kThesisJointCount> s{};  // seed, θ space
     Vec3 p = Vec3::Zero();
     double gamma = 0;
     Sinusoid ux, uy, uz, y3, x3;
@@ -757,7 +779,7 @@ Family make_family(const Chain& lim, const JointVector& seed, const Vec3& p, dou
                    double cb, double sb, double gamma) {
     Family family;
     family.lim = lim;
-    for (int i = 0; i < kJointCount; ++i) family.s[i] = seed[i] + lim.off[i];
+    for (int i = 0; i < kThesisJointCount; ++i) family.s[i] = seed[i] + lim.off[i];
     family.p = p;
     family.rho = rho;
     family.gamma = gamma;
@@ -1393,7 +1415,7 @@ Best search_family(const Family& family, const std::optional<double>& swivel) {
 }
 
 JointVector to_q(const Chain& lim, const std::array<double, 4>& th, double q5) {
-    JointVector q;
+    JointVector q(kThesisJointCount);
     for (int i = 0; i < 4; ++i) q[i] = th[i] - lim.off[i];
     q[4] = q5;
     return q;
@@ -1443,8 +1465,8 @@ bool pick_q5(const Model& model, const JointVector& seed, const PositionIkOption
 // values (inside the limits).
 bool degenerate_member(const Chain& lim, const JointVector& seed, const Reach& r, JointVector& best_q,
                        double& best_d) {
-    std::array<double, kJointCount> s;
-    for (int i = 0; i < kJointCount; ++i) s[i] = seed[i] + lim.off[i];
+    std::array<double, kThesisJointCount> s;
+    for (int i = 0; i < kThesisJointCount; ++i) s[i] = seed[i] + lim.off[i];
     best_d = kInf;
     const bool anywhere = r.rho <= 1e-12;
     const Vec3 u = anywhere ? Vec3::UnitZ() : Vec3(r.cb * r.p / r.rho);
@@ -1512,7 +1534,7 @@ IkResult degenerate_position(const Model& model, const Chain& lim, const Vec3& t
                              const JointVector& seed, const Reach& r, double q5,
                              const Vec3* approach) {
     IkResult res;
-    JointVector q;
+    JointVector q = JointVector::Zero(kThesisJointCount);
     double d;
     if (!degenerate_member(lim, seed, r, q, d)) {
         const Chain free = chain_of(model, false);
@@ -1577,6 +1599,7 @@ IkResult position_outside_limits(const Model& model, const Chain& lim, const Vec
 
 IkResult position_impl(const Model& model, const Vec3& target, const JointVector& seed,
                        const PositionIkOptions& opt, const Vec3* approach) {
+    if (!closed_form_applies(model, seed)) return wrong_structure(model, seed);
     const Chain lim = chain_of(model, true);
     Reach r;
     if (auto msg = reach(lim, target, r)) {

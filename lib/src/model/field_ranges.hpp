@@ -17,6 +17,10 @@ inline constexpr NumberRange kComponent{-1e6, 1e6, {}};       //!< rotation and 
 // ---- motion limits: below the lower ends a move of a few degrees takes hours of samples
 inline constexpr NumberRange kMaxSpeedDegS{0.01, 1e5, "deg/s"};
 inline constexpr NumberRange kMaxAccelDegS2{0.01, 1e7, "deg/s^2"};
+// ---- a prismatic joint's travel and motion limits, as kLinkMm and the angular ones above
+inline constexpr NumberRange kTravelMm{-1e5, 1e5, "mm"};
+inline constexpr NumberRange kMaxSpeedMmS{0.01, 1e6, "mm/s"};
+inline constexpr NumberRange kMaxAccelMmS2{0.01, 1e8, "mm/s^2"};
 
 // ---- actuators: raw units are a device's integers (RX-64: 0..1023, DC: 0..720)
 inline constexpr NumberRange kUnitsPerDegree = above(0, 1e6, "raw units/deg");

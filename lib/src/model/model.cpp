@@ -12,6 +12,7 @@
 #include "arm/base/units.hpp"
 #include "arm/model/limits.hpp"
 #include "arm/model/toml_file.hpp"
+#include "arm/registry/registry.hpp"
 #include "model/field_ranges.hpp"
 #include "model/toml_reader.hpp"
 
@@ -22,6 +23,7 @@ std::string_view to_string(Protocol p) {
         case Protocol::dynamixel1: return "dynamixel1";
         case Protocol::dynamixel2: return "dynamixel2";
         case Protocol::dc: return "dc";
+        case Protocol::none: return "none";
     }
     return "?";
 }
@@ -33,7 +35,7 @@ namespace {
 
 // The joint structure armkit's closed-form IK is derived for (Table 3.1): twists of the five
 // joints, and which link offsets must be zero (a spherical shoulder, an elbow, a forearm roll).
-constexpr std::array<double, kJointCount> kAlphaDeg = {-90, 90, -90, 90, 0};
+constexpr std::array<double, kThesisJointCount> kAlphaDeg = {-90, 90, -90, 90, 0};
 
 // RX-64 (Table 2.1, ROBOTIS e-manual): 1024 positions over 300°, 0.111 rpm per speed unit.
 constexpr double kRx64UnitsPerDeg = 1023.0 / 300.0;
@@ -90,13 +92,13 @@ Model make_ai_arm() {
     // Servo ids per joint; joint 2 is the tandem pair (the shoulder carries the whole arm).
     const std::vector<std::vector<BusDevice>> devices = {
         {{1, +1}}, {{2, +1}, {3, -1}}, {{4, +1}}, {{5, +1}}, {{6, +1}}};
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         Joint j = make_joint(names[i], i, d[i], 149.0);
         // 0.157 s per 60° at 18 V (Table 2.1): 382 deg/s no-load.
         j.max_speed = deg_to_rad(382.0);
         j.max_accel = deg_to_rad(1000.0);
         j.actuator = rx64(devices[i]);
-        m.joints[i] = j;
+        m.joints.push_back(j);
     }
     m.gripper.name = "gripper";
     m.gripper.open = deg_to_rad(0);
@@ -111,8 +113,8 @@ Model make_ai_arm() {
 }
 
 // Table 2.3 of the thesis, one drive train per DC joint and the gripper.
-const std::array<DriveTrain, kJointCount + 1>& dc_drives() {
-    static const std::array<DriveTrain, kJointCount + 1> drives = {{
+const std::array<DriveTrain, kThesisJointCount + 1>& dc_drives() {
+    static const std::array<DriveTrain, kThesisJointCount + 1> drives = {{
         {"3863H024C", 6700, 110, 415, "HEDS-5500", 500},
         {"3863H024C", 6700, 110, 246, "HEDS-5500", 500},
         {"3863A024C", 6700, 110, 160, "HEDS-5500", 500},
@@ -138,7 +140,7 @@ Model make_dc_arm(bool left) {
     const char* names[] = {"shoulder-pitch", "shoulder-roll", "shoulder-rotation", "elbow",
                            "wrist"};
     const double d[] = {0, 0, 400, 0, 340};  // thesis 2.2.4: upper arm 400, lower arm 340
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         // ±175°: inside the protocol's 0..720 (±180°) with margin, and admits every experiment
         // pose of Tables 5.2 and 5.3 and all four solutions of the Table 5.2 pose.
         Joint j = make_joint(names[i], i, d[i], 175.0);
@@ -146,16 +148,16 @@ Model make_dc_arm(bool left) {
         j.max_speed = deg_to_rad(dc_full_speed_deg_s(j.drive));
         j.max_accel = deg_to_rad(300.0);
         j.actuator = dc_actuator(first_id + i, direction, j.drive);
-        m.joints[i] = j;
+        m.joints.push_back(j);
     }
     m.gripper.name = "gripper";
-    m.gripper.drive = dc_drives()[kJointCount];
+    m.gripper.drive = dc_drives()[kThesisJointCount];
     m.gripper.open = deg_to_rad(0);
     m.gripper.close = deg_to_rad(60);
     m.gripper.min = deg_to_rad(-10);
     m.gripper.max = deg_to_rad(90);
     m.gripper.max_speed = deg_to_rad(dc_full_speed_deg_s(m.gripper.drive));
-    m.gripper.actuator = dc_actuator(first_id + kJointCount, direction, m.gripper.drive);
+    m.gripper.actuator = dc_actuator(first_id + kThesisJointCount, direction, m.gripper.drive);
     m.serial.baud = 115200;
     m.serial.return_delay_us = 0;
     return m;
@@ -166,10 +168,11 @@ Model make_dc_arm(bool left) {
 Actuator read_actuator(const TomlReader& r, const toml::node* n, const std::string& path) {
     const toml::table& t = r.table(n, path);
     r.only_keys(t,
-                {"devices", "units_per_degree", "zero_units", "raw_range", "speed_units_per_deg_s",
-                 "speed_raw_max"},
+                {"servo", "devices", "units_per_degree", "zero_units", "raw_range",
+                 "speed_units_per_deg_s", "speed_raw_max"},
                 path);
     Actuator a;
+    if (auto v = t.get("servo")) a.servo = r.string(v, path + ".servo");
     const toml::node* devs = r.need(t, "devices", path + ".devices", n);
     auto arr = devs->as_array();
     if (!arr || arr->empty() || arr->size() > 2)
@@ -240,26 +243,58 @@ DhRow read_dh(const TomlReader& r, const toml::node* n, const std::string& path)
     return row;
 }
 
-Joint read_joint(const TomlReader& r, const toml::node* node, const std::string& path) {
+JointType read_joint_type(const TomlReader& r, const toml::node* n, const std::string& field) {
+    const std::string v = r.string(n, field);
+    if (v == "revolute") return JointType::revolute;
+    if (v == "prismatic") return JointType::prismatic;
+    r.fail(n, field, fmt::format("'{}' is not a joint type (revolute or prismatic)", v));
+}
+
+// A revolute joint's limits are in degrees (limits_deg, max_speed_deg_s, max_accel_deg_s2), a
+// prismatic joint's in mm (limits_mm, max_speed_mm_s, max_accel_mm_s2).
+void read_joint_limits(const TomlReader& r, const toml::table& t, const std::string& path,
+                       const toml::node* node, Joint& j) {
+    const bool mm = j.type == JointType::prismatic;
+    const std::string limits = mm ? "limits_mm" : "limits_deg";
+    const double scale = mm ? 1.0 : deg_to_rad(1.0);
+    auto [lo, hi] = r.range(r.need(t, limits, path + "." + limits, node), path + "." + limits,
+                            mm ? field_range::kTravelMm : field_range::kAngleDeg);
+    j.min = lo * scale;
+    j.max = hi * scale;
+    auto number = [&](const std::string& key, const NumberRange& range) {
+        const std::string field = path + "." + key;
+        return r.number(r.need(t, key, field, node), field, range) * scale;
+    };
+    j.max_speed = mm ? number("max_speed_mm_s", field_range::kMaxSpeedMmS)
+                     : number("max_speed_deg_s", field_range::kMaxSpeedDegS);
+    j.max_accel = mm ? number("max_accel_mm_s2", field_range::kMaxAccelMmS2)
+                     : number("max_accel_deg_s2", field_range::kMaxAccelDegS2);
+}
+
+// `bus`: the model talks to a bus, so each joint names its actuator (a kinematics-only model,
+// protocol "none", has none).
+Joint read_joint(const TomlReader& r, const toml::node* node, const std::string& path, bool bus) {
     const toml::table& t = r.table(node, path);
-    r.only_keys(t, {"name", "dh", "limits_deg", "max_speed_deg_s", "max_accel_deg_s2", "actuator",
-                    "drive"},
-                path);
     Joint j;
+    if (auto v = t.get("type")) j.type = read_joint_type(r, v, path + ".type");
+    if (j.type == JointType::prismatic)
+        r.only_keys(t, {"name", "type", "dh", "limits_mm", "max_speed_mm_s", "max_accel_mm_s2",
+                        "actuator", "drive"},
+                    path);
+    else
+        r.only_keys(t, {"name", "type", "dh", "limits_deg", "max_speed_deg_s", "max_accel_deg_s2",
+                        "actuator", "drive"},
+                    path);
     j.name = r.string(r.need(t, "name", path + ".name", node), path + ".name");
     j.dh = read_dh(r, r.need(t, "dh", path + ".dh", node), path + ".dh");
-    auto [lo, hi] = r.range(r.need(t, "limits_deg", path + ".limits_deg", node), path + ".limits_deg",
-                            field_range::kAngleDeg);
-    j.min = deg_to_rad(lo);
-    j.max = deg_to_rad(hi);
-    j.max_speed = read_degrees(r, t, "max_speed_deg_s", path, node, field_range::kMaxSpeedDegS);
-    j.max_accel = read_degrees(r, t, "max_accel_deg_s2", path, node, field_range::kMaxAccelDegS2);
-    j.actuator = read_actuator(r, r.need(t, "actuator", path + ".actuator", node), path + ".actuator");
+    read_joint_limits(r, t, path, node, j);
+    if (bus || t.get("actuator"))
+        j.actuator = read_actuator(r, r.need(t, "actuator", path + ".actuator", node), path + ".actuator");
     if (auto dn = t.get("drive")) j.drive = read_drive(r, dn, path + ".drive");
     return j;
 }
 
-Gripper read_gripper(const TomlReader& r, const toml::node* gn) {
+Gripper read_gripper(const TomlReader& r, const toml::node* gn, bool bus) {
     const std::string path = "gripper";
     const toml::table& g = r.table(gn, path);
     r.only_keys(g, {"name", "open_deg", "close_deg", "limits_deg", "max_speed_deg_s", "actuator",
@@ -274,7 +309,8 @@ Gripper read_gripper(const TomlReader& r, const toml::node* gn) {
     gripper.min = deg_to_rad(lo);
     gripper.max = deg_to_rad(hi);
     gripper.max_speed = read_degrees(r, g, "max_speed_deg_s", path, gn, field_range::kMaxSpeedDegS);
-    gripper.actuator = read_actuator(r, r.need(g, "actuator", "gripper.actuator", gn), "gripper.actuator");
+    if (bus || g.get("actuator"))
+        gripper.actuator = read_actuator(r, r.need(g, "actuator", "gripper.actuator", gn), "gripper.actuator");
     if (auto dn = g.get("drive")) gripper.drive = read_drive(r, dn, "gripper.drive");
     return gripper;
 }
@@ -282,18 +318,53 @@ Gripper read_gripper(const TomlReader& r, const toml::node* gn) {
 Protocol read_protocol(const TomlReader& r, const toml::node* proto) {
     const std::string p = r.string(proto, "protocol");
     if (p == "dynamixel1") return Protocol::dynamixel1;
+    if (p == "dynamixel2") return Protocol::dynamixel2;
     if (p == "dc") return Protocol::dc;
-    r.fail(proto, "protocol", fmt::format("'{}' is not a protocol (dynamixel1 or dc)", p));
+    if (p == "none") return Protocol::none;
+    r.fail(proto, "protocol",
+           fmt::format("'{}' is not a protocol (dynamixel1, dynamixel2, dc, or none: kinematics only)", p));
+}
+
+DhConvention read_convention(const TomlReader& r, const toml::node* n) {
+    const std::string v = r.string(n, "dh_convention");
+    if (v == "standard") return DhConvention::standard;
+    if (v == "modified") return DhConvention::modified;
+    r.fail(n, "dh_convention", fmt::format("'{}' is not a DH convention (standard or modified)", v));
+}
+
+Eigen::Vector3d read_triple(const TomlReader& r, const toml::table& t, std::string_view key,
+                            const std::string& field, const NumberRange& range) {
+    const toml::node* n = t.get(key);
+    if (!n) return Eigen::Vector3d::Zero();
+    const toml::array* a = n->as_array();
+    if (!a || a->size() != 3) r.fail(n, field, "must be a list of three numbers");
+    Eigen::Vector3d v;
+    for (int i = 0; i < 3; ++i)
+        v[i] = r.number(a->get(static_cast<size_t>(i)), fmt::format("{}[{}]", field, i), range);
+    return v;
+}
+
+ToolOffset read_tool(const TomlReader& r, const toml::node* n) {
+    const toml::table& t = r.table(n, "tool");
+    r.only_keys(t, {"xyz_mm", "rpy_deg"}, "tool");
+    ToolOffset tool;
+    tool.xyz = read_triple(r, t, "xyz_mm", "tool.xyz_mm", field_range::kLinkMm);
+    tool.rpy = read_triple(r, t, "rpy_deg", "tool.rpy_deg", field_range::kAngleDeg) * deg_to_rad(1.0);
+    return tool;
 }
 
 Model read_model(const TomlReader& r, const toml::table& root) {
-    r.only_keys(root, {"name", "description", "protocol", "arm_id", "serial", "joint", "gripper"},
+    r.only_keys(root, {"name", "description", "protocol", "arm_id", "dh_convention", "serial",
+                       "tool", "joint", "gripper"},
                 "");
     Model m;
     m.name = r.string(r.need(root, "name", "name", nullptr), "name");
     if (auto v = root.get("description")) m.description = r.string(v, "description");
     m.protocol = read_protocol(r, r.need(root, "protocol", "protocol", nullptr));
     if (auto v = root.get("arm_id")) m.arm_id = r.integer(v, "arm_id", field_range::kArmId);
+    if (auto v = root.get("dh_convention")) m.convention = read_convention(r, v);
+    if (auto v = root.get("tool")) m.tool = read_tool(r, v);
+    const bool bus = m.protocol != Protocol::none;
     if (auto v = root.get("serial")) {
         const toml::table& s = r.table(v, "serial");
         r.only_keys(s, {"baud", "return_delay_us"}, "serial");
@@ -303,13 +374,18 @@ Model read_model(const TomlReader& r, const toml::table& root) {
     }
     const toml::node* jn = r.need(root, "joint", "joint", nullptr);
     auto joints = jn->as_array();
-    if (!joints || joints->size() != kJointCount)
+    if (!joints || joints->empty() || joints->size() > static_cast<size_t>(kMaxJoints))
         r.fail(jn, "joint",
-               fmt::format("must be exactly {} [[joint]] tables (the thesis's joint structure)",
-                           kJointCount));
-    for (int i = 0; i < kJointCount; ++i)
-        m.joints[i] = read_joint(r, joints->get(i), fmt::format("joint[{}]", i + 1));
-    m.gripper = read_gripper(r, r.need(root, "gripper", "gripper", nullptr));
+               fmt::format("must be 1 to {} [[joint]] tables, not {}", kMaxJoints,
+                           joints ? joints->size() : 0));
+    for (size_t i = 0; i < joints->size(); ++i)
+        m.joints.push_back(read_joint(r, joints->get(i), fmt::format("joint[{}]", i + 1), bus));
+    if (bus || root.get("gripper")) {
+        m.gripper = read_gripper(r, r.need(root, "gripper", "gripper", nullptr), bus);
+        m.has_gripper = true;
+    } else {
+        m.has_gripper = false;
+    }
     return m;
 }
 
@@ -322,6 +398,7 @@ std::string num(double v) {
 
 void print_actuator(std::ostringstream& o, const Actuator& a, const std::string& table) {
     o << fmt::format("[{}]\n", table);
+    if (!a.servo.empty()) o << fmt::format("servo = {}   # a model of the registry (data/servos)\n", toml_basic_string(a.servo));
     o << "devices = [";
     for (size_t i = 0; i < a.devices.size(); ++i)
         o << fmt::format("{}{{ id = {}, direction = {} }}", i ? ", " : " ", a.devices[i].id,
@@ -343,6 +420,22 @@ void print_drive(std::ostringstream& o, const DriveTrain& d, const std::string& 
                      toml_basic_string(d.motor), num(d.no_load_rpm), num(d.stall_torque_mnm));
     o << fmt::format("gear_ratio = {}\nencoder = {}\nencoder_cpr = {}\n", num(d.gear_ratio),
                      toml_basic_string(d.encoder), d.encoder_cpr);
+}
+
+// One [[joint]] table: a revolute joint's limits in degrees, a prismatic one's in mm.
+void print_joint(std::ostringstream& o, const Joint& j, size_t number, bool bus) {
+    const bool mm = j.type == JointType::prismatic;
+    auto out = [&](double v) { return num(mm ? v : rad_to_deg(v)); };
+    o << fmt::format("\n[[joint]]   # joint {}\nname = {}\ntype = \"{}\"\n", number,
+                     toml_basic_string(j.name), mm ? "prismatic" : "revolute");
+    o << fmt::format("dh = {{ alpha_deg = {}, a_mm = {}, d_mm = {}, theta_offset_deg = {} }}\n",
+                     num(rad_to_deg(j.dh.alpha)), num(j.dh.a), num(j.dh.d),
+                     num(rad_to_deg(j.dh.theta_offset)));
+    o << fmt::format("{} = [{}, {}]\n", mm ? "limits_mm" : "limits_deg", out(j.min), out(j.max));
+    o << fmt::format("{} = {}\n{} = {}\n", mm ? "max_speed_mm_s" : "max_speed_deg_s", out(j.max_speed),
+                     mm ? "max_accel_mm_s2" : "max_accel_deg_s2", out(j.max_accel));
+    if (bus) print_actuator(o, j.actuator, "joint.actuator");
+    print_drive(o, j.drive, "joint.drive");
 }
 
 // Line of the TOML node a field path names ("joint[2].dh.alpha_deg": joints count from 1 in
@@ -370,6 +463,18 @@ int line_of_field(const toml::table& root, const std::string& field) {
         if (node && node->source().begin.line > 0) line = static_cast<int>(node->source().begin.line);
     }
     return line;
+}
+
+// A named servo must be a registry model of the model's protocol (a DC controller is no servo).
+template <class Bad>
+void check_servo_name(Protocol protocol, const std::string& servo, const std::string& field, Bad&& bad) {
+    if (servo.empty()) return;
+    const registry::ServoModel* s = registry::find_servo(servo);
+    if (!s) bad(field, fmt::format("{} is not a servo model of the registry (data/servos)", printable_quote(servo)));
+    const int wanted = protocol == Protocol::dynamixel1 ? 1 : protocol == Protocol::dynamixel2 ? 2 : 0;
+    if (s->protocol != wanted)
+        bad(field, fmt::format("{} speaks Dynamixel Protocol {}.0, the model's protocol is {}",
+                               s->name, s->protocol, to_string(protocol)));
 }
 
 // A DC joint's drive train: its full speed (no_load_rpm / gear_ratio) sets the meaning of the
@@ -444,17 +549,45 @@ Model resolve_model(std::string_view name_or_path) {
     return load_model_file(path);
 }
 
-void validate_model(const Model& m, const std::string& origin) {
-    auto bad = [&](const std::string& field, const std::string& what) {
-        throw ModelError(origin, 0, field, fmt::format("{}: {}: {}", origin, field, what));
-    };
+namespace {
+
+// The model's fields outside its joints' and gripper's: name, protocol, serial line, joint
+// count, the DC protocol's joint structure, the tool offset.
+template <class Bad>
+void check_model_fields(const Model& m, Bad&& bad) {
     if (m.name.empty()) bad("name", "must not be empty");
     if (m.protocol == Protocol::dc && m.arm_id != 1 && m.arm_id != 2)
         bad("arm_id", "must be 1 (right) or 2 (left) for the dc protocol");
     if (m.serial.baud <= 0) bad("serial.baud", "must be positive");
     if (m.serial.return_delay_us < 0) bad("serial.return_delay_us", "must not be negative");
+    if (m.joints.empty() || m.joints.size() > static_cast<size_t>(kMaxJoints))
+        bad("joint", fmt::format("must be 1 to {} joints, not {}", kMaxJoints, m.joints.size()));
+    if (m.protocol == Protocol::dc && !has_thesis_structure(m)) {
+        // thesis_structure_problem is "FIELD: what"; the error names that field.
+        const std::string why = thesis_structure_problem(m);
+        const size_t colon = why.find(": ");
+        bad(why.substr(0, colon), "the DC protocol's arm packets carry five joints of the thesis's "
+                                  "structure: " + why.substr(colon + 2));
+    }
+    if (!m.tool.xyz.allFinite() || !m.tool.rpy.allFinite()) bad("tool", "must be finite");
+}
+
+}  // namespace
+
+void validate_model(const Model& m, const std::string& origin) {
+    auto bad = [&](const std::string& field, const std::string& what) {
+        throw ModelError(origin, 0, field, fmt::format("{}: {}: {}", origin, field, what));
+    };
+    check_model_fields(m, bad);
+    const bool bus = m.protocol != Protocol::none;
     std::set<int> ids;
     auto check_actuator = [&](const Actuator& a, const std::string& path, double min, double max) {
+        if (!bus) {
+            if (!a.devices.empty() || !a.servo.empty())
+                bad(path, "a kinematics-only model (protocol \"none\") has no actuators");
+            return;
+        }
+        check_servo_name(m.protocol, a.servo, path + ".servo", bad);
         if (a.devices.empty()) bad(path + ".devices", "must name at least one device");
         int id_max = m.protocol == Protocol::dc ? 12 : 253;
         for (auto& d : a.devices) {
@@ -479,29 +612,32 @@ void validate_model(const Model& m, const std::string& origin) {
                                           rad_to_deg(lim), raw, a.raw_min, a.raw_max));
             }
     };
-    for (int i = 0; i < kJointCount; ++i) {
+    for (size_t i = 0; i < m.joints.size(); ++i) {
         const Joint& j = m.joints[i];
         std::string path = fmt::format("joint[{}]", i + 1);
+        const bool mm = j.type == JointType::prismatic;
         if (j.name.empty()) bad(path + ".name", "must not be empty");
-        if (std::abs(rad_to_deg(j.dh.alpha) - kAlphaDeg[i]) > 1e-9)
-            bad(path + ".dh.alpha_deg",
-                fmt::format("must be {} (armkit's closed-form IK needs the thesis's joint "
-                            "structure, Table 3.1)",
-                            kAlphaDeg[i]));
-        if (j.dh.a != 0) bad(path + ".dh.a_mm", "must be 0 (the thesis's joint structure)");
-        if ((i == 0 || i == 1 || i == 3) && j.dh.d != 0)
-            bad(path + ".dh.d_mm", "must be 0 for joints 1, 2 and 4 (a spherical shoulder)");
-        if ((i == 2 || i == 4) && !(j.dh.d > 0))
-            bad(path + ".dh.d_mm", "must be positive (a link length)");
-        if (!(j.min < j.max)) bad(path + ".limits_deg", "min must be below max");
-        if (j.min < -2 * kPi || j.max > 2 * kPi)
-            bad(path + ".limits_deg", "must lie within -360..360 deg");
-        if (!(j.max_speed > 0)) bad(path + ".max_speed_deg_s", "must be positive");
-        if (!(j.max_accel > 0)) bad(path + ".max_accel_deg_s2", "must be positive");
+        const DhRow& dh = j.dh;
+        if (!std::isfinite(dh.alpha) || !std::isfinite(dh.a) || !std::isfinite(dh.d) ||
+            !std::isfinite(dh.theta_offset))
+            bad(path + ".dh", "every DH parameter must be finite");
+        const std::string limits = path + (mm ? ".limits_mm" : ".limits_deg");
+        if (!(j.min < j.max)) bad(limits, "min must be below max");
+        if (!mm && (j.min < -2 * kPi || j.max > 2 * kPi)) bad(limits, "must lie within -360..360 deg");
+        if (!(j.max_speed > 0)) bad(path + (mm ? ".max_speed_mm_s" : ".max_speed_deg_s"), "must be positive");
+        if (!(j.max_accel > 0)) bad(path + (mm ? ".max_accel_mm_s2" : ".max_accel_deg_s2"), "must be positive");
+        // An actuator maps joint degrees to raw units (angle_to_raw): a slide has none.
+        if (mm && bus)
+            bad(path + ".type", "a prismatic joint needs a kinematics-only model (protocol \"none\"): "
+                                "actuators map joint degrees");
         check_actuator(j.actuator, path + ".actuator", j.min, j.max);
         if (m.protocol == Protocol::dc && j.actuator.devices.size() != 1)
             bad(path + ".actuator.devices", "a DC joint has exactly one controller");
         if (m.protocol == Protocol::dc) check_dc_drive(j.drive, path + ".drive", bad);
+    }
+    if (!m.has_gripper) {
+        if (bus) bad("gripper", "a model with a bus has a gripper");
+        return;
     }
     if (!(m.gripper.min < m.gripper.max)) bad("gripper.limits_deg", "min must be below max");
     for (double v : {m.gripper.open, m.gripper.close})
@@ -512,37 +648,89 @@ void validate_model(const Model& m, const std::string& origin) {
     if (m.protocol == Protocol::dc) check_dc_drive(m.gripper.drive, "gripper.drive", bad);
 }
 
+namespace {
+
+// The first way a model departs from the thesis's structure: the field (joint 0 for the whole
+// model) and what it must be; no allocation, as the closed-form IK asks on every call.
+struct StructureFault {
+    int joint = 0;      // 1..5, or 0 for a field of the whole model
+    const char* field;  // "dh.a_mm"
+    const char* must;   // "must be 0"
+};
+
+std::optional<StructureFault> thesis_fault(const Model& m) {
+    if (m.joints.size() != static_cast<size_t>(kThesisJointCount))
+        return StructureFault{0, "joint", "must be five joints"};
+    if (m.convention != DhConvention::standard)
+        return StructureFault{0, "dh_convention", "must be standard"};
+    if (m.tool.xyz != Eigen::Vector3d::Zero() || m.tool.rpy != Eigen::Vector3d::Zero())
+        return StructureFault{0, "tool", "must be no offset (the closed form's tool frame is frame 5)"};
+    for (int i = 0; i < kThesisJointCount; ++i) {
+        const Joint& j = m.joints[static_cast<size_t>(i)];
+        if (j.type != JointType::revolute) return StructureFault{i + 1, "type", "must be revolute"};
+        if (!(std::abs(rad_to_deg(j.dh.alpha) - kAlphaDeg[static_cast<size_t>(i)]) <= 1e-9))
+            return StructureFault{i + 1, "dh.alpha_deg", "must be -90, 90, -90, 90, 0 for joints 1 to 5"};
+        if (j.dh.a != 0) return StructureFault{i + 1, "dh.a_mm", "must be 0"};
+        if ((i == 0 || i == 1 || i == 3) && j.dh.d != 0)
+            return StructureFault{i + 1, "dh.d_mm", "must be 0 for joints 1, 2 and 4 (a spherical shoulder)"};
+        if ((i == 2 || i == 4) && !(j.dh.d > 0))
+            return StructureFault{i + 1, "dh.d_mm", "must be positive (a link length)"};
+    }
+    return std::nullopt;
+}
+
+}  // namespace
+
+std::string thesis_structure_problem(const Model& m) {
+    const auto f = thesis_fault(m);
+    if (!f) return {};
+    if (f->joint == 0) return fmt::format("{}: {}", f->field, f->must);
+    return fmt::format("joint[{}].{}: {}", f->joint, f->field, f->must);
+}
+
+bool has_thesis_structure(const Model& m) { return !thesis_fault(m).has_value(); }
+
+std::string bus_motion_problem(const Model& m) {
+    if (m.protocol == Protocol::none)
+        return fmt::format("model {} is kinematics-only (protocol none): it has no bus", m.name);
+    if (joint_count(m) != kThesisJointCount)
+        return fmt::format("the bus tools drive five joints and a gripper (the thesis arms); model {} "
+                           "has {} joints, which they do not support yet",
+                           m.name, joint_count(m));
+    return {};
+}
+
 std::string model_to_toml(const Model& m) {
     std::ostringstream o;
-    o << "# armkit arm model. Angles in degrees, lengths in mm.\n"
-         "# Kinematics: standard DH, T = Rot(z, q + theta_offset) Trans(z, d) Trans(x, a) Rot(x, alpha).\n"
-         "# armkit's closed-form IK needs the thesis's joint structure: alpha = -90, 90, -90, 90, 0,\n"
-         "# every a = 0, d1 = d2 = d4 = 0; d3 (upper arm) and d5 (forearm) are yours to set.\n";
+    o << "# armkit arm model. Angles in degrees, lengths in mm; 1 to 8 joints, revolute or prismatic.\n"
+         "# Kinematics: standard DH, T = Rot(z, q + theta_offset) Trans(z, d) Trans(x, a) Rot(x, alpha),\n"
+         "# or modified (Craig) DH, T = Rot(x, alpha) Trans(x, a) Rot(z, q + theta_offset) Trans(z, d);\n"
+         "# a prismatic joint adds q [mm] to d. Then the tool offset: Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll).\n"
+         "# armkit's closed-form IK needs the thesis's joint structure: five revolute joints, standard DH,\n"
+         "# alpha = -90, 90, -90, 90, 0, every a = 0, d1 = d2 = d4 = 0, no tool offset; d3 (upper arm)\n"
+         "# and d5 (forearm) are yours to set. Any other model uses the numeric IK.\n";
     o << fmt::format("name = {}\n", toml_basic_string(m.name));
     o << fmt::format("description = {}\n", toml_basic_string(m.description));
-    o << fmt::format("protocol = \"{}\"   # dynamixel1 (RX-64 servos) or dc (DC joint controllers)\n",
+    o << fmt::format("protocol = \"{}\"   # dynamixel1, dynamixel2, dc (DC joint controllers) or none (kinematics only)\n",
                      to_string(m.protocol));
-    o << fmt::format("arm_id = {}          # dc protocol ARM field: 1 right, 2 left\n\n", m.arm_id);
+    o << fmt::format("arm_id = {}          # dc protocol ARM field: 1 right, 2 left\n", m.arm_id);
+    o << fmt::format("dh_convention = \"{}\"\n\n",
+                     m.convention == DhConvention::modified ? "modified" : "standard");
     o << fmt::format("[serial]\nbaud = {}\nreturn_delay_us = {}\n", m.serial.baud,
                      num(m.serial.return_delay_us));
-    for (int i = 0; i < kJointCount; ++i) {
-        const Joint& j = m.joints[i];
-        o << fmt::format("\n[[joint]]   # joint {}\nname = {}\n", i + 1, toml_basic_string(j.name));
-        o << fmt::format("dh = {{ alpha_deg = {}, a_mm = {}, d_mm = {}, theta_offset_deg = {} }}\n",
-                         num(rad_to_deg(j.dh.alpha)), num(j.dh.a), num(j.dh.d),
-                         num(rad_to_deg(j.dh.theta_offset)));
-        o << fmt::format("limits_deg = [{}, {}]\n", num(rad_to_deg(j.min)), num(rad_to_deg(j.max)));
-        o << fmt::format("max_speed_deg_s = {}\nmax_accel_deg_s2 = {}\n", num(rad_to_deg(j.max_speed)),
-                         num(rad_to_deg(j.max_accel)));
-        print_actuator(o, j.actuator, "joint.actuator");
-        print_drive(o, j.drive, "joint.drive");
-    }
+    o << fmt::format("\n[tool]   # the tool frame in the last joint's frame\nxyz_mm = [{}, {}, {}]\n"
+                     "rpy_deg = [{}, {}, {}]\n",
+                     num(m.tool.xyz.x()), num(m.tool.xyz.y()), num(m.tool.xyz.z()),
+                     num(rad_to_deg(m.tool.rpy.x())), num(rad_to_deg(m.tool.rpy.y())),
+                     num(rad_to_deg(m.tool.rpy.z())));
+    for (size_t i = 0; i < m.joints.size(); ++i) print_joint(o, m.joints[i], i + 1, m.protocol != Protocol::none);
+    if (!m.has_gripper) return o.str();
     o << fmt::format("\n[gripper]\nname = {}\nopen_deg = {}\nclose_deg = {}\nlimits_deg = [{}, {}]\n",
                      toml_basic_string(m.gripper.name), num(rad_to_deg(m.gripper.open)),
                      num(rad_to_deg(m.gripper.close)), num(rad_to_deg(m.gripper.min)),
                      num(rad_to_deg(m.gripper.max)));
     o << fmt::format("max_speed_deg_s = {}\n", num(rad_to_deg(m.gripper.max_speed)));
-    print_actuator(o, m.gripper.actuator, "gripper.actuator");
+    if (m.protocol != Protocol::none) print_actuator(o, m.gripper.actuator, "gripper.actuator");
     print_drive(o, m.gripper.drive, "gripper.drive");
     return o.str();
 }
@@ -556,9 +744,9 @@ double raw_to_angle(const Actuator& act, const BusDevice& dev, double raw) {
 }
 
 std::optional<int> joint_of_device(const Model& model, int id) {
-    for (int i = 0; i < kJointCount; ++i)
+    for (size_t i = 0; i < model.joints.size(); ++i)
         for (auto& d : model.joints[i].actuator.devices)
-            if (d.id == id) return i;
+            if (d.id == id) return static_cast<int>(i);
     for (auto& d : model.gripper.actuator.devices)
         if (d.id == id) return -1;
     return std::nullopt;

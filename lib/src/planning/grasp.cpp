@@ -95,7 +95,7 @@ PathResult check_path(const Model& model, const std::vector<Obstacle>& obstacles
 
 struct Transit {
     bool ok = false;
-    std::array<int, kJointCount> order{};
+    std::array<int, kThesisJointCount> order{};
     bool preferred = true;
     std::vector<PlanStep> steps;
     std::string problem;  // of the preferred order, when nothing worked
@@ -107,7 +107,7 @@ struct Transit {
 // moves, so 5 · 2⁴ = 80 distinct moves cover all 120 orders: each is checked once.
 Transit find_transit(const Model& model, const std::vector<Obstacle>& obstacles,
                      const JointVector& from, const JointVector& to,
-                     const std::array<int, kJointCount>& preferred, StepKind kind,
+                     const std::array<int, kThesisJointCount>& preferred, StepKind kind,
                      const GraspOptions& opt) {
     Transit t;
     if (opt.together) {
@@ -130,17 +130,17 @@ Transit find_transit(const Model& model, const std::vector<Obstacle>& obstacles,
         t.ok = true;
         return t;
     }
-    std::vector<std::array<int, kJointCount>> orders = {preferred};
+    std::vector<std::array<int, kThesisJointCount>> orders = {preferred};
     if (opt.alternatives) {
-        std::array<int, kJointCount> p = {0, 1, 2, 3, 4};
+        std::array<int, kThesisJointCount> p = {0, 1, 2, 3, 4};
         do {
             if (p != preferred) orders.push_back(p);
         } while (std::next_permutation(p.begin(), p.end()));
     }
-    std::array<std::optional<PathResult>, 32 * kJointCount> memo;
+    std::array<std::optional<PathResult>, 32 * kThesisJointCount> memo;
     auto config = [&](unsigned mask) {
         JointVector q = from;
-        for (int j = 0; j < kJointCount; ++j)
+        for (int j = 0; j < kThesisJointCount; ++j)
             if (mask & (1u << j)) q[j] = to[j];
         return q;
     };
@@ -156,7 +156,7 @@ Transit find_transit(const Model& model, const std::vector<Obstacle>& obstacles,
                 mask = next;
                 continue;
             }
-            auto& slot = memo[mask * kJointCount + j];
+            auto& slot = memo[mask * kThesisJointCount + j];
             if (!slot) slot = check_path(model, obstacles, config(mask), config(next), opt);
             if (!slot->ok) {
                 problem = fmt::format("{} θ{} (joint {} to {:.1f} deg): {}",
@@ -318,7 +318,7 @@ Prepared prepare_candidate(const Model& model, const std::vector<Obstacle>& obst
     const Eigen::Vector3d pre_p = target - opt.pre_grasp_mm * a;
     const Eigen::Vector3d lift_p = target + opt.lift_mm * up;
     PositionIkOptions keep_roll;
-    keep_roll.roll = p.grasp[kJointCount - 1];
+    keep_roll.roll = p.grasp[kThesisJointCount - 1];
     IkResult pre = ik_approach(model, pre_p, a, p.grasp, keep_roll);
     if (pre.status != IkStatus::ok) {
         p.problem = fmt::format("pre-grasp ({:.0f} mm back along the approach): {}",
@@ -378,7 +378,7 @@ bool find_transits(const Model& model, const std::vector<Obstacle>& obstacles, c
                                                        joint_order_text(opt.order), go.problem);
         return false;
     }
-    std::array<int, kJointCount> back_order;
+    std::array<int, kThesisJointCount> back_order;
     std::reverse_copy(go.order.begin(), go.order.end(), back_order.begin());
     if (opt.return_home) {
         back = find_transit(model, obstacles, p.lift, opt.home, back_order,
@@ -425,6 +425,13 @@ PlanOutcome plan_grasp(const Model& model, const std::vector<Obstacle>& obstacle
                        const Eigen::Vector3d& target, const Eigen::Vector3d& up_in,
                        const GraspOptions& opt) {
     PlanOutcome out;
+    // The planner's transit orders, the IK it calls and the link names are the thesis's.
+    if (!has_thesis_structure(model)) {
+        out.message = fmt::format("the grasp planner needs a model of the thesis's joint structure; {} "
+                                  "is not ({})",
+                                  model.name, thesis_structure_problem(model));
+        return out;
+    }
     const Eigen::Vector3d up = up_in.normalized();
     if (auto why = unreachable_target(model, target)) {
         out.message = *why;
@@ -517,12 +524,13 @@ PlanOutcome plan_grasp_mirrored(const Model& partner, const std::vector<Obstacle
 std::string verify_plan(const Model& model, const std::vector<Obstacle>& obstacles,
                         const GraspPlan& plan, const GraspOptions& options) {
     if (plan.steps.empty()) return "the plan has no steps";
+    if (!has_thesis_structure(model)) return "the model is not of the thesis's joint structure";
     JointVector prev = plan.steps.front().q;
     for (const PlanStep& s : plan.steps) {
         PathResult r = check_path(model, obstacles, prev, s.q, options);
         if (!r.ok) return fmt::format("{}: {}", step_label(s), r.problem);
         if (s.kind == StepKind::transit || s.kind == StepKind::return_transit) {
-            for (int j = 0; j < kJointCount; ++j)
+            for (int j = 0; j < kThesisJointCount; ++j)
                 if (s.joint >= 0 && j != s.joint && std::abs(s.q[j] - prev[j]) > 1e-12)
                     return fmt::format("{}: joint {} moves too", step_label(s), j + 1);
         }
@@ -531,13 +539,13 @@ std::string verify_plan(const Model& model, const std::vector<Obstacle>& obstacl
     return {};
 }
 
-std::string joint_order_text(const std::array<int, kJointCount>& order) {
+std::string joint_order_text(const std::array<int, kThesisJointCount>& order) {
     std::string s;
     for (int j : order) s += fmt::format("{}θ{}", s.empty() ? "" : " ", j + 1);
     return s;
 }
 
-bool parse_joint_order(const std::string& text, std::array<int, kJointCount>& order,
+bool parse_joint_order(const std::string& text, std::array<int, kThesisJointCount>& order,
                        std::string& error) {
     std::vector<int> joints;
     for (char c : text) {
@@ -550,9 +558,9 @@ bool parse_joint_order(const std::string& text, std::array<int, kJointCount>& or
         }
         joints.push_back(c - '1');
     }
-    std::array<int, kJointCount> seen{};
+    std::array<int, kThesisJointCount> seen{};
     for (int j : joints) ++seen[j];
-    if (joints.size() != kJointCount ||
+    if (joints.size() != kThesisJointCount ||
         std::any_of(seen.begin(), seen.end(), [](int n) { return n != 1; })) {
         error = fmt::format("'{}' is not a joint order (expected the joints 1..5 each once, e.g. "
                             "4,2,1,3,5)",

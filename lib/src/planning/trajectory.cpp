@@ -28,9 +28,12 @@ double quintic_min_time(double dist, double vmax, double amax) {
 
 JointLimits model_limits(const Model& model) {
     JointLimits l;
-    for (int i = 0; i < kJointCount; ++i) {
-        l.max_speed[i] = model.joints[i].max_speed;
-        l.max_accel[i] = model.joints[i].max_accel;
+    const int n = joint_count(model);
+    l.max_speed.resize(n);
+    l.max_accel.resize(n);
+    for (int i = 0; i < n; ++i) {
+        l.max_speed[i] = model.joints[static_cast<size_t>(i)].max_speed;
+        l.max_accel[i] = model.joints[static_cast<size_t>(i)].max_accel;
     }
     return l;
 }
@@ -40,9 +43,16 @@ Segment plan_segment(const JointVector& start, const JointVector& end, const Joi
     Segment s;
     s.profile = profile;
     s.start = start;
+    const Eigen::Index n = start.size();
+    s.cruise = JointVector::Zero(n);
+    s.accel = JointVector::Zero(n);
+    if (end.size() != n || limits.max_speed.size() != n || limits.max_accel.size() != n) {
+        s.end = start;
+        return s;
+    }
     s.end = end;
     double T = std::max(0.0, min_duration);
-    for (int i = 0; i < kJointCount; ++i) {
+    for (Eigen::Index i = 0; i < n; ++i) {
         double d = std::abs(end[i] - start[i]);
         T = std::max(T, profile == Profile::trapezoid
                             ? trapezoid_min_time(d, limits.max_speed[i], limits.max_accel[i])
@@ -55,7 +65,7 @@ Segment plan_segment(const JointVector& start, const JointVector& end, const Joi
     }
     s.duration = T;
     if (profile == Profile::trapezoid && T > 0) {
-        for (int i = 0; i < kJointCount; ++i) {
+        for (Eigen::Index i = 0; i < n; ++i) {
             double d = std::abs(end[i] - start[i]);
             double a = limits.max_accel[i];
             if (d <= 0) continue;
@@ -71,7 +81,11 @@ Segment plan_segment(const JointVector& start, const JointVector& end, const Joi
 }
 
 JointState evaluate(const Segment& s, double t) {
+    const Eigen::Index n = s.start.size();
     JointState st;
+    st.q = JointVector::Zero(n);
+    st.v = JointVector::Zero(n);
+    st.a = JointVector::Zero(n);
     if (t >= s.duration || s.duration <= 0) {
         st.q = s.end;
         return st;
@@ -82,7 +96,7 @@ JointState evaluate(const Segment& s, double t) {
         return st;
     }
     const double T = s.duration;
-    for (int i = 0; i < kJointCount; ++i) {
+    for (Eigen::Index i = 0; i < n; ++i) {
         const double delta = s.end[i] - s.start[i];
         const double sign = delta < 0 ? -1.0 : 1.0;
         const double d = std::abs(delta);
@@ -119,10 +133,13 @@ JointState evaluate(const Segment& s, double t) {
 }
 
 JointState peaks(const Segment& s) {
+    const Eigen::Index n = s.start.size();
     JointState p;
     p.q = s.end;
+    p.v = JointVector::Zero(n);
+    p.a = JointVector::Zero(n);
     if (s.duration <= 0) return p;
-    for (int i = 0; i < kJointCount; ++i) {
+    for (Eigen::Index i = 0; i < n; ++i) {
         double d = std::abs(s.end[i] - s.start[i]);
         if (s.profile == Profile::quintic) {
             p.v[i] = kQuinticPeakSpeed * d / s.duration;

@@ -15,8 +15,17 @@ using plot_detail::write_svg_start;
 
 namespace {
 
-// Joint colours (colour-blind safe, Okabe-Ito) and shared styling.
-const char* kJointColour[kJointCount] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00"};
+// Joint colours (colour-blind safe, Okabe-Ito): the palette's eight, one per joint of a model.
+const char* kJointColour[kMaxJoints] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
+                                        "#E69F00", "#56B4E9", "#F0E442", "#000000"};
+
+// The joints drawn: the model's, else the samples' (all of one size), at most kMaxJoints.
+int series_joints(const JointSeries& s) {
+    const int n = s.model ? joint_count(*s.model) : s.q.empty() ? 0 : static_cast<int>(s.q.front().size());
+    int joints = std::min(n, kMaxJoints);
+    for (const JointVector& q : s.q) joints = std::min(joints, static_cast<int>(q.size()));
+    return joints;
+}
 
 }  // namespace
 
@@ -25,8 +34,9 @@ std::string joint_series_svg(const JointSeries& s) {
     const double pw = width - left - right, ph = height - top - bottom;
     double t_max = s.t.empty() ? 1.0 : std::max(s.t.back(), 1e-3);
     double lo = 0, hi = 0;
+    const int joints = series_joints(s);
     for (auto& q : s.q)
-        for (int j = 0; j < kJointCount; ++j) {
+        for (int j = 0; j < joints; ++j) {
             lo = std::min(lo, rad_to_deg(q[j]));
             hi = std::max(hi, rad_to_deg(q[j]));
         }
@@ -63,9 +73,10 @@ std::string joint_series_svg(const JointSeries& s) {
     fmt::format_to(it, "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">time (s)</text>\n", left + pw / 2, top + ph + 40);
     fmt::format_to(it, "<text x=\"18\" y=\"{}\" transform=\"rotate(-90 18 {})\" text-anchor=\"middle\">joint angle (deg)</text>\n",
                    top + ph / 2, top + ph / 2);
-    for (int j = 0; j < kJointCount; ++j) {
+    for (int j = 0; j < joints; ++j) {
         if (s.model) {
-            for (double lim : {s.model->joints[j].min, s.model->joints[j].max}) {
+            const Joint& joint = s.model->joints[static_cast<size_t>(j)];
+            for (double lim : {joint.min, joint.max}) {
                 double a = rad_to_deg(lim);
                 if (a < lo || a > hi) continue;
                 fmt::format_to(it, "<line class=\"limit\" x1=\"{}\" y1=\"{:.2f}\" x2=\"{}\" y2=\"{:.2f}\" stroke=\"{}\" stroke-dasharray=\"6 4\" stroke-opacity=\"0.6\"/>\n",

@@ -106,10 +106,10 @@ Result parse_trailing_options(std::span<const std::string_view> tok, size_t& n, 
 
 Result parse_move(const Parse& p) {
     const size_t off = p.a[0] == "move" ? 1 : 0;  // a bare record of 5 angles is a move too
-    if (p.a.size() - off != kJointCount)
+    if (p.a.size() - off != kThesisJointCount)
         return fmt::format("expected 5 joint angles q1 q2 q3 q4 q5, got {}", p.a.size() - off);
     p.out.kind = Kind::move;
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         double v;
         if (!parse_double(p.a[off + i], v))
             return fmt::format("'{}' is not a number (expected 5 joint angles q1 q2 q3 q4 q5)",
@@ -123,7 +123,7 @@ Result parse_move(const Parse& p) {
 Result parse_joint(const Parse& p) {
     if (p.a.size() != 3) return p.count_error("J DEG");
     long j;
-    if (!parse_long(p.a[1], j) || j < 1 || j > kJointCount)
+    if (!parse_long(p.a[1], j) || j < 1 || j > kThesisJointCount)
         return fmt::format("'{}' is not a joint (expected 1..5)", p.a[1]);
     double v;
     if (!parse_double(p.a[2], v)) return fmt::format("'{}' is not an angle", p.a[2]);
@@ -338,9 +338,9 @@ constexpr double kLimitTolerance = 1e-9;  // [rad]: angles printed and read back
 
 std::string deg_str(double rad) { return fmt::format("{:.3f} deg", rad_to_deg(rad)); }
 
-// "joint 3" or "gripper" (index kJointCount): built only for error messages, off the hot path.
+// "joint 3" or "gripper" (index kThesisJointCount): built only for error messages, off the hot path.
 std::string what_name(int index) {
-    return index < kJointCount ? fmt::format("joint {}", index + 1) : std::string("gripper");
+    return index < kThesisJointCount ? fmt::format("joint {}", index + 1) : std::string("gripper");
 }
 
 std::optional<std::string> check_joint(const Joint& j, int index, double q) {
@@ -395,7 +395,7 @@ struct Target {
     const Actuator* act;
     double q;
     double max_speed;
-    int what;  // joint index, kJointCount = gripper
+    int what;  // joint index, kThesisJointCount = gripper
 };
 
 std::optional<std::string> encode_dxl_motion(const Model& m, const Command& c, Bytes& out,
@@ -405,7 +405,7 @@ std::optional<std::string> encode_dxl_motion(const Model& m, const Command& c, B
     targets.clear();
     flat.clear();
     if (c.kind == Kind::move) {
-        for (int i = 0; i < kJointCount; ++i) {
+        for (int i = 0; i < kThesisJointCount; ++i) {
             if (auto e = check_joint(m.joints[i], i, c.q[i])) return e;
             targets.push_back({&m.joints[i].actuator, c.q[i], m.joints[i].max_speed, i});
         }
@@ -418,7 +418,7 @@ std::optional<std::string> encode_dxl_motion(const Model& m, const Command& c, B
                    : c.gripper == GripperTarget::close ? m.gripper.close
                                                        : c.angle;
         if (auto e = check_gripper(m.gripper, a)) return e;
-        targets.push_back({&m.gripper.actuator, a, m.gripper.max_speed, kJointCount});
+        targets.push_back({&m.gripper.actuator, a, m.gripper.max_speed, kThesisJointCount});
     }
     static const dxl::Register& goal = *dxl::register_at(dxl::addr::goal_position);
     static const dxl::Register& speed_reg = *dxl::register_at(dxl::addr::moving_speed);
@@ -539,7 +539,7 @@ std::optional<std::string> encode_dc(const Model& given, const Command& c, Bytes
         case Kind::move: {
             dc::ArmPacket a;
             a.arm = uint8_t(m.arm_id);
-            for (int i = 0; i < kJointCount; ++i) {
+            for (int i = 0; i < kThesisJointCount; ++i) {
                 const Joint& j = m.joints[i];
                 if (auto e = check_joint(j, i, c.q[i])) return e;
                 int pos, spd;
@@ -566,7 +566,7 @@ std::optional<std::string> encode_dc(const Model& given, const Command& c, Bytes
             }
             int pos, spd;
             const double max_speed = g ? m.gripper.max_speed : m.joints[c.joint - 1].max_speed;
-            if (auto e = dc_joint_fields(act, q, max_speed, c.speed, g ? kJointCount : c.joint - 1,
+            if (auto e = dc_joint_fields(act, q, max_speed, c.speed, g ? kThesisJointCount : c.joint - 1,
                                          pos, spd))
                 return e;
             p = dc::joint_write(uint8_t(act.devices[0].id), 1, uint8_t(spd), uint16_t(pos));
@@ -616,6 +616,7 @@ std::optional<std::string> encode_dc(const Model& given, const Command& c, Bytes
 
 std::optional<std::string> encode(const Model& model, const Command& c, Bytes& out,
                                   std::vector<size_t>* packet_ends) {
+    if (std::string why = bus_motion_problem(model); !why.empty()) return why;
     const size_t before = out.size();
     const size_t ends_before = packet_ends ? packet_ends->size() : 0;
     std::optional<std::string> e;
@@ -642,7 +643,7 @@ std::optional<std::string> encode(const Model& model, const Command& c, Bytes& o
                                    std::span<const uint8_t>(out).subspan(before));
         const Model& m = model_for_side(model, c.arm);
         if (!t.ok()) e = t.error;
-        for (int i = 0; i < kJointCount && !e; ++i)
+        for (int i = 0; i < kThesisJointCount && !e; ++i)
             if (t.targets.q[i]) e = check_joint(m.joints[i], i, *t.targets.q[i]);
         if (!e && t.targets.gripper) e = check_gripper(m.gripper, *t.targets.gripper);
     }
@@ -688,11 +689,11 @@ struct DeviceRef {
 };
 
 std::optional<DeviceRef> find_device(const Model& m, int id) {
-    for (int i = 0; i < kJointCount; ++i)
+    for (int i = 0; i < kThesisJointCount; ++i)
         for (const auto& d : m.joints[i].actuator.devices)
             if (d.id == id) return DeviceRef{&m.joints[i].actuator, &d, i};
     for (const auto& d : m.gripper.actuator.devices)
-        if (d.id == id) return DeviceRef{&m.gripper.actuator, &d, kJointCount};
+        if (d.id == id) return DeviceRef{&m.gripper.actuator, &d, kThesisJointCount};
     return std::nullopt;
 }
 
@@ -702,7 +703,7 @@ public:
 
     void position(const DeviceRef& r, double raw) {
         const double q = raw_to_angle(*r.act, *r.dev, raw);
-        auto& slot = r.joint < kJointCount ? res.targets.q[r.joint] : res.targets.gripper;
+        auto& slot = r.joint < kThesisJointCount ? res.targets.q[r.joint] : res.targets.gripper;
         if (slot) {
             // Tandem pair: both servos must agree to within one raw unit.
             const double unit = deg_to_rad(1.0 / r.act->units_per_degree);
@@ -714,7 +715,7 @@ public:
         slot = q;
     }
     void speed(const DeviceRef& r, double v) {
-        (r.joint < kJointCount ? res.targets.speed[r.joint] : res.targets.gripper_speed) = v;
+        (r.joint < kThesisJointCount ? res.targets.speed[r.joint] : res.targets.gripper_speed) = v;
     }
     void enable(const DeviceRef& r, bool on) { res.targets.enable[r.joint] = on; }
     void unknown(int id) { res.targets.unknown_ids.push_back(id); }
@@ -722,7 +723,7 @@ public:
     // A Dynamixel write of `data` at `address` to device `id` (a broadcast writes all devices).
     void dxl_write(int id, uint8_t address, std::span<const uint8_t> data) {
         if (id == dxl::kBroadcastId) {
-            for (int i = 0; i < kJointCount; ++i)
+            for (int i = 0; i < kThesisJointCount; ++i)
                 for (const auto& d : m_.joints[i].actuator.devices) dxl_write(d.id, address, data);
             for (const auto& d : m_.gripper.actuator.devices) dxl_write(d.id, address, data);
             return;
@@ -742,7 +743,7 @@ public:
             unknown(id);
             return;
         }
-        const Joint* j = r->joint < kJointCount ? &m_.joints[r->joint] : nullptr;
+        const Joint* j = r->joint < kThesisJointCount ? &m_.joints[r->joint] : nullptr;
         if (goal >= 0) position(*r, goal);
         if (spd >= 0)
             speed(*r, spd == 0 ? (j ? j->max_speed : m_.gripper.max_speed)
@@ -754,7 +755,7 @@ public:
     void dc_command(const Model& m, const dc::JointCommand& c) {
         if (c.instr != dc::Instr::write) return;
         if (c.id == dc::kBroadcastId) {
-            for (int i = 0; i < kJointCount; ++i) {
+            for (int i = 0; i < kThesisJointCount; ++i) {
                 dc::JointCommand one = c;
                 one.id = uint8_t(m.joints[i].actuator.devices[0].id);
                 dc_command(m, one);
@@ -787,6 +788,11 @@ private:
 }  // namespace
 
 TargetsResult targets_of_packet(const Model& model, std::span<const uint8_t> packet) {
+    if (std::string why = bus_motion_problem(model); !why.empty()) {
+        TargetsResult res;
+        res.error = why;
+        return res;
+    }
     Collector col(model);
     if (model.protocol == Protocol::dynamixel1) {
         auto r = dxl::parse_instruction(packet);

@@ -353,7 +353,7 @@ void Printer::dxl_fields(uint8_t address, std::span<const uint8_t> data, int id,
     const Actuator* act = nullptr;
     const BusDevice* dev = nullptr;
     if (opt_.model && opt_.model->protocol == Protocol::dynamixel1) {
-        for (int j = 0; j < kJointCount && !act; ++j)
+        for (int j = 0; j < bus_joint_count(*opt_.model) && !act; ++j)
             for (const auto& d : opt_.model->joints[j].actuator.devices)
                 if (d.id == id) act = &opt_.model->joints[j].actuator, dev = &d;
         for (const auto& d : opt_.model->gripper.actuator.devices)
@@ -423,7 +423,7 @@ void Printer::targets(std::span<const uint8_t> b, Buf& out) const {
     auto it = fmt::appender(out);
     if (opt_.json) {
         put(out, ",\"targets\":{\"q\":[");
-        for (int i = 0; i < kJointCount; ++i) {
+        for (int i = 0; i < kThesisJointCount; ++i) {
             if (i) out.push_back(',');
             if (r.targets.q[i])
                 angle(*r.targets.q[i], out);
@@ -444,7 +444,7 @@ void Printer::targets(std::span<const uint8_t> b, Buf& out) const {
         return;
     }
     put(out, " targets:");
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         if (!r.targets.q[i]) continue;
         fmt::format_to(it, " q{}=", i + 1);
         angle(*r.targets.q[i], out);

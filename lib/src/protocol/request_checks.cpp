@@ -51,7 +51,7 @@ void collect_dxl_ids(const Model& model, std::span<const uint8_t> p, std::set<in
 }  // namespace
 
 std::string limit_violation(const Model& model, const Targets& t) {
-    for (int j = 0; j < kJointCount; ++j) {
+    for (int j = 0; j < bus_joint_count(model); ++j) {
         if (!t.q[j]) continue;
         const Joint& jt = model.joints[j];
         if (outside(*t.q[j], jt.min, jt.max, half_unit(jt.actuator)))

@@ -350,7 +350,8 @@ constexpr std::uint8_t kReadFrom = dxl::addr::present_position;
 constexpr std::uint8_t kReadLength = dxl::addr::moving + 1 - kReadFrom;  // 11 bytes
 
 const Actuator& actuator_of(const Model& model, int index) {
-    return index < kJointCount ? model.joints[index].actuator : model.gripper.actuator;
+    return index < bus_joint_count(model) ? model.joints[static_cast<size_t>(index)].actuator
+                                          : model.gripper.actuator;
 }
 
 // The raw position (and Moving) a reply to the joint READ carries; false when it carries none.
@@ -374,6 +375,12 @@ bool take_reading(Protocol protocol, const Reply& reply, JointReading& reading) 
 JointReadResult read_joint(BusMaster& master, const Model& model, int index) {
     JointReadResult r;
     const Actuator& act = actuator_of(model, index);
+    if (act.devices.empty()) {
+        // A kinematics-only model has no device to read (the tools refuse it before this).
+        r.transaction.status = TransactionStatus::no_reply;
+        r.transaction.message = fmt::format("model {} has no device for joint {}", model.name, index + 1);
+        return r;
+    }
     const BusDevice& dev = act.devices.front();
     std::vector<std::uint8_t> packet;
     if (model.protocol == Protocol::dc) {
@@ -402,16 +409,16 @@ namespace {
 // Polls the joints marked in `polled` (0..4, gripper 5) until none moves and each with a goal is
 // within `tolerance` [rad] of it, or `timeout_ns` passes. The first joint still off reports.
 SettleResult poll_until_still(BusMaster& master, const Model& model,
-                              const std::array<bool, kJointCount + 1>& polled,
-                              const std::array<std::optional<double>, kJointCount + 1>& goals,
+                              const std::array<bool, kThesisJointCount + 1>& polled,
+                              const std::array<std::optional<double>, kThesisJointCount + 1>& goals,
                               double tolerance, Nanos timeout_ns, Nanos poll_ns) {
     SettleResult res;
     Transport& tr = master.transport();
     const Nanos start = tr.now();
-    std::array<std::optional<int>, kJointCount + 1> last_raw;
+    std::array<std::optional<int>, kThesisJointCount + 1> last_raw;
     for (;;) {
         bool all = true;
-        for (int i = 0; i <= kJointCount; ++i) {
+        for (int i = 0; i <= kThesisJointCount; ++i) {
             if (!polled[i]) continue;
             JointReadResult rd = read_joint(master, model, i);
             if (!rd.ok()) {
@@ -452,16 +459,16 @@ SettleResult poll_until_still(BusMaster& master, const Model& model,
 }  // namespace
 
 SettleResult wait_until_settled(BusMaster& master, const Model& model,
-                                const std::array<std::optional<double>, kJointCount + 1>& goals,
+                                const std::array<std::optional<double>, kThesisJointCount + 1>& goals,
                                 double tolerance, Nanos timeout_ns, Nanos poll_ns) {
-    std::array<bool, kJointCount + 1> polled{};
-    for (int i = 0; i <= kJointCount; ++i) polled[i] = goals[i].has_value();
+    std::array<bool, kThesisJointCount + 1> polled{};
+    for (int i = 0; i <= kThesisJointCount; ++i) polled[i] = goals[i].has_value();
     return poll_until_still(master, model, polled, goals, tolerance, timeout_ns, poll_ns);
 }
 
 SettleResult wait_until_stopped(BusMaster& master, const Model& model, Nanos timeout_ns, Nanos poll_ns) {
-    std::array<bool, kJointCount + 1> polled{};
-    for (int i = 0; i < kJointCount; ++i) polled[i] = true;  // the joints, not the gripper
+    std::array<bool, kThesisJointCount + 1> polled{};
+    for (int i = 0; i < kThesisJointCount; ++i) polled[i] = true;  // the joints, not the gripper
     return poll_until_still(master, model, polled, {}, 0.0, timeout_ns, poll_ns);
 }
 

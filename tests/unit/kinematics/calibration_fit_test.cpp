@@ -85,12 +85,12 @@ TEST(JointOffsets, RecoversOffsetsIncludingNearTheWrap) {
     std::mt19937 rng(7);
     std::uniform_real_distribution<double> angle(-kPi, kPi);
     std::normal_distribution<double> noise(0, deg_to_rad(0.1));
-    JointVector offset;
+    JointVector offset(kThesisJointCount);
     offset << deg_to_rad(2.5), deg_to_rad(-1.0), deg_to_rad(0.0), deg_to_rad(179.9), deg_to_rad(-3.0);
     std::vector<JointVector> cmd, meas;
     for (int i = 0; i < 50; ++i) {
-        JointVector c, m;
-        for (int j = 0; j < kJointCount; ++j) {
+        JointVector c(kThesisJointCount), m(kThesisJointCount);
+        for (int j = 0; j < kThesisJointCount; ++j) {
             c[j] = angle(rng);
             m[j] = std::remainder(c[j] + offset[j] + noise(rng), 2 * kPi);
         }
@@ -100,7 +100,7 @@ TEST(JointOffsets, RecoversOffsetsIncludingNearTheWrap) {
     JointOffsetFit fit = fit_joint_offsets(cmd, meas);
     ASSERT_TRUE(fit.ok) << fit.message;
     EXPECT_EQ(fit.samples, 50);
-    for (int j = 0; j < kJointCount; ++j) {
+    for (int j = 0; j < kThesisJointCount; ++j) {
         EXPECT_NEAR(std::remainder(fit.offset[j] - offset[j], 2 * kPi), 0.0, deg_to_rad(0.05)) << j;
         EXPECT_NEAR(fit.rms_residual[j], deg_to_rad(0.1), deg_to_rad(0.04)) << j;
     }

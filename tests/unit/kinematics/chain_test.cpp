@@ -132,10 +132,10 @@ TEST(Chain, ThesisArmsAgreeWithTheirClosedForm) {
     for (const char* name : {"ai-arm", "dc-arm", "dc-arm-left"}) {
         const Model m = *builtin_model(name);
         const SerialChain c = chain_of_model(m);
-        ASSERT_EQ(c.joints.size(), static_cast<size_t>(kJointCount));
+        ASSERT_EQ(c.joints.size(), static_cast<size_t>(kThesisJointCount));
         for (int k = 0; k < 1000; ++k) {
-            JointVector q;
-            for (int i = 0; i < kJointCount; ++i) q[i] = angle(rng);
+            JointVector q(kThesisJointCount);
+            for (int i = 0; i < kThesisJointCount; ++i) q[i] = angle(rng);
             const Eigen::Isometry3d closed = forward_kinematics(m, q);
             const Eigen::Isometry3d general = chain_fk(c, ChainVector(q));
             ASSERT_LT((closed.translation() - general.translation()).norm(), 1e-9) << name;

@@ -64,14 +64,14 @@ TEST(Collision, HalfSpaceIsSignedAndMirrors) {
 
 TEST(Collision, LinksAreTheUpperArmAndTheForearm) {
     Model m = *builtin_model("dc-arm");
-    auto links = link_segments(m, JointVector::Zero());
+    auto links = link_segments(m, JointVector::Zero(kThesisJointCount));
     ASSERT_EQ(links.size(), 2u);
-    EXPECT_EQ(link_name(links[0]), "upper arm");
-    EXPECT_EQ(link_name(links[1]), "forearm");
+    EXPECT_EQ(link_name(m, links[0]), "upper arm");
+    EXPECT_EQ(link_name(m, links[1]), "forearm");
     EXPECT_LT((links[0].b - Eigen::Vector3d(0, 0, 400)).norm(), 1e-9);  // d3 = 400
     EXPECT_LT((links[1].b - Eigen::Vector3d(0, 0, 740)).norm(), 1e-9);  // + d5 = 340
     // Table 5.2's pose: the links end at the FK frame origins.
-    JointVector q;
+    JointVector q(kThesisJointCount);
     q << deg_to_rad(40), deg_to_rad(80), deg_to_rad(-110), deg_to_rad(-110), deg_to_rad(-30);
     links = link_segments(m, q);
     auto origins = frame_origins(m, q);
@@ -85,13 +85,13 @@ TEST(Collision, ClearanceNamesTheNearestLinkAndObstacle) {
     // A box beside the forearm (z 600..700) 50 mm off the arm's line; the body plane far away.
     std::vector<Obstacle> obs = {{"body", HalfSpace{{0, -300, 0}, {0, -1, 0}}},
                                  {"shelf", Box{{-10, 50, 600}, {10, 80, 700}}}};
-    Clearance c = arm_clearance(m, JointVector::Zero(), obs);
+    Clearance c = arm_clearance(m, JointVector::Zero(kThesisJointCount), obs);
     EXPECT_NEAR(c.distance, 50.0, 1e-9);
     EXPECT_EQ(c.obstacle, 1);
     EXPECT_EQ(c.link, "forearm");
     EXPECT_FALSE(collides(c, 20));
     EXPECT_TRUE(collides(c, 60));
-    EXPECT_EQ(arm_clearance(m, JointVector::Zero(), {}).obstacle, -1);
+    EXPECT_EQ(arm_clearance(m, JointVector::Zero(kThesisJointCount), {}).obstacle, -1);
 }
 
 }  // namespace

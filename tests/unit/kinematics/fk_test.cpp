@@ -29,9 +29,9 @@ using test::deg;
 
 TEST(Kinematics, ZeroPosesOfTheThesis) {
     // Thesis 3.3: FK(0) = (0, 0, 730) for the AI arm, (0, 0, 740) for the DC arm.
-    EXPECT_LT((fk_position(*builtin_model("ai-arm"), JointVector::Zero()) - Eigen::Vector3d(0, 0, 730)).norm(), 1e-12);
-    EXPECT_LT((fk_position(*builtin_model("dc-arm"), JointVector::Zero()) - Eigen::Vector3d(0, 0, 740)).norm(), 1e-12);
-    EXPECT_TRUE(forward_kinematics(*builtin_model("dc-arm"), JointVector::Zero()).linear().isIdentity(1e-15));
+    EXPECT_LT((fk_position(*builtin_model("ai-arm"), JointVector::Zero(kThesisJointCount)) - Eigen::Vector3d(0, 0, 730)).norm(), 1e-12);
+    EXPECT_LT((fk_position(*builtin_model("dc-arm"), JointVector::Zero(kThesisJointCount)) - Eigen::Vector3d(0, 0, 740)).norm(), 1e-12);
+    EXPECT_TRUE(forward_kinematics(*builtin_model("dc-arm"), JointVector::Zero(kThesisJointCount)).linear().isIdentity(1e-15));
 }
 
 TEST(Kinematics, Table52BottlePose) {
@@ -63,16 +63,16 @@ TEST(Kinematics, AgreesWithKdlOn10kRandomConfigurations) {
     std::vector<Model> models = {*builtin_model("ai-arm"), *builtin_model("dc-arm")};
     Model off = *builtin_model("dc-arm");
     const double offsets[] = {0.3, -0.7, 1.1, 0.25, -2.0};
-    for (int i = 0; i < kJointCount; ++i) off.joints[i].dh.theta_offset = offsets[i];
+    for (int i = 0; i < kThesisJointCount; ++i) off.joints[i].dh.theta_offset = offsets[i];
     models.push_back(off);
     double worst_mm = 0, worst_rot = 0, worst_frame = 0;
     for (const Model& m : models) {
         const KDL::Chain chain = kdl_chain(m);
         KDL::ChainFkSolverPos_recursive solver(chain);
-        KDL::JntArray jq(kJointCount);
+        KDL::JntArray jq(kThesisJointCount);
         for (int k = 0; k < 10000 / 3 + 1; ++k) {
-            JointVector q;
-            for (int i = 0; i < kJointCount; ++i) jq(i) = q[i] = angle(rng);
+            JointVector q(kThesisJointCount);
+            for (int i = 0; i < kThesisJointCount; ++i) jq(i) = q[i] = angle(rng);
             KDL::Frame f;
             ASSERT_GE(solver.JntToCart(jq, f), 0);
             const Eigen::Isometry3d T = forward_kinematics(m, q);
@@ -84,7 +84,7 @@ TEST(Kinematics, AgreesWithKdlOn10kRandomConfigurations) {
             worst_mm = std::max(worst_mm, (fk_position(m, q) - T.translation()).norm());
             // Every frame origin too (what arm-fk --frames prints).
             const auto origins = frame_origins(m, q);
-            for (int s = 0; s < kJointCount; ++s) {
+            for (int s = 0; s < kThesisJointCount; ++s) {
                 KDL::Frame fs;
                 ASSERT_GE(solver.JntToCart(jq, fs, s + 1), 0);
                 for (int r = 0; r < 3; ++r)

@@ -28,7 +28,7 @@ double wrap(double x) {
 // Largest joint difference modulo 2π [rad].
 double joint_gap(const JointVector& a, const JointVector& b) {
     double g = 0;
-    for (int i = 0; i < kJointCount; ++i) g = std::max(g, std::abs(wrap(a[i] - b[i])));
+    for (int i = 0; i < kThesisJointCount; ++i) g = std::max(g, std::abs(wrap(a[i] - b[i])));
     return g;
 }
 
@@ -38,8 +38,8 @@ double rotation_gap(const Eigen::Matrix3d& R1, const Eigen::Matrix3d& R2) {
 }
 
 JointVector random_inside(const Model& m, std::mt19937_64& rng) {
-    JointVector q;
-    for (int i = 0; i < kJointCount; ++i)
+    JointVector q(kThesisJointCount);
+    for (int i = 0; i < kThesisJointCount; ++i)
         q[i] = std::uniform_real_distribution<double>(m.joints[i].min, m.joints[i].max)(rng);
     return q;
 }
@@ -51,7 +51,7 @@ Model offset_model() {
     Model m = model("dc-arm");
     const double off[] = {30, -20, 45, 10, -60}, lo[] = {-120, -170, -200, -160, -100},
                  hi[] = {150, 100, 90, 170, 200};
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         m.joints[i].dh.theta_offset = deg_to_rad(off[i]);
         m.joints[i].min = deg_to_rad(lo[i]);
         m.joints[i].max = deg_to_rad(hi[i]);
@@ -64,7 +64,7 @@ TEST(IkPose, Table52HasExactlyTheFourSolutionsOfTheNotes) {
     const JointVector q = deg(40, 80, -110, -110, -30);
     const auto T = forward_kinematics(m, q);
     std::array<JointVector, 4> sols;
-    ASSERT_EQ(ik_pose_all(m, T, JointVector::Zero(), sols), 4);
+    ASSERT_EQ(ik_pose_all(m, T, JointVector::Zero(kThesisJointCount), sols), 4);
     // docs/thesis-errata.md: corrected, the IK gives the pose of Table 5.2 exactly four solutions.
     const std::vector<JointVector> want = {deg(40, 80, -110, -110, -30), deg(40, 80, 70, 110, 150),
                                            deg(-140, -80, -110, 110, 150),
@@ -87,12 +87,12 @@ TEST(IkPose, ZeroPosesGiveTheZeroConfiguration) {
     // Thesis 3.4: (0, 0, 730) and (0, 0, 740) with the zero orientation give all joints 0.
     for (const char* name : {"ai-arm", "dc-arm"}) {
         const Model m = model(name);
-        const auto T = forward_kinematics(m, JointVector::Zero());
-        IkResult r = ik_pose(m, T, JointVector::Zero());
+        const auto T = forward_kinematics(m, JointVector::Zero(kThesisJointCount));
+        IkResult r = ik_pose(m, T, JointVector::Zero(kThesisJointCount));
         ASSERT_EQ(r.status, IkStatus::ok) << name;
         EXPECT_LT(r.q.cwiseAbs().maxCoeff(), 1e-12) << name;
         EXPECT_TRUE(r.singular);
-        const IkResult p = ik_position(m, T.translation(), JointVector::Zero());
+        const IkResult p = ik_position(m, T.translation(), JointVector::Zero(kThesisJointCount));
         ASSERT_EQ(p.status, IkStatus::ok) << name;
         EXPECT_LT(p.q.cwiseAbs().maxCoeff(), 1e-12) << name;
     }
@@ -196,8 +196,8 @@ TEST(IkPose, InconsistentPoseIsOutOfReach) {
     Eigen::Isometry3d T = forward_kinematics(m, deg(40, 80, -110, -110, -30));
     T.translation() += Eigen::Vector3d(5, 0, 0);
     std::array<JointVector, 4> sols;
-    EXPECT_EQ(ik_pose_all(m, T, JointVector::Zero(), sols), 0);
-    const IkResult r = ik_pose(m, T, JointVector::Zero());
+    EXPECT_EQ(ik_pose_all(m, T, JointVector::Zero(kThesisJointCount), sols), 0);
+    const IkResult r = ik_pose(m, T, JointVector::Zero(kThesisJointCount));
     EXPECT_EQ(r.status, IkStatus::out_of_reach);
     EXPECT_NE(r.message.find("out of reach"), std::string::npos) << r.message;
 }
@@ -208,19 +208,19 @@ TEST(IkPose, ReachableOnlyOutsideTheLimits) {
     // Shoulder limited to 0..60: all four solutions have θ2 = ±80.
     m.joints[1].min = 0;
     m.joints[1].max = deg_to_rad(60);
-    const IkResult r = ik_pose(m, T, JointVector::Zero());
+    const IkResult r = ik_pose(m, T, JointVector::Zero(kThesisJointCount));
     EXPECT_EQ(r.status, IkStatus::outside_limits);
     EXPECT_NE(r.message.find("outside the joint limits"), std::string::npos) << r.message;
     EXPECT_NE(r.message.find("joint 2"), std::string::npos) << r.message;
 }
 
 TEST(IkPosition, UnreachablePointMessage) {
-    const IkResult r = ik_position(model("ai-arm"), {900, 0, 0}, JointVector::Zero());
+    const IkResult r = ik_position(model("ai-arm"), {900, 0, 0}, JointVector::Zero(kThesisJointCount));
     EXPECT_EQ(r.status, IkStatus::out_of_reach);
     EXPECT_EQ(r.message,
               "(900, 0, 0) is out of reach: 900.0 mm from the shoulder, the arm reaches 90.0 to "
               "730.0 mm");
-    const IkResult n = ik_position(model("dc-arm"), {10, 20, 0}, JointVector::Zero());
+    const IkResult n = ik_position(model("dc-arm"), {10, 20, 0}, JointVector::Zero(kThesisJointCount));
     EXPECT_EQ(n.status, IkStatus::out_of_reach);
     EXPECT_NE(n.message.find("reaches 60.0 to 740.0 mm"), std::string::npos) << n.message;
 }
@@ -228,7 +228,7 @@ TEST(IkPosition, UnreachablePointMessage) {
 TEST(IkPosition, ReachableOnlyOutsideTheLimits) {
     // 95 mm from the shoulder needs an elbow bend of 176.6 deg; the ai-arm's elbow stops at 149.
     const Model m = model("ai-arm");
-    const IkResult r = ik_position(m, {0, 95, 0}, JointVector::Zero());
+    const IkResult r = ik_position(m, {0, 95, 0}, JointVector::Zero(kThesisJointCount));
     EXPECT_EQ(r.status, IkStatus::outside_limits);
     EXPECT_NE(r.message.find("joint 4 (elbow)"), std::string::npos) << r.message;
 }
@@ -237,7 +237,7 @@ TEST(IkPosition, ReachableOnlyOutsideTheLimits) {
 
 struct Scan {
     double best = INFINITY;
-    JointVector q;
+    JointVector q = JointVector::Zero(kThesisJointCount);
 };
 
 // Offers the configuration with θ1, θ2 (DH angles) given: the elbow is then fixed, θ4 has two
@@ -252,7 +252,7 @@ void offer(const Model& m, const Eigen::Vector3d& p, double t1, double t2, const
     for (int sgn : {1, -1}) {
         const double t4 = std::atan2(sgn * std::hypot(f.x(), f.y()), f.z());
         const double t3 = std::atan2(sgn * f.y(), sgn * f.x());
-        JointVector q;
+        JointVector q(kThesisJointCount);
         const double th[] = {t1, t2, t3, t4};
         bool inside = true;
         for (int i = 0; i < 4; ++i) {
@@ -325,8 +325,8 @@ TEST(IkPosition, RoundTrip100kRandomConfigurations) {
         const JointVector q = random_inside(m, rng);
         const Eigen::Vector3d p = fk_position(m, q);
         // Seeds: random, the zero pose, and a near one (a stream's previous answer).
-        const JointVector seed = k % 5 == 0   ? JointVector::Zero()
-                                 : k % 5 == 1 ? JointVector(q + JointVector::Constant(0.05))
+        const JointVector seed = k % 5 == 0   ? JointVector::Zero(kThesisJointCount)
+                                 : k % 5 == 1 ? JointVector(q + JointVector::Constant(kThesisJointCount, 0.05))
                                               : random_inside(m, rng);
         const IkResult r = ik_position(m, p, seed);
         ASSERT_EQ(r.status, IkStatus::ok) << "q " << q.transpose() << " seed " << seed.transpose();
@@ -362,7 +362,7 @@ TEST(IkPosition, NoScannedSolutionIsNearerTheSeed) {
     for (int k = 0; k < 1500; ++k) {
         const Model& m = models[k % 3];
         const Eigen::Vector3d p = fk_position(m, random_inside(m, rng));
-        const JointVector seed = k % 4 == 0 ? JointVector::Zero() : random_inside(m, rng);
+        const JointVector seed = k % 4 == 0 ? JointVector::Zero(kThesisJointCount) : random_inside(m, rng);
         const IkResult r = ik_position(m, p, seed);
         ASSERT_EQ(r.status, IkStatus::ok);
         bool scanned = false;
@@ -391,7 +391,7 @@ TEST(IkPosition, NearSeedsNoScannedSolutionIsNearer) {
         }
         const double scale = scales[k % 5];
         JointVector seed = q;
-        for (int i = 0; i < kJointCount; ++i)
+        for (int i = 0; i < kThesisJointCount; ++i)
             seed[i] += std::uniform_real_distribution<double>(-scale, scale)(rng);
         const Eigen::Vector3d p = fk_position(m, q);
         ASSERT_NO_FATAL_FAILURE(solve_and_expect_no_nearer_scanned(m, p, seed, compared));
@@ -403,7 +403,7 @@ TEST(IkPosition, NearSeedsNoScannedSolutionIsNearer) {
 // against the scan.
 TEST(IkPosition, StreamNoScannedSolutionIsNearer) {
     const Model m = model("dc-arm");
-    JointVector seed = JointVector::Zero();
+    JointVector seed = JointVector::Zero(kThesisJointCount);
     int compared = 0;
     for (int k = 0; k < 2100; ++k) {
         const double t = 2 * kPi * k / 700.0;
@@ -470,7 +470,7 @@ TEST(IkPosition, SingularTargetsGiveValidAnswers) {
          {Eigen::Vector3d(0, 0, 500), Eigen::Vector3d(0, 0, 730), Eigen::Vector3d(0, 0, -400),
           Eigen::Vector3d(0, 90, 0), fk_position(m, deg(0, 0, 0, 90, 0)),
           fk_position(m, deg(30, 0, 20, 50, 0))}) {
-        for (const JointVector& s : {seed, JointVector(JointVector::Zero())}) {
+        for (const JointVector& s : {seed, JointVector(JointVector::Zero(kThesisJointCount))}) {
             const IkResult r = ik_position(m, p, s);
             if (r.status != IkStatus::ok) {
                 EXPECT_EQ(r.status, IkStatus::outside_limits) << p.transpose();
@@ -491,7 +491,7 @@ TEST(IkPosition, SwivelAndRollArePinned) {
         PositionIkOptions o;
         o.swivel = deg_to_rad(sw);
         o.roll = deg_to_rad(25);
-        const IkResult r = ik_position(m, p, JointVector::Zero(), o);
+        const IkResult r = ik_position(m, p, JointVector::Zero(kThesisJointCount), o);
         ASSERT_EQ(r.status, IkStatus::ok) << sw;
         EXPECT_NEAR(wrap(r.swivel - *o.swivel), 0, 1e-9);
         EXPECT_NEAR(r.q[4], deg_to_rad(25), 1e-12);
@@ -500,11 +500,11 @@ TEST(IkPosition, SwivelAndRollArePinned) {
     // Swivel 0: the elbow is as high as it can be.
     PositionIkOptions o;
     o.swivel = 0.0;
-    const IkResult top = ik_position(m, p, JointVector::Zero(), o);
+    const IkResult top = ik_position(m, p, JointVector::Zero(kThesisJointCount), o);
     const double z_top = frame_origins(m, top.q)[3].z();
     for (int k = 1; k < 36; ++k) {
         o.swivel = deg_to_rad(10.0 * k);
-        const IkResult r = ik_position(m, p, JointVector::Zero(), o);
+        const IkResult r = ik_position(m, p, JointVector::Zero(kThesisJointCount), o);
         if (r.status == IkStatus::ok) {
             EXPECT_LE(frame_origins(m, r.q)[3].z(), z_top + 1e-9);
         }
@@ -526,7 +526,7 @@ TEST(IkApproach, ExactApproachIsReproduced) {
         const JointVector q = random_inside(m, rng);
         const auto T = forward_kinematics(m, q);
         const Eigen::Vector3d a = T.linear().col(2) * 3.0;  // need not be unit
-        const IkResult r = ik_approach(m, T.translation(), a, JointVector::Zero());
+        const IkResult r = ik_approach(m, T.translation(), a, JointVector::Zero(kThesisJointCount));
         ASSERT_EQ(r.status, IkStatus::ok);
         EXPECT_LT((fk_position(m, r.q) - T.translation()).norm(), 1e-6);
         EXPECT_LT(r.approach_error, 1e-6) << q.transpose();
@@ -538,7 +538,7 @@ TEST(IkApproach, ExactApproachIsReproduced) {
 TEST(IkApproach, UnreachableApproachReportsTheAngleLeft) {
     const Model m = model("dc-arm");
     const Eigen::Vector3d p(300, 200, 100), w(0, 0, 1);
-    const IkResult r = ik_approach(m, p, w, JointVector::Zero());
+    const IkResult r = ik_approach(m, p, w, JointVector::Zero(kThesisJointCount));
     ASSERT_EQ(r.status, IkStatus::ok);
     const Eigen::Vector3d a = forward_kinematics(m, r.q).linear().col(2);
     EXPECT_NEAR(std::acos(a.dot(w)), r.approach_error, 1e-9);
@@ -546,7 +546,7 @@ TEST(IkApproach, UnreachableApproachReportsTheAngleLeft) {
     PositionIkOptions o;
     for (int k = 0; k < 3600; ++k) {
         o.swivel = deg_to_rad(0.1 * k);
-        for (const JointVector& s : {JointVector(JointVector::Zero())}) {
+        for (const JointVector& s : {JointVector(JointVector::Zero(kThesisJointCount))}) {
             const IkResult x = ik_position(m, p, s, o);
             if (x.status != IkStatus::ok) continue;
             const Eigen::Vector3d ax = forward_kinematics(m, x.q).linear().col(2);
@@ -556,7 +556,7 @@ TEST(IkApproach, UnreachableApproachReportsTheAngleLeft) {
 }
 
 TEST(IkApproach, ZeroApproachRejected) {
-    const IkResult r = ik_approach(model("dc-arm"), {300, 200, 100}, {0, 0, 0}, JointVector::Zero());
+    const IkResult r = ik_approach(model("dc-arm"), {300, 200, 100}, {0, 0, 0}, JointVector::Zero(kThesisJointCount));
     EXPECT_NE(r.status, IkStatus::ok);
 }
 

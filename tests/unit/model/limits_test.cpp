@@ -18,7 +18,7 @@ TEST(Limits, CheckNamesTheFirstJointOutside) {
     EXPECT_FALSE(first_joint_outside_limits(m, deg(149, -149, 0, 0, 0)));
     EXPECT_EQ(first_joint_outside_limits(m, deg(0, 150, 0, 160, 0)), 1);
     EXPECT_EQ(first_joint_outside_limits(m, deg(0, 0, 0, 0, -149.1)), 4);
-    JointVector nan = JointVector::Zero();
+    JointVector nan = JointVector::Zero(kThesisJointCount);
     nan[2] = std::nan("");
     EXPECT_EQ(first_joint_outside_limits(m, nan), 2);
 }

@@ -35,7 +35,7 @@ TEST(Model, AiArmHasOneTandemJointAndSevenServos) {
 
 TEST(Model, DcArmsUseControllerIds) {
     Model r = *builtin_model("dc-arm"), l = *builtin_model("dc-arm-left");
-    for (int i = 0; i < kJointCount; ++i) {
+    for (int i = 0; i < kThesisJointCount; ++i) {
         EXPECT_EQ(r.joints[i].actuator.devices[0].id, i + 1);
         EXPECT_EQ(l.joints[i].actuator.devices[0].id, i + 7);
         // Mirror-built: the same raw command moves the left arm to the mirror image.
@@ -61,8 +61,8 @@ TEST(Model, DefaultLimitsAdmitTheExperimentPoses) {
     };
     for (auto& c : cases) {
         Model m = *builtin_model(c.model);
-        JointVector q;
-        for (int i = 0; i < kJointCount; ++i) q[i] = deg_to_rad(c.q[i]);
+        JointVector q(kThesisJointCount);
+        for (int i = 0; i < kThesisJointCount; ++i) q[i] = deg_to_rad(c.q[i]);
         EXPECT_FALSE(first_joint_outside_limits(m, q)) << c.model;
     }
 }
@@ -75,7 +75,7 @@ TEST(Model, TomlRoundTrip) {
         EXPECT_EQ(a.protocol, b.protocol);
         EXPECT_EQ(a.arm_id, b.arm_id);
         EXPECT_EQ(a.serial.baud, b.serial.baud);
-        for (int i = 0; i < kJointCount; ++i) {
+        for (int i = 0; i < kThesisJointCount; ++i) {
             EXPECT_EQ(a.joints[i].name, b.joints[i].name);
             EXPECT_NEAR(a.joints[i].dh.alpha, b.joints[i].dh.alpha, 1e-15);
             EXPECT_EQ(a.joints[i].dh.d, b.joints[i].dh.d);

@@ -35,13 +35,13 @@ void expect_safe(const Model& m, const std::vector<Obstacle>& obs, const GraspPl
 }
 
 // The transit steps move one joint each, in an order consistent with `order`.
-void expect_transit_order(const GraspPlan& plan, const std::array<int, kJointCount>& order) {
+void expect_transit_order(const GraspPlan& plan, const std::array<int, kThesisJointCount>& order) {
     std::vector<int> moved;
     JointVector prev = plan.steps.front().q;
     for (const PlanStep& s : plan.steps) {
         if (s.kind == StepKind::transit) {
             int changed = 0;
-            for (int j = 0; j < kJointCount; ++j)
+            for (int j = 0; j < kThesisJointCount; ++j)
                 if (std::abs(s.q[j] - prev[j]) > 1e-12) {
                     ++changed;
                     EXPECT_EQ(j, s.joint);
@@ -189,7 +189,7 @@ TEST(Grasp, TogetherReturnHomeAndOrders) {
     r = plan_grasp(m, c.obstacles, kTable52, c.up(), opt);
     ASSERT_TRUE(r.ok) << r.message;
     EXPECT_LT(r.plan.steps.back().q.cwiseAbs().maxCoeff(), 1e-12);
-    std::array<int, kJointCount> back;
+    std::array<int, kThesisJointCount> back;
     std::reverse_copy(kThesisOrder.begin(), kThesisOrder.end(), back.begin());
     std::vector<int> ret;
     for (auto& s : r.plan.steps)
@@ -199,12 +199,12 @@ TEST(Grasp, TogetherReturnHomeAndOrders) {
         if (k < ret.size() && ret[k] == j) ++k;
     EXPECT_EQ(k, ret.size());
 
-    std::array<int, kJointCount> o;
+    std::array<int, kThesisJointCount> o;
     std::string err;
     ASSERT_TRUE(parse_joint_order("4,2,1,3,5", o, err));
     EXPECT_EQ(o, kThesisOrder);
     ASSERT_TRUE(parse_joint_order("12345", o, err));
-    EXPECT_EQ(o, (std::array<int, kJointCount>{0, 1, 2, 3, 4}));
+    EXPECT_EQ(o, (std::array<int, kThesisJointCount>{0, 1, 2, 3, 4}));
     EXPECT_FALSE(parse_joint_order("1,2,3,4", o, err));
     EXPECT_FALSE(parse_joint_order("1,1,3,4,5", o, err));
     EXPECT_FALSE(parse_joint_order("1,2,3,4,6", o, err));

@@ -32,7 +32,7 @@ TEST(SvgPlot, ArmPointsAreTheProjectedFrameOrigins) {
     const Model m = *builtin_model("dc-arm");
     const Calibration c = *builtin_calibration("dc-arm");
     PoseScene sc;
-    JointVector a = JointVector::Zero(), b;
+    JointVector a = JointVector::Zero(kThesisJointCount), b(kThesisJointCount);
     b << deg_to_rad(40), deg_to_rad(80), deg_to_rad(-110), deg_to_rad(-110), deg_to_rad(-30);
     sc.arms = {{&m, "", Eigen::Isometry3d::Identity(), {a, b}}};
     sc.obstacles = c.obstacles;
@@ -97,7 +97,7 @@ TEST(SvgPlot, EachArmStartsAtItsOwnBase) {
     EXPECT_NEAR((base.translation() - Eigen::Vector3d(53.8, 0, 0)).norm(), 0, 1e-9);
     EXPECT_NEAR((base.linear() - Eigen::Matrix3d::Identity()).norm(), 0, 1e-12);
     PoseScene sc;
-    JointVector q;
+    JointVector q(kThesisJointCount);
     q << deg_to_rad(-70), deg_to_rad(-127), 0, deg_to_rad(85), 0;
     sc.arms = {{&r, "right", Eigen::Isometry3d::Identity(), {q}}, {&l, "left", base, {-q}}};
     const std::string svg = pose_views_svg(sc);
@@ -118,10 +118,10 @@ TEST(SvgPlot, EachArmStartsAtItsOwnBase) {
 TEST(SvgPlot, LegendListsOnlyTheDrawnSeries) {
     const Model m = *builtin_model("dc-arm");
     PoseScene sc;
-    sc.arms = {{&m, "", Eigen::Isometry3d::Identity(), {JointVector::Zero()}}};
+    sc.arms = {{&m, "", Eigen::Isometry3d::Identity(), {JointVector::Zero(kThesisJointCount)}}};
     std::string svg = pose_views_svg(sc);
     EXPECT_EQ(attrs(svg, "<g class=\"legend-entry\"", "data-series"), std::vector<std::string>{"arm-last"});
-    sc.arms[0].poses.push_back(JointVector::Constant(0.3));
+    sc.arms[0].poses.push_back(JointVector::Constant(kThesisJointCount, 0.3));
     sc.obstacles = builtin_calibration("dc-arm")->obstacles;
     sc.target = Eigen::Vector3d(35.6, 421.8, -58.3);
     svg = pose_views_svg(sc);
@@ -134,7 +134,7 @@ TEST(SvgPlot, LegendListsOnlyTheDrawnSeries) {
 TEST(SvgPlot, TicksAreLabelledInMmOverTheAxisRange) {
     const Model m = *builtin_model("dc-arm");
     PoseScene sc;
-    sc.arms = {{&m, "", Eigen::Isometry3d::Identity(), {JointVector::Zero()}}};
+    sc.arms = {{&m, "", Eigen::Isometry3d::Identity(), {JointVector::Zero(kThesisJointCount)}}};
     const std::string svg = pose_views_svg(sc);
     std::vector<std::string> labels;
     const std::string open = "<text class=\"tick-label\"";
@@ -155,8 +155,8 @@ TEST(SvgPlot, JointSeriesLinesAreTheSamples) {
     s.model = &m;
     for (int i = 0; i <= 10; ++i) {
         s.t.push_back(0.1 * i);
-        JointVector q;
-        for (int j = 0; j < kJointCount; ++j) q[j] = deg_to_rad(10.0 * i * (j + 1) - 100);
+        JointVector q(kThesisJointCount);
+        for (int j = 0; j < kThesisJointCount; ++j) q[j] = deg_to_rad(10.0 * i * (j + 1) - 100);
         s.q.push_back(q);
     }
     const std::string svg = joint_series_svg(s);
@@ -179,7 +179,7 @@ TEST(SvgPlot, JointSeriesLinesAreTheSamples) {
         }
         EXPECT_EQ(i, s.t.size());
     }
-    EXPECT_EQ(lines, kJointCount);
+    EXPECT_EQ(lines, kThesisJointCount);
 }
 
 }  // namespace

@@ -302,9 +302,9 @@ TEST(MotionProperty, EncodeDecodeIdentity) {
             c.kind = static_cast<Kind>(n % 3);
             auto pick = [&](double lo, double hi) { return lo + (hi - lo) * u(rng); };
             if (c.kind == Kind::move)
-                for (int i = 0; i < kJointCount; ++i) c.q[i] = pick(m->joints[i].min, m->joints[i].max);
+                for (int i = 0; i < kThesisJointCount; ++i) c.q[i] = pick(m->joints[i].min, m->joints[i].max);
             else if (c.kind == Kind::joint) {
-                c.joint = 1 + n % kJointCount;
+                c.joint = 1 + n % kThesisJointCount;
                 c.angle = pick(m->joints[c.joint - 1].min, m->joints[c.joint - 1].max);
             } else {
                 c.gripper = motion::GripperTarget::angle;
@@ -336,14 +336,14 @@ TEST(MotionProperty, EncodeDecodeIdentity) {
                 }
             };
             if (c.kind == Kind::move) {
-                for (int i = 0; i < kJointCount; ++i)
+                for (int i = 0; i < kThesisJointCount; ++i)
                     check(m->joints[i].actuator, t.targets.q[i], c.q[i], t.targets.speed[i],
                           m->joints[i].max_speed);
             } else if (c.kind == Kind::joint) {
                 const int i = c.joint - 1;
                 check(m->joints[i].actuator, t.targets.q[i], c.angle, t.targets.speed[i],
                       m->joints[i].max_speed);
-                for (int k = 0; k < kJointCount; ++k)
+                for (int k = 0; k < kThesisJointCount; ++k)
                     if (k != i) {
                         EXPECT_FALSE(t.targets.q[k]);
                     }

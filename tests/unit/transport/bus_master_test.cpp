@@ -310,7 +310,7 @@ TEST(Joints, ReadAndSettleOnTheSimulatedArm) {
     // Joint 4 (servo 5) to raw 700: (700 - 512) / (1023/300) = 55.13 deg.
     const std::uint8_t goal[] = {0xBC, 0x02};
     ASSERT_EQ(m.send(dxl::write(5, 30, goal)).status, TransactionStatus::ok);
-    std::array<std::optional<double>, kJointCount + 1> goals;
+    std::array<std::optional<double>, kThesisJointCount + 1> goals;
     goals[3] = deg_to_rad((700 - 512) * 300.0 / 1023.0);
     SettleResult s = wait_until_settled(m, model, goals, deg_to_rad(0.5), 5'000'000'000LL, 20'000'000);
     ASSERT_EQ(s.status, SettleResult::Status::settled);

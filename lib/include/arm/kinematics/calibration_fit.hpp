@@ -37,8 +37,8 @@ double line_spread(const std::vector<Eigen::Vector3d>& points);
 struct JointOffsetFit {
     bool ok = false;
     //! measured = commanded + offset [rad]: command `wanted - offset` to reach `wanted`.
-    JointVector offset = JointVector::Zero();
-    JointVector rms_residual = JointVector::Zero();  //!< scatter left after the offset [rad]
+    JointVector offset;        //!< one per joint of the samples (empty when !ok)
+    JointVector rms_residual;  //!< scatter left after the offset [rad]
     int samples = 0;
     std::string message;
 };

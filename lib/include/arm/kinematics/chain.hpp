@@ -20,10 +20,7 @@
 
 namespace arm {
 
-inline constexpr int kMaxChainJoints = 8;
-
-enum class JointType : uint8_t { revolute, prismatic };
-enum class DhConvention : uint8_t { standard, modified };
+inline constexpr int kMaxChainJoints = kMaxJoints;  // model.hpp's, with JointType and DhConvention
 
 struct ChainJoint {
     std::string name;
@@ -41,8 +38,9 @@ struct SerialChain {
     Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();  //!< last DH frame to the tool
 };
 
-//! Joint values q1..qn [rad or mm], at most kMaxChainJoints: no heap allocation.
-using ChainVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxChainJoints, 1>;
+//! Joint values q1..qn [rad or mm], at most kMaxChainJoints: no heap allocation. The model's
+//! JointVector (model.hpp): one type.
+using ChainVector = JointVector;
 //! The geometric Jacobian: 6 x n, rows vx vy vz [mm per rad or mm per mm] then ωx ωy ωz [rad per
 //! rad, 0 for a prismatic joint], in the world (base) frame, for the tool frame's origin.
 using ChainJacobian = Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxChainJoints>;
@@ -68,7 +66,11 @@ ChainJacobian chain_jacobian(const SerialChain& chain, const ChainVector& q,
 //! the position rows only, for arms of fewer than six joints), 0 at a singularity.
 double manipulability(const ChainJacobian& jacobian, int rows = 6);
 
-//! The thesis-structured model (model.hpp) as a chain: the same DH rows, limits and speeds.
+//! Any model (model.hpp) as a chain: its convention, joint types, DH rows, limits, speeds and
+//! tool offset (tool_transform); the base is the model's frame 0.
 SerialChain chain_of_model(const Model& model);
+
+//! The model's tool offset as a transform: Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll) [mm].
+Eigen::Isometry3d tool_transform(const ToolOffset& tool);
 
 }  // namespace arm

@@ -33,7 +33,7 @@ std::vector<LinkSegment> link_segments(const Model& model, const JointVector& q)
 
 //! A person's name for a link: "upper arm" (ends at frame 3), "forearm" (ends at frame 5),
 //! otherwise "link to frame N".
-std::string link_name(const LinkSegment& link);
+std::string link_name(const Model& model, const LinkSegment& link);
 
 //! The nearest approach of the arm to the obstacles in one configuration.
 struct Clearance {

@@ -1,5 +1,7 @@
 // Closed-form inverse kinematics of the 5-DOF chain (thesis section 3.4, corrected: see
-// docs/kinematics.md and docs/thesis-errata.md, items 1-8).
+// docs/kinematics.md and docs/thesis-errata.md, items 1-8). For models of the thesis's structure
+// only (model.hpp, has_thesis_structure): every other model, or a seed of other than five joints,
+// gets IkStatus::wrong_structure (ik_pose_all: no solution); numeric_ik.hpp serves any model.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -20,11 +22,12 @@ enum class IkStatus {
     ok,
     out_of_reach,    //!< no configuration reaches the target at all
     outside_limits,  //!< reachable, but only with a joint outside the model's limits
+    wrong_structure, //!< the model is not of the thesis's structure (or the seed not of 5 joints)
 };
 
 struct IkResult {
     IkStatus status = IkStatus::ok;
-    JointVector q = JointVector::Zero();  //!< the answer [rad] (valid when status == ok)
+    JointVector q = JointVector::Zero(kThesisJointCount);  //!< the answer [rad] (valid when status == ok)
     bool singular = false;         //!< a singular configuration: a documented rule chose q
     double approach_error = 0;     //!< approach records: angle between wanted and reached [rad]
     double swivel = 0;             //!< elbow swivel angle of the answer [rad] (docs/kinematics.md)

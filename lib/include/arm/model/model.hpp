@@ -5,15 +5,21 @@
 // obstacles (obstacles.hpp), the camera-to-arm calibration file (calibration.hpp) and the one
 // TOML string writer both files use (toml_file.hpp; their reader is private, toml_reader.hpp).
 //
-// What it may include: base, Eigen, and files (model and calibration files); no port header.
+// What it may include: base, registry (a joint's servo model), Eigen, and files (model and
+// calibration files); no port header.
 //
-// An arm model: plain data describing one 5-DOF arm of the thesis's joint structure, passed to
-// free functions (kinematics, IK, protocol encoders, simulators). Internally every angle is in
-// radians and every length in mm; the TOML model files use degrees for readability.
+// An arm model: plain data describing one serial arm of 1 to 8 joints (revolute or prismatic,
+// standard or modified DH, a tool offset), passed to free functions (kinematics, IK, protocol
+// encoders, simulators). Some of those are derived for the thesis's five-joint structure only
+// (the closed-form IK, the grasp planner, the DC protocol's packets); they check
+// has_thesis_structure(). Internally every angle is in radians and every length in mm; the TOML
+// model files use degrees for readability.
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -22,18 +28,28 @@
 
 namespace arm {
 
-inline constexpr int kJointCount = 5;
-using JointVector = Eigen::Matrix<double, kJointCount, 1>;  //!< joint angles q1..q5 [rad]
+inline constexpr int kMaxJoints = 8;         //!< a model has 1 to 8 joints
+inline constexpr int kThesisJointCount = 5;  //!< the thesis arms' joints (has_thesis_structure)
+//! Joint values q1..qn [rad, or mm for a prismatic joint], n = the model's joint count; at most
+//! kMaxJoints, so no heap allocation. Size it: JointVector::Zero(n).
+using JointVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxJoints, 1>;
+
+enum class JointType : uint8_t { revolute, prismatic };
+//! Standard DH: T = Rot(z, θ) Trans(z, d) Trans(x, a) Rot(x, α); modified (Craig 1989):
+//! T = Rot(x, α) Trans(x, a) Rot(z, θ) Trans(z, d).
+enum class DhConvention : uint8_t { standard, modified };
 
 enum class Protocol {
     dynamixel1,  //!< Dynamixel Protocol 1.0 (RX-64 servos, AI-Robot Arm)
     dynamixel2,  //!< Dynamixel Protocol 2.0 (X series, MX with the 2.0 firmware; arm/protocol/dxl2.hpp)
     dc,          //!< the project's DC joint-controller protocol (DC-Robot Arm, docs/dc-protocol.md)
+    none,        //!< no bus: a kinematics-only model (no actuators; tools that talk to a bus refuse it)
 };
 
 std::string_view to_string(Protocol p);
 
-//! One row of the standard DH table: T = Rot(z,θ+θ_offset)·Trans(z,d)·Trans(x,a)·Rot(x,α).
+//! One row of the DH table (standard: T = Rot(z,θ+θ_offset)·Trans(z,d)·Trans(x,a)·Rot(x,α); for
+//! a prismatic joint q adds to d instead of θ).
 struct DhRow {
     double alpha = 0;         //!< twist α [rad]
     double a = 0;             //!< link length a [mm]
@@ -49,6 +65,8 @@ struct BusDevice {
 
 //! How joint angles map to the bus: raw = zero_units + direction * units_per_degree * angle_deg.
 struct Actuator {
+    //! The servo model of the registry (data/servos, "XM430-W350"), or empty when not named.
+    std::string servo;
     //! One device, or two for a joint driven by two servos in tandem (opposite directions).
     std::vector<BusDevice> devices;
     double units_per_degree = 1;  //!< raw position units per joint degree
@@ -73,11 +91,12 @@ struct DriveTrain {
 
 struct Joint {
     std::string name;     //!< e.g. "shoulder-pitch"
+    JointType type = JointType::revolute;
     DhRow dh;
-    double min = 0;       //!< lower joint limit [rad]
-    double max = 0;       //!< upper joint limit [rad]
-    double max_speed = 0; //!< joint speed limit [rad/s] (trajectories, speed= checks)
-    double max_accel = 0; //!< joint acceleration limit [rad/s²] (trajectories)
+    double min = 0;       //!< lower joint limit [rad, or mm for a prismatic joint]
+    double max = 0;       //!< upper joint limit [rad or mm]
+    double max_speed = 0; //!< joint speed limit [rad/s or mm/s] (trajectories, speed= checks)
+    double max_accel = 0; //!< joint acceleration limit [rad/s² or mm/s²] (trajectories)
     Actuator actuator;
     DriveTrain drive;
 };
@@ -98,12 +117,23 @@ struct SerialDefaults {
     double return_delay_us = 0;  //!< device's reply delay [µs]
 };
 
+//! The tool frame in the last DH frame: a translation, then roll-pitch-yaw (fixed axes x, y, z:
+//! R = Rz(yaw) Ry(pitch) Rx(roll)).
+struct ToolOffset {
+    Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  //!< [mm]
+    Eigen::Vector3d rpy = Eigen::Vector3d::Zero();  //!< roll, pitch, yaw [rad]
+};
+
 struct Model {
     std::string name;
     std::string description;
     Protocol protocol = Protocol::dynamixel1;
     int arm_id = 0;  //!< DC protocol ARM field: 1 right, 2 left; 0 for Dynamixel arms
-    std::array<Joint, kJointCount> joints;
+    DhConvention convention = DhConvention::standard;
+    std::vector<Joint> joints;  //!< 1 to kMaxJoints, base to tool
+    ToolOffset tool;
+    //! False only for a kinematics-only model (Protocol::none) whose file has no [gripper].
+    bool has_gripper = true;
     Gripper gripper;
     SerialDefaults serial;
 };
@@ -149,7 +179,27 @@ double angle_to_raw(const Actuator& act, const BusDevice& dev, double angle_rad)
 //! Joint angle [rad] for a raw position of one device of the actuator.
 double raw_to_angle(const Actuator& act, const BusDevice& dev, double raw);
 
-//! Index (0..4) of the joint driven by bus device `id`, -1 for the gripper, nullopt if none.
+//! Index (0..n-1) of the joint driven by bus device `id`, -1 for the gripper, nullopt if none.
 std::optional<int> joint_of_device(const Model& model, int id);
+
+//! The model's joint count n (1..kMaxJoints once validated).
+inline int joint_count(const Model& model) { return static_cast<int>(model.joints.size()); }
+
+//! True when the model has the thesis's joint structure, which the closed-form FK and IK, the
+//! grasp planner and the DC protocol's arm packets are derived for: five revolute joints in
+//! standard DH with α = -90, 90, -90, 90, 0 deg, every a = 0, d1 = d2 = d4 = 0, d3 > 0, d5 > 0
+//! (a spherical shoulder, an elbow, a forearm roll and a wrist; Table 3.1), no tool offset.
+bool has_thesis_structure(const Model& model);
+//! Why the bus code cannot drive the model (motion records, packet targets, the request guard,
+//! settling), or an empty string: it drives five joints and a gripper (the thesis arms' layout)
+//! on a bus; a kinematics-only model has no bus, other joint counts are not supported there yet.
+std::string bus_motion_problem(const Model& model);
+//! The joints the bus code drives of the model: min(n, kThesisJointCount); the gripper's index
+//! there is kThesisJointCount.
+inline int bus_joint_count(const Model& model) { return std::min(joint_count(model), kThesisJointCount); }
+
+//! Why the model does not have the thesis's structure ("joint[3].dh.a_mm: must be 0 ..."), naming
+//! the field, or an empty string when it has it.
+std::string thesis_structure_problem(const Model& model);
 
 }  // namespace arm

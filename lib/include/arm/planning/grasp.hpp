@@ -25,13 +25,13 @@ enum class ApproachPreference {
 };
 
 //! The thesis's transit order θ4, θ2, θ1, θ3, θ5 as 0-based joint indices.
-inline constexpr std::array<int, kJointCount> kThesisOrder = {3, 1, 0, 2, 4};
+inline constexpr std::array<int, kThesisJointCount> kThesisOrder = {3, 1, 0, 2, 4};
 
 struct GraspOptions {
     double pre_grasp_mm = 80;  //!< pre-grasp: this far back along the approach [mm]
     double lift_mm = 50;       //!< lift after closing the gripper, straight up [mm]
     bool return_home = false;  //!< end with a transit back to home (the order reversed)
-    std::array<int, kJointCount> order = kThesisOrder;  //!< transit order, 0-based joints
+    std::array<int, kThesisJointCount> order = kThesisOrder;  //!< transit order, 0-based joints
     bool together = false;     //!< transit with all joints at once instead of one by one
     bool alternatives = true;  //!< try other IK branches and orders when the preferred collides
     ApproachPreference approach = ApproachPreference::horizontal;
@@ -39,7 +39,7 @@ struct GraspOptions {
     //! Paths are checked at configurations no point of the arm moves more than this between
     //! [mm]: a reported clearance may be optimistic by up to half of it.
     double check_step_mm = 5;
-    JointVector home = JointVector::Zero();  //!< where the plan starts (and ends) [rad]
+    JointVector home = JointVector::Zero(kThesisJointCount);  //!< where the plan starts (and ends) [rad]
 };
 
 enum class StepKind { home, gripper_open, transit, grasp, gripper_close, lift, return_transit };
@@ -47,7 +47,7 @@ enum class StepKind { home, gripper_open, transit, grasp, gripper_close, lift, r
 struct PlanStep {
     StepKind kind = StepKind::home;
     int joint = -1;  //!< transit steps: the 0-based joint moved alone; -1 all joints together
-    JointVector q = JointVector::Zero();                  //!< configuration at the step's end
+    JointVector q = JointVector::Zero(kThesisJointCount);                  //!< configuration at the step's end
     Eigen::Vector3d position = Eigen::Vector3d::Zero();   //!< tool position there [mm]
     double clearance = 0;  //!< smallest link-obstacle distance along the step [mm]
     std::string closest;   //!< "forearm / platform": what came nearest (empty: no obstacles)
@@ -58,7 +58,7 @@ std::string step_label(const PlanStep& step);
 
 struct GraspPlan {
     std::vector<PlanStep> steps;
-    std::array<int, kJointCount> order = kThesisOrder;  //!< the transit order used
+    std::array<int, kThesisJointCount> order = kThesisOrder;  //!< the transit order used
     bool together = false;
     bool preferred_order = true;  //!< the order asked for (default: the thesis's) was used
     Eigen::Vector3d target = Eigen::Vector3d::Zero();    //!< [mm], base frame
@@ -66,7 +66,7 @@ struct GraspPlan {
     double approach_error = 0;  //!< angle between wanted and reached approach [rad]
     int candidate = 0;          //!< which grasp configuration (0 = nearest home) was used
     int candidates = 0;         //!< how many grasp configurations there were
-    JointVector grasp_q = JointVector::Zero();  //!< the grasp configuration [rad]
+    JointVector grasp_q = JointVector::Zero(kThesisJointCount);  //!< the grasp configuration [rad]
     double min_clearance = 0;   //!< over the whole plan [mm]
     //! Why earlier tries (the preferred order, nearer grasp configurations) were not used:
     //! the first problem met; empty when the first try worked.
@@ -102,10 +102,10 @@ std::string verify_plan(const Model& model, const std::vector<Obstacle>& obstacl
                         const GraspPlan& plan, const GraspOptions& options);
 
 //! "θ4 θ2 θ1 θ3 θ5" for a 0-based order.
-std::string joint_order_text(const std::array<int, kJointCount>& order);
+std::string joint_order_text(const std::array<int, kThesisJointCount>& order);
 
 //! The 0-based joint order from text like "4,2,1,3,5" or "42135" (1-based joints, each once).
 //! Returns false with `error` set when it is not a permutation of 1..5.
-bool parse_joint_order(const std::string& text, std::array<int, kJointCount>& order, std::string& error);
+bool parse_joint_order(const std::string& text, std::array<int, kThesisJointCount>& order, std::string& error);
 
 }  // namespace arm

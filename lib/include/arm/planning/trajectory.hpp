@@ -17,8 +17,8 @@ enum class Profile {
 };
 
 struct JointLimits {
-    JointVector max_speed = JointVector::Constant(1.0);  //!< [rad/s], each > 0
-    JointVector max_accel = JointVector::Constant(1.0);  //!< [rad/s²], each > 0
+    JointVector max_speed;  //!< [rad/s], each > 0, one per joint
+    JointVector max_accel;  //!< [rad/s²], each > 0
 };
 
 //! The most samples one move may take when it is sampled (arm-traj): 10^6, over five hours at
@@ -31,21 +31,22 @@ JointLimits model_limits(const Model& model);
 //! One move from `start` to `end` taking `duration` seconds, every joint on the same clock.
 struct Segment {
     Profile profile = Profile::trapezoid;
-    JointVector start = JointVector::Zero();
-    JointVector end = JointVector::Zero();
-    double duration = 0;                       //!< [s]
-    JointVector cruise = JointVector::Zero();  //!< trapezoid: |cruise speed| per joint [rad/s]
-    JointVector accel = JointVector::Zero();   //!< trapezoid: |acceleration| per joint [rad/s²]
+    JointVector start;
+    JointVector end;
+    double duration = 0;  //!< [s]
+    JointVector cruise;   //!< trapezoid: |cruise speed| per joint [rad/s]
+    JointVector accel;    //!< trapezoid: |acceleration| per joint [rad/s²]
 };
 
 //! Joint positions, velocities and accelerations at one instant.
 struct JointState {
-    JointVector q = JointVector::Zero();
-    JointVector v = JointVector::Zero();
-    JointVector a = JointVector::Zero();
+    JointVector q;
+    JointVector v;
+    JointVector a;
 };
 
-//! The fastest synchronised move within the limits, no shorter than `min_duration`, its
+//! The fastest synchronised move within the limits (start, end and limits of one size, the
+//! joint count; a size mismatch is a caller's bug, answered by a zero-length move to `start`), no shorter than `min_duration`, its
 //! duration rounded up to a whole number of `quantum` seconds when quantum > 0 (so samples
 //! at 1/quantum Hz land exactly on its end). Slower joints keep their acceleration limit and
 //! cruise slower so they arrive with the slowest one.

@@ -60,7 +60,7 @@ struct BulkEntry {
 
 struct Command {
     Kind kind = Kind::move;
-    std::array<double, kJointCount> q{};  //!< move: joint angles [rad]
+    std::array<double, kThesisJointCount> q{};  //!< move: joint angles [rad]
     int joint = 0;                        //!< joint: 1..5
     double angle = 0;                     //!< joint / gripper (GripperTarget::angle) [rad]
     GripperTarget gripper = GripperTarget::angle;
@@ -120,12 +120,12 @@ std::optional<std::string> encode_raw(Protocol protocol, const registry::ServoMo
 
 //! What a packet would make the arm do, in joint terms. Unset = not touched by the packet.
 struct Targets {
-    std::array<std::optional<double>, kJointCount> q;      //!< goal angles [rad]
+    std::array<std::optional<double>, kThesisJointCount> q;      //!< goal angles [rad]
     std::optional<double> gripper;                         //!< [rad]
-    std::array<std::optional<double>, kJointCount> speed;  //!< [rad/s]
+    std::array<std::optional<double>, kThesisJointCount> speed;  //!< [rad/s]
     std::optional<double> gripper_speed;                   //!< [rad/s]
     //! Motor enable (torque_enable / DC EN) per joint 0..4, gripper at 5.
-    std::array<std::optional<bool>, kJointCount + 1> enable;
+    std::array<std::optional<bool>, kThesisJointCount + 1> enable;
     std::vector<int> unknown_ids;  //!< device ids the packet writes that the model does not have
     //! DC: the arm the packet addresses (its ARM field or its controller ids), whose model
     //! (model_for_side) maps the targets back to raw positions; unspecified for Dynamixel.

@@ -191,7 +191,7 @@ struct SettleResult {
     Nanos elapsed_ns = 0;
 };
 SettleResult wait_until_settled(BusMaster& master, const Model& model,
-                                const std::array<std::optional<double>, kJointCount + 1>& goals,
+                                const std::array<std::optional<double>, kThesisJointCount + 1>& goals,
                                 double tolerance, Nanos timeout_ns, Nanos poll_ns);
 
 //! Polls joints 0..4 until none moves (RX-64 Moving register 0; DC: the same position on two
