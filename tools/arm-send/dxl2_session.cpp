@@ -237,22 +237,12 @@ void Dxl2Session::torque_off() {
 
 void Dxl2Session::summary() {
     if (!master_ || opt_.quiet) return;
-    const arm::BusTotals& t = master_->totals();
-    if (t.corrupt == 0 && t.attempts == t.transactions) return;
-    auto it = std::back_inserter(out_.buf());
-    if (opt_.json)
-        fmt::format_to(it, "{{\"summary\":{{\"transactions\":{},\"attempts\":{},\"failed\":{},\"corrupt\":{},"
-                           "\"wrong_shape\":{},\"request_corrupt\":{}}}}}\n",
-                       t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
-    else
-        fmt::format_to(it, "summary transactions={} attempts={} failed={} corrupt={} wrong_shape={} request_corrupt={}\n",
-                       t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
+    armsend::append_bus_summary(out_.buf(), master_->totals(), opt_.json);
     flush();
 }
 
 void Dxl2Session::keep_going_summary() const {
-    fmt::print(stderr, "{}: {} sent, {} no reply, {} refused, {} replied with error bits\n", kTool, sent_, no_reply_,
-               rejected_, error_replies_);
+    armsend::print_keep_going_summary(kTool, sent_, no_reply_, rejected_, error_replies_);
 }
 
 void Dxl2Session::print_request(std::span<const std::uint8_t> bytes) {

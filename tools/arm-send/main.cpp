@@ -177,8 +177,7 @@ public:
 
     // --keep-going: what became of the packets (docs/cli.md "Bad records: go on, or stop").
     void keep_going_summary() const {
-        fmt::print(stderr, "{}: {} sent, {} no reply, {} refused, {} replied with error bits\n", kTool, sent_,
-                   no_reply_, rejected_, error_replies_);
+        armsend::print_keep_going_summary(kTool, sent_, no_reply_, rejected_, error_replies_);
     }
     //! The exit status of the first packet that failed (--keep-going goes on past it), or 0.
     int first_failure() const { return first_failure_; }
@@ -285,16 +284,7 @@ public:
     // bus met, summed over every transaction (the packets', the settle polls', the read-back's).
     void summary() {
         if (!master_ || opt_.quiet) return;
-        const arm::BusTotals& t = master_->totals();
-        if (t.corrupt == 0 && t.attempts == t.transactions) return;
-        auto it = std::back_inserter(out_.buf());
-        if (opt_.json)
-            fmt::format_to(it, "{{\"summary\":{{\"transactions\":{},\"attempts\":{},\"failed\":{},\"corrupt\":{},"
-                               "\"wrong_shape\":{},\"request_corrupt\":{}}}}}\n",
-                           t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
-        else
-            fmt::format_to(it, "summary transactions={} attempts={} failed={} corrupt={} wrong_shape={} request_corrupt={}\n",
-                           t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
+        armsend::append_bus_summary(out_.buf(), master_->totals(), opt_.json);
         flush();
     }
 

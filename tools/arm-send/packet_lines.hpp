@@ -1,11 +1,17 @@
 // What both of arm-send's sessions (an arm model's, and Protocol 2.0 servos without an arm) print
-// a packet with: arm-packet-decode's line without its origin, and the bytes in hex.
+// a packet with: arm-packet-decode's line without its origin, and the bytes in hex; and their
+// end-of-run summaries.
 #pragma once
 
+#include <fmt/format.h>
+
+#include <cstdio>
 #include <span>
 #include <string>
+#include <string_view>
 
 #include "arm/records/hex_line.hpp"
+#include "arm/transport/bus_master.hpp"
 
 namespace armsend {
 
@@ -24,6 +30,26 @@ inline std::string hex_of(std::span<const std::uint8_t> b) {
     std::string s;
     arm::records::append_hex_bytes(s, b, false);
     return s;
+}
+
+// What the bus met, summed over every transaction, for a run that retried or rejected a reply
+// (a clean run appends nothing): a JSON object or a "summary ..." line.
+inline void append_bus_summary(fmt::memory_buffer& out, const arm::BusTotals& t, bool json) {
+    if (t.corrupt == 0 && t.attempts == t.transactions) return;
+    auto it = std::back_inserter(out);
+    if (json)
+        fmt::format_to(it, "{{\"summary\":{{\"transactions\":{},\"attempts\":{},\"failed\":{},\"corrupt\":{},"
+                           "\"wrong_shape\":{},\"request_corrupt\":{}}}}}\n",
+                       t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
+    else
+        fmt::format_to(it, "summary transactions={} attempts={} failed={} corrupt={} wrong_shape={} request_corrupt={}\n",
+                       t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
+}
+
+// --keep-going's last line on standard error.
+inline void print_keep_going_summary(std::string_view tool, long sent, long no_reply, long refused, long error_replies) {
+    fmt::print(stderr, "{}: {} sent, {} no reply, {} refused, {} replied with error bits\n", tool, sent, no_reply,
+               refused, error_replies);
 }
 
 }  // namespace armsend
