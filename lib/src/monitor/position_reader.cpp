@@ -90,17 +90,8 @@ std::vector<PlannedRead> plan_position_reads(const std::vector<setup::Servo>& se
 PositionReader::PositionReader(Transport& transport, std::vector<setup::Servo> servos, const setup::LinkOptions& link,
                                ReadPreference preference)
     : servos_(std::move(servos)), plan_(plan_position_reads(servos_, preference)) {
-    for (int protocol : {1, 2}) {
-        BusMasterOptions o;
-        o.protocol = protocol == 2 ? Protocol::dynamixel2 : Protocol::dynamixel1;
-        o.timing.baud = transport.baud();
-        // The longest return delay any model can be set to: a timeout, not a wait.
-        o.timing.return_delay_us = registry::longest_return_delay_us();
-        o.timing.latency_ms = link.latency_ms;
-        o.retries = link.retries;
-        o.echo = link.echo;
-        (protocol == 2 ? master2_ : master1_).emplace(transport, o);
-    }
+    master1_.emplace(transport, setup::master_options(1, transport.baud(), link, nullptr));
+    master2_.emplace(transport, setup::master_options(2, transport.baud(), link, nullptr));
     for (const setup::Servo& s : servos_)
         if (s.protocol == 2 && s.model) master2_->set_servo_model(s.id, *s.model);
 }

@@ -27,18 +27,6 @@ constexpr size_t kPlainStatus1 = 6, kPlainStatus2 = 11;
 
 Protocol protocol_of(int p) { return p == 2 ? Protocol::dynamixel2 : Protocol::dynamixel1; }
 
-BusMasterOptions master_options(int protocol, int baud, const LinkOptions& o, const registry::ServoModel* model) {
-    BusMasterOptions m;
-    m.protocol = protocol_of(protocol);
-    m.timing.baud = baud;
-    // The servo's own delay is not known before it has been read: every reply gets the longest.
-    m.timing.return_delay_us = registry::longest_return_delay_us();
-    m.timing.latency_ms = o.latency_ms;
-    m.retries = o.retries;
-    m.echo = o.echo;
-    m.servo_model = model;
-    return m;
-}
 
 const registry::ServoModel* model_by_number(int number, int protocol) {
     for (const registry::ServoModel& m : registry::servo_models())
@@ -81,6 +69,19 @@ Bytes ping_packet(int protocol, int id) {
 }
 
 }  // namespace
+
+BusMasterOptions master_options(int protocol, int baud, const LinkOptions& o, const registry::ServoModel* model) {
+    BusMasterOptions m;
+    m.protocol = protocol_of(protocol);
+    m.timing.baud = baud;
+    // The servo's own delay is not known before it has been read: every reply gets the longest.
+    m.timing.return_delay_us = registry::longest_return_delay_us();
+    m.timing.latency_ms = o.latency_ms;
+    m.retries = o.retries;
+    m.echo = o.echo;
+    m.servo_model = model;
+    return m;
+}
 
 Outcome identify(Transport& transport, int baud, int id, int protocol, const LinkOptions& options, Servo& out) {
     const std::vector<int> tried = protocol ? std::vector<int>{protocol} : std::vector<int>{2, 1};

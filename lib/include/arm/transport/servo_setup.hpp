@@ -54,6 +54,11 @@ struct LinkOptions {
     bool echo = false;       //!< the adapter echoes what it sends
 };
 
+//! A bus master's options for servos of `protocol` (1 or 2) at `baud` [bit/s]: the link's retries,
+//! latency and echo, the longest return delay any registry model can be set to (the servo's own
+//! is not known before it is read), and `model` for servos the master has not been told of.
+BusMasterOptions master_options(int protocol, int baud, const LinkOptions& o, const registry::ServoModel* model);
+
 //! Opens the port at a rate [bit/s] (a fresh open: a transport has one rate).
 using OpenAt = std::function<OpenResult(int baud)>;
 
