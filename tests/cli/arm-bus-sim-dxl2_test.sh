@@ -46,18 +46,7 @@ def read_for(seconds):
         if c: out += c
     return out
 
-def crc16(data):  # CRC-16, polynomial 0x8005, initial 0, not reflected (e-manual, CRC page)
-    crc = 0
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x8005) if crc & 0x8000 else (crc << 1)
-            crc &= 0xFFFF
-    return crc
-
-def packet(ident, instr, params=()):
-    body = bytes([0xFF, 0xFF, 0xFD, 0x00, ident]) + (len(params) + 3).to_bytes(2, "little") + bytes([instr]) + bytes(params)
-    return body + crc16(body).to_bytes(2, "little")
+from dxl2_reference import crc16, packet
 
 def check(cond, what):
     if not cond:

@@ -11,6 +11,7 @@ DEC="$BIN/arm-packet-decode"
 fail() { echo "FAIL: $*" >&2; exit 1; }
 [ -x "$ENC" ] && [ -x "$DEC" ] || fail "tools not built"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+export PYTHONPATH="$SRC/tests/cli${PYTHONPATH:+:$PYTHONPATH}"  # dxl2_reference.py
 sdk() { grep -F "$1 | " "$SRC/tests/vectors/dxl2-sdk-instructions.txt" | sed 's/.* | //'; }
 
 # Records from stdin, one packet a hex line each, against the SDK's bytes.
@@ -59,14 +60,7 @@ grep -q "without an arm" "$tmp/err" || fail "--model and --servo: $(cat "$tmp/er
 } > "$tmp/mixed.bin"
 python3 - "$tmp/mixed.bin" <<'PY'
 import sys
-# CRC-16/0x8005 bit by bit (an independent reference for the status packet's CRC).
-def crc(data):
-    c = 0
-    for b in data:
-        c ^= b << 8
-        for _ in range(8):
-            c = ((c << 1) ^ 0x8005) & 0xFFFF if c & 0x8000 else (c << 1) & 0xFFFF
-    return c
+from dxl2_reference import crc16 as crc  # the e-manual's bit-by-bit CRC, not the library's
 p = sys.argv[1]
 b = bytearray(open(p, 'rb').read())
 status = b[14:27]

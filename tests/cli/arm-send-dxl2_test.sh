@@ -19,23 +19,7 @@ done
 enc() { "$B/arm-packet-encode" --protocol dxl2 --servo XM430-W350; }
 # hex2 "ID INSTR P1 P2 ...": a 2.0 instruction packet with its CRC-16 computed here, by the
 # e-manual's bit-by-bit rule (polynomial 0x8005, initial 0), not by the library's table.
-hex2() {
-    python3 - "$@" <<'PY'
-import sys
-def crc16(data):
-    crc = 0
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x8005) if crc & 0x8000 else (crc << 1)
-            crc &= 0xFFFF
-    return crc
-for spec in sys.argv[1:]:
-    ident, instr, *params = [int(x, 0) for x in spec.split()]
-    body = bytes([0xFF, 0xFF, 0xFD, 0x00, ident]) + (len(params) + 3).to_bytes(2, "little") + bytes([instr] + params)
-    print((body + crc16(body).to_bytes(2, "little")).hex(" "))
-PY
-}
+hex2() { python3 "$ARM_SRC/tests/cli/dxl2_reference.py" "$@"; }
 
 # ---- usage: exit 2, nothing opened -------------------------------------------------------------
 usage() {
@@ -104,14 +88,7 @@ grep -q "^#1 < dxl2 status id=5 error=none model_number=1200 (XL330-M288)" "$T/o
 # (--latency-ms 5000: a Python script on a loaded machine answers late, never wrongly).
 cat > "$T/alert.py" <<'PY'
 import os, sys, time
-def crc16(data):
-    crc = 0
-    for b in data:
-        crc ^= b << 8
-        for _ in range(8):
-            crc = ((crc << 1) ^ 0x8005) if crc & 0x8000 else (crc << 1)
-            crc &= 0xFFFF
-    return crc
+from dxl2_reference import crc16
 master, slave = os.openpty()
 open(sys.argv[1] + ".tmp", "w").write(os.ttyname(slave) + "\n")
 os.rename(sys.argv[1] + ".tmp", sys.argv[1])

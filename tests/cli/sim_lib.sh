@@ -1,7 +1,9 @@
 # Sourced by the CLI tests that run arm-bus-sim in the background (not a test itself: CTest runs
 # only *_test.sh). Sets B (the built tools), T (a scratch directory) and PIDS (background
-# processes), both cleaned up on exit; defines fail, expect_rc, hex and start_sim.
+# processes), both cleaned up on exit; defines fail, expect_rc, hex and start_sim; puts this
+# folder on PYTHONPATH for the tests' Python (dxl2_reference.py).
 B=${ARM_BIN:?ARM_BIN not set}
+export PYTHONPATH="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)${PYTHONPATH:+:$PYTHONPATH}"
 T=$(mktemp -d)
 PIDS=()
 cleanup() { for p in "${PIDS[@]}"; do kill "$p" 2>/dev/null || true; done; wait 2>/dev/null; rm -rf "$T"; }

@@ -15,8 +15,12 @@ xm=$d/XM430-W350.toml
 xh=$d/XH430-W350.toml
 fail=0
 
+fresh_of() {   # fresh_of MODEL: a directory with MODEL.toml and units.toml alone
+    rm -rf "$d" && mkdir "$d" && cp "$data/$1.toml" "$data/units.toml" "$d/"
+}
+
 fresh() {   # fresh [xh]: a directory with XM430-W350.toml (and XH430-W350.toml)
-    rm -rf "$d" && mkdir "$d" && cp "$data/XM430-W350.toml" "$data/units.toml" "$d/"
+    fresh_of XM430-W350
     [ "${1:-}" = xh ] && cp "$data/XH430-W350.toml" "$d/"
     return 0
 }
@@ -149,38 +153,30 @@ expect_fault "default sets an unnamed bit" '^XM430-W350\.toml: shutdown: default
 
 # Protocol 1.0 faults, on a copy of the RX-64's file.
 rx=$d/RX-64.toml
-rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
-plant "$rx" 's/^baud_clock = 2000000$/baud_clock = 1000000/'
+fresh_of RX-64; plant "$rx" 's/^baud_clock = 2000000$/baud_clock = 1000000/'
 expect_fault "1.0 clock against the e-manual's standard rates" "^RX-64\.toml: baud_rate 1: 500000 bit/s, the e-manual's 1000000 is not within 3 % of it"
 
-rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
-plant "$rx" '/^baud_clock = /d'
+fresh_of RX-64; plant "$rx" '/^baud_clock = /d'
 expect_fault "1.0 model without baud_clock" '^RX-64\.toml: a Protocol 1\.0 model needs baud_clock'
 
-rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
-plant "$rx" '/^no_load_speed = /d'
+fresh_of RX-64; plant "$rx" '/^no_load_speed = /d'
 expect_fault "1.0 model without its no-load speed" '^RX-64\.toml: no_load_speed: missing: a Protocol 1\.0 model needs no_load_speed'
 
-rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
-plant "$rx" 's/^no_load_speed = \{ rpm = 64,/no_load_speed = { rpm = 0,/'
+fresh_of RX-64; plant "$rx" 's/^no_load_speed = \{ rpm = 64,/no_load_speed = { rpm = 0,/'
 expect_fault "no-load speed not positive" '^RX-64\.toml: no_load_speed\.rpm must be a positive number'
 
 # The MX series' Protocol 1.0 facts: BULK_READ and the multi-turn mode (MX-28's file), on no AX/RX.
 mx=$d/MX-28.toml
-rm -rf "$d" && mkdir "$d" && cp "$data/MX-28.toml" "$data/units.toml" "$d/"
-plant "$mx" '/^bulk_read = true$/d'
+fresh_of MX-28; plant "$mx" '/^bulk_read = true$/d'
 expect_fault "MX 1.0 without bulk_read" '^MX-28\.toml: bulk_read: bulk_read = true belongs on every Protocol 1\.0 MX file'
 
-rm -rf "$d" && mkdir "$d" && cp "$data/RX-64.toml" "$data/units.toml" "$d/"
-plant "$rx" 's/^(baud_clock = 2000000)$/\1\nbulk_read = true/'
+fresh_of RX-64; plant "$rx" 's/^(baud_clock = 2000000)$/\1\nbulk_read = true/'
 expect_fault "bulk_read on an RX" '^RX-64\.toml: bulk_read: bulk_read = true belongs on every Protocol 1\.0 MX file and no other'
 
-rm -rf "$d" && mkdir "$d" && cp "$data/MX-28.toml" "$data/units.toml" "$d/"
-plant "$mx" 's/^multi_turn = \{ angle_limits = 4095,/multi_turn = { angle_limits = 4096,/'
+fresh_of MX-28; plant "$mx" 's/^multi_turn = \{ angle_limits = 4095,/multi_turn = { angle_limits = 4096,/'
 expect_fault "multi-turn angle limits outside their range" "^MX-28\.toml: multi_turn: angle_limits 4096 is outside cw_angle_limit's range"
 
-rm -rf "$d" && mkdir "$d" && cp "$data/MX-28.toml" "$data/units.toml" "$d/"
-plant "$mx" 's/goal_max = 28672 \}/goal_max = 28673 }/'
+fresh_of MX-28; plant "$mx" 's/goal_max = 28672 \}/goal_max = 28673 }/'
 expect_fault "multi-turn goal range wider than goal_position's" "^MX-28\.toml: multi_turn: goal range -28672\.\.28673 is not within goal_position's"
 
 if [ $fail -ne 0 ]; then

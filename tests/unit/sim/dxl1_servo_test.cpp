@@ -3,6 +3,9 @@
 // example), not read back from the registry the servo is built from.
 #include <gtest/gtest.h>
 
+#include <memory>
+#include <string>
+
 #include "arm/protocol/dxl2.hpp"
 #include "arm/registry/registry.hpp"
 #include "arm/sim/bus.hpp"
@@ -16,6 +19,31 @@ namespace {
 Dxl1Servo servo(const char* model, int position, uint8_t id = 1) {
     return Dxl1Servo(*registry::find_servo(model), id, position, 1'000'000, false);
 }
+
+// A simulated line at 1 Mbps of the servos `list` names (arm-bus-sim --servos syntax), and one
+// request's round trip on it: everything the servos answer within 50 ms.
+class Line {
+public:
+    explicit Line(const char* list) {
+        std::string error;
+        const auto groups = parse_servo_list(list, error);
+        EXPECT_TRUE(error.empty()) << error;
+        BusOptions o;
+        o.baud = 1'000'000;
+        bus_ = make_servo_bus(groups, o);
+    }
+    Bytes round_trip(const Bytes& request) {
+        const Nanos t = bus_->now();
+        bus_->host_send(request, t);
+        bus_->run_until(t + 50'000'000);
+        Bytes got;
+        bus_->take_host_rx(bus_->now(), got);
+        return got;
+    }
+
+private:
+    std::unique_ptr<Bus> bus_;
+};
 
 // Each model page's control table: Model Number (0), initial value.
 TEST(Dxl1Servo, EveryModelAnswersPingAndReadsItsModelNumber) {
@@ -103,22 +131,9 @@ TEST(Dxl1Servo, WritesOutsideTheTableAreRefused) {
 
 // A mixed line: an AX-12A and an XM430-W350 both at id 1 each answer only their own protocol.
 TEST(Dxl1Servo, OnAMixedBusEachAnswersOnlyItsProtocol) {
-    std::string error;
-    const auto groups = parse_servo_list("AX-12A:1,XM430-W350:1", error);
-    ASSERT_EQ(groups.size(), 2u) << error;
-    BusOptions o;
-    o.baud = 1'000'000;
-    auto bus = make_servo_bus(groups, o);
-    const auto round_trip = [&](const Bytes& request) {
-        const Nanos t = bus->now();
-        bus->host_send(request, t);
-        bus->run_until(t + 50'000'000);
-        Bytes got;
-        bus->take_host_rx(bus->now(), got);
-        return got;
-    };
-    EXPECT_EQ(round_trip(hand_packet(1, 0x01, {})), (Bytes{0xFF, 0xFF, 1, 2, 0, 0xFC}));
-    const auto r = dxl2::parse_packet(round_trip(dxl2::ping(1)));
+    Line line("AX-12A:1,XM430-W350:1");
+    EXPECT_EQ(line.round_trip(hand_packet(1, 0x01, {})), (Bytes{0xFF, 0xFF, 1, 2, 0, 0xFC}));
+    const auto r = dxl2::parse_packet(line.round_trip(dxl2::ping(1)));
     ASSERT_EQ(r.status, dxl2::ParseStatus::ok);
     // XM430-W350's model number 1,020 (0x03FC), little-endian after the error byte.
     EXPECT_EQ(r.frame.params[1] | (r.frame.params[2] << 8), 1020);
@@ -180,38 +195,25 @@ TEST(Dxl1Servo, MultiTurnOffsetAndResolutionDivider) {
 //   ID 2: FF FF 02 04 00 00 08 CKS, CKS = ~(02+04+00+00+08) = ~0x0E = 0xF1
 // in the order of the request, ID 2's after ID 1's; an AX-12A listed does not answer it.
 TEST(Dxl1Servo, BulkReadIsAnsweredInTheOrderOfTheRequest) {
-    std::string error;
-    const auto groups = parse_servo_list("MX-28:1,MX-64:2,AX-12A:3", error);
-    ASSERT_EQ(groups.size(), 3u) << error;
-    BusOptions o;
-    o.baud = 1'000'000;
-    auto bus = make_servo_bus(groups, o);
-    const auto round_trip = [&](const Bytes& request) {
-        const Nanos t = bus->now();
-        bus->host_send(request, t);
-        bus->run_until(t + 50'000'000);
-        Bytes got;
-        bus->take_host_rx(bus->now(), got);
-        return got;
-    };
+    Line line("MX-28:1,MX-64:2,AX-12A:3");
     const Bytes request = {0xFF, 0xFF, 0xFE, 0x09, 0x92, 0x00, 0x02, 0x01, 0x1E, 0x02, 0x02, 0x24, 0x1D};
     const Bytes one = {0xFF, 0xFF, 0x01, 0x04, 0x00, 0x00, 0x08, 0xF2};
     const Bytes two = {0xFF, 0xFF, 0x02, 0x04, 0x00, 0x00, 0x08, 0xF1};
     Bytes both = one;
     both.insert(both.end(), two.begin(), two.end());
-    EXPECT_EQ(round_trip(request), both);
+    EXPECT_EQ(line.round_trip(request), both);
     // Listed the other way round, ID 2 answers first:
     //   FF FF FE 09 92 00 02 02 24 02 01 1E CKS, the same bytes summed: 0x1D.
     const Bytes reversed = {0xFF, 0xFF, 0xFE, 0x09, 0x92, 0x00, 0x02, 0x02, 0x24, 0x02, 0x01, 0x1E, 0x1D};
     Bytes other = two;
     other.insert(other.end(), one.begin(), one.end());
-    EXPECT_EQ(round_trip(reversed), other);
+    EXPECT_EQ(line.round_trip(reversed), other);
     // ID 3 (AX-12A) first: it does not answer BULK_READ, so neither does ID 1 waiting for it.
     //   FF FF FE 09 92 00 02 03 24 02 01 1E CKS, FE+09+92+00+02+03+24+02+01+1E = 0x1E3 -> ~0xE3 = 0x1C.
     const Bytes ax_first = {0xFF, 0xFF, 0xFE, 0x09, 0x92, 0x00, 0x02, 0x03, 0x24, 0x02, 0x01, 0x1E, 0x1C};
-    EXPECT_TRUE(round_trip(ax_first).empty());
+    EXPECT_TRUE(line.round_trip(ax_first).empty());
     // And the next request is answered as usual (ID 1 gave up waiting): PING 1 = FF FF 01 02 01 FB.
-    EXPECT_EQ(round_trip(hand_packet(1, 0x01, {})), (Bytes{0xFF, 0xFF, 1, 2, 0, 0xFC}));
+    EXPECT_EQ(line.round_trip(hand_packet(1, 0x01, {})), (Bytes{0xFF, 0xFF, 1, 2, 0, 0xFC}));
 }
 
 TEST(Dxl1Servo, EveryRegistryModelIsSimulated) {
