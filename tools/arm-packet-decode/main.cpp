@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "arm/protocol/capture.hpp"
+#include "arm/registry/registry.hpp"
 #include "cli.hpp"
 #include "servo_cli.hpp"
 
@@ -83,6 +84,10 @@ int main(int argc, char** argv) {
     bool bad_servo = false;
     const arm::registry::ServoModel* servo = armcli::servo_of("arm-packet-decode", opt.servo, bad_servo);
     if (bad_servo) return armcli::kExitUsage;
+    // A Protocol 2.0 arm's registers are named from its servos' table (joint 1's: an arm's
+    // servos share one register map) unless --servo names another.
+    if (!servo && model && model->protocol == arm::Protocol::dynamixel2)
+        servo = arm::registry::find_servo(model->joints.front().actuator.servo);
     const std::string& named = opt.servo.protocol;
     arm::stream::Protocols protocols = arm::stream::Protocols::all;
     if (named == "dxl1" || named == "dxl")

@@ -152,12 +152,14 @@ int main(int argc, char** argv) {
     explain_opt.servo = target.servo;
     explain_opt.rad = opt.rad;
     const auto protocols = protocols_of(target.model ? target.model->protocol : *target.protocol);
+    const arm::motion::RecordShape shape = target.model ? arm::motion::record_shape(*target.model)
+                                                        : arm::motion::RecordShape{};
 
     // Returns false when the tool must stop (a bad record without --keep-going).
     auto one = [&](std::string_view record, long line) {
         packets.clear();
         ends.clear();
-        auto err = arm::motion::parse_command(record, opt.rad, cmd);
+        auto err = arm::motion::parse_command(record, opt.rad, cmd, shape);
         // Raw bytes have no room for a time: dropping it would send a timed move at once.
         if (!err && cmd.t_ms && !hex)
             err = "t=MS cannot be carried by raw packets (--format bin); write the timed packet "

@@ -23,9 +23,10 @@ struct Options {
     std::vector<std::string> record;
 };
 
-// One arm's records as they come: the pose each motion record reaches, and its time.
+// One arm's records as they come: the pose each motion record reaches (from home, all 0, of the
+// model's n joints), and its time.
 struct ArmRecords {
-    arm::JointVector q = arm::JointVector::Zero(arm::kThesisJointCount);
+    arm::JointVector q;
     std::vector<arm::JointVector> poses;
     std::vector<double> times;  // [s]
 };
@@ -38,9 +39,10 @@ struct Records {
 };
 
 // Takes one record into the arm it belongs to; a record of no known syntax is reported.
-void take_record(const Options& opt, armcli::Reporter& report, std::string_view rec, long line, Records& r) {
+void take_record(const Options& opt, const arm::Model& model, armcli::Reporter& report, std::string_view rec,
+                 long line, Records& r) {
     arm::motion::Command c;
-    if (auto e = arm::motion::parse_command(rec, opt.rad, c)) {
+    if (auto e = arm::motion::parse_command(rec, opt.rad, c, arm::motion::record_shape(model))) {
         report.bad_record(line, *e);
         return;
     }
@@ -48,8 +50,9 @@ void take_record(const Options& opt, armcli::Reporter& report, std::string_view 
     if (!opt.arm_side.empty() && c.arm != arm::motion::Side::unspecified && is_left != (opt.arm_side == "left"))
         return;
     ArmRecords& a = is_left && opt.arm_side.empty() ? r.left : r.right;
+    if (a.q.size() == 0) a.q = arm::JointVector::Zero(arm::joint_count(model));
     if (c.kind == arm::motion::Kind::move) {
-        for (int j = 0; j < arm::kThesisJointCount; ++j) a.q[j] = c.q[j];
+        for (int j = 0; j < c.q.size(); ++j) a.q[j] = c.q[static_cast<size_t>(j)];
     } else if (c.kind == arm::motion::Kind::joint) {
         a.q[c.joint - 1] = c.angle;
     } else {
@@ -74,6 +77,13 @@ std::optional<arm::PoseScene> pose_scene(const Options& opt, const Records& r, c
         // Where the left arm's base is follows from the two arms' camera-to-base transforms.
         left_model = armcli::load_model(kTool, opt.left_model);
         if (!left_model || armcli::refuse_model(kTool, *left_model, armcli::ModelNeed::records)) return std::nullopt;
+        if (arm::joint_count(*left_model) != arm::joint_count(model)) {
+            // Both arms' records are read as records of --model's joints.
+            fmt::print(stderr, "{}: --left-model {} has {} joints, --model {} has {}: arm=left records are read as "
+                               "records of --model's joints\n",
+                       kTool, left_model->name, arm::joint_count(*left_model), model.name, arm::joint_count(model));
+            return std::nullopt;
+        }
         auto left_calib = armcli::load_calibration(kTool, opt.left_calib, *left_model);
         auto right_calib = calib ? calib : armcli::load_calibration(kTool, opt.calib, model);
         if (!left_calib || !right_calib) return std::nullopt;
@@ -99,7 +109,7 @@ std::optional<arm::PoseScene> pose_scene(const Options& opt, const Records& r, c
 
 int main(int argc, char** argv) {
     CLI::App app{
-        "Draws records as an SVG picture. Poses (motion-command records: move / q1..q5, joint J "
+        "Draws records as an SVG picture. Poses (motion-command records: move / q1..qn, joint J "
         "DEG; gripper records are skipped) are drawn in front, side and top views (as the "
         "thesis's figures 5.3-5.5) with coordinate ticks in mm, the calibration's obstacles and "
         "the target: earlier poses faint, the last one solid. A tray plan's arm=left records are "
@@ -131,7 +141,7 @@ int main(int argc, char** argv) {
     app.add_option("--title", opt.title, "Title of the picture");
     app.add_option("-o,--output", opt.output, "Write the SVG to FILE instead of standard output")->type_name("FILE");
     app.add_flag("--rad", opt.rad, "Angles in radians (default degrees)");
-    app.add_option("record", opt.record, "One joint record as arguments: q1 q2 q3 q4 q5");
+    app.add_option("record", opt.record, "One joint record as arguments: q1 .. qn (the model's n joints)");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
     int status = 0;
     auto model = armcli::model_prelude(kTool, opt.model, status, armcli::ModelNeed::records);
@@ -145,7 +155,7 @@ int main(int argc, char** argv) {
     armcli::Reporter report(kTool);
     Records r;
     if (!armcli::read_records(report, opt.record, [&](std::string_view rec, long line) {
-            take_record(opt, report, rec, line, r);
+            take_record(opt, *model, report, rec, line, r);
             return true;
         }))
         return armcli::kExitIo;

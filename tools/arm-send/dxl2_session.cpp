@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include "arm/protocol/command.hpp"
 #include "arm/protocol/dxl2.hpp"
+#include "arm/protocol/request_checks.hpp"
 #include "arm/protocol/reply_errors.hpp"
 #include "arm/registry/registry.hpp"
 #include "arm/transport/present_position.hpp"
@@ -15,10 +17,11 @@ constexpr const char* kTool = "arm-send";
 constexpr arm::Protocol kProtocol = arm::Protocol::dynamixel2;
 constexpr arm::stream::Protocols kStream = arm::stream::Protocols::dynamixel2;
 
-arm::text::Options printer_options(bool json, const arm::registry::ServoModel* servo) {
+arm::text::Options printer_options(bool json, const arm::registry::ServoModel* servo, const arm::Model* model) {
     arm::text::Options o;
     o.json = json;
     o.servo = servo;
+    o.model = model;
     return o;
 }
 
@@ -65,8 +68,8 @@ Dxl2Session::Dxl2Session(const Dxl2Options& opt, arm::dxl2check::ServoMap servos
       servos_(std::move(servos)),
       printer_servo_(printer_servo),
       port_(std::move(port)),
-      text_printer_(printer_options(false, printer_servo)),
-      json_printer_(printer_options(true, printer_servo)) {
+      text_printer_(printer_options(false, printer_servo, opt.model)),
+      json_printer_(printer_options(true, printer_servo, opt.model)) {
     out_.set_line_buffered(true);
     if (!transport) return;
     arm::BusMasterOptions bo;
@@ -81,6 +84,22 @@ Dxl2Session::Dxl2Session(const Dxl2Options& opt, arm::dxl2check::ServoMap servos
     bo.servo_model = servos_.fallback;
     master_.emplace(*transport, bo);
     for (const auto& [id, m] : servos_.by_id) master_->set_servo_model(id, *m);
+    pacer_.emplace(*transport);
+}
+
+std::string Dxl2Session::timed_refusal() const {
+    return opt_.model ? "" : "a timed stream is paced on an arm model only (leave out the times with --protocol dxl2)";
+}
+
+// An arm model's checks: the packet is a request of the model's protocol whose joint targets stay
+// inside the joints' and the gripper's limits (as for a Protocol 1.0 arm).
+std::string Dxl2Session::arm_refusal(std::span<const std::uint8_t> bytes, bool& joint_packet) const {
+    joint_packet = false;
+    if (!opt_.model) return "";
+    const arm::motion::TargetsResult t = arm::motion::targets_of_packet(*opt_.model, bytes);
+    if (!t.ok()) return t.error;
+    joint_packet = t.targets.moves();
+    return opt_.unsafe ? "" : arm::motion::limit_violation(*opt_.model, t.targets);
 }
 
 std::string Dxl2Session::describe(std::span<const std::uint8_t> b, arm::text::Direction d, bool json) {
@@ -99,14 +118,22 @@ std::string Dxl2Session::describe(std::span<const std::uint8_t> b, arm::text::Di
     return json ? s : strip_origin(std::move(s));
 }
 
-int Dxl2Session::packet(std::span<const std::uint8_t> bytes) {
+int Dxl2Session::packet(std::span<const std::uint8_t> bytes, std::optional<double> t_ms) {
     ++count_;
-    const std::string desc =
-        strip_origin(arm::text::describe_packet(bytes, arm::text::Direction::to_device, printer_options(false, printer_servo_), kStream));
+    const std::string desc = strip_origin(arm::text::describe_packet(
+        bytes, arm::text::Direction::to_device, printer_options(false, printer_servo_, opt_.model), kStream));
+    bool joint_packet = false;
+    if (const std::string why = arm_refusal(bytes, joint_packet); !why.empty())
+        return bad(fmt::format("{} ({}): {}{}", desc, hex_of(bytes), why, opt_.unsafe ? "" : " (refused; --unsafe sends it)"));
     if (!opt_.unsafe)
         if (const std::string why = arm::dxl2check::refusal(bytes, servos_); !why.empty())
             return bad(fmt::format("{} ({}): {} (refused; --unsafe sends it)", desc, hex_of(bytes), why));
+    if (auto e = timed_.admit(t_ms, joint_packet)) return bad(fmt::format("{}: {}", desc, *e));
     if (!master_) return dry_run(bytes);
+    if (t_ms && !pacer_->wait_until(timed_.due_ns(*t_ms), opt_.stopped)) {
+        --count_;  // stopped by a signal before this packet went out
+        return 0;
+    }
     arm::dxl2check::collect_addressed_ids(bytes, servos_, addressed_);
     const arm::TransactionResult r = master_->send(bytes);
     ++sent_;

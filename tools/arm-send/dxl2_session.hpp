@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <set>
 #include <span>
@@ -13,8 +14,10 @@
 #include "arm/protocol/framer.hpp"
 #include "arm/protocol/packet_text.hpp"
 #include "arm/protocol/request_checks_dxl2.hpp"
+#include "arm/protocol/timed_stream.hpp"
 #include "arm/transport/bus_master.hpp"
 #include "arm/transport/present_position.hpp"
+#include "arm/transport/timed_pacer.hpp"
 #include "cli.hpp"
 
 namespace armsend {
@@ -25,6 +28,10 @@ struct Dxl2Options {
     double latency_ms = 20;  //!< margin for the OS and the adapter [ms]
     double settle_timeout_s = 30;  //!< --read-back: the longest wait for the servos to stop [s]
     bool echo = false;
+    //! A Protocol 2.0 arm model (--model): packets are also held to its joint and gripper limits
+    //! (targets_of_packet), printed with their joint targets, and may be timed (t=MS).
+    const arm::Model* model = nullptr;
+    std::function<bool()> stopped;  //!< ends a wait for a timed packet's time early (a signal)
 };
 
 class Dxl2Session {
@@ -35,8 +42,11 @@ public:
     Dxl2Session(const Dxl2Options& opt, arm::dxl2check::ServoMap servos, const arm::registry::ServoModel* printer_servo,
                 arm::Transport* transport, std::string port);
 
-    //! One packet; returns the exit status it calls for (0 = go on).
-    int packet(std::span<const std::uint8_t> bytes);
+    //! One packet, with its time when it starts a timed line (an arm model's stream only);
+    //! returns the exit status it calls for (0 = go on).
+    int packet(std::span<const std::uint8_t> bytes, std::optional<double> t_ms = std::nullopt);
+    //! Why a timed stream cannot be sent here ("" when it can: with an arm model).
+    std::string timed_refusal() const;
     //! Bytes that hold no 2.0 packet.
     int junk(const arm::stream::Event& ev);
     //! --read-back: every addressed servo's present_position, raw and in degrees.
@@ -58,6 +68,7 @@ private:
     void print_transaction(std::span<const std::uint8_t> bytes, const arm::TransactionResult& r);
     std::string status_text(const arm::TransactionResult& r) const;
     int dry_run(std::span<const std::uint8_t> bytes);
+    std::string arm_refusal(std::span<const std::uint8_t> bytes, bool& joint_packet) const;
     int failed(int status);
     int bad(const std::string& message);
     void error(const std::string& message) const;
@@ -71,6 +82,8 @@ private:
     arm::text::Printer text_printer_, json_printer_;
     armcli::Output out_;
     std::set<int> addressed_;
+    arm::motion::TimedStream timed_;
+    std::optional<arm::TimedPacer> pacer_;
     long count_ = 0, rejected_ = 0, sent_ = 0, no_reply_ = 0, error_replies_ = 0;
     int first_failure_ = 0;
 };

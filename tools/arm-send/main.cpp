@@ -21,6 +21,7 @@
 #include "arm/protocol/request_guard.hpp"
 #include "arm/protocol/timed_stream.hpp"
 #include "arm/records/hex_line.hpp"
+#include "arm/registry/registry.hpp"
 #include "arm/records/time_field.hpp"
 #include "arm/transport/bus_master.hpp"
 #include "arm/transport/latency_timer.hpp"
@@ -220,8 +221,9 @@ public:
                 }
             }
         }
-        arm::JointVector q(arm::kThesisJointCount);
-        for (int j = 0; j < arm::kThesisJointCount; ++j) {
+        const int n = arm::joint_count(model_);
+        arm::JointVector q(n);
+        for (int j = 0; j < n; ++j) {
             arm::JointReadResult r = read_joint(*master_, model_, j);
             if (!r.ok()) return bus_failure(r.transaction, fmt::format("read-back of joint {}", j + 1));
             q[j] = r.reading.angle;
@@ -232,7 +234,7 @@ public:
             fmt::format_to(it, "{{\"port\":");
             armcli::append_json_string(out_.buf(), port());
             fmt::format_to(it, ",\"joints\":[");
-            for (int j = 0; j < arm::kThesisJointCount; ++j) {
+            for (int j = 0; j < n; ++j) {
                 if (j) out_.buf().push_back(',');
                 armcli::append_number(out_.buf(), arm::rad_to_deg(q[j]), 3);
             }
@@ -244,7 +246,7 @@ public:
             fmt::format_to(it, "]}}\n");
         } else {
             fmt::format_to(it, "joints");
-            for (int j = 0; j < arm::kThesisJointCount; ++j) {
+            for (int j = 0; j < n; ++j) {
                 out_.buf().push_back(' ');
                 armcli::append_number(out_.buf(), arm::rad_to_deg(q[j]), 3);
             }
@@ -458,9 +460,9 @@ private:
             return failed(armcli::kExitDeviceError);
         }
         if (targets.moves()) {
-            for (int j = 0; j < arm::kThesisJointCount; ++j)
+            for (int j = 0; j < arm::joint_count(model_); ++j)
                 if (targets.q[j]) goals_[j] = targets.q[j];
-            if (targets.gripper) goals_[arm::kThesisJointCount] = targets.gripper;
+            if (targets.gripper) goals_[arm::kGripperIndex] = targets.gripper;
         }
         return 0;
     }
@@ -493,27 +495,26 @@ private:
     };
 
     SettleOutcome settle(const arm::motion::Targets& t, const std::string& desc) {
-        std::array<std::optional<double>, arm::kThesisJointCount + 1> goals;
-        for (int j = 0; j < arm::kThesisJointCount; ++j) goals[j] = t.q[j];
-        goals[arm::kThesisJointCount] = t.gripper;
+        arm::SettleGoals goals;
+        for (int j = 0; j < arm::kMaxJoints; ++j) goals[j] = t.q[j];
+        goals[arm::kGripperIndex] = t.gripper;
         // A DC packet for the other arm on the same link (arm=left with --model dc-arm) is
         // polled on that arm's controllers, through that arm's model.
         return settle_goals(goals, fmt::format("packet {} ({})", count_, desc), true,
                             arm::motion::model_for_side(model_, t.side));
     }
 
-    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kThesisJointCount + 1>& goals,
-                               const std::string& what, bool report) {
+    SettleOutcome settle_goals(const arm::SettleGoals& goals, const std::string& what, bool report) {
         return settle_goals(goals, what, report, model_);
     }
 
-    SettleOutcome settle_goals(const std::array<std::optional<double>, arm::kThesisJointCount + 1>& goals,
-                               const std::string& what, bool report, const arm::Model& model) {
+    SettleOutcome settle_goals(const arm::SettleGoals& goals, const std::string& what, bool report,
+                               const arm::Model& model) {
         const auto s = arm::wait_until_settled(*master_, model, goals, arm::deg_to_rad(opt_.tolerance_deg),
                                                static_cast<arm::Nanos>(opt_.settle_timeout_s * 1e9), 20'000'000);
         if (s.status == arm::SettleResult::Status::bus_error) return {bus_failure(s.transaction, what), false};
         if (s.status == arm::SettleResult::Status::timeout) {
-            const std::string joint = s.joint < arm::kThesisJointCount
+            const std::string joint = s.joint < arm::kGripperIndex
                                           ? fmt::format("joint {} ({})", s.joint + 1, model.joints[s.joint].name)
                                           : std::string("the gripper");
             error(fmt::format("{}: {}: {} did not settle within {:g} s (at {:.2f} deg, goal {:.2f} deg, tolerance {:g} deg)",
@@ -557,7 +558,7 @@ private:
     arm::motion::TimedStream timed_;
     std::optional<arm::TimedPacer> pacer_;
     std::set<int> addressed_;
-    std::array<std::optional<double>, arm::kThesisJointCount + 1> goals_;
+    arm::SettleGoals goals_;
     arm::motion::RequestGuard guard_{model_};
 };
 
@@ -571,14 +572,13 @@ int run_session(S& session, PacketInput& input, const Options& opt) {
     int status = 0;
     while (!g_stop && input.next(ev, t_ms, error)) {
         if constexpr (std::is_same_v<S, armsend::Dxl2Session>) {
-            if (t_ms) {
-                fmt::print(stderr, "{}: packet {}: {}: a timed stream is paced on an arm model only (leave out the "
-                                   "times with --protocol dxl2)\n",
-                           kTool, session.count() + 1, arm::records::time_field(*t_ms));
+            if (t_ms && !session.timed_refusal().empty()) {
+                fmt::print(stderr, "{}: packet {}: {}: {}\n", kTool, session.count() + 1, arm::records::time_field(*t_ms),
+                           session.timed_refusal());
                 status = armcli::kExitUsage;
                 break;
             }
-            status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes) : session.junk(ev);
+            status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes, t_ms) : session.junk(ev);
         } else {
             status = ev.type == arm::stream::Event::Type::frame ? session.packet(ev.bytes, t_ms) : session.junk(ev);
         }
@@ -660,6 +660,56 @@ bool dxl2_servos(const CLI::App& app, const Options& opt, arm::dxl2check::ServoM
     return true;
 }
 
+// The session options both Protocol 2.0 runs share.
+armsend::Dxl2Options dxl2_options(const Options& opt) {
+    armsend::Dxl2Options o;
+    o.json = opt.json;
+    o.quiet = opt.quiet;
+    o.keep_going = opt.keep_going;
+    o.unsafe = opt.unsafe;
+    o.retries = opt.retries;
+    o.latency_ms = opt.latency_ms;
+    o.echo = opt.echo;
+    o.settle_timeout_s = opt.settle_timeout_s;
+    o.stopped = [] { return g_stop != 0; };
+    return o;
+}
+
+// A Protocol 2.0 arm model (--model, --port sim:MODEL): its servos are its joints' registry
+// models, each at its id; packets are checked as for servos without an arm and against the
+// model's joint limits. --sequential and --rate follow a 1.0 or DC arm's settling and pace only.
+int run_dxl2_model(const Options& opt, const arm::Model& model) {
+    if (opt.sequential || opt.rate > 0) {
+        fmt::print(stderr, "{}: --sequential and --rate are for Protocol 1.0 and DC arms; model {} speaks Protocol 2.0 "
+                           "(its packets may carry their times, t=MS)\n",
+                   kTool, model.name);
+        return armcli::kExitUsage;
+    }
+    arm::dxl2check::ServoMap servos;
+    const auto add = [&](const arm::Actuator& a) {
+        for (const arm::BusDevice& d : a.devices) servos.by_id[d.id] = arm::registry::find_servo(a.servo);
+    };
+    for (const arm::Joint& j : model.joints) add(j.actuator);
+    add(model.gripper.actuator);
+    const arm::registry::ServoModel* shown = servos.by_id.begin()->second;
+    std::unique_ptr<arm::Transport> transport;
+    if (!opt.dry_run) {
+        if (const std::string w = arm::latency_timer_warning(opt.port); !w.empty()) fmt::print(stderr, "{}: {}\n", kTool, w);
+        arm::OpenResult r = arm::open_port(opt.port, opt.baud, model);
+        if (!r.transport) {
+            fmt::print(stderr, "{}: {}\n", kTool, r.error);
+            return armcli::kExitIo;
+        }
+        transport = std::move(r.transport);
+    }
+    catch_signals();
+    armsend::Dxl2Options o = dxl2_options(opt);
+    o.model = &model;
+    armsend::Dxl2Session session(o, std::move(servos), shown, transport.get(), transport ? transport->name() : opt.port);
+    PacketInput input(opt.input == "hex", arm::stream::Protocols::dynamixel2);
+    return run_session(session, input, opt);
+}
+
 int run_dxl2(const CLI::App& app, const Options& opt) {
     arm::dxl2check::ServoMap servos;
     std::vector<arm::sim::ServoGroup> groups;
@@ -679,16 +729,7 @@ int run_dxl2(const CLI::App& app, const Options& opt) {
         transport = std::move(r.transport);
     }
     catch_signals();
-    armsend::Dxl2Options o;
-    o.json = opt.json;
-    o.quiet = opt.quiet;
-    o.keep_going = opt.keep_going;
-    o.unsafe = opt.unsafe;
-    o.retries = opt.retries;
-    o.latency_ms = opt.latency_ms;
-    o.echo = opt.echo;
-    o.settle_timeout_s = opt.settle_timeout_s;
-    armsend::Dxl2Session session(o, std::move(servos), shown, transport.get(),
+    armsend::Dxl2Session session(dxl2_options(opt), std::move(servos), shown, transport.get(),
                                  transport ? transport->name() : opt.port);
     PacketInput input(opt.input == "hex", arm::stream::Protocols::dynamixel2);
     return run_session(session, input, opt);
@@ -792,6 +833,7 @@ int main(int argc, char** argv) {
     const bool port_names_model = opt.port.starts_with("sim:") && app.count("--model") == 0;
     auto model = port_names_model ? armcli::load_model(kTool, opt.port.substr(4)) : armcli::load_model(kTool, opt.model);
     if (!model || armcli::refuse_model(kTool, *model, armcli::ModelNeed::bus)) return armcli::kExitUsage;
+    if (model->protocol == arm::Protocol::dynamixel2) return run_dxl2_model(opt, *model);
 
     std::unique_ptr<arm::Transport> transport;
     if (!opt.dry_run) {

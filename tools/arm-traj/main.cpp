@@ -31,18 +31,20 @@ struct Options {
     int precision = 3;
 };
 
+// Where an arm is: its n joints (home, all 0, until --from or a record moves them) and its gripper.
 struct ArmState {
-    arm::JointVector q = arm::JointVector::Zero(arm::kThesisJointCount);
+    arm::JointVector q;
     double gripper = 0;
 };
 
 class Writer {
 public:
-    Writer(const Options& o, armcli::Output& out) : opt_(o), out_(out) {
+    //! `joints`: the model's n, the joint values of every sample.
+    Writer(const Options& o, armcli::Output& out, int joints) : opt_(o), out_(out), joints_(joints) {
         if (opt_.csv) {
             fmt::format_to(std::back_inserter(out_.buf()), "t_ms,arm");
             for (const char* k : {"q", "v", "a"})
-                for (int j = 1; j <= arm::kThesisJointCount; ++j) fmt::format_to(std::back_inserter(out_.buf()), ",{}{}", k, j);
+                for (int j = 1; j <= joints_; ++j) fmt::format_to(std::back_inserter(out_.buf()), ",{}{}", k, j);
             out_.buf().push_back('\n');
         }
     }
@@ -64,11 +66,11 @@ public:
         if (opt_.csv) {
             time(t_s);
             fmt::format_to(std::back_inserter(b), ",{}", tag);
-            for (int j = 0; j < arm::kThesisJointCount; ++j) angle(st.q[j], true);
-            for (int j = 0; j < arm::kThesisJointCount; ++j) angle(st.v[j], true);
-            for (int j = 0; j < arm::kThesisJointCount; ++j) angle(st.a[j], true);
+            for (int j = 0; j < joints_; ++j) angle(st.q[j], true);
+            for (int j = 0; j < joints_; ++j) angle(st.v[j], true);
+            for (int j = 0; j < joints_; ++j) angle(st.a[j], true);
         } else {
-            for (int j = 0; j < arm::kThesisJointCount; ++j) {
+            for (int j = 0; j < joints_; ++j) {
                 if (j) b.push_back(' ');
                 armcli::append_number(b, opt_.rad ? st.q[j] : arm::rad_to_deg(st.q[j]), opt_.precision);
             }
@@ -93,6 +95,7 @@ public:
 private:
     const Options& opt_;
     armcli::Output& out_;
+    int joints_;
     bool written_ = true;
 };
 
@@ -112,7 +115,7 @@ struct Timer {
     // One record; false (reported) when it is not a motion record or leaves the limits.
     bool take(std::string_view rec, long line) {
         arm::motion::Command c;
-        if (auto e = arm::motion::parse_command(rec, opt.rad, c)) {
+        if (auto e = arm::motion::parse_command(rec, opt.rad, c, arm::motion::record_shape(model))) {
             report.bad_record(line, *e);
             return false;
         }
@@ -126,9 +129,9 @@ struct Timer {
         }
         if (c.kind == arm::motion::Kind::move || c.kind == arm::motion::Kind::joint)
             return move(c, tag, st, line);
-        report.bad_record(line, fmt::format("'{}' is not a motion record (expected move / q1..q5, joint J DEG "
+        report.bad_record(line, fmt::format("'{}' is not a motion record (expected move / q1..q{}, joint J DEG "
                                             "or gripper open|close|DEG)",
-                                            arm::motion::to_string(c.kind)));
+                                            arm::motion::to_string(c.kind), arm::joint_count(model)));
         return false;
     }
 
@@ -149,7 +152,7 @@ struct Timer {
     bool move(const arm::motion::Command& c, const std::string& tag, ArmState& st, long line) {
         arm::JointVector goal = st.q;
         if (c.kind == arm::motion::Kind::move)
-            for (int j = 0; j < arm::kThesisJointCount; ++j) goal[j] = c.q[j];
+            for (int j = 0; j < c.q.size(); ++j) goal[j] = c.q[static_cast<size_t>(j)];
         else
             goal[c.joint - 1] = c.angle;
         if (auto j = arm::first_joint_outside_limits(model, goal)) {
@@ -161,7 +164,7 @@ struct Timer {
         }
         arm::JointLimits limits = base_limits;
         if (c.speed)
-            for (int j = 0; j < arm::kThesisJointCount; ++j) limits.max_speed[j] = std::min(limits.max_speed[j], *c.speed);
+            for (int j = 0; j < limits.max_speed.size(); ++j) limits.max_speed[j] = std::min(limits.max_speed[j], *c.speed);
         arm::Segment seg = arm::plan_segment(st.q, goal, limits, profile, 0, quantum);
         const double samples = seg.duration / quantum;
         if (!(samples <= arm::kMaxSamplesPerMove)) {  // NaN too
@@ -185,11 +188,11 @@ struct Timer {
 
 int main(int argc, char** argv) {
     CLI::App app{
-        "Times motion-command records (move / q1..q5, joint J DEG, gripper ...; as arm-grasp "
+        "Times motion-command records (move / q1..qn of the model's n joints, joint J DEG, gripper ...; as arm-grasp "
         "writes them) into joint trajectories: every move is a trapezoidal velocity profile per "
         "joint within the model's max_speed and max_accel (or --max-speed / --max-accel), "
         "synchronised so all joints arrive together, or a quintic polynomial (zero velocity and "
-        "acceleration at both ends). Samples at --rate Hz are written as 'q1 q2 q3 q4 q5 t=MS' "
+        "acceleration at both ends). Samples at --rate Hz are written as 'q1 .. qn t=MS' "
         "records (arm-packet-encode --format hex keeps each t=MS on its packet lines, and arm-send "
         "--input hex sends them at those times), or with --csv as t_ms, q, velocity and acceleration "
         "columns for plotting. A record's speed= lowers that move's speed limit; arm= keeps a "
@@ -205,9 +208,9 @@ int main(int argc, char** argv) {
         ->type_name("DEG_PER_S")->check(armcli::in_range(kMaxSpeedDegS));
     app.add_option("--max-accel", opt.max_accel, "Acceleration limit of every joint, at most the model's [deg/s²]")
         ->type_name("DEG_PER_S2")->check(armcli::in_range(kMaxAccelDegS2));
-    app.add_option("--from", opt.from, "Start configuration q1..q5 (default home, all 0)")->expected(5)->type_name("Q")
+    app.add_option("--from", opt.from, "Start configuration q1..qn, one value per joint (default home, all 0)")->expected(1, arm::kMaxJoints)->type_name("Q")
         ->check(armcli::in_range(arm::records::kAngleOption));
-    app.add_flag("--csv", opt.csv, "Write CSV: t_ms,arm,q1..q5,v1..v5,a1..a5 (deg, deg/s, deg/s²)");
+    app.add_flag("--csv", opt.csv, "Write CSV: t_ms,arm,q1..qn,v1..vn,a1..an (deg, deg/s, deg/s²)");
     app.add_flag("--rad", opt.rad, "Angles in radians, in and out (default degrees)");
     app.add_option("--precision", opt.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
@@ -215,20 +218,27 @@ int main(int argc, char** argv) {
     auto model = armcli::model_prelude("arm-traj", opt.model, status, armcli::ModelNeed::records);
     if (!model) return status;
     arm::JointLimits base_limits = arm::model_limits(*model);
-    for (int j = 0; j < arm::kThesisJointCount; ++j) {
+    const int joints = arm::joint_count(*model);
+    if (!opt.from.empty() && static_cast<int>(opt.from.size()) != joints) {
+        fmt::print(stderr, "arm-traj: --from: model {} has {} joints, --from gives {} values (run 'arm-traj --help')\n",
+                   model->name, joints, opt.from.size());
+        return armcli::kExitUsage;
+    }
+    for (int j = 0; j < joints; ++j) {
         if (opt.max_speed) base_limits.max_speed[j] = std::min(base_limits.max_speed[j], arm::deg_to_rad(*opt.max_speed));
         if (opt.max_accel) base_limits.max_accel[j] = std::min(base_limits.max_accel[j], arm::deg_to_rad(*opt.max_accel));
     }
     const arm::Profile profile = opt.profile == "quintic" ? arm::Profile::quintic : arm::Profile::trapezoid;
     const double quantum = 1.0 / opt.rate;
     ArmState start;
+    start.q = arm::JointVector::Zero(joints);
     start.gripper = model->gripper.open;
     for (size_t j = 0; j < opt.from.size(); ++j) start.q[j] = opt.rad ? opt.from[j] : arm::deg_to_rad(opt.from[j]);
 
     armcli::Reporter report("arm-traj");
     armcli::Output out;
     out.set_line_buffered(isatty(STDIN_FILENO));
-    Writer writer(opt, out);
+    Writer writer(opt, out, joints);
     Timer timer{*model, opt, report, writer, base_limits, profile, quantum, start, {}, 0.0};
     bool written = true;
     // A bad record stops the run: later records would start from a state it did not reach.

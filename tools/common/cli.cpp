@@ -108,10 +108,13 @@ std::string model_refusal(const arm::Model& model, ModelNeed need) {
             return fmt::format("model {} is not of the thesis's joint structure, which this tool needs ({})",
                                model.name, arm::thesis_structure_problem(model));
         case ModelNeed::records:
-            if (arm::joint_count(model) == arm::kThesisJointCount) return {};
-            return fmt::format("motion-command records carry five joint angles; model {} has {} joints, "
-                               "which this tool does not support yet",
-                               model.name, arm::joint_count(model));
+            // Motion records carry joint angles [deg]: a slide's mm have no place in them.
+            for (int j = 0; j < arm::joint_count(model); ++j)
+                if (model.joints[static_cast<size_t>(j)].type == arm::JointType::prismatic)
+                    return fmt::format("motion-command records carry joint angles; joint[{}] of model {} is "
+                                       "prismatic, which this tool does not support",
+                                       j + 1, model.name);
+            return {};
         case ModelNeed::bus: return arm::bus_motion_problem(model);
     }
     return {};

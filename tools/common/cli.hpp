@@ -72,8 +72,8 @@ std::optional<arm::Model> load_model(std::string_view tool, const std::string& n
 std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts);
 
 //! What a tool can do with a model: any (kinematics), one of the thesis's joint structure (the
-//! grasp planner, the calibration fits), one of five joints (the motion-command records: arm-traj,
-//! arm-plot), or one the bus code drives (arm::bus_motion_problem: five joints and a gripper on a bus).
+//! grasp planner, the calibration fits), one of revolute joints (the motion-command records of
+//! its n joints: arm-traj, arm-plot), or one the bus code drives (arm::bus_motion_problem: a bus).
 enum class ModelNeed { any, thesis, records, bus };
 
 //! What a model-aware tool does first, after parsing its options: with --list-models, prints

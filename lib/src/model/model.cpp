@@ -693,10 +693,6 @@ bool has_thesis_structure(const Model& m) { return !thesis_fault(m).has_value();
 std::string bus_motion_problem(const Model& m) {
     if (m.protocol == Protocol::none)
         return fmt::format("model {} is kinematics-only (protocol none): it has no bus", m.name);
-    if (joint_count(m) != kThesisJointCount)
-        return fmt::format("the bus tools drive five joints and a gripper (the thesis arms); model {} "
-                           "has {} joints, which they do not support yet",
-                           m.name, joint_count(m));
     return {};
 }
 

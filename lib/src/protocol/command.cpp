@@ -11,6 +11,8 @@
 #include "arm/protocol/control_table.hpp"
 #include "arm/protocol/dc.hpp"
 #include "arm/protocol/dxl.hpp"
+#include "arm/protocol/dxl2.hpp"
+#include "arm/registry/registry.hpp"
 #include "arm/records/record_ranges.hpp"
 #include "arm/records/tokens.hpp"
 #include "protocol/command_parse.hpp"
@@ -104,18 +106,26 @@ Result parse_trailing_options(std::span<const std::string_view> tok, size_t& n, 
     return std::nullopt;
 }
 
+// "5 joint angles q1 q2 q3 q4 q5", "1 joint angle q1": what a move of n joints carries.
+std::string angles_text(int n) {
+    std::string s = fmt::format("{} joint angle{}", n, n == 1 ? "" : "s");
+    for (int i = 1; i <= n; ++i) s += fmt::format(" q{}", i);
+    return s;
+}
+
 Result parse_move(const Parse& p) {
-    const size_t off = p.a[0] == "move" ? 1 : 0;  // a bare record of 5 angles is a move too
-    if (p.a.size() - off != kThesisJointCount)
-        return fmt::format("expected 5 joint angles q1 q2 q3 q4 q5, got {}", p.a.size() - off);
+    const size_t off = p.a[0] == "move" ? 1 : 0;  // a bare record of n angles is a move too
+    const int n = p.shape.joints;
+    if (p.a.size() - off != size_t(n))
+        return fmt::format("expected {}, got {}", angles_text(n), p.a.size() - off);
     p.out.kind = Kind::move;
-    for (int i = 0; i < kThesisJointCount; ++i) {
+    p.out.q.n = n;
+    for (int i = 0; i < n; ++i) {
         double v;
         if (!parse_double(p.a[off + i], v))
-            return fmt::format("'{}' is not a number (expected 5 joint angles q1 q2 q3 q4 q5)",
-                               p.a[off + i]);
+            return fmt::format("'{}' is not a number (expected {})", p.a[off + i], angles_text(n));
         if (auto e = range_error(fmt::format("q{}", i + 1), v, records::angle_range(p.rad))) return e;
-        p.out.q[i] = v * p.to_rad;
+        p.out.q[size_t(i)] = v * p.to_rad;
     }
     return std::nullopt;
 }
@@ -123,8 +133,8 @@ Result parse_move(const Parse& p) {
 Result parse_joint(const Parse& p) {
     if (p.a.size() != 3) return p.count_error("J DEG");
     long j;
-    if (!parse_long(p.a[1], j) || j < 1 || j > kThesisJointCount)
-        return fmt::format("'{}' is not a joint (expected 1..5)", p.a[1]);
+    if (!parse_long(p.a[1], j) || j < 1 || j > p.shape.joints)
+        return fmt::format("'{}' is not a joint (expected 1..{})", p.a[1], p.shape.joints);
     double v;
     if (!parse_double(p.a[2], v)) return fmt::format("'{}' is not an angle", p.a[2]);
     if (auto e = range_error("angle", v, records::angle_range(p.rad))) return e;
@@ -135,6 +145,7 @@ Result parse_joint(const Parse& p) {
 }
 
 Result parse_gripper(const Parse& p) {
+    if (!p.shape.gripper) return "the model has no gripper (its file has no [gripper])";
     if (p.a.size() != 2) return p.count_error("open, close or an angle");
     p.out.kind = Kind::gripper;
     if (p.a[1] == "open") {
@@ -251,7 +262,8 @@ const Verb* find_verb(std::string_view word) {
 
 }  // namespace
 
-std::optional<std::string> parse_command(std::string_view record, bool rad, Command& out) {
+std::optional<std::string> parse_command(std::string_view record, bool rad, Command& out,
+                                         const RecordShape& shape) {
     static thread_local std::vector<std::string_view> tok;
     records::split_tokens(record, tok);
     out = Command{};
@@ -259,18 +271,18 @@ std::optional<std::string> parse_command(std::string_view record, bool rad, Comm
     const double to_rad = rad ? 1.0 : kPi / 180.0;
     size_t n = tok.size();
     if (auto e = parse_trailing_options(tok, n, rad, to_rad, out)) return e;
-    const Parse p{std::span<const std::string_view>(tok.data(), n), rad, to_rad, out};
+    const Parse p{std::span<const std::string_view>(tok.data(), n), rad, to_rad, out, shape};
     const std::string_view w = p.a[0];
     const Verb* verb = find_verb(w);
     if ((!verb || !verb->motion) && (out.speed || out.arm != Side::unspecified))
         return fmt::format("speed= and arm= apply to motion records, not to {}", printable_quote(w));
     if (!verb)
         return fmt::format(
-            "{} is not a motion command (expected 5 joint angles, move, joint, gripper, ping, "
+            "{} is not a motion command (expected {} joint angle{}, move, joint, gripper, ping, "
             "read, write, reg-write, action, reset, sync-write, torque, sync-read, "
             "fast-sync-read, bulk-read, fast-bulk-read, bulk-write, reboot, factory-reset, clear "
             "or backup)",
-            printable_quote(w));
+            printable_quote(w), shape.joints, shape.joints == 1 ? "" : "s");
     return verb->parse(p);
 }
 
@@ -332,15 +344,15 @@ const Model& model_for_side(const Model& model, Side side) {
     return arm == 1 ? right : left;
 }
 
-namespace {
+namespace detail {
 
 constexpr double kLimitTolerance = 1e-9;  // [rad]: angles printed and read back may differ by ulps
 
 std::string deg_str(double rad) { return fmt::format("{:.3f} deg", rad_to_deg(rad)); }
 
-// "joint 3" or "gripper" (index kThesisJointCount): built only for error messages, off the hot path.
+// "joint 3" or "gripper" (index kGripperIndex): built only for error messages, off the hot path.
 std::string what_name(int index) {
-    return index < kThesisJointCount ? fmt::format("joint {}", index + 1) : std::string("gripper");
+    return index < kGripperIndex ? fmt::format("joint {}", index + 1) : std::string("gripper");
 }
 
 std::optional<std::string> check_joint(const Joint& j, int index, double q) {
@@ -367,6 +379,15 @@ std::optional<std::string> raw_position(const Actuator& act, const BusDevice& de
     raw = int(r);
     return std::nullopt;
 }
+
+}  // namespace detail
+
+namespace {
+
+using detail::check_gripper;
+using detail::check_joint;
+using detail::raw_position;
+using detail::what_name;
 
 // Raw speed for a joint speed [rad/s]. Speed 0 is refused for both protocols: a DC controller
 // reads SPEED 0 as hold (the joint stays where it is, so a move at speed 0 never reaches its
@@ -395,7 +416,7 @@ struct Target {
     const Actuator* act;
     double q;
     double max_speed;
-    int what;  // joint index, kThesisJointCount = gripper
+    int what;  // joint index, kGripperIndex = gripper
 };
 
 std::optional<std::string> encode_dxl_motion(const Model& m, const Command& c, Bytes& out,
@@ -405,7 +426,7 @@ std::optional<std::string> encode_dxl_motion(const Model& m, const Command& c, B
     targets.clear();
     flat.clear();
     if (c.kind == Kind::move) {
-        for (int i = 0; i < kThesisJointCount; ++i) {
+        for (int i = 0; i < joint_count(m); ++i) {
             if (auto e = check_joint(m.joints[i], i, c.q[i])) return e;
             targets.push_back({&m.joints[i].actuator, c.q[i], m.joints[i].max_speed, i});
         }
@@ -418,7 +439,7 @@ std::optional<std::string> encode_dxl_motion(const Model& m, const Command& c, B
                    : c.gripper == GripperTarget::close ? m.gripper.close
                                                        : c.angle;
         if (auto e = check_gripper(m.gripper, a)) return e;
-        targets.push_back({&m.gripper.actuator, a, m.gripper.max_speed, kThesisJointCount});
+        targets.push_back({&m.gripper.actuator, a, m.gripper.max_speed, kGripperIndex});
     }
     static const dxl::Register& goal = *dxl::register_at(dxl::addr::goal_position);
     static const dxl::Register& speed_reg = *dxl::register_at(dxl::addr::moving_speed);
@@ -539,7 +560,11 @@ std::optional<std::string> encode_dc(const Model& given, const Command& c, Bytes
         case Kind::move: {
             dc::ArmPacket a;
             a.arm = uint8_t(m.arm_id);
-            for (int i = 0; i < kThesisJointCount; ++i) {
+            if (joint_count(m) > dc::kMaxJoints)
+                return fmt::format("a DC arm packet carries at most {} joints; model {} has {} (move them "
+                                   "with 'joint J DEG')",
+                                   dc::kMaxJoints, m.name, joint_count(m));
+            for (int i = 0; i < joint_count(m); ++i) {
                 const Joint& j = m.joints[i];
                 if (auto e = check_joint(j, i, c.q[i])) return e;
                 int pos, spd;
@@ -566,7 +591,7 @@ std::optional<std::string> encode_dc(const Model& given, const Command& c, Bytes
             }
             int pos, spd;
             const double max_speed = g ? m.gripper.max_speed : m.joints[c.joint - 1].max_speed;
-            if (auto e = dc_joint_fields(act, q, max_speed, c.speed, g ? kThesisJointCount : c.joint - 1,
+            if (auto e = dc_joint_fields(act, q, max_speed, c.speed, g ? kGripperIndex : c.joint - 1,
                                          pos, spd))
                 return e;
             p = dc::joint_write(uint8_t(act.devices[0].id), 1, uint8_t(spd), uint16_t(pos));
@@ -612,11 +637,22 @@ std::optional<std::string> encode_dc(const Model& given, const Command& c, Bytes
     return std::nullopt;
 }
 
+// A motion command built for another shape of arm (records are parsed for one: RecordShape).
+std::optional<std::string> shape_problem(const Model& m, const Command& c) {
+    if (c.kind == Kind::move && c.q.size() != joint_count(m))
+        return fmt::format("expected {}, got {}", angles_text(joint_count(m)), c.q.size());
+    if (c.kind == Kind::joint && (c.joint < 1 || c.joint > joint_count(m)))
+        return fmt::format("'{}' is not a joint (expected 1..{})", c.joint, joint_count(m));
+    if (c.kind == Kind::gripper && !m.has_gripper) return fmt::format("model {} has no gripper", m.name);
+    return std::nullopt;
+}
+
 }  // namespace
 
 std::optional<std::string> encode(const Model& model, const Command& c, Bytes& out,
                                   std::vector<size_t>* packet_ends) {
     if (std::string why = bus_motion_problem(model); !why.empty()) return why;
+    if (auto e = shape_problem(model, c)) return e;
     const size_t before = out.size();
     const size_t ends_before = packet_ends ? packet_ends->size() : 0;
     std::optional<std::string> e;
@@ -629,21 +665,24 @@ std::optional<std::string> encode(const Model& model, const Command& c, Bytes& o
         else if (!(e = detail::in_protocol1(c)))
             e = encode_dxl_raw(c, out, packet_ends);
     } else if (model.protocol == Protocol::dynamixel2) {
-        e = fmt::format("model {} speaks Protocol 2.0, but model files do not name their joints' "
-                        "servo models yet; send raw commands with --protocol dxl2 --servo MODEL",
-                        model.name);
+        if (c.arm != Side::unspecified)
+            e = fmt::format("arm= applies to the two-armed DC-Robot Arm; model {} has one arm",
+                            model.name);
+        else
+            e = detail::encode_dxl2_arm(model, c, out, packet_ends);
     } else {
         e = encode_dc(model, c, out, packet_ends);
     }
     // Raw writes bypass the joint mapping: check their effect on the arm. docs/cli.md: a command
     // that would move a joint outside the model's limits is a bad record; a tandem pair must not
     // be driven apart.
-    if (!e && (c.kind == Kind::write || c.kind == Kind::reg_write || c.kind == Kind::sync_write)) {
+    if (!e && (c.kind == Kind::write || c.kind == Kind::reg_write || c.kind == Kind::sync_write ||
+               c.kind == Kind::bulk_write)) {
         auto t = targets_of_packet(model_for_side(model, c.arm),
                                    std::span<const uint8_t>(out).subspan(before));
         const Model& m = model_for_side(model, c.arm);
         if (!t.ok()) e = t.error;
-        for (int i = 0; i < kThesisJointCount && !e; ++i)
+        for (int i = 0; i < joint_count(m) && !e; ++i)
             if (t.targets.q[i]) e = check_joint(m.joints[i], i, *t.targets.q[i]);
         if (!e && t.targets.gripper) e = check_gripper(m.gripper, *t.targets.gripper);
     }
@@ -685,15 +724,15 @@ namespace {
 struct DeviceRef {
     const Actuator* act = nullptr;
     const BusDevice* dev = nullptr;
-    int joint = 0;  // 0..4, 5 = gripper
+    int joint = 0;  // 0..n-1, kGripperIndex = gripper
 };
 
 std::optional<DeviceRef> find_device(const Model& m, int id) {
-    for (int i = 0; i < kThesisJointCount; ++i)
+    for (int i = 0; i < joint_count(m); ++i)
         for (const auto& d : m.joints[i].actuator.devices)
             if (d.id == id) return DeviceRef{&m.joints[i].actuator, &d, i};
     for (const auto& d : m.gripper.actuator.devices)
-        if (d.id == id) return DeviceRef{&m.gripper.actuator, &d, kThesisJointCount};
+        if (d.id == id) return DeviceRef{&m.gripper.actuator, &d, kGripperIndex};
     return std::nullopt;
 }
 
@@ -703,19 +742,19 @@ public:
 
     void position(const DeviceRef& r, double raw) {
         const double q = raw_to_angle(*r.act, *r.dev, raw);
-        auto& slot = r.joint < kThesisJointCount ? res.targets.q[r.joint] : res.targets.gripper;
+        auto& slot = r.joint < kGripperIndex ? res.targets.q[r.joint] : res.targets.gripper;
         if (slot) {
             // Tandem pair: both servos must agree to within one raw unit.
             const double unit = deg_to_rad(1.0 / r.act->units_per_degree);
             if (std::abs(*slot - q) > unit * 1.0000001 && res.error.empty())
-                res.error = fmt::format("tandem servos of joint {} disagree: {:.3f} vs {:.3f} deg",
-                                        r.joint + 1, rad_to_deg(*slot), rad_to_deg(q));
+                res.error = fmt::format("tandem servos of {} disagree: {:.3f} vs {:.3f} deg",
+                                        what_name(r.joint), rad_to_deg(*slot), rad_to_deg(q));
             return;
         }
         slot = q;
     }
     void speed(const DeviceRef& r, double v) {
-        (r.joint < kThesisJointCount ? res.targets.speed[r.joint] : res.targets.gripper_speed) = v;
+        (r.joint < kGripperIndex ? res.targets.speed[r.joint] : res.targets.gripper_speed) = v;
     }
     void enable(const DeviceRef& r, bool on) { res.targets.enable[r.joint] = on; }
     void unknown(int id) { res.targets.unknown_ids.push_back(id); }
@@ -723,7 +762,7 @@ public:
     // A Dynamixel write of `data` at `address` to device `id` (a broadcast writes all devices).
     void dxl_write(int id, uint8_t address, std::span<const uint8_t> data) {
         if (id == dxl::kBroadcastId) {
-            for (int i = 0; i < kThesisJointCount; ++i)
+            for (int i = 0; i < joint_count(m_); ++i)
                 for (const auto& d : m_.joints[i].actuator.devices) dxl_write(d.id, address, data);
             for (const auto& d : m_.gripper.actuator.devices) dxl_write(d.id, address, data);
             return;
@@ -743,7 +782,7 @@ public:
             unknown(id);
             return;
         }
-        const Joint* j = r->joint < kThesisJointCount ? &m_.joints[r->joint] : nullptr;
+        const Joint* j = r->joint < kGripperIndex ? &m_.joints[r->joint] : nullptr;
         if (goal >= 0) position(*r, goal);
         if (spd >= 0)
             speed(*r, spd == 0 ? (j ? j->max_speed : m_.gripper.max_speed)
@@ -751,11 +790,36 @@ public:
         if (torque >= 0) enable(*r, torque != 0);
     }
 
+    // A Protocol 2.0 write of `data` at `address` to servo `id` (a broadcast writes every servo),
+    // read through the servo's registry table.
+    void dxl2_write(int id, uint16_t address, std::span<const uint8_t> data) {
+        if (id == dxl2::kBroadcastId) {
+            for (int i = 0; i < joint_count(m_); ++i)
+                for (const auto& d : m_.joints[i].actuator.devices) dxl2_write(d.id, address, data);
+            for (const auto& d : m_.gripper.actuator.devices) dxl2_write(d.id, address, data);
+            return;
+        }
+        auto r = find_device(m_, id);
+        // An id the model lacks is read through joint 1's table (an arm's servos share one map).
+        const registry::ServoModel* s = registry::find_servo(r ? r->act->servo : m_.joints.front().actuator.servo);
+        if (!s) return;
+        const detail::Dxl2MotionFields f = detail::dxl2_motion_fields(*s, address, data);
+        if (!f.goal && !f.profile_velocity && !f.torque) return;
+        if (!r) {
+            unknown(id);
+            return;
+        }
+        const double max_speed = r->joint < kGripperIndex ? m_.joints[r->joint].max_speed : m_.gripper.max_speed;
+        if (f.goal) position(*r, double(*f.goal));
+        if (f.profile_velocity) speed(*r, detail::dxl2_profile_speed(*s, *f.profile_velocity, max_speed));
+        if (f.torque) enable(*r, *f.torque != 0);
+    }
+
     // A DC joint command on model `m` (the model of the command's arm).
     void dc_command(const Model& m, const dc::JointCommand& c) {
         if (c.instr != dc::Instr::write) return;
         if (c.id == dc::kBroadcastId) {
-            for (int i = 0; i < kThesisJointCount; ++i) {
+            for (int i = 0; i < joint_count(m); ++i) {
                 dc::JointCommand one = c;
                 one.id = uint8_t(m.joints[i].actuator.devices[0].id);
                 dc_command(m, one);
@@ -794,6 +858,12 @@ TargetsResult targets_of_packet(const Model& model, std::span<const uint8_t> pac
         return res;
     }
     Collector col(model);
+    if (model.protocol == Protocol::dynamixel2) {
+        const std::string bad = detail::for_each_dxl2_write(
+            packet, [&](int id, uint16_t address, std::span<const uint8_t> data) { col.dxl2_write(id, address, data); });
+        if (!bad.empty()) col.res.error = bad;  // else keep a tandem pair's disagreement
+        return col.res;
+    }
     if (model.protocol == Protocol::dynamixel1) {
         auto r = dxl::parse_instruction(packet);
         if (r.status != dxl::ParseStatus::ok || r.packet.bytes.size() != packet.size()) {

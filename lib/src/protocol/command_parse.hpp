@@ -54,6 +54,7 @@ struct Parse {
     bool rad = false;
     double to_rad = 1.0;  //!< record angle unit -> rad
     Command& out;
+    RecordShape shape{};  //!< the joints (and gripper) of the model the record is for
 
     std::string count_error(std::string_view usage) const {
         return fmt::format("'{}' takes {} (got {} argument{})", a[0], usage, a.size() - 1,

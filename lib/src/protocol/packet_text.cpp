@@ -407,7 +407,7 @@ void Printer::targets(std::span<const uint8_t> b, Buf& out) const {
     auto it = fmt::appender(out);
     if (opt_.json) {
         put(out, ",\"targets\":{\"q\":[");
-        for (int i = 0; i < kThesisJointCount; ++i) {
+        for (int i = 0; i < joint_count(*opt_.model); ++i) {
             if (i) out.push_back(',');
             if (r.targets.q[i])
                 angle(*r.targets.q[i], out);
@@ -428,7 +428,7 @@ void Printer::targets(std::span<const uint8_t> b, Buf& out) const {
         return;
     }
     put(out, " targets:");
-    for (int i = 0; i < kThesisJointCount; ++i) {
+    for (int i = 0; i < joint_count(*opt_.model); ++i) {
         if (!r.targets.q[i]) continue;
         fmt::format_to(it, " q{}=", i + 1);
         angle(*r.targets.q[i], out);
@@ -519,6 +519,8 @@ void Printer::dxl2_frame(const stream::Event& ev, const Origin& o, Buf& out) {
     ++kind_counts_[request ? kDxl2Instruction : kDxl2Status];
     if (request) dxl2_.instruction(ev.bytes, out);
     else dxl2_.status(ev.bytes, out);
+    // A 2.0 arm model's joint targets, as a 1.0 model's (targets_of_packet).
+    if (request && opt_.model && opt_.model->protocol == Protocol::dynamixel2) targets(ev.bytes, out);
     put(out, opt_.json ? ",\"checksum\":\"ok\"}\n" : " checksum=ok\n");
     expected_head_ = expected_len_ = 0;  // a 2.0 packet answers no 1.0 or DC request
 }

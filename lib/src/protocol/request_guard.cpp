@@ -44,7 +44,7 @@ void forget_side_effects(const RequestGuard::Write& w, dxl::TableImage& image) {
 }
 
 std::string joint_label(const Model& m, int joint) {
-    return joint < kThesisJointCount ? fmt::format("joint {} ({})", joint + 1, m.joints[joint].name)
+    return joint < kGripperIndex ? fmt::format("joint {} ({})", joint + 1, m.joints[joint].name)
                                : std::string("the gripper");
 }
 
@@ -54,9 +54,8 @@ RequestGuard::RequestGuard(const Model& model) : model_(model) {
     const auto add = [&](int joint, const Actuator& act, double min, double max) {
         for (const BusDevice& d : act.devices) servos_[d.id] = Servo{joint, &act, &d, min, max, {}, std::nullopt, false};
     };
-    // Joints past the bus's five (bus_joint_count) are not guarded: encode() refuses such models.
-    for (int j = 0; j < bus_joint_count(model); ++j) add(j, model.joints[j].actuator, model.joints[j].min, model.joints[j].max);
-    add(kThesisJointCount, model.gripper.actuator, model.gripper.min, model.gripper.max);
+    for (int j = 0; j < joint_count(model); ++j) add(j, model.joints[j].actuator, model.joints[j].min, model.joints[j].max);
+    add(kGripperIndex, model.gripper.actuator, model.gripper.min, model.gripper.max);
 }
 
 const RequestGuard::Servo* RequestGuard::servo(int id) const {
@@ -153,9 +152,9 @@ std::string RequestGuard::check_tandem(const std::map<int, dxl::TableImage>& aft
     const auto image_of = [&](int id) -> const dxl::TableImage& {
         return after.count(id) ? after.at(id) : servo(id)->image;
     };
-    for (int j = 0; j <= kThesisJointCount; ++j) {
-        if (j < kThesisJointCount && j >= bus_joint_count(model_)) continue;
-        const Actuator& act = j < kThesisJointCount ? model_.joints[j].actuator : model_.gripper.actuator;
+    for (int j = 0; j <= joint_count(model_); ++j) {
+        const Actuator& act = j < joint_count(model_) ? model_.joints[j].actuator : model_.gripper.actuator;
+        const int index = j < joint_count(model_) ? j : kGripperIndex;
         if (act.devices.size() != 2) continue;
         const BusDevice &d0 = act.devices[0], &d1 = act.devices[1];
         for (const uint8_t address : {a::goal_position, a::moving_speed}) {
@@ -166,7 +165,7 @@ std::string RequestGuard::check_tandem(const std::map<int, dxl::TableImage>& aft
             if (!touched) continue;
             const std::optional<int> v0 = dxl::register_value(r, image_of(d0.id));
             const std::optional<int> v1 = dxl::register_value(r, image_of(d1.id));
-            const std::string pair = fmt::format("the tandem servos {} and {} of {}", d0.id, d1.id, joint_label(model_, j));
+            const std::string pair = fmt::format("the tandem servos {} and {} of {}", d0.id, d1.id, joint_label(model_, index));
             if (!v0 || !v1)
                 return fmt::format("sets {} of one of {} without the other, whose {} is not known: both must move "
                                    "together (write both in one packet)",

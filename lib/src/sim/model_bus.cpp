@@ -5,7 +5,9 @@
 #include <optional>
 
 #include "arm/sim/model_bus.hpp"
+#include "arm/registry/registry.hpp"
 #include "arm/sim/rx64.hpp"
+#include "arm/sim/servo_bus.hpp"
 #include "sim/dc_joint.hpp"
 
 namespace arm::sim {
@@ -71,6 +73,22 @@ std::unique_ptr<Bus> make_model_bus(const Model& model, const BusOptions& option
                                                         options.baud, options.timed));
         }
         return bus;
+    }
+    if (model.protocol == Protocol::dynamixel2) {
+        // Each servo is its joint's registry model (Actuator.servo, checked when the model was
+        // validated) at its id, resting in the middle of its span, its Baud Rate set for the line.
+        std::vector<ServoGroup> groups;
+        for (const ModelDevice& d : devices) {
+            const registry::ServoModel* servo = registry::find_servo(d.actuator->servo);
+            if (!servo) {
+                error = fmt::format("servo {} has no registry model (a Protocol 2.0 model names each joint's "
+                                    "servo: servo = \"XM430-W350\")",
+                                    d.device->id);
+                return nullptr;
+            }
+            groups.push_back({servo, {d.device->id}, 0});
+        }
+        return make_servo_bus(groups, options);
     }
     if (!dc_simulation_available()) {
         error = "the DC joint-controller simulation needs the firmware core (armfw_core), which "

@@ -429,19 +429,18 @@ JointReadResult read_joint(BusMaster& master, const Model& model, int index) {
 
 namespace {
 
-// Polls the joints marked in `polled` (0..4, gripper 5) until none moves and each with a goal is
-// within `tolerance` [rad] of it, or `timeout_ns` passes. The first joint still off reports.
-SettleResult poll_until_still(BusMaster& master, const Model& model,
-                              const std::array<bool, kThesisJointCount + 1>& polled,
-                              const std::array<std::optional<double>, kThesisJointCount + 1>& goals,
-                              double tolerance, Nanos timeout_ns, Nanos poll_ns) {
+// Polls the joints marked in `polled` (0..n-1, the gripper at kGripperIndex) until none moves and
+// each with a goal is within `tolerance` [rad] of it, or `timeout_ns` passes. The first joint still
+// off reports.
+SettleResult poll_until_still(BusMaster& master, const Model& model, const std::array<bool, kGripperIndex + 1>& polled,
+                              const SettleGoals& goals, double tolerance, Nanos timeout_ns, Nanos poll_ns) {
     SettleResult res;
     Transport& tr = master.transport();
     const Nanos start = tr.now();
-    std::array<std::optional<int>, kThesisJointCount + 1> last_raw;
+    std::array<std::optional<int>, kGripperIndex + 1> last_raw;
     for (;;) {
         bool all = true;
-        for (int i = 0; i <= kThesisJointCount; ++i) {
+        for (int i = 0; i <= kGripperIndex; ++i) {
             if (!polled[i]) continue;
             JointReadResult rd = read_joint(master, model, i);
             if (!rd.ok()) {
@@ -481,17 +480,27 @@ SettleResult poll_until_still(BusMaster& master, const Model& model,
 
 }  // namespace
 
-SettleResult wait_until_settled(BusMaster& master, const Model& model,
-                                const std::array<std::optional<double>, kThesisJointCount + 1>& goals,
-                                double tolerance, Nanos timeout_ns, Nanos poll_ns) {
-    std::array<bool, kThesisJointCount + 1> polled{};
-    for (int i = 0; i <= kThesisJointCount; ++i) polled[i] = goals[i].has_value();
+SettleResult wait_until_settled(BusMaster& master, const Model& model, const SettleGoals& goals, double tolerance,
+                                Nanos timeout_ns, Nanos poll_ns) {
+    std::array<bool, kGripperIndex + 1> polled{};
+    for (int i = 0; i <= kGripperIndex; ++i) polled[i] = goals[i].has_value();
     return poll_until_still(master, model, polled, goals, tolerance, timeout_ns, poll_ns);
 }
 
+SettleResult wait_until_settled(BusMaster& master, const Model& model,
+                                const std::array<std::optional<double>, kThesisJointCount + 1>& goals,
+                                double tolerance, Nanos timeout_ns, Nanos poll_ns) {
+    SettleGoals all;
+    for (int i = 0; i < kThesisJointCount; ++i) all[i] = goals[i];
+    all[kGripperIndex] = goals[kThesisJointCount];
+    SettleResult r = wait_until_settled(master, model, all, tolerance, timeout_ns, poll_ns);
+    if (r.joint == kGripperIndex) r.joint = kThesisJointCount;  // this overload's gripper index
+    return r;
+}
+
 SettleResult wait_until_stopped(BusMaster& master, const Model& model, Nanos timeout_ns, Nanos poll_ns) {
-    std::array<bool, kThesisJointCount + 1> polled{};
-    for (int i = 0; i < kThesisJointCount; ++i) polled[i] = true;  // the joints, not the gripper
+    std::array<bool, kGripperIndex + 1> polled{};
+    for (int i = 0; i < joint_count(model); ++i) polled[i] = true;  // the joints, not the gripper
     return poll_until_still(master, model, polled, {}, 0.0, timeout_ns, poll_ns);
 }
 

@@ -191,12 +191,14 @@ inline int joint_count(const Model& model) { return static_cast<int>(model.joint
 //! (a spherical shoulder, an elbow, a forearm roll and a wrist; Table 3.1), no tool offset.
 bool has_thesis_structure(const Model& model);
 //! Why the bus code cannot drive the model (motion records, packet targets, the request guard,
-//! settling), or an empty string: it drives five joints and a gripper (the thesis arms' layout)
-//! on a bus; a kinematics-only model has no bus, other joint counts are not supported there yet.
+//! settling), or an empty string: it drives any serial chain of 1..kMaxJoints joints and a
+//! gripper on a bus; a kinematics-only model (protocol none) has no bus.
 std::string bus_motion_problem(const Model& model);
-//! The joints the bus code drives of the model: min(n, kThesisJointCount); the gripper's index
-//! there is kThesisJointCount.
-inline int bus_joint_count(const Model& model) { return std::min(joint_count(model), kThesisJointCount); }
+//! The joints the bus code drives of the model: all n of them.
+inline int bus_joint_count(const Model& model) { return joint_count(model); }
+//! Where the gripper sits beside joints 0..n-1 in what indexes both (packet targets, the request
+//! guard, settling): past every joint a model can have, so that it never meets a joint's index.
+inline constexpr int kGripperIndex = kMaxJoints;
 
 //! Why the model does not have the thesis's structure ("joint[3].dh.a_mm: must be 0 ..."), naming
 //! the field, or an empty string when it has it.

@@ -2,9 +2,9 @@
 // arm-packet-encode reads), the model-aware encoder that turns them into packets, and the inverse
 // used by arm-send's safety checks: the joint targets a packet would set.
 //
-//   q1 q2 q3 q4 q5 | move q1 .. q5       all joints
-//   joint J DEG                          joint J (1..5) alone
-//   gripper open|close|DEG
+//   q1 .. qn | move q1 .. qn             all n joints of the model (RecordShape; 5 by default)
+//   joint J DEG                          joint J (1..n) alone
+//   gripper open|close|DEG               when the model has a gripper
 //   ping ID|all | read ID REG [LEN] | write ID REG VALUE | reg-write ID REG VALUE | action |
 //   reset ID | sync-write REG ID=VALUE ... | torque ID|all on|off
 //   Protocol 2.0 (and bulk-read on 1.0):
@@ -20,6 +20,7 @@
 // for arm-send --rate) is carried in the command and ignored by the encoder.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <optional>
@@ -58,10 +59,34 @@ struct BulkEntry {
     bool operator==(const BulkEntry&) const = default;
 };
 
+//! A move's joint angles [rad]: n of them (1..kMaxJoints; the thesis arms' 5 unless a record
+//! of another shape set them), in fixed storage (no allocation per record). Iterates over the n.
+struct JointAngles {
+    std::array<double, kMaxJoints> v{};
+    int n = kThesisJointCount;
+    double& operator[](size_t i) { return v[i]; }
+    double operator[](size_t i) const { return v[i]; }
+    int size() const { return n; }
+    double* begin() { return v.data(); }
+    double* end() { return v.data() + n; }
+    const double* begin() const { return v.data(); }
+    const double* end() const { return v.data() + n; }
+    bool operator==(const JointAngles& o) const { return n == o.n && std::equal(begin(), end(), o.begin()); }
+};
+
+//! What motion records the model reads: its joint count and whether it has a gripper. The
+//! default is the thesis arms' (five joints and a gripper).
+struct RecordShape {
+    int joints = kThesisJointCount;
+    bool gripper = true;
+};
+//! The shape of `model`'s motion records.
+inline RecordShape record_shape(const Model& model) { return {joint_count(model), model.has_gripper}; }
+
 struct Command {
     Kind kind = Kind::move;
-    std::array<double, kThesisJointCount> q{};  //!< move: joint angles [rad]
-    int joint = 0;                        //!< joint: 1..5
+    JointAngles q;                        //!< move: joint angles [rad]
+    int joint = 0;                        //!< joint: 1..n
     double angle = 0;                     //!< joint / gripper (GripperTarget::angle) [rad]
     GripperTarget gripper = GripperTarget::angle;
     std::optional<double> speed;  //!< speed= [rad/s]
@@ -82,9 +107,11 @@ struct Command {
     bool operator==(const Command&) const = default;
 };
 
-//! Parses one record (comment already stripped). Returns an error message naming the bad token
-//! and what was expected, or nullopt.
-std::optional<std::string> parse_command(std::string_view record, bool rad, Command& out);
+//! Parses one record (comment already stripped) of a model of `shape` (a move of shape.joints
+//! angles, joint 1..shape.joints, gripper only with one). Returns an error message naming the bad
+//! token and what was expected, or nullopt.
+std::optional<std::string> parse_command(std::string_view record, bool rad, Command& out,
+                                         const RecordShape& shape = {});
 
 //! The record text of a command (what arm-grasp writes); parse_command reads it back to an
 //! equal command (angles printed with 17 significant digits).
@@ -120,12 +147,12 @@ std::optional<std::string> encode_raw(Protocol protocol, const registry::ServoMo
 
 //! What a packet would make the arm do, in joint terms. Unset = not touched by the packet.
 struct Targets {
-    std::array<std::optional<double>, kThesisJointCount> q;      //!< goal angles [rad]
+    std::array<std::optional<double>, kMaxJoints> q;      //!< goal angles [rad] of joints 0..n-1
     std::optional<double> gripper;                         //!< [rad]
-    std::array<std::optional<double>, kThesisJointCount> speed;  //!< [rad/s]
+    std::array<std::optional<double>, kMaxJoints> speed;  //!< [rad/s]
     std::optional<double> gripper_speed;                   //!< [rad/s]
-    //! Motor enable (torque_enable / DC EN) per joint 0..4, gripper at 5.
-    std::array<std::optional<bool>, kThesisJointCount + 1> enable;
+    //! Motor enable (torque_enable / DC EN) per joint 0..n-1, the gripper at kGripperIndex.
+    std::array<std::optional<bool>, kGripperIndex + 1> enable;
     std::vector<int> unknown_ids;  //!< device ids the packet writes that the model does not have
     //! DC: the arm the packet addresses (its ARM field or its controller ids), whose model
     //! (model_for_side) maps the targets back to raw positions; unspecified for Dynamixel.

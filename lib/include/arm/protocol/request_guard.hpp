@@ -64,7 +64,7 @@ public:
 
 private:
     struct Servo {
-        int joint = 0;  //!< 0..4, kThesisJointCount = the gripper
+        int joint = 0;  //!< 0..n-1, kGripperIndex = the gripper
         const Actuator* actuator = nullptr;
         const BusDevice* device = nullptr;
         double joint_min = 0, joint_max = 0;  //!< [rad] of its joint (or the gripper)

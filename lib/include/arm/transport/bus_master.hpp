@@ -174,7 +174,7 @@ struct JointReading {
     std::uint8_t error = 0;  //!< the status packet's error byte
 };
 
-//! Reads joint `index` (0..4, 5 = gripper): Dynamixel READ of present_position..moving (36..46),
+//! Reads joint `index` (0..n-1; n or more, kGripperIndex: the gripper): Dynamixel READ of present_position..moving (36..46),
 //! DC joint READ. On failure returns the transaction with its status and message; a reading is
 //! only ever what a reply carried (a reply without the position read is a failure, no_reply).
 struct JointReadResult {
@@ -189,15 +189,20 @@ JointReadResult read_joint(BusMaster& master, const Model& model, int index);
 struct SettleResult {
     enum class Status { settled, timeout, bus_error } status = Status::settled;
     TransactionResult transaction;  //!< bus_error: the failed read
-    int joint = -1;                 //!< timeout: the first joint not settled (5 = gripper)
+    int joint = -1;                 //!< timeout: the first joint not settled (kGripperIndex = gripper)
     double angle = 0, goal = 0;     //!< timeout: where it was and where it should be [rad]
     Nanos elapsed_ns = 0;
 };
+//! The goals to settle at: joints 0..n-1, the gripper at kGripperIndex; unset = not polled.
+using SettleGoals = std::array<std::optional<double>, kGripperIndex + 1>;
+SettleResult wait_until_settled(BusMaster& master, const Model& model, const SettleGoals& goals, double tolerance,
+                                Nanos timeout_ns, Nanos poll_ns);
+//! The same for a five-joint arm's goals, the gripper at index 5.
 SettleResult wait_until_settled(BusMaster& master, const Model& model,
                                 const std::array<std::optional<double>, kThesisJointCount + 1>& goals,
                                 double tolerance, Nanos timeout_ns, Nanos poll_ns);
 
-//! Polls joints 0..4 until none moves (RX-64 Moving register 0; DC: the same position on two
+//! Polls joints 0..n-1 until none moves (RX-64 Moving register 0; DC: the same position on two
 //! polls), or `timeout_ns` passes: for reading where an arm ended up whose goals are unknown.
 SettleResult wait_until_stopped(BusMaster& master, const Model& model, Nanos timeout_ns, Nanos poll_ns);
 
