@@ -47,10 +47,11 @@ TEST(MotionShape, ParsesTheModelsJoints) {
     EXPECT_EQ(parse_err("gripper open", {2, false}), "the model has no gripper (its file has no [gripper])");
     // The default shape is the thesis arms' (five joints and a gripper), as before.
     EXPECT_EQ(parse_err("move 1 2 3 4", {}), "expected 5 joint angles q1 q2 q3 q4 q5, got 4");
-    // The record text of an n-joint move reads back to the same command.
+    // The record text of an n-joint move reads back to the same command (in radians: degrees
+    // printed and read back may differ in the last bit).
     ASSERT_FALSE(motion::parse_command("move 1 2 3 4 5 6 speed=3", false, c, {6, true}));
     Command back;
-    ASSERT_FALSE(motion::parse_command(motion::to_record(c, false), false, back, {6, true}));
+    ASSERT_FALSE(motion::parse_command(motion::to_record(c, true), true, back, {6, true}));
     EXPECT_EQ(back, c);
 }
 
