@@ -786,7 +786,7 @@ int main(int argc, char** argv) {
         ->check(armcli::in_range(kRateHz))->type_name("HZ");
     app.add_flag("--read-back", opt.read_back,
                  "At the end, wait for the arm to stop, read every joint's present position and "
-                 "print 'joints q1..q5' and 'position x y z' (forward kinematics); Protocol 2.0: read "
+                 "print 'joints q1..qn' and 'position x y z' (forward kinematics); Protocol 2.0: read "
                  "every servo addressed and print 'id N present_position RAW = DEG deg'");
     app.add_flag("--unsafe", opt.unsafe,
                  "Send packets the safety checks refuse: joints outside the model's limits, a tandem pair "

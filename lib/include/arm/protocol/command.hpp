@@ -127,10 +127,14 @@ inline constexpr uint8_t kDcDefaultSpeed = 32;
 //! model, a command the protocol does not have) returns the message and leaves `out` as it was.
 //! `packet_ends` (optional) receives the end offset in `out` of each packet appended.
 //!
-//! Dynamixel: move -> one SYNC_WRITE of goal_position (goal_position + moving_speed with speed=)
-//! to every servo of joints 1..5 in joint order; joint J -> a SYNC_WRITE to that joint's
+//! Dynamixel 1.0: move -> one SYNC_WRITE of goal_position (goal_position + moving_speed with
+//! speed=) to every servo of joints 1..n in joint order; joint J -> a SYNC_WRITE to that joint's
 //! servo(s); gripper -> a WRITE to the gripper servo; raw commands one packet each (torque ->
-//! WRITE torque_enable, `all` = broadcast). DC: move -> one arm packet WRITE of joints 1..5;
+//! WRITE torque_enable, `all` = broadcast). Dynamixel 2.0 (each joint's registry servo): move ->
+//! one SYNC_WRITE of goal_position (profile_velocity + goal_position with speed=), a BULK_WRITE
+//! when the servos' registers differ, a WRITE for one servo; raw commands with the registers of
+//! the servos they address. A move of another joint count, joint J outside 1..n or a gripper the
+//! model lacks is refused. DC: move -> one arm packet WRITE of joints 1..n (n <= 6);
 //! joint J and gripper -> a joint WRITE; ping / read -> a joint READ; write ID goal_position V ->
 //! a joint WRITE (EN 1, default speed); torque ID|all on|off -> a joint WRITE with EN 1|0,
 //! SPEED 0 (hold: no motion) and POS 360.
