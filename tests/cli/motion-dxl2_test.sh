@@ -58,4 +58,18 @@ grep -q "^#1 < dxl2 status id=11" "$tmp/ping" || fail "ping 11 on sim:FILE: $(ca
 # --sequential follows 1.0 and DC arms only: a usage error, said so.
 err=$(echo 'move 0 0 0 0' | "$BIN/arm-packet-encode" --model "$M" | "$BIN/arm-send" --port sim --model "$M" --sequential 2>&1); rc=$?
 [ $rc -eq 2 ] && grep -q "speaks Protocol 2.0" <<< "$err" || fail "--sequential on a 2.0 model: exit $rc, '$err'"
+# arm-bus-sim --model serves the 2.0 model's servos on a pty: each joint's XM430-W350 at its id
+# (14: joint 4; 15: the gripper) answers a PING; id 1 is no servo there.
+timeout 60 "$BIN/arm-bus-sim" -q --model "$M" > "$tmp/sim.out" 2> "$tmp/sim.err" &
+sim=$!
+trap 'kill $sim 2>/dev/null; rm -rf "$tmp"' EXIT
+for _ in $(seq 100); do [ -s "$tmp/sim.out" ] && break; sleep 0.05; done
+pty=$(head -1 "$tmp/sim.out")
+[ -n "$pty" ] || fail "arm-bus-sim --model printed no pty: $(cat "$tmp/sim.err")"
+"$BIN/arm-packet-encode" --model "$M" 'ping 14' 'ping 15' | "$BIN/arm-send" --port "$pty" --model "$M" > "$tmp/pty" ||
+  fail "ping over the pty: exit $?"
+grep -q "^#1 < dxl2 status id=14" "$tmp/pty" && grep -q "^#2 < dxl2 status id=15" "$tmp/pty" || fail "pty pings: $(cat "$tmp/pty")"
+"$BIN/arm-packet-encode" --model "$M" 'ping 1' | "$BIN/arm-send" --port "$pty" --model "$M" --retries 0 > /dev/null 2>&1; rc=$?
+[ $rc -eq 4 ] || fail "ping 1 (no such servo) over the pty: exit $rc, want 4"
+kill $sim 2>/dev/null
 echo "Protocol 2.0 arm model: ok"
