@@ -552,30 +552,33 @@ std::optional<std::string> dc_joint_fields(const Actuator& act, double q, double
     return std::nullopt;
 }
 
+// A move: one arm packet with a WRITE entry per joint (at most dc::kMaxJoints).
+std::optional<std::string> dc_move_packet(const Model& m, const Command& c, Bytes& p) {
+    if (joint_count(m) > dc::kMaxJoints)
+        return fmt::format("a DC arm packet carries at most {} joints; model {} has {} (move them "
+                           "with 'joint J DEG')",
+                           dc::kMaxJoints, m.name, joint_count(m));
+    dc::ArmPacket a;
+    a.arm = uint8_t(m.arm_id);
+    for (int i = 0; i < joint_count(m); ++i) {
+        const Joint& j = m.joints[i];
+        if (auto e = check_joint(j, i, c.q[i])) return e;
+        int pos, spd;
+        if (auto e = dc_joint_fields(j.actuator, c.q[i], j.max_speed, c.speed, i, pos, spd)) return e;
+        a.joints[a.count++] = {uint8_t(j.actuator.devices[0].id), dc::Instr::write, 1, uint8_t(spd), uint16_t(pos)};
+    }
+    p = dc::arm_packet(a);
+    return std::nullopt;
+}
+
 std::optional<std::string> encode_dc(const Model& given, const Command& c, Bytes& out,
                                      std::vector<size_t>* ends) {
     const Model& m = model_for_side(given, c.arm);
     Bytes p;
     switch (c.kind) {
-        case Kind::move: {
-            dc::ArmPacket a;
-            a.arm = uint8_t(m.arm_id);
-            if (joint_count(m) > dc::kMaxJoints)
-                return fmt::format("a DC arm packet carries at most {} joints; model {} has {} (move them "
-                                   "with 'joint J DEG')",
-                                   dc::kMaxJoints, m.name, joint_count(m));
-            for (int i = 0; i < joint_count(m); ++i) {
-                const Joint& j = m.joints[i];
-                if (auto e = check_joint(j, i, c.q[i])) return e;
-                int pos, spd;
-                if (auto e = dc_joint_fields(j.actuator, c.q[i], j.max_speed, c.speed, i, pos, spd))
-                    return e;
-                a.joints[a.count++] = {uint8_t(j.actuator.devices[0].id), dc::Instr::write, 1,
-                                       uint8_t(spd), uint16_t(pos)};
-            }
-            p = dc::arm_packet(a);
+        case Kind::move:
+            if (auto e = dc_move_packet(m, c, p)) return e;
             break;
-        }
         case Kind::joint:
         case Kind::gripper: {
             const bool g = c.kind == Kind::gripper;
