@@ -13,6 +13,7 @@
 #include "arm/model/limits.hpp"
 #include "arm/model/toml_file.hpp"
 #include "arm/registry/registry.hpp"
+#include "model/builtin_arms.hpp"
 #include "model/field_ranges.hpp"
 #include "model/toml_reader.hpp"
 
@@ -493,7 +494,8 @@ void check_dc_drive(const DriveTrain& d, const std::string& path, Bad&& bad) {
 }  // namespace
 
 const std::vector<std::string>& builtin_model_names() {
-    static const std::vector<std::string> names = {"ai-arm", "dc-arm", "dc-arm-left"};
+    static const std::vector<std::string> names = {"ai-arm", "dc-arm", "dc-arm-left",
+                                                   "openmanipulator-x", "ur5"};
     return names;
 }
 
@@ -501,6 +503,8 @@ std::optional<Model> builtin_model(std::string_view name) {
     if (name == "ai-arm") return make_ai_arm();
     if (name == "dc-arm") return make_dc_arm(false);
     if (name == "dc-arm-left") return make_dc_arm(true);
+    if (name == "openmanipulator-x") return detail::make_openmanipulator_x();
+    if (name == "ur5") return detail::make_ur5();
     return std::nullopt;
 }
 

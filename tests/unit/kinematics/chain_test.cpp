@@ -100,12 +100,13 @@ TEST(Chain, FkAndJacobianAgreeWithKdlOn5000RandomConfigurations) {
     EXPECT_LT(worst_jac, 1e-9);
 }
 
-// Every chain the project ships (the UR5 and each built-in model's chain_of_model), inside its
-// limits, against KDL built from the same rows: 5,000 configurations each.
+// Every chain the project ships (each built-in model's chain_of_model, the UR5 and the
+// OpenManipulator-X among them), inside its limits, against KDL built from the same rows: 5,000
+// configurations each.
 TEST(Chain, EveryBuiltInChainAgreesWithKdlOn5000Configurations) {
-    std::vector<std::pair<std::string, SerialChain>> chains{{"ur5", ur5()}};
+    std::vector<std::pair<std::string, SerialChain>> chains;
     for (const std::string& name : builtin_model_names()) chains.emplace_back(name, chain_of_model(*builtin_model(name)));
-    ASSERT_GE(chains.size(), 4u);  // ur5, ai-arm, dc-arm, dc-arm-left
+    ASSERT_EQ(chains.size(), 5u);  // ai-arm, dc-arm, dc-arm-left, openmanipulator-x, ur5
     std::mt19937_64 rng(5000);
     for (const auto& [name, c] : chains) {
         const KDL::Chain kc = kdl_chain(c);

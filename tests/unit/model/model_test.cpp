@@ -2,13 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
+#include "arm/kinematics/chain.hpp"
 #include "arm/kinematics/fk.hpp"
 
 namespace arm {
 namespace {
 
 TEST(Model, BuiltinsValidate) {
-    ASSERT_EQ(builtin_model_names().size(), 3u);  // a loop over none would check nothing
+    ASSERT_EQ(builtin_model_names().size(), 5u);  // a loop over none would check nothing
     for (auto& name : builtin_model_names()) {
         auto m = builtin_model(name);
         ASSERT_TRUE(m) << name;
@@ -67,25 +70,72 @@ TEST(Model, DefaultLimitsAdmitTheExperimentPoses) {
     }
 }
 
+// Every built-in printed as a model file reads back to an equal model (every field the file
+// carries) with the same FK; the joint count is each model's own (4, 5 or 6).
+void expect_same_actuator(const Actuator& a, const Actuator& b, const std::string& where) {
+    EXPECT_EQ(a.servo, b.servo) << where;
+    ASSERT_EQ(a.devices.size(), b.devices.size()) << where;
+    for (size_t k = 0; k < a.devices.size(); ++k) {
+        EXPECT_EQ(a.devices[k].id, b.devices[k].id) << where;
+        EXPECT_EQ(a.devices[k].direction, b.devices[k].direction) << where;
+    }
+    EXPECT_EQ(a.units_per_degree, b.units_per_degree) << where;
+    EXPECT_EQ(a.zero_units, b.zero_units) << where;
+    EXPECT_EQ(a.raw_min, b.raw_min) << where;
+    EXPECT_EQ(a.raw_max, b.raw_max) << where;
+    EXPECT_EQ(a.speed_units_per_deg_s, b.speed_units_per_deg_s) << where;
+    EXPECT_EQ(a.speed_raw_max, b.speed_raw_max) << where;
+}
+
+void expect_same_joint(const Joint& a, const Joint& b, const std::string& where) {
+    EXPECT_EQ(a.name, b.name) << where;
+    EXPECT_EQ(a.type, b.type) << where;
+    EXPECT_NEAR(a.dh.alpha, b.dh.alpha, 1e-15) << where;
+    EXPECT_EQ(a.dh.a, b.dh.a) << where;
+    EXPECT_EQ(a.dh.d, b.dh.d) << where;
+    EXPECT_NEAR(a.dh.theta_offset, b.dh.theta_offset, 1e-15) << where;
+    EXPECT_NEAR(a.min, b.min, 1e-15) << where;
+    EXPECT_NEAR(a.max, b.max, 1e-15) << where;
+    EXPECT_NEAR(a.max_speed, b.max_speed, 1e-15) << where;
+    EXPECT_NEAR(a.max_accel, b.max_accel, 1e-15) << where;
+    expect_same_actuator(a.actuator, b.actuator, where);
+    EXPECT_EQ(a.drive.gear_ratio, b.drive.gear_ratio) << where;
+}
+
 TEST(Model, TomlRoundTrip) {
+    std::mt19937_64 rng(71);
     for (auto& name : builtin_model_names()) {
         Model a = *builtin_model(name);
         Model b = parse_model_toml(model_to_toml(a), name + ".toml");
         EXPECT_EQ(a.name, b.name);
+        EXPECT_EQ(a.description, b.description);
         EXPECT_EQ(a.protocol, b.protocol);
         EXPECT_EQ(a.arm_id, b.arm_id);
+        EXPECT_EQ(a.convention, b.convention);
         EXPECT_EQ(a.serial.baud, b.serial.baud);
-        for (int i = 0; i < kThesisJointCount; ++i) {
-            EXPECT_EQ(a.joints[i].name, b.joints[i].name);
-            EXPECT_NEAR(a.joints[i].dh.alpha, b.joints[i].dh.alpha, 1e-15);
-            EXPECT_EQ(a.joints[i].dh.d, b.joints[i].dh.d);
-            EXPECT_NEAR(a.joints[i].min, b.joints[i].min, 1e-15);
-            EXPECT_NEAR(a.joints[i].max, b.joints[i].max, 1e-15);
-            EXPECT_EQ(a.joints[i].actuator.devices.size(), b.joints[i].actuator.devices.size());
-            EXPECT_EQ(a.joints[i].actuator.units_per_degree, b.joints[i].actuator.units_per_degree);
-            EXPECT_EQ(a.joints[i].drive.gear_ratio, b.joints[i].drive.gear_ratio);
+        EXPECT_EQ(a.serial.return_delay_us, b.serial.return_delay_us);
+        EXPECT_LT((a.tool.xyz - b.tool.xyz).norm(), 1e-12) << name;
+        EXPECT_LT((a.tool.rpy - b.tool.rpy).norm(), 1e-15) << name;
+        ASSERT_EQ(joint_count(a), joint_count(b)) << name;
+        for (int i = 0; i < joint_count(a); ++i)
+            expect_same_joint(a.joints[i], b.joints[i], name + " joint " + std::to_string(i + 1));
+        ASSERT_EQ(a.has_gripper, b.has_gripper) << name;
+        if (a.has_gripper) {
+            EXPECT_NEAR(a.gripper.open, b.gripper.open, 1e-15) << name;
+            EXPECT_NEAR(a.gripper.close, b.gripper.close, 1e-15) << name;
+            EXPECT_NEAR(a.gripper.min, b.gripper.min, 1e-15) << name;
+            EXPECT_NEAR(a.gripper.max, b.gripper.max, 1e-15) << name;
+            expect_same_actuator(a.gripper.actuator, b.gripper.actuator, name + " gripper");
         }
-        EXPECT_EQ(a.gripper.actuator.devices[0].id, b.gripper.actuator.devices[0].id);
+        const SerialChain ca = chain_of_model(a), cb = chain_of_model(b);
+        for (int k = 0; k < 100; ++k) {
+            JointVector q(joint_count(a));
+            for (int i = 0; i < joint_count(a); ++i)
+                q[i] = std::uniform_real_distribution<double>(a.joints[i].min, a.joints[i].max)(rng);
+            const Eigen::Isometry3d ta = chain_fk(ca, q), tb = chain_fk(cb, q);
+            ASSERT_LT((ta.translation() - tb.translation()).norm(), 1e-9) << name;
+            ASSERT_LT((ta.linear() - tb.linear()).cwiseAbs().maxCoeff(), 1e-12) << name;
+        }
     }
 }
 

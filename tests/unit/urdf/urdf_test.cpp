@@ -68,7 +68,7 @@ Worst compare(const SerialChain& c, const KDL::Chain& k, const SerialChain* othe
 }
 
 std::vector<std::pair<std::string, SerialChain>> shipped_chains() {
-    std::vector<std::pair<std::string, SerialChain>> chains{{"ur5", test::ur5()}};
+    std::vector<std::pair<std::string, SerialChain>> chains;  // ur5 is a built-in
     for (const std::string& name : builtin_model_names()) chains.emplace_back(name, chain_of_model(*builtin_model(name)));
     return chains;
 }

@@ -152,7 +152,8 @@ private:
     std::string field_;
 };
 
-//! Names of the built-in models, in a stable order: ai-arm, dc-arm, dc-arm-left.
+//! Names of the built-in models, in a stable order: the thesis arms ai-arm, dc-arm, dc-arm-left,
+//! then openmanipulator-x (ROBOTIS, Protocol 2.0) and ur5 (kinematics only).
 const std::vector<std::string>& builtin_model_names();
 
 //! A built-in model by name, or nullopt.
