@@ -28,8 +28,9 @@ models=$("$B/arm-fk" --list-models | awk '{ print $1 }')
 for m in $models; do
     f=$P/share/armkit/models/$m.toml
     [ -f "$f" ] || fail "model file $m.toml not installed"
-    want=$("$B/arm-fk" --model "$m" --pose 10 20 -30 40 50)
-    got=$("$P/bin/arm-fk" --model "$f" --pose 10 20 -30 40 50)
+    q=$(echo 10 20 -30 40 50 60 | cut -d' ' -f1-"$(grep -c '^\[\[joint\]\]' "$f")")  # one value a joint
+    want=$("$B/arm-fk" --model "$m" --pose $q)
+    got=$("$P/bin/arm-fk" --model "$f" --pose $q)
     [ "$want" = "$got" ] || fail "$f: pose $got, built-in $want"
 done
 for c in "$SRC"/data/calibration/*.toml; do

@@ -11,20 +11,27 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 [ -x "$IK" ] || fail "$IK not built"
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
-# --list-models: the three built-ins, in order, on both tools.
+# --list-models: the five built-ins, in order, on both tools (tests/cli/list-models_test.sh
+# checks each line's columns against the model).
 for tool in "$FK" "$IK"; do
   names=$("$tool" --list-models | awk '{print $1}' | tr '\n' ' ')
-  [ "$names" = "ai-arm dc-arm dc-arm-left " ] || fail "$tool --list-models gave '$names'"
+  [ "$names" = "ai-arm dc-arm dc-arm-left openmanipulator-x ur5 " ] || fail "$tool --list-models gave '$names'"
 done
 
-# --print-model round trip for every built-in.
-printf '0 0 0 0 0\n40 80 -110 -110 -30\n-30 20 45 -60 90\n' > "$tmp/q"
-for m in ai-arm dc-arm dc-arm-left; do
+# --print-model round trip for every built-in: FK of three records of the model's own joint
+# count; IK for the closed-form models (the thesis's structure: "closed form" in --list-models).
+models=$("$FK" --list-models | awk '{print $1}')
+for m in $models; do
   "$FK" --print-model $m > "$tmp/$m.toml" || fail "--print-model $m: exit $?"
   "$FK" --print-model "$tmp/$m.toml" > "$tmp/$m.again.toml" || fail "--print-model FILE ($m): exit $?"
   cmp -s "$tmp/$m.toml" "$tmp/$m.again.toml" || fail "$m: printing the printed file differs"
-  a=$("$FK" --model $m --pose --precision 9 < "$tmp/q"); b=$("$FK" --model "$tmp/$m.toml" --pose --precision 9 < "$tmp/q")
+  n=$(grep -c '^\[\[joint\]\]' "$tmp/$m.toml")
+  printf '0 0 0 0 0 0\n40 80 -110 -110 -30 20\n-30 20 45 -60 90 -10\n' | cut -d' ' -f1-"$n" > "$tmp/q"
+  a=$("$FK" --model $m --pose --precision 9 < "$tmp/q") || fail "$m: FK exit $?"
+  b=$("$FK" --model "$tmp/$m.toml" --pose --precision 9 < "$tmp/q")
+  [ "$(printf '%s\n' "$a" | wc -l)" -eq 3 ] || fail "$m: FK gave '$a'"
   [ "$a" = "$b" ] || fail "$m: FK from the model file differs from the built-in"
+  "$FK" --list-models | grep "^$m " | grep -q "closed form" || continue
   a=$("$IK" --model $m 300 200 100); b=$("$IK" --model "$tmp/$m.toml" 300 200 100)
   [ "$a" = "$b" ] || fail "$m: IK from the model file differs from the built-in"
 done

@@ -1,5 +1,6 @@
 #include "cli.hpp"
 
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <charconv>
@@ -54,12 +55,14 @@ CLI::Validator in_range(const arm::NumberRange& range) {
 
 void add_model_options(CLI::App& app, ModelOptions& opts) {
     opts.option = app.add_option("-m,--model", opts.model,
-                                 fmt::format("Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or "
+                                 fmt::format("Arm model: a built-in name ({}) or "
                                              "a TOML model file; default ${}, else {}",
-                                             kModelVariable,
+                                             fmt::join(arm::builtin_model_names(), ", "), kModelVariable,
                                              opts.model.empty() ? "none (both protocols, ids as ids)" : opts.model))
                       ->type_name("NAME|FILE");
-    app.add_flag("--list-models", opts.list_models, "Print the built-in model names and exit");
+    app.add_flag("--list-models", opts.list_models,
+                 "Print the built-in models, one a line: name, joints (+ gripper), protocol, IK "
+                 "(closed form or numeric), description; and exit");
 }
 
 ModelChoice model_choice(const ModelOptions& opts) {
@@ -73,10 +76,19 @@ bool model_named(const ModelOptions& opts) {
     return (opts.option && opts.option->count() > 0) || model_choice(opts).from_variable;
 }
 
+std::string model_dof_text(const arm::Model& model) {
+    return fmt::format("{} joints{}", arm::joint_count(model), model.has_gripper ? " + gripper" : "");
+}
+
+std::string_view model_ik_text(const arm::Model& model) {
+    return arm::has_thesis_structure(model) ? "closed form" : "numeric";
+}
+
 void print_model_list(std::FILE* out) {
     for (auto& name : arm::builtin_model_names()) {
-        auto m = arm::builtin_model(name);
-        fmt::print(out, "{:<12} {}\n", name, m->description);
+        const arm::Model m = *arm::builtin_model(name);
+        fmt::print(out, "{:<18} {:<18} {:<11} {:<12} {}\n", name, model_dof_text(m), arm::to_string(m.protocol),
+                   model_ik_text(m), m.description);
     }
 }
 

@@ -62,7 +62,13 @@ ModelChoice model_choice(const ModelOptions& opts);
 //! no model at all: arm-packet-decode).
 bool model_named(const ModelOptions& opts);
 
-//! Prints the built-in model names, one a line (what --list-models shows).
+//! "5 joints + gripper", "6 joints": a model's joints and whether it has a gripper.
+std::string model_dof_text(const arm::Model& model);
+//! The IK a model gets: "closed form" (the thesis's joint structure, arm::has_thesis_structure),
+//! else "numeric" (any serial chain).
+std::string_view model_ik_text(const arm::Model& model);
+//! Prints the built-in models, one a line (what --list-models shows): name, model_dof_text,
+//! protocol, model_ik_text, description, in columns of 18, 18, 11 and 12 characters.
 void print_model_list(std::FILE* out);
 
 //! Resolves a model name or file; on failure prints "TOOL: message" and returns nullopt (the tool
