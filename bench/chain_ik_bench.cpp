@@ -8,8 +8,10 @@
 //   budget of 200 restarts instead (the same answers at any load);
 //   KDL ChainIkSolverPos_LMA (eps 1e-5, 500 iterations: its defaults), in metres;
 //   KDL ChainIkSolverPos_NR_JL with the UR5's limits (eps 1e-5, 100 iterations), in metres.
-// And the 5-DOF thesis arms with the position and the approach axis (IkTask::position_approach),
-// armkit only (KDL's solvers take whole poses).
+// And the 5-DOF thesis arms and the 4-DOF OpenManipulator-X (whose approach axis lies in the
+// vertical plane through its base axis: position + pitch) with the position and the approach axis
+// (IkTask::position_approach), armkit only (KDL's solvers take whole poses). The UR5 and the
+// OpenManipulator-X are the built-in models (lib/src/model/ur5.cpp, openmanipulator_x.cpp).
 // Counters: success_pct, mean_us, p99_us, max_us. Run: build/bin/chain_ik_bench (one pass each).
 #include <benchmark/benchmark.h>
 
@@ -175,8 +177,10 @@ void BM_Ur5Ik_KdlNrJl(benchmark::State& state) {
 }
 BENCHMARK(BM_Ur5Ik_KdlNrJl)->Iterations(1)->Unit(benchmark::kMillisecond);
 
-// A thesis arm, 5 joints: the position and the approach axis, the roll about it left free.
-void BM_ThesisIk_PositionApproach(benchmark::State& state, const char* name) {
+// A built-in model of 4 or 5 joints: the position and the approach axis, the roll about it left
+// free (a thesis arm, 5 joints; the OpenManipulator-X, 4 joints, whose targets from FK of its own
+// joint values are reachable in position and approach together).
+void BM_ModelIk_PositionApproach(benchmark::State& state, const char* name) {
     const SerialChain c = arm::chain_of_model(*arm::builtin_model(name));
     arm::NumericIkOptions o;
     o.task = arm::IkTask::position_approach;
@@ -190,8 +194,11 @@ void BM_ThesisIk_PositionApproach(benchmark::State& state, const char* name) {
     state.counters["iterations"] = static_cast<double>(iterations) / static_cast<double>(calls);
     state.counters["restarts"] = static_cast<double>(restarts) / static_cast<double>(calls);
 }
-BENCHMARK_CAPTURE(BM_ThesisIk_PositionApproach, ai_arm, "ai-arm")->Iterations(1)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ThesisIk_PositionApproach, dc_arm, "dc-arm")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ModelIk_PositionApproach, ai_arm, "ai-arm")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ModelIk_PositionApproach, dc_arm, "dc-arm")->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ModelIk_PositionApproach, openmanipulator_x, "openmanipulator-x")
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -88,6 +88,17 @@ TEST(NumericIk, ThesisArmsPositionAndApproach) {
     }
 }
 
+// The OpenManipulator-X's four joints: its approach axis lies in the vertical plane through its
+// base axis, so FK targets ask a position and a pitch of it, which its joints 2-4 can meet.
+TEST(NumericIk, OpenManipulatorXPositionAndApproach) {
+    NumericIkOptions o;
+    o.task = IkTask::position_approach;
+    o.max_restarts = 200;  // restarts, not milliseconds
+    o.timeout_ms = 60'000;
+    const Tally t = solve_random_targets(chain_of_model(*builtin_model("openmanipulator-x")), 2000, o, 9);
+    EXPECT_GE(t.ok, 1998) << t.ok << " of " << t.total;
+}
+
 TEST(NumericIk, PositionOnlyOfAThreeJointArm) {
     SerialChain c;
     for (const DhRow& row : {DhRow{kPi / 2, 0, 100, 0}, DhRow{0, 200, 0, 0}, DhRow{0, 150, 0, 0}}) {
