@@ -57,9 +57,9 @@ PY
     [ -n "$help_exits" ] || fail "$t --help: no 'Exit status: ...' footer"
     [ "$help_exits" = "$man_exits" ] ||
         fail "$t: --help lists the exit statuses '$help_exits', the man page '$man_exits'"
-    # arm-send, arm-scan, arm-servo and arm-monitor talk to devices; the others never do, so none of them can
+    # arm-send, arm-scan, arm-servo, arm-monitor and arm-record talk to devices; the others never do, so none of them can
     # hear no reply (4) or an error status (5).
-    if [ "$t" != arm-send ] && [ "$t" != arm-scan ] && [ "$t" != arm-servo ] && [ "$t" != arm-monitor ] && grep -qwE '4|5' <<< "$help_exits"; then
+    if [ "$t" != arm-send ] && [ "$t" != arm-scan ] && [ "$t" != arm-servo ] && [ "$t" != arm-monitor ] && [ "$t" != arm-record ] && grep -qwE '4|5' <<< "$help_exits"; then
         fail "$t never talks to a device but lists exit status 4 or 5: '$help_exits'"
     fi
     # ARMKIT_MODEL (docs/cli.md "Options every tool shares"): every tool that takes --model names

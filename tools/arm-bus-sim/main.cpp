@@ -9,6 +9,7 @@
 #include "arm/sim/sim.hpp"
 #include "arm/simhost/simhost.hpp"
 #include "cli.hpp"
+#include "hand_file.hpp"
 
 namespace {
 
@@ -25,7 +26,7 @@ extern "C" void on_signal(int) { g_stop = 1; }
 
 struct Options {
     armcli::ModelOptions model;
-    std::string link, log, servos;
+    std::string link, log, servos, hand;
     std::vector<std::string> faults;
     bool pace = false, echo = false, quiet = false;
     int baud = 0;
@@ -60,6 +61,11 @@ int main(int argc, char** argv) {
                    "electrical_shock), S seconds after the start (default 0); those its shutdown register names "
                    "switch its torque off (repeatable)")
         ->type_name("ID:FLAG[@S]");
+    app.add_option("--hand", opt.hand,
+                   "A hand moving servos whose torque is off: FILE of 't_s id deg' lines, a servo's present position "
+                   "in degrees (its registry unit) at t_s seconds after the start, linear in between and held after "
+                   "the last; before its first point and while its torque is on a servo is not moved")
+        ->type_name("FILE");
     app.add_option("--link", opt.link, "Also make PATH a symlink to the pty (removed on exit)")
         ->type_name("PATH");
     app.add_option("--log", opt.log, "Write the traffic to FILE in socat's -x format "
@@ -129,6 +135,13 @@ int main(int argc, char** argv) {
         bus = arm::sim::make_model_bus(*model, bo, error);
         if (!bus) {
             fmt::print(stderr, "arm-bus-sim: model {}: {}\n", model->name, error);
+            return armcli::kExitUsage;
+        }
+    }
+    if (!opt.hand.empty()) {
+        std::vector<arm::sim::HandMove> moves;
+        if (!armsim::read_hand_file(opt.hand, moves, error) || !arm::sim::attach_hands(*bus, moves, error)) {
+            fmt::print(stderr, "arm-bus-sim: --hand {}: {}\n", arm::printable_quote(opt.hand), error);
             return armcli::kExitUsage;
         }
     }

@@ -38,11 +38,16 @@ constexpr Exit kSettingUp[] = {kExitOk, kExitBadRecord, kExitUsage, kExitIo, kEx
 // arm-monitor: runs until q, --count, --duration or a signal; no servo found; the port failed.
 constexpr Exit kWatching[] = {kExitOk, kExitUsage, kExitIo, kExitNoReply, kExitInterrupted, kExitTerminated};
 
+// arm-record: runs until --samples, --duration or a signal; a servo that did not answer (a
+// sample without its value, or --teach's torque writes), a servo's error status (--teach).
+constexpr Exit kRecording[] = {kExitOk,      kExitUsage,       kExitIo,         kExitNoReply,
+                               kExitDeviceError, kExitInterrupted, kExitTerminated};
+
 struct ToolExits {
     std::string_view tool;
     std::span<const Exit> statuses;
 };
-constexpr std::array<ToolExits, 14> kToolExits{{
+constexpr std::array<ToolExits, 15> kToolExits{{
     {"arm-bus-sim", kServing},
     {"arm-calib", kComputing},
     {"arm-encoder-sim", kComputing},
@@ -53,6 +58,7 @@ constexpr std::array<ToolExits, 14> kToolExits{{
     {"arm-packet-decode", kComputing},
     {"arm-packet-encode", kComputing},
     {"arm-plot", kComputing},
+    {"arm-record", kRecording},
     {"arm-scan", kScanning},
     {"arm-send", kTalking},
     {"arm-servo", kSettingUp},

@@ -215,6 +215,8 @@ void Dxl1Servo::advance_to(Nanos t) {
             const double diff = goal - position_;
             position_ = std::abs(diff) <= step ? goal : position_ + std::copysign(step, diff);
         }
+    } else if (const std::optional<double> held = hand_position(hand_, t)) {
+        position_ = *held;  // a limp servo goes where the hand takes it
     }
     update_motion_registers();
 }

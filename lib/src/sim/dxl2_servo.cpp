@@ -101,6 +101,12 @@ void Dxl2Servo::advance_to(Nanos t) {
         // rest of the interval needs no steps (a long idle gap costs one).
         if (shaft_->position == before.position && shaft_->velocity == 0 && !shaft_->profile_ongoing) time_ = t;
     }
+    // A limp servo goes where the hand takes it (step_shaft leaves a shaft without torque alone).
+    if (table_->get("torque_enable") == 0)
+        if (const std::optional<double> held = hand_position(hand_, t)) {
+            shaft_->position = *held;
+            dxl2sim::publish_shaft(*table_, *shaft_);
+        }
     std::erase_if(pending_faults_, [&](const PendingFault& f) {
         if (f.at > t) return false;
         raise_hardware_error(f.bits);

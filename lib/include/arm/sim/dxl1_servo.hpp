@@ -13,6 +13,7 @@
 #include "arm/protocol/dxl.hpp"
 #include "arm/registry/servo_model.hpp"
 #include "arm/sim/device.hpp"
+#include "arm/sim/hand.hpp"
 
 namespace arm::sim {
 
@@ -60,6 +61,8 @@ public:
 
     //! Full speed, moving speed 0 [raw position units per s]: the no-load speed.
     double max_speed_units_per_s() const;
+    //! A hand that moves the shaft along `path` while the torque is off (hand.hpp).
+    void set_hand(HandPath path) { hand_ = std::move(path); }
 
 private:
     //! Addresses of the registers the servo's own behaviour acts on (every 1.0 model has them).
@@ -127,6 +130,7 @@ private:
         Nanos until = 0;                //!< given up after this: that status did not come
     };
     std::optional<PendingBulk> pending_bulk_;
+    HandPath hand_;
 };
 
 //! The factory memory of a 1.0 model: every register at its default (0 where the page gives none),

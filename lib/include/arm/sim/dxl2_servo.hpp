@@ -14,6 +14,7 @@
 
 #include "arm/registry/servo_model.hpp"
 #include "arm/sim/device.hpp"
+#include "arm/sim/hand.hpp"
 
 namespace arm::sim {
 
@@ -76,6 +77,8 @@ public:
     //! Fault injection: what a sensor reads (present_temperature, present_input_voltage) in its
     //! register's raw units. Returns false for a register the model does not have.
     bool set_sensor(std::string_view register_name, int64_t raw);
+    //! A hand that moves the shaft along `path` while the torque is off (hand.hpp).
+    void set_hand(HandPath path) { hand_ = std::move(path); }
 
 private:
     //! Drops a packet cut short once the next one's header arrives after a pause (on_byte).
@@ -132,6 +135,7 @@ private:
     std::vector<uint8_t> rx_;     //!< bytes of the packet being received
     std::vector<uint8_t> heard_;  //!< bytes on the line since the last request (fast-read slots)
     std::deque<Turn> turns_;
+    HandPath hand_;
     struct PendingFault {
         Nanos at = 0;
         uint8_t bits = 0;

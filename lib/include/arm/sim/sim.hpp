@@ -5,7 +5,8 @@
 // (device.hpp), the RX-64 servo (rx64.hpp), the Protocol 2.0 servo of any registry model
 // (dxl2_servo.hpp) and a bus of registry servos (servo_bus.hpp), the DC joint controller running the firmware's
 // portable core (model_bus.hpp builds either arm's bus), and the joint encoder with its counters
-// (encoder.hpp) and its signals as a VCD (vcd.hpp, text only). The same bus runs inside arm-send
+// (encoder.hpp) and its signals as a VCD (vcd.hpp, text only), a hand moving limp servos
+// (hand.hpp). The same bus runs inside arm-send
 // (--port sim, on a simulated clock) and behind a pty in arm-bus-sim (part `simhost`, on the
 // wall clock).
 //
@@ -18,6 +19,7 @@
 #include "arm/sim/device.hpp"
 #include "arm/sim/dxl2_servo.hpp"
 #include "arm/sim/encoder.hpp"
+#include "arm/sim/hand.hpp"
 #include "arm/sim/model_bus.hpp"
 #include "arm/sim/rx64.hpp"
 #include "arm/sim/servo_bus.hpp"

@@ -1,0 +1,61 @@
+#include "arm/monitor/torque.hpp"
+
+#include <fmt/format.h>
+
+namespace arm::monitor {
+
+namespace {
+
+// The register `name` of the servo's model, or a refusal naming it (every registry model has
+// torque_enable, goal_position and present_position; a model file without one is not armed).
+const registry::Register* reg(const setup::Servo& s, const char* name, setup::Outcome& why) {
+    const registry::Register* r = s.model ? s.model->find(name) : nullptr;
+    if (!r) why = {setup::Status::refused, fmt::format("id {}: its model has no {}", s.id, name)};
+    return r;
+}
+
+setup::Outcome switch_off(Transport& transport, const setup::Servo& s, const setup::LinkOptions& link) {
+    setup::Outcome o;
+    const registry::Register* torque = reg(s, "torque_enable", o);
+    if (!torque) return o;
+    setup::Session session(transport, s, link);
+    return session.write(*torque, 0, false);
+}
+
+setup::Outcome hold(Transport& transport, const setup::Servo& s, const setup::LinkOptions& link) {
+    setup::Outcome o;
+    const registry::Register* present = reg(s, "present_position", o);
+    const registry::Register* goal = present ? reg(s, "goal_position", o) : nullptr;
+    const registry::Register* torque = goal ? reg(s, "torque_enable", o) : nullptr;
+    if (!torque) return o;
+    setup::Session session(transport, s, link);
+    int64_t here = 0;
+    if (o = session.read(*present, here); !o.ok()) return o;
+    if (o = session.write(*goal, here, false); !o.ok()) return o;
+    return session.write(*torque, 1, false);
+}
+
+template <class F>
+setup::Outcome each(const std::vector<setup::Servo>& servos, F&& f) {
+    setup::Outcome first;
+    for (const setup::Servo& s : servos) {
+        setup::Outcome o = f(s);
+        if (!o.ok() && first.ok()) first = std::move(o);
+        // A port that failed fails every servo after it: say it once.
+        if (first.status == setup::Status::io_error) break;
+    }
+    return first;
+}
+
+}  // namespace
+
+setup::Outcome torque_off(Transport& transport, const std::vector<setup::Servo>& servos, const setup::LinkOptions& link) {
+    return each(servos, [&](const setup::Servo& s) { return switch_off(transport, s, link); });
+}
+
+setup::Outcome hold_where_they_are(Transport& transport, const std::vector<setup::Servo>& servos,
+                                   const setup::LinkOptions& link) {
+    return each(servos, [&](const setup::Servo& s) { return hold(transport, s, link); });
+}
+
+}  // namespace arm::monitor
