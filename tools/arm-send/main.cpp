@@ -22,7 +22,9 @@
 #include "arm/protocol/timed_stream.hpp"
 #include "arm/records/hex_line.hpp"
 #include "arm/records/time_field.hpp"
+#include "arm/base/latency_stats.hpp"
 #include "arm/transport/bus_master.hpp"
+#include "arm/transport/fd_io.hpp"
 #include "arm/transport/latency_timer.hpp"
 #include "arm/transport/port.hpp"
 #include "arm/transport/timed_pacer.hpp"
@@ -53,6 +55,7 @@ struct Options {
     std::string port;
     int baud = 0;
     std::string input = "bin";
+    std::string clock = "first";  //!< what a timed packet's t= counts from: first, monotonic
     bool json = false, quiet = false, sequential = false, unsafe = false, dry_run = false;
     bool torque_off = false, echo = false, list_ports = false, keep_going = false, read_back = false;
     double rate = 0, latency_ms = 20, tolerance_deg = 1.0, settle_timeout_s = 30;
@@ -284,6 +287,11 @@ public:
     // bus met, summed over every transaction (the packets', the settle polls', the read-back's).
     void summary() {
         if (!master_ || opt_.quiet) return;
+        const auto ms = [&](double p) { return static_cast<double>(latency_.percentile(p)) / 1e6; };
+        if (latency_.count() > 0)
+            fmt::print(stderr, "{}: latency from t= (CLOCK_MONOTONIC) to the write: {} packets, min {:.3f} ms, median "
+                               "{:.3f} ms, p99 {:.3f} ms, max {:.3f} ms\n",
+                       kTool, latency_.count(), ms(0), ms(0.5), ms(0.99), ms(1));
         armsend::append_bus_summary(out_.buf(), master_->totals(), opt_.json);
         flush();
     }
@@ -407,6 +415,7 @@ private:
     // Waits for a timed packet's time (from the first timed packet, on the monotonic clocks) or
     // for --rate's next slot; false when a signal stopped the wait.
     bool wait_for_slot(std::optional<double> t_ms) {
+        if (t_ms && opt_.clock == "monotonic") return wait_for_monotonic(*t_ms);
         if (t_ms) return pacer_->wait_until(timed_.due_ns(*t_ms), [] { return g_stop != 0; });
         if (opt_.rate > 0) {
             const arm::Nanos period = static_cast<arm::Nanos>(1e9 / opt_.rate);
@@ -420,9 +429,24 @@ private:
         return true;
     }
 
+    // --clock monotonic: t= is a time of CLOCK_MONOTONIC [ms] (arm-record --clock monotonic, the
+    // leader's read): a packet whose time has come goes at once, one ahead of it waits for it.
+    bool wait_for_monotonic(double t_ms) {
+        const auto due = static_cast<arm::Nanos>(t_ms * 1e6);
+        // In steps of at most 50 ms, so that a signal stops the wait.
+        for (arm::Nanos left; (left = due - arm::detail::steady_now()) > 0;) {
+            if (g_stop) return false;
+            arm::detail::steady_pause(std::min<arm::Nanos>(left, 50'000'000));
+        }
+        return g_stop == 0;
+    }
+
     int transact(std::span<const std::uint8_t> bytes, std::optional<double> t_ms,
                  const arm::motion::Targets& targets, const std::string& desc) {
         arm::motion::collect_addressed_ids(model_, bytes, addressed_);
+        // The latency from the leader's read (t=) to this write's start, on the clock both share.
+        if (t_ms && opt_.clock == "monotonic")
+            latency_.add(arm::detail::steady_now() - static_cast<arm::Nanos>(*t_ms * 1e6));
         arm::TransactionResult r = master_->send(bytes);
         ++sent_;
         guard_.sent(bytes, outcome(r));
@@ -556,6 +580,7 @@ private:
     arm::Nanos next_slot_ = 0;
     arm::motion::TimedStream timed_;
     std::optional<arm::TimedPacer> pacer_;
+    arm::LatencyStats latency_;
     std::set<int> addressed_;
     std::array<std::optional<double>, arm::kThesisJointCount + 1> goals_;
     arm::motion::RequestGuard guard_{model_};
@@ -743,6 +768,12 @@ int main(int argc, char** argv) {
                    "Send at most HZ packets a second; for untimed packets only (a timed stream, "
                    "lines with t=MS, sets its own pace: with --rate it is refused, exit 2)")
         ->check(armcli::in_range(kRateHz))->type_name("HZ");
+    app.add_option("--clock", opt.clock,
+                   "What a timed packet's t=MS counts from: first (the stream's first timed packet; each goes at its "
+                   "time after it) or monotonic (CLOCK_MONOTONIC, as arm-record --clock monotonic writes the time of "
+                   "its read: each goes at once, or at its time if that is ahead, and the latency from t= to the "
+                   "write is printed at the end)")
+        ->check(CLI::IsMember({"first", "monotonic"}))->capture_default_str();
     app.add_flag("--read-back", opt.read_back,
                  "At the end, wait for the arm to stop, read every joint's present position and "
                  "print 'joints q1..q5' and 'position x y z' (forward kinematics); Protocol 2.0: read "
