@@ -25,6 +25,8 @@ other[arm-calib]=dc-arm;         args[arm-calib]='offsets';     input[arm-calib]
 other[arm-encoder-sim]=ai-arm;   args[arm-encoder-sim]='--rpm 10 --duration 0.01 --counts-only'
 other[arm-send]=dc-arm;          args[arm-send]='--port sim --input hex'; input[arm-send]='ff ff 01 02 01 fb'
 other[arm-bus-sim]=dc-arm;       args[arm-bus-sim]=''
+# arm-record reads Dynamixel arms: dc-arm is refused (exit 2), which the default's records are not.
+other[arm-record]=dc-arm;        args[arm-record]='--port sim -n 1 -q'
 
 # run NAME TOOL [ARGS...]: the tool's output, messages and status in $tmp/NAME.{out,err,rc}, with
 # the standard input of its case. arm-bus-sim serves until stopped: 2 s are enough to start.
