@@ -9,6 +9,7 @@
 #include "arm/base/units.hpp"
 #include "arm/monitor/monitor.hpp"
 #include "arm/registry/registry.hpp"
+#include "arm/sim/dxl1_servo.hpp"
 #include "arm/sim/dxl2_servo.hpp"
 #include "arm/sim/model_bus.hpp"
 #include "arm/sim/servo_bus.hpp"
@@ -156,6 +157,22 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     EXPECT_EQ(two->value("goal_position"), 200);
     port->pause(500 * kMs);
     EXPECT_EQ(two->value("present_position"), 200);
+    // An RX-64 (Protocol 1.0) keeps its old goal when the torque goes on (the X series, and the
+    // simulated 2.0 servo, take the present position as the goal themselves): limp, moved by the
+    // hand from 512 to 600 units, switched on again it must hold at 600, not drive back to 512.
+    auto bus1 = sim::make_servo_bus({{&servo_model("RX-64"), {7}, 0}}, bo);
+    auto port1 = sim_transport(*bus1, "sim");
+    const JointSource rx = servo_joints({{&servo_model("RX-64"), 7}}, 1'000'000);
+    auto* seven = dynamic_cast<sim::Dxl1Servo*>(&bus1->device(0));
+    ASSERT_NE(seven, nullptr);
+    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).ok());
+    ASSERT_TRUE(torque_off(*port1, rx.all, link).ok());
+    seven->set_hand({{bus1->now(), 600}});
+    port1->pause(10 * kMs);
+    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).ok());
+    // At the RX-64's 1309 units/s the 88 units back to 512 would take 67 ms: 500 ms is plenty.
+    port1->pause(500 * kMs);
+    EXPECT_DOUBLE_EQ(seven->position(), 600);
     // A dead servo: the first failure is its no reply, and the other is still switched.
     bo.faults.dead = {1};
     auto bus2 = sim::make_servo_bus({{&servo_model("XM430-W350"), {1, 2}, 0}}, bo);
