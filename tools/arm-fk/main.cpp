@@ -2,6 +2,7 @@
 
 #include "arm/kinematics/chain.hpp"
 #include "arm/kinematics/fk.hpp"
+#include "arm/urdf/urdf_write.hpp"
 #include "cli.hpp"
 #include "record_loop.hpp"
 #include "records.hpp"
@@ -16,6 +17,7 @@ struct Options {
     bool jacobian = false;
     bool check_limits = false;
     std::string print_model;
+    std::string model_format = "toml";
     std::vector<std::string> record;
 };
 
@@ -151,6 +153,24 @@ bool answer(const arm::Model& model, const Options& opt, std::string_view record
     return true;
 }
 
+// --print-model: the model (a URDF's chain with --tip) as a TOML model file or as a URDF.
+int print_model(const Options& opt) {
+    std::optional<arm::Model> m;
+    if (armcli::is_urdf_path(opt.print_model)) {
+        try {
+            m = armcli::urdf_model(opt.print_model, opt.model.base, opt.model.tip);
+        } catch (const arm::ModelError& e) {
+            fmt::print(stderr, "arm-fk: {}\n", arm::printable_text(e.what()));
+        }
+    } else {
+        m = armcli::load_model("arm-fk", opt.print_model);
+    }
+    if (!m) return armcli::kExitUsage;
+    if (opt.model_format == "urdf") fmt::print("{}", arm::urdf_of_chain(arm::chain_of_model(*m), m->name));
+    else fmt::print("{}", arm::model_to_toml(*m));
+    return armcli::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -163,7 +183,7 @@ int main(int argc, char** argv) {
         "arm-fk"};
     armcli::configure_app(app, "arm-fk");
     Options opt;
-    armcli::add_model_options(app, opt.model);
+    armcli::add_urdf_model_options(app, opt.model);
     armcli::add_format_options(app, opt.format);
     auto* pose = app.add_flag("--pose", opt.pose,
                               "Write the pose record: r11 r12 r13 x r21 r22 r23 y r31 r32 r33 z");
@@ -180,17 +200,17 @@ int main(int argc, char** argv) {
     app.add_flag("--check-limits", opt.check_limits,
                  "Reject records with a joint outside the model's limits");
     app.add_option("--print-model", opt.print_model,
-                   "Print a built-in model (or a model file) as a TOML model file and exit")
+                   "Print a built-in model (or a model file, a URDF with --tip) as a model file of --format and exit")
         ->type_name("NAME|FILE");
+    app.add_option("--format", opt.model_format,
+                   "--print-model's format: toml (an armkit model file) or urdf (its chain as a URDF, the tool "
+                   "frame the link 'tool', for ROS tools)")
+        ->check(CLI::IsMember({"toml", "urdf"}))
+        ->capture_default_str();
     app.add_option("joints", opt.record, "One joint record as arguments: q1 .. qn");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
 
-    if (!opt.print_model.empty() && !opt.model.list_models) {
-        auto m = armcli::load_model("arm-fk", opt.print_model);
-        if (!m) return armcli::kExitUsage;
-        fmt::print("{}", arm::model_to_toml(*m));
-        return armcli::kExitOk;
-    }
+    if (!opt.print_model.empty() && !opt.model.list_models) return print_model(opt);
     int status = 0;
     auto model = armcli::model_prelude("arm-fk", opt.model, status);
     if (!model) return status;

@@ -7,7 +7,15 @@
 #include <cstdlib>
 #include <system_error>
 
+#include <fmt/ranges.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
 #include "arm/base/units.hpp"
+#include "arm/kinematics/chain.hpp"
+#include "arm/urdf/urdf_read.hpp"
 
 namespace armcli {
 
@@ -52,14 +60,52 @@ CLI::Validator in_range(const arm::NumberRange& range) {
         "in " + range.str());
 }
 
-void add_model_options(CLI::App& app, ModelOptions& opts) {
-    opts.option = app.add_option("-m,--model", opts.model,
-                                 fmt::format("Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or "
-                                             "a TOML model file; default ${}, else {}",
-                                             kModelVariable,
-                                             opts.model.empty() ? "none (both protocols, ids as ids)" : opts.model))
-                      ->type_name("NAME|FILE");
+namespace {
+
+void add_model_option(CLI::App& app, ModelOptions& opts, const std::string& description) {
+    opts.option = app.add_option("-m,--model", opts.model, description)->type_name("NAME|FILE");
     app.add_flag("--list-models", opts.list_models, "Print the built-in model names and exit");
+}
+
+}  // namespace
+
+void add_model_options(CLI::App& app, ModelOptions& opts) {
+    add_model_option(app, opts,
+                     fmt::format("Arm model: a built-in name (ai-arm, dc-arm, dc-arm-left) or "
+                                 "a TOML model file; default ${}, else {}",
+                                 kModelVariable,
+                                 opts.model.empty() ? "none (both protocols, ids as ids)" : opts.model));
+}
+
+void add_urdf_model_options(CLI::App& app, ModelOptions& opts) {
+    opts.urdf = true;
+    add_model_option(app, opts,
+                     fmt::format("Arm model: a built-in name (see --list-models), a TOML model file, or a URDF "
+                                 "file (NAME.urdf) with --tip; default ${}, else {}",
+                                 kModelVariable, opts.model));
+    app.add_option("--tip", opts.tip, "A URDF model: the link whose frame is the tool (one of its leaf links)")
+        ->type_name("LINK");
+    app.add_option("--base", opts.base, "A URDF model: the link the chain starts from (default its root link)")
+        ->type_name("LINK");
+}
+
+bool is_urdf_path(std::string_view name) { return name.size() > 5 && name.substr(name.size() - 5) == ".urdf"; }
+
+arm::Model urdf_model(const std::string& path, const std::string& base, const std::string& tip) {
+    std::ifstream in(path, std::ios::binary);
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (!in || in.bad()) throw arm::ModelError(path, 0, "", fmt::format("{}: cannot read the URDF file", path));
+    const std::string xml = text.str();
+    const arm::UrdfLinks links = arm::urdf_links(xml, path);
+    if (tip.empty())
+        throw arm::ModelError(path, 0, "tip",
+                              fmt::format("{}: a URDF model needs --tip LINK, the tool's link: one of its leaf links {}",
+                                          path, fmt::join(links.leaves, ", ")));
+    const std::string from = base.empty() ? links.root : base;
+    const std::filesystem::path p(path);
+    return arm::model_of_chain(arm::chain_from_urdf(xml, from, tip, path), p.stem().string(),
+                               fmt::format("the chain of {} from link {} to link {}", p.filename().string(), from, tip));
 }
 
 ModelChoice model_choice(const ModelOptions& opts) {
@@ -82,6 +128,10 @@ void print_model_list(std::FILE* out) {
 
 std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path) {
     try {
+        if (is_urdf_path(name_or_path))
+            throw arm::ModelError(name_or_path, 0, "", fmt::format("{}: {} reads no URDF model here (arm-fk and "
+                                                                   "arm-ik read one with --model and --tip)",
+                                                                   name_or_path, tool));
         return arm::resolve_model(name_or_path);
     } catch (const arm::ModelError& e) {
         fmt::print(stderr, "{}: {}\n", tool, e.what());
@@ -91,8 +141,17 @@ std::optional<arm::Model> load_model(std::string_view tool, const std::string& n
 
 std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts) {
     const ModelChoice choice = model_choice(opts);
+    if (opts.urdf && is_urdf_path(choice.name)) {
+        try {
+            return urdf_model(choice.name, opts.base, opts.tip);
+        } catch (const arm::ModelError& e) {
+            fmt::print(stderr, "{}: {}{}\n", tool, choice.from_variable ? "ARMKIT_MODEL: " : "", arm::printable_text(e.what()));
+            return std::nullopt;
+        }
+    }
     if (!choice.from_variable) return load_model(tool, choice.name);
     try {
+        if (is_urdf_path(choice.name)) return load_model(tool, choice.name);
         return arm::resolve_model(choice.name);
     } catch (const arm::ModelError& e) {
         fmt::print(stderr, "{}: {}: {}\n", tool, kModelVariable, e.what());

@@ -47,8 +47,22 @@ struct ModelOptions {
     std::string model = "ai-arm";
     bool list_models = false;
     const CLI::Option* option = nullptr;  //!< --model, set by add_model_options
+    //! The tool reads URDF models (add_urdf_options): --tip and --base name the chain.
+    bool urdf = false;
+    std::string tip, base;
 };
 void add_model_options(CLI::App& app, ModelOptions& opts);
+//! --model as add_model_options, and a model file ending in .urdf read as the chain from --base
+//! LINK (default the URDF's root link) to --tip LINK: a kinematics-only model (urdf_model). For the
+//! tools that compute with any chain (arm-fk, arm-ik).
+void add_urdf_model_options(CLI::App& app, ModelOptions& opts);
+
+//! Whether a --model value names a URDF file (it ends in .urdf).
+bool is_urdf_path(std::string_view name);
+//! The URDF file's chain from `base` (empty: the root link) to `tip` as a kinematics-only model
+//! (model_of_chain, named by the file's stem). Throws ModelError naming the file: unreadable, not a
+//! URDF, no such link, or `tip` empty (the message lists the URDF's leaf links, the tips to choose).
+arm::Model urdf_model(const std::string& path, const std::string& base, const std::string& tip);
 
 //! Which model a tool uses, and where that came from: --model when given, else $ARMKIT_MODEL
 //! when set and not empty (an empty value counts as unset), else the tool's default.
@@ -66,7 +80,7 @@ bool model_named(const ModelOptions& opts);
 void print_model_list(std::FILE* out);
 
 //! Resolves a model name or file; on failure prints "TOOL: message" and returns nullopt (the tool
-//! exits 2).
+//! exits 2). A URDF file is refused: only load_model(tool, ModelOptions) with `urdf` reads one.
 std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path);
 //! Resolves model_choice(opts); a bad $ARMKIT_MODEL is reported as "TOOL: ARMKIT_MODEL: message".
 std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts);

@@ -70,7 +70,7 @@ double manipulability(const ChainJacobian& jacobian, int rows) {
     return Eigen::JacobiSVD<Rows>(j).singularValues().prod();
 }
 
-Eigen::Isometry3d tool_transform(const ToolOffset& tool) {
+Eigen::Isometry3d tool_transform(const FrameOffset& tool) {
     Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
     t.translation() = tool.xyz;
     t.linear() = (Eigen::AngleAxisd(tool.rpy.z(), Eigen::Vector3d::UnitZ()) *
@@ -83,6 +83,7 @@ Eigen::Isometry3d tool_transform(const ToolOffset& tool) {
 SerialChain chain_of_model(const Model& model) {
     SerialChain chain;
     chain.convention = model.convention;
+    chain.base = tool_transform(model.base);
     chain.tool = tool_transform(model.tool);
     for (const Joint& j : model.joints) {
         ChainJoint c;
@@ -95,6 +96,48 @@ SerialChain chain_of_model(const Model& model) {
         chain.joints.push_back(c);
     }
     return chain;
+}
+
+FrameOffset offset_of_transform(const Eigen::Isometry3d& t) {
+    // R = Rz(yaw) Ry(pitch) Rx(roll): R20 = -sin(pitch), R00 = cos(yaw) cos(pitch), R10 = sin(yaw)
+    // cos(pitch), R21 = cos(pitch) sin(roll), R22 = cos(pitch) cos(roll).
+    const Eigen::Matrix3d r = t.linear();
+    FrameOffset o;
+    o.xyz = t.translation();
+    const double cos_pitch = std::hypot(r(0, 0), r(1, 0));
+    o.rpy.y() = std::atan2(-r(2, 0), cos_pitch);
+    if (cos_pitch > 1e-12) {
+        o.rpy.z() = std::atan2(r(1, 0), r(0, 0));
+        o.rpy.x() = std::atan2(r(2, 1), r(2, 2));
+    } else {
+        // Pitch ±90 deg: only roll ∓ yaw is fixed, so yaw is taken 0; then R = Ry(pitch) Rx(roll),
+        // whose middle row is (0, cos(roll), -sin(roll)).
+        o.rpy.z() = 0;
+        o.rpy.x() = std::atan2(-r(1, 2), r(1, 1));
+    }
+    return o;
+}
+
+Model model_of_chain(const SerialChain& chain, std::string name, std::string description) {
+    Model m;
+    m.name = std::move(name);
+    m.description = std::move(description);
+    m.protocol = Protocol::none;
+    m.has_gripper = false;
+    m.convention = chain.convention;
+    m.base = offset_of_transform(chain.base);
+    m.tool = offset_of_transform(chain.tool);
+    for (const ChainJoint& c : chain.joints) {
+        Joint j;
+        j.name = c.name;
+        j.type = c.type;
+        j.dh = c.dh;
+        j.min = c.min;
+        j.max = c.max;
+        j.max_speed = c.max_velocity;
+        m.joints.push_back(j);
+    }
+    return m;
 }
 
 }  // namespace arm

@@ -92,7 +92,7 @@ inline DhLinks dh_links(const SerialChain& chain) {
 }
 
 //! A model's links (model.hpp: the same fields as a chain's, without building one, so no heap
-//! allocation): its convention, its joints' rows and types, its tool offset; the base is frame 0.
+//! allocation): its convention, its joints' rows and types, its base and tool offsets.
 inline DhLinks dh_links(const Model& model) {
     DhLinks l;
     l.convention = model.convention;
@@ -102,6 +102,7 @@ inline DhLinks dh_links(const Model& model) {
         l.link[i] = {std::cos(j.dh.alpha), std::sin(j.dh.alpha), j.dh.a, j.dh.d, j.dh.theta_offset,
                      j.type == JointType::revolute};
     }
+    l.base = rigid_of(tool_transform(model.base));
     l.tool = rigid_of(tool_transform(model.tool));
     return l;
 }

@@ -13,12 +13,13 @@ namespace arm {
 namespace {
 
 // The thesis's structure (Table 3.1: five revolute joints in standard DH, twists -90, 90, -90,
-// 90, 0, every a = 0, d1 = d2 = d4 = 0, no tool offset; model.hpp's has_thesis_structure, whose
+// 90, 0, every a = 0, d1 = d2 = d4 = 0, no base or tool offset; model.hpp's has_thesis_structure, whose
 // d3, d5 > 0 the closed form does not need). Then Rot(x, -90°) Rot(z, θ) Rot(x, 90°) = Rot(y, θ) and the
 // chain is R = Rz(θ1) Ry(θ2) Rz(θ3) Ry(θ4) Rz(θ5), p = d3 u + d5 a (docs/kinematics.md).
 ARM_INLINE bool thesis_structure(const Model& m) {
     if (m.joints.size() != static_cast<size_t>(kThesisJointCount) ||
-        m.convention != DhConvention::standard || !m.tool.xyz.isZero(0) || !m.tool.rpy.isZero(0))
+        m.convention != DhConvention::standard || !m.tool.xyz.isZero(0) || !m.tool.rpy.isZero(0) ||
+        !m.base.xyz.isZero(0) || !m.base.rpy.isZero(0))
         return false;
     constexpr double kHalfPi = kPi / 2;
     const double alpha[kThesisJointCount] = {-kHalfPi, kHalfPi, -kHalfPi, kHalfPi, 0};

@@ -344,18 +344,19 @@ Eigen::Vector3d read_triple(const TomlReader& r, const toml::table& t, std::stri
     return v;
 }
 
-ToolOffset read_tool(const TomlReader& r, const toml::node* n) {
-    const toml::table& t = r.table(n, "tool");
-    r.only_keys(t, {"xyz_mm", "rpy_deg"}, "tool");
-    ToolOffset tool;
-    tool.xyz = read_triple(r, t, "xyz_mm", "tool.xyz_mm", field_range::kLinkMm);
-    tool.rpy = read_triple(r, t, "rpy_deg", "tool.rpy_deg", field_range::kAngleDeg) * deg_to_rad(1.0);
-    return tool;
+// [tool] or [base]: xyz_mm and rpy_deg.
+FrameOffset read_offset(const TomlReader& r, const toml::node* n, const std::string& key) {
+    const toml::table& t = r.table(n, key);
+    r.only_keys(t, {"xyz_mm", "rpy_deg"}, key);
+    FrameOffset offset;
+    offset.xyz = read_triple(r, t, "xyz_mm", key + ".xyz_mm", field_range::kLinkMm);
+    offset.rpy = read_triple(r, t, "rpy_deg", key + ".rpy_deg", field_range::kAngleDeg) * deg_to_rad(1.0);
+    return offset;
 }
 
 Model read_model(const TomlReader& r, const toml::table& root) {
     r.only_keys(root, {"name", "description", "protocol", "arm_id", "dh_convention", "serial",
-                       "tool", "joint", "gripper"},
+                       "base", "tool", "joint", "gripper"},
                 "");
     Model m;
     m.name = r.string(r.need(root, "name", "name", nullptr), "name");
@@ -363,7 +364,8 @@ Model read_model(const TomlReader& r, const toml::table& root) {
     m.protocol = read_protocol(r, r.need(root, "protocol", "protocol", nullptr));
     if (auto v = root.get("arm_id")) m.arm_id = r.integer(v, "arm_id", field_range::kArmId);
     if (auto v = root.get("dh_convention")) m.convention = read_convention(r, v);
-    if (auto v = root.get("tool")) m.tool = read_tool(r, v);
+    if (auto v = root.get("base")) m.base = read_offset(r, v, "base");
+    if (auto v = root.get("tool")) m.tool = read_offset(r, v, "tool");
     const bool bus = m.protocol != Protocol::none;
     if (auto v = root.get("serial")) {
         const toml::table& s = r.table(v, "serial");
@@ -569,6 +571,7 @@ void check_model_fields(const Model& m, Bad&& bad) {
         bad(why.substr(0, colon), "the DC protocol's arm packets carry five joints of the thesis's "
                                   "structure: " + why.substr(colon + 2));
     }
+    if (!m.base.xyz.allFinite() || !m.base.rpy.allFinite()) bad("base", "must be finite");
     if (!m.tool.xyz.allFinite() || !m.tool.rpy.allFinite()) bad("tool", "must be finite");
 }
 
@@ -663,6 +666,8 @@ std::optional<StructureFault> thesis_fault(const Model& m) {
         return StructureFault{0, "joint", "must be five joints"};
     if (m.convention != DhConvention::standard)
         return StructureFault{0, "dh_convention", "must be standard"};
+    if (m.base.xyz != Eigen::Vector3d::Zero() || m.base.rpy != Eigen::Vector3d::Zero())
+        return StructureFault{0, "base", "must be no offset (the closed form's base frame is frame 0)"};
     if (m.tool.xyz != Eigen::Vector3d::Zero() || m.tool.rpy != Eigen::Vector3d::Zero())
         return StructureFault{0, "tool", "must be no offset (the closed form's tool frame is frame 5)"};
     for (int i = 0; i < kThesisJointCount; ++i) {
@@ -718,6 +723,13 @@ std::string model_to_toml(const Model& m) {
                      m.convention == DhConvention::modified ? "modified" : "standard");
     o << fmt::format("[serial]\nbaud = {}\nreturn_delay_us = {}\n", m.serial.baud,
                      num(m.serial.return_delay_us));
+    // Only a model with a base offset (one read from a URDF) has [base]: the built-ins print as before.
+    if (m.base.xyz != Eigen::Vector3d::Zero() || m.base.rpy != Eigen::Vector3d::Zero())
+        o << fmt::format("\n[base]   # frame 0 in the world frame: Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll)\n"
+                         "xyz_mm = [{}, {}, {}]\nrpy_deg = [{}, {}, {}]\n",
+                         num(m.base.xyz.x()), num(m.base.xyz.y()), num(m.base.xyz.z()),
+                         num(rad_to_deg(m.base.rpy.x())), num(rad_to_deg(m.base.rpy.y())),
+                         num(rad_to_deg(m.base.rpy.z())));
     o << fmt::format("\n[tool]   # the tool frame in the last joint's frame\nxyz_mm = [{}, {}, {}]\n"
                      "rpy_deg = [{}, {}, {}]\n",
                      num(m.tool.xyz.x()), num(m.tool.xyz.y()), num(m.tool.xyz.z()),

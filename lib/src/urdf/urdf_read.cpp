@@ -122,4 +122,14 @@ SerialChain chain_from_urdf(std::string_view xml, const std::string& base_link, 
     return chain;
 }
 
+UrdfLinks urdf_links(std::string_view xml, const std::string& origin) {
+    const urdf::ModelInterfaceSharedPtr model = parse(xml, origin);
+    UrdfLinks links;
+    if (const urdf::LinkConstSharedPtr root = model->getRoot()) links.root = root->name;
+    for (const auto& [name, link] : model->links_)
+        if (link->child_joints.empty()) links.leaves.push_back(name);
+    std::sort(links.leaves.begin(), links.leaves.end());
+    return links;
+}
+
 }  // namespace arm

@@ -66,11 +66,18 @@ ChainJacobian chain_jacobian(const SerialChain& chain, const ChainVector& q,
 //! the position rows only, for arms of fewer than six joints), 0 at a singularity.
 double manipulability(const ChainJacobian& jacobian, int rows = 6);
 
-//! Any model (model.hpp) as a chain: its convention, joint types, DH rows, limits, speeds and
-//! tool offset (tool_transform); the base is the model's frame 0.
+//! Any model (model.hpp) as a chain: its convention, joint types, DH rows, limits, speeds, base
+//! and tool offsets (tool_transform).
 SerialChain chain_of_model(const Model& model);
 
-//! The model's tool offset as a transform: Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll) [mm].
-Eigen::Isometry3d tool_transform(const ToolOffset& tool);
+//! A kinematics-only model (protocol none, no gripper) of the chain: its convention, joints
+//! (names, types, DH rows, limits, speeds; no acceleration limits), base and tool as offsets
+//! (offset_of_transform). chain_of_model gives the chain back, to rounding.
+Model model_of_chain(const SerialChain& chain, std::string name, std::string description);
+
+//! A frame offset (the model's tool or base) as a transform: Trans(xyz) Rz(yaw) Ry(pitch) Rx(roll) [mm].
+Eigen::Isometry3d tool_transform(const FrameOffset& tool);
+//! The offset of a transform: tool_transform(offset_of_transform(t)) is t, to rounding.
+FrameOffset offset_of_transform(const Eigen::Isometry3d& t);
 
 }  // namespace arm

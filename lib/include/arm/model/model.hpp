@@ -117,12 +117,14 @@ struct SerialDefaults {
     double return_delay_us = 0;  //!< device's reply delay [µs]
 };
 
-//! The tool frame in the last DH frame: a translation, then roll-pitch-yaw (fixed axes x, y, z:
+//! A fixed frame in the frame before it: a translation, then roll-pitch-yaw (fixed axes x, y, z:
 //! R = Rz(yaw) Ry(pitch) Rx(roll)).
-struct ToolOffset {
+struct FrameOffset {
     Eigen::Vector3d xyz = Eigen::Vector3d::Zero();  //!< [mm]
     Eigen::Vector3d rpy = Eigen::Vector3d::Zero();  //!< roll, pitch, yaw [rad]
 };
+//! The tool frame in the last DH frame.
+using ToolOffset = FrameOffset;
 
 struct Model {
     std::string name;
@@ -131,6 +133,9 @@ struct Model {
     int arm_id = 0;  //!< DC protocol ARM field: 1 right, 2 left; 0 for Dynamixel arms
     DhConvention convention = DhConvention::standard;
     std::vector<Joint> joints;  //!< 1 to kMaxJoints, base to tool
+    //! Frame 0 (the first DH frame) in the world frame: zero for the built-ins; a URDF's chain
+    //! (arm-fk --model robot.urdf) starts at its base link, rarely at a DH frame.
+    FrameOffset base;
     ToolOffset tool;
     //! False only for a kinematics-only model (Protocol::none) whose file has no [gripper].
     bool has_gripper = true;
@@ -188,7 +193,7 @@ inline int joint_count(const Model& model) { return static_cast<int>(model.joint
 //! True when the model has the thesis's joint structure, which the closed-form FK and IK, the
 //! grasp planner and the DC protocol's arm packets are derived for: five revolute joints in
 //! standard DH with α = -90, 90, -90, 90, 0 deg, every a = 0, d1 = d2 = d4 = 0, d3 > 0, d5 > 0
-//! (a spherical shoulder, an elbow, a forearm roll and a wrist; Table 3.1), no tool offset.
+//! (a spherical shoulder, an elbow, a forearm roll and a wrist; Table 3.1), no base or tool offset.
 bool has_thesis_structure(const Model& model);
 //! Why the bus code cannot drive the model (motion records, packet targets, the request guard,
 //! settling), or an empty string: it drives five joints and a gripper (the thesis arms' layout)

@@ -8,6 +8,7 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "arm/kinematics/chain.hpp"
 
@@ -22,5 +23,13 @@ inline constexpr double kContinuousJointRange = kPi;
 //! axis is zero, or there are not 1 to kMaxChainJoints moving joints.
 SerialChain chain_from_urdf(std::string_view xml, const std::string& base_link, const std::string& tip_link,
                             const std::string& origin);
+
+//! A URDF's root link and its leaf links (those no joint leaves), the leaves in name order: what a
+//! tool names when it is not told which chain to read. Throws ModelError as chain_from_urdf.
+struct UrdfLinks {
+    std::string root;
+    std::vector<std::string> leaves;
+};
+UrdfLinks urdf_links(std::string_view xml, const std::string& origin);
 
 }  // namespace arm
