@@ -60,12 +60,17 @@ bad "$tmp/type.toml" "$(lineof "$tmp/type.toml" 'd_mm = "long"')" "joint\[5\].dh
 # An unknown key (a typo).
 sed '0,/max_speed_deg_s/s//max_sped_deg_s/' "$tmp/ai-arm.toml" > "$tmp/key.toml"
 bad "$tmp/key.toml" "$(lineof "$tmp/key.toml" 'max_sped_deg_s')" "max_sped_deg_s"
-# A twist the closed-form IK is not derived for: any chain is a model (arm-fk answers), but
-# arm-ik's closed form refuses it, naming the field.
+# A twist the closed-form IK is not derived for: any chain is a model (arm-fk answers), arm-ik
+# solves it numerically (FK of the answer is the point), and --solver closed refuses it, naming
+# the field.
 sed '0,/alpha_deg = 90.0/s//alpha_deg = 45.0/' "$tmp/ai-arm.toml" > "$tmp/alpha.toml"
 "$FK" --model "$tmp/alpha.toml" 0 0 0 0 0 > /dev/null 2> "$tmp/err" || fail "arm-fk refused a 45-degree twist: $(cat "$tmp/err")"
-"$IK" --model "$tmp/alpha.toml" 0 0 730 > /dev/null 2> "$tmp/err"; rc=$?
-[ $rc -eq 2 ] && grep -q "joint\[2\].dh.alpha_deg" "$tmp/err" || fail "arm-ik on a 45-degree twist: exit $rc: $(cat "$tmp/err")"
+point=$("$FK" --model "$tmp/alpha.toml" 20 30 40 50 60)
+out=$("$IK" --model "$tmp/alpha.toml" --restarts 50 --precision 6 $point | "$FK" --model "$tmp/alpha.toml") ||
+  fail "arm-ik on a 45-degree twist: exit $?"
+[ "$out" = "$point" ] || fail "arm-ik on a 45-degree twist: FK of the answer '$out', want '$point'"
+"$IK" --model "$tmp/alpha.toml" --solver closed 0 0 730 > /dev/null 2> "$tmp/err"; rc=$?
+[ $rc -eq 2 ] && grep -q "joint\[2\].dh.alpha_deg" "$tmp/err" || fail "arm-ik --solver closed on a 45-degree twist: exit $rc: $(cat "$tmp/err")"
 # Values that parse but are invalid: limits out of order.
 sed '0,/limits_deg = \[-149.0, 149.0\]/s//limits_deg = [149.0, -149.0]/' "$tmp/ai-arm.toml" > "$tmp/limits.toml"
 bad "$tmp/limits.toml" "$(lineof "$tmp/limits.toml" 'limits_deg = \[149.0, -149.0\]')" "joint\[1\].limits_deg"

@@ -89,8 +89,11 @@ TEST(UrdfModel, FkIsKdlParsersFromTheRootAndFromALinkBelowIt) {
     EXPECT_LT(worst_against_kdl(m, "world", 3000), 1e-9);
     EXPECT_LT(worst_against_kdl(armcli::urdf_model(path, "base", "flange"), "base", 3000), 1e-9);
 
-    // Written as a model file and read back: the same arm.
-    const Model back = parse_model_toml(model_to_toml(m), "back.toml");
+    // Written as a model file and read back: the same arm, its [base] kept. A URDF states no
+    // acceleration limits, which a model file needs: the test gives them.
+    Model with_accel = m;
+    for (Joint& j : with_accel.joints) j.max_accel = 1;
+    const Model back = parse_model_toml(model_to_toml(with_accel), "back.toml");
     JointVector q(3);
     q << 0.3, -0.7, 42;
     EXPECT_TRUE(forward_kinematics(back, q).isApprox(forward_kinematics(m, q), 1e-12));

@@ -46,7 +46,9 @@ TEST(NumericIkAll, DistinctUr5SolutionsEachMeetThePose) {
             EXPECT_LE(Eigen::AngleAxisd(got.linear().transpose() * target.linear()).angle(), 1e-4) << k;
             for (size_t j = 0; j < i; ++j)
                 EXPECT_GT((sols[i] - sols[j]).cwiseAbs().maxCoeff(), kDistinctJointRad) << k << ": " << i << " = " << j;
-            if (i) EXPECT_GE((sols[i] - truth).squaredNorm(), (sols[i - 1] - truth).squaredNorm()) << k;
+            if (i) {
+                EXPECT_GE((sols[i] - truth).squaredNorm(), (sols[i - 1] - truth).squaredNorm()) << k;
+            }
         }
         // The UR5's joints span ±2π: each of the eight branches has several representatives.
         EXPECT_GE(sols.size(), 2u) << k;
@@ -98,7 +100,9 @@ TEST(NumericIkLimits, TellsTheLimitsFromTheReach) {
     // The shoulder and elbow stay within ±90 deg in front; only the yaw can put the arm behind.
     // (A shoulder tipped back over 90 deg is the other way: the first joint outside is named.)
     EXPECT_TRUE(v.joint == 0 || v.joint == 1) << v.joint;
-    if (v.joint == 0) EXPECT_NEAR(std::abs(v.value), kPi, 1e-3);
+    if (v.joint == 0) {
+        EXPECT_NEAR(std::abs(v.value), kPi, 1e-3);
+    }
     EXPECT_LE((chain_fk(chain_without_limits(c), v.q).translation() - behind.translation()).norm(), 1e-2);
     // (0, 380, 100): 380 mm from the shoulder (0, 0, 100), past the 200 + 150 = 350 mm the links
     // reach, though within the 450 mm bound of the reach test: no answer even without the limits.
@@ -132,7 +136,12 @@ TEST(NumericIkAll, AgreesWithTheClosedFormOnTheThesisArms) {
         const Model m = *builtin_model(name);
         const SerialChain c = chain_of_model(m);
         std::mt19937_64 rng(33);
-        NumericIkOptions o = counted(0);  // one descent: the seed's basin
+        // One descent (the seed's basin), to tolerances far below the default ones, so that the
+        // joints themselves converge (1e-4 rad near a singularity leaves them 0.2 deg apart).
+        NumericIkOptions o = counted(0);
+        o.position_tolerance_mm = 1e-8;
+        o.orientation_tolerance_rad = 1e-11;
+        o.max_iterations = 200;
         int compared = 0;
         for (int k = 0; k < 300; ++k) {
             const ChainVector truth = random_inside(c, rng);
@@ -142,7 +151,7 @@ TEST(NumericIkAll, AgreesWithTheClosedFormOnTheThesisArms) {
             if (closed.status != IkStatus::ok || closed.singular) continue;
             const NumericIkResult numeric = numeric_ik(c, target, seed, o);
             ASSERT_EQ(numeric.status, NumericIkStatus::ok) << name << " " << k;
-            EXPECT_LT((numeric.q - closed.q).cwiseAbs().maxCoeff(), deg_to_rad(0.01)) << name << " " << k;
+            EXPECT_LT((numeric.q - closed.q).cwiseAbs().maxCoeff(), 1e-6) << name << " " << k;
             for (const ChainVector& q : {ChainVector(closed.q), numeric.q}) {
                 const Eigen::Isometry3d got = forward_kinematics(m, q);
                 EXPECT_LE((got.translation() - target.translation()).norm(), 1e-2) << name << " " << k;
