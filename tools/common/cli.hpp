@@ -49,7 +49,7 @@ struct ModelOptions {
     const CLI::Option* option = nullptr;  //!< --model, set by add_model_options
     //! The tool reads URDF models (add_urdf_options): --tip and --base name the chain.
     bool urdf = false;
-    std::string tip, base;
+    std::string tip = {}, base = {};  // initialised, so that tools may brace-initialise the options
 };
 void add_model_options(CLI::App& app, ModelOptions& opts);
 //! --model as add_model_options, and a model file ending in .urdf read as the chain from --base
