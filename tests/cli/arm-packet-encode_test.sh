@@ -96,3 +96,22 @@ done
 man -l "$SRC/man/arm-packet-encode.1" > /dev/null 2>&1 || MANWIDTH=80 groff -man -Tutf8 "$SRC/man/arm-packet-encode.1" > /dev/null \
     || fail "man page does not render"
 echo "arm-packet-encode: all checks passed"
+
+# A live pipeline (arm-record | arm-packet-encode | arm-send): each record's packet comes out
+# while standard input is still open, a pipe and not a terminal, not when 64 KiB have gathered or
+# the input ends; the same for a record-loop tool (arm-fk). The second record checks that the
+# reader keeps going after the pause.
+python3 - "$ENC" "$BIN/arm-fk" <<'PY' || fail "a record in a live pipe was held back"
+import select, subprocess, sys
+for tool, args, record in ((sys.argv[1], ["--model", "ai-arm", "--format", "hex"], b"ping 1\n"),
+                           (sys.argv[2], ["--model", "ai-arm"], b"0 0 0 0 0\n")):
+    p = subprocess.Popen([tool] + args, stdin=subprocess.PIPE, stdout=subprocess.PIPE)
+    for _ in range(2):
+        p.stdin.write(record)
+        p.stdin.flush()
+        ready, _, _ = select.select([p.stdout], [], [], 20)
+        assert ready, f"{tool}: no answer within 20 s while its input stays open"
+        assert p.stdout.readline().strip(), tool
+    p.stdin.close()
+    assert p.wait(20) == 0, tool
+PY

@@ -63,7 +63,19 @@ set +e; wait "$pid"; rc=$?; set -e
 grep -qvxE '(0\.000 ){5}t=[0-9]+\.[0-9]{3}' "$T/int.out" && fail "SIGINT: a cut record: $(tail -2 "$T/int.out")"
 grep -q '^arm-record: [0-9]* samples of 5 joints' "$T/int.err" || fail "SIGINT: summary: $(cat "$T/int.err")"
 
+# SIGHUP (a dropped session): 129, the records written whole and the summary, as for SIGINT.
+timeout 60 "$B/arm-record" --port sim --rate 100 > "$T/hup.out" 2> "$T/hup.err" &
+pid=$!
+sleep 1
+kill -HUP "$pid"
+set +e; wait "$pid"; rc=$?; set -e
+[ "$rc" = 129 ] || fail "SIGHUP: exit $rc: $(cat "$T/hup.err")"
+[ "$(wc -l < "$T/hup.out")" -ge 2 ] || fail "SIGHUP: records: $(cat "$T/hup.out")"
+grep -q '^arm-record: [0-9]* samples of 5 joints' "$T/hup.err" || fail "SIGHUP: summary: $(cat "$T/hup.err")"
+
 # Refusals (docs/cli.md): usage 2, a port that cannot be opened 3.
+expect_rc 2 R --port sim --servos XM430-W350:1@57600 -n 1
+grep -q -- '@BAUD (57600 bit/s for XM430-W350): one port has one rate, give --baud' "$T/err" || fail "@BAUD: $(cat "$T/err")"
 expect_rc 2 R --port sim --keep-limp
 grep -q -- '--keep-limp goes with --teach' "$T/err" || fail "--keep-limp: $(cat "$T/err")"
 expect_rc 2 R --port sim --model dc-arm -n 1

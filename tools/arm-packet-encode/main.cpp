@@ -195,7 +195,8 @@ int main(int argc, char** argv) {
     } else {
         // A person typing, or a pipeline partner waiting for each packet: flush per record.
         out.set_line_buffered(isatty(STDIN_FILENO));
-        armcli::LineReader reader(stdin);
+        // A live producer (arm-record, arm-traj): what its records made goes out when it pauses.
+        armcli::LineReader reader = armcli::stdin_line_reader(&out);
         std::string_view line;
         while (reader.next(line)) {
             std::string_view record = armcli::strip_comment(line);

@@ -29,6 +29,12 @@ constexpr int kDefaultServoBaud = 1'000'000;
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int sig) { g_stop = sig; }
 
+// A message on stderr that never throws (fmt::print throws when stderr is a closed pipe): the
+// paths that put the torque back on must reach that write whatever happened to stderr.
+void say(std::string_view message) {
+    std::fprintf(stderr, "%s: %s\n", kTool, arm::printable_text(message).c_str());
+}
+
 struct Options {
     std::string port, servos, protocol, read = "fast", clock = "first";
     armcli::ModelOptions model;
@@ -102,6 +108,13 @@ Setup servo_setup(const CLI::App& app, const Options& opt) {
     }
     std::vector<arm::monitor::IdServo> ids;
     for (const arm::sim::ServoGroup& g : groups) {
+        // One port, one rate: a group's @BAUD would be honoured by --port sim and ignored by a
+        // real port, so it is refused everywhere.
+        if (g.baud != 0) {
+            s.status = usage(fmt::format("--servos: @BAUD ({} bit/s for {}): one port has one rate, give --baud",
+                                         g.baud, g.model->name));
+            return s;
+        }
         if (!opt.protocol.empty() && g.model->protocol != (opt.protocol == "dxl2" ? 2 : 1)) {
             s.status = usage(fmt::format("--servos: {} speaks Protocol {}.0, not --protocol {}", g.model->name,
                                          g.model->protocol, opt.protocol));
@@ -260,11 +273,15 @@ static int run(int argc, char** argv) {
     Setup s = opt.servos.empty() ? model_setup(opt) : servo_setup(app, opt);
     if (!s.port) return s.status;
 
+    // SA_RESTART: a signal that comes while a record is being written to a full pipe must not
+    // fail that write (glibc would drop the buffer); the sampling's own waits return on it.
+    // SIGHUP and SIGQUIT too (a dropped ssh session): every one of them ends the run with the
+    // records written and, with --teach, the torque back on.
     struct sigaction sa {};
     sa.sa_handler = on_signal;
+    sa.sa_flags = SA_RESTART;
     sigemptyset(&sa.sa_mask);
-    sigaction(SIGINT, &sa, nullptr);
-    sigaction(SIGTERM, &sa, nullptr);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) sigaction(sig, &sa, nullptr);
     // A reader that went away (arm-record | head) shows as a failed write, checked per record.
     signal(SIGPIPE, SIG_IGN);
 
@@ -272,10 +289,10 @@ static int run(int argc, char** argv) {
     if (opt.teach) {
         const arm::setup::Outcome off = arm::monitor::torque_off(*s.port, s.joints.all, link);
         if (!off.ok()) {
-            fmt::print(stderr, "{}: --teach: torque off: {}\n", kTool, arm::printable_text(off.message));
+            say("--teach: torque off: " + off.message);
             // Whatever did switch off is switched back on: a failed start leaves no servo limp.
             const arm::setup::Outcome on = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
-            if (!on.ok()) fmt::print(stderr, "{}: --teach: torque on: {}\n", kTool, arm::printable_text(on.message));
+            if (!on.ok()) say("--teach: torque on: " + on.message);
             return outcome_status(off);
         }
     }
@@ -284,19 +301,30 @@ static int run(int argc, char** argv) {
                                               : opt.read == "plain" ? arm::monitor::ReadPreference::plain
                                                                     : arm::monitor::ReadPreference::fast;
     arm::monitor::Recorder recorder(*s.port, s.joints, link, period, pref);
-    int status = record(opt, s, recorder);
+    int status = armcli::kExitIo;
+    // Whatever ends the sampling (an exception from a failed write included), the torque goes
+    // back on before anything else: a taught arm is never left limp by an error.
+    try {
+        status = record(opt, s, recorder);
+    } catch (const std::exception& e) {
+        say(e.what());
+    }
     if (opt.teach && !opt.keep_limp) {
         const arm::setup::Outcome on = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
         if (!on.ok()) {
-            fmt::print(stderr, "{}: --teach: torque on: {}\n", kTool, arm::printable_text(on.message));
+            say("--teach: torque on: " + on.message);
             status = worst(status, outcome_status(on));
         }
     }
     if (!opt.quiet) fmt::print(stderr, "{}: {}\n", kTool, recorder.summary());
     if (status != armcli::kExitOk) return status;
-    if (g_stop == SIGINT) return armcli::kExitInterrupted;
-    if (g_stop == SIGTERM) return armcli::kExitTerminated;
-    return armcli::kExitOk;
+    switch (g_stop) {
+        case SIGINT: return armcli::kExitInterrupted;
+        case SIGTERM: return armcli::kExitTerminated;
+        case SIGHUP: return armcli::kExitHangup;
+        case SIGQUIT: return armcli::kExitQuit;
+        default: return armcli::kExitOk;
+    }
 }
 
 int main(int argc, char** argv) {
@@ -304,7 +332,7 @@ int main(int argc, char** argv) {
     try {
         return run(argc, argv);
     } catch (const std::exception& e) {
-        fmt::print(stderr, "{}: {}\n", kTool, arm::printable_text(e.what()));
+        say(e.what());
         return armcli::kExitIo;
     }
 }

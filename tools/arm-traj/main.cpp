@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
         if (!timer.take(rec, line)) return false;
         written = out.end_record() && writer.written();
         return written;
-    });
+    }, &out);
     if (!read) return armcli::kExitIo;
     if (!written || !out.flush()) {
         report.error("cannot write to standard output");

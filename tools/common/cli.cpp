@@ -1,7 +1,10 @@
 #include "cli.hpp"
 
 #include <fmt/ranges.h>
+#include <poll.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <charconv>
 #include <cmath>
@@ -272,11 +275,28 @@ void Reporter::error(std::string_view message) const {
 }
 
 bool Output::flush() {
+    if (failed_) return false;
     if (buf_.size() == 0) return true;
     size_t wrote = std::fwrite(buf_.data(), 1, buf_.size(), out_);
     bool ok = wrote == buf_.size() && std::fflush(out_) == 0;
     buf_.clear();
     return ok;
+}
+
+arm::records::LineReader stdin_line_reader(Output* out) {
+    return arm::records::LineReader([out](char* into, size_t size, bool& failed) -> size_t {
+        if (out) {
+            pollfd p{STDIN_FILENO, POLLIN, 0};
+            if (::poll(&p, 1, 0) == 0) out->flush_before_waiting();  // nothing ready: it will wait
+        }
+        for (;;) {
+            const ssize_t got = ::read(STDIN_FILENO, into, size);
+            if (got >= 0) return static_cast<size_t>(got);
+            if (errno == EINTR) continue;
+            failed = true;
+            return 0;
+        }
+    });
 }
 
 void append_number(fmt::memory_buffer& buf, double value, int precision) {

@@ -12,6 +12,7 @@
 #include "arm/base/number_range.hpp"
 #include "arm/model/model.hpp"
 #include "arm/records/error_limit.hpp"
+#include "arm/records/line_reader.hpp"
 #include "exit_codes.hpp"
 
 namespace armcli {
@@ -161,13 +162,25 @@ public:
     bool flush();
     //! Flush after every record so a person (or a pipeline partner) sees answers at once.
     void set_line_buffered(bool on) { line_buffered_ = on; }
-    bool end_record() { return line_buffered_ ? flush() : maybe_flush(); }
+    bool end_record() { return !failed_ && (line_buffered_ ? flush() : maybe_flush()); }
+    //! Writes what is held because the input has paused: a live pipeline (arm-record |
+    //! arm-packet-encode | arm-send) gets each answer when its record came, while a file or a
+    //! fast producer still gets large blocks. A failure shows at the next end_record or flush.
+    void flush_before_waiting() { failed_ = !flush() || failed_; }
 
 private:
     std::FILE* out_;
     fmt::memory_buffer buf_;
     bool line_buffered_ = false;
+    bool failed_ = false;  //!< a write failed (glibc then drops what it held)
 };
+
+//! Standard input's lines (LineReader) read with read(2), which returns what a live pipeline
+//! partner has written (arm-record | arm-packet-encode | arm-send) at once, where fread waits for
+//! 64 KiB. With `out`, what is held there is written out whenever standard input has nothing
+//! ready (Output::flush_before_waiting): a partner gets each answer when its record came, a fast
+//! producer or a file still large blocks.
+arm::records::LineReader stdin_line_reader(Output* out = nullptr);
 
 //! Appends a number with `precision` decimals, never "-0.000".
 void append_number(fmt::memory_buffer& buf, double value, int precision);

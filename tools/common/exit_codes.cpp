@@ -15,7 +15,9 @@ std::string_view meaning(Exit status) {
         case kExitIo: return "I/O error";
         case kExitNoReply: return "no reply from a device";
         case kExitDeviceError: return "a device replied with an error";
+        case kExitHangup: return "stopped by SIGHUP";
         case kExitInterrupted: return "stopped by SIGINT";
+        case kExitQuit: return "stopped by SIGQUIT";
         case kExitTerminated: return "stopped by SIGTERM";
     }
     return "";
@@ -39,9 +41,10 @@ constexpr Exit kSettingUp[] = {kExitOk, kExitBadRecord, kExitUsage, kExitIo, kEx
 constexpr Exit kWatching[] = {kExitOk, kExitUsage, kExitIo, kExitNoReply, kExitInterrupted, kExitTerminated};
 
 // arm-record: runs until --samples, --duration or a signal; a servo that did not answer (a
-// sample without its value, or --teach's torque writes), a servo's error status (--teach).
-constexpr Exit kRecording[] = {kExitOk,      kExitUsage,       kExitIo,         kExitNoReply,
-                               kExitDeviceError, kExitInterrupted, kExitTerminated};
+// sample without its value, or --teach's torque writes), a servo's error status (--teach); it
+// also ends on SIGHUP and SIGQUIT, with the torque back on (a taught arm left by a dropped session).
+constexpr Exit kRecording[] = {kExitOk,          kExitUsage,  kExitIo,          kExitNoReply,     kExitDeviceError,
+                               kExitHangup,      kExitInterrupted, kExitQuit,   kExitTerminated};
 
 struct ToolExits {
     std::string_view tool;

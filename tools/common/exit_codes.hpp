@@ -16,7 +16,9 @@ enum Exit : int {
     kExitIo = 3,            //!< port cannot be opened, write failed, device gone
     kExitNoReply = 4,       //!< no reply from the device after the retries
     kExitDeviceError = 5,   //!< the device replied with an error status
+    kExitHangup = 129,      //!< stopped by SIGHUP (arm-record: a dropped terminal or ssh session)
     kExitInterrupted = 130, //!< stopped by SIGINT (the shell's 128 + signal number)
+    kExitQuit = 131,        //!< stopped by SIGQUIT
     kExitTerminated = 143,  //!< stopped by SIGTERM
 };
 

@@ -4,7 +4,14 @@
 
 namespace arm::records {
 
-LineReader::LineReader(std::FILE* in) : in_(in), buf_(1 << 16) {}
+LineReader::LineReader(std::FILE* in)
+    : LineReader([in](char* into, size_t size, bool& failed) {
+          const size_t got = std::fread(into, 1, size, in);
+          failed = got == 0 && std::ferror(in) != 0;
+          return got;
+      }) {}
+
+LineReader::LineReader(Source source) : source_(std::move(source)), buf_(1 << 16) {}
 
 bool LineReader::next(std::string_view& line) {
     for (;;) {
@@ -25,11 +32,12 @@ bool LineReader::next(std::string_view& line) {
         begin_ = 0;
         end_ = partial;
         if (end_ == buf_.size()) buf_.resize(buf_.size() * 2);
-        size_t got = std::fread(buf_.data() + end_, 1, buf_.size() - end_, in_);
+        bool failed = false;
+        const size_t got = source_(buf_.data() + end_, buf_.size() - end_, failed);
         end_ += got;
         if (got == 0) {
             eof_ = true;
-            failed_ = std::ferror(in_) != 0;
+            failed_ = failed;
         }
     }
 }
