@@ -52,26 +52,25 @@ p.send_signal(signal.SIGINT)
 assert p.wait(10) == 130
 PY
 
-# SIGINT: 130, every record read written whole, and the summary.
-timeout 60 "$B/arm-record" --port sim --rate 100 > "$T/int.out" 2> "$T/int.err" &
-pid=$!
-sleep 1
-kill -INT "$pid"
-set +e; wait "$pid"; rc=$?; set -e
-[ "$rc" = 130 ] || fail "SIGINT: exit $rc: $(cat "$T/int.err")"
-[ "$(wc -l < "$T/int.out")" -ge 2 ] || fail "SIGINT: records: $(cat "$T/int.out")"
-grep -qvxE '(0\.000 ){5}t=[0-9]+\.[0-9]{3}' "$T/int.out" && fail "SIGINT: a cut record: $(tail -2 "$T/int.out")"
-grep -q '^arm-record: [0-9]* samples of 5 joints' "$T/int.err" || fail "SIGINT: summary: $(cat "$T/int.err")"
+# stopped_by SIG STATUS NAME: a recording stopped by SIG after 1 s exits STATUS with its records
+# ($T/NAME.out, at least two) and the summary ($T/NAME.err).
+stopped_by() {
+    timeout 60 "$B/arm-record" --port sim --rate 100 > "$T/$3.out" 2> "$T/$3.err" &
+    local pid=$! rc
+    sleep 1
+    kill -"$1" "$pid"
+    set +e; wait "$pid"; rc=$?; set -e
+    [ "$rc" = "$2" ] || fail "SIG$1: exit $rc: $(cat "$T/$3.err")"
+    [ "$(wc -l < "$T/$3.out")" -ge 2 ] || fail "SIG$1: records: $(cat "$T/$3.out")"
+    grep -q '^arm-record: [0-9]* samples of 5 joints' "$T/$3.err" || fail "SIG$1: summary: $(cat "$T/$3.err")"
+}
 
-# SIGHUP (a dropped session): 129, the records written whole and the summary, as for SIGINT.
-timeout 60 "$B/arm-record" --port sim --rate 100 > "$T/hup.out" 2> "$T/hup.err" &
-pid=$!
-sleep 1
-kill -HUP "$pid"
-set +e; wait "$pid"; rc=$?; set -e
-[ "$rc" = 129 ] || fail "SIGHUP: exit $rc: $(cat "$T/hup.err")"
-[ "$(wc -l < "$T/hup.out")" -ge 2 ] || fail "SIGHUP: records: $(cat "$T/hup.out")"
-grep -q '^arm-record: [0-9]* samples of 5 joints' "$T/hup.err" || fail "SIGHUP: summary: $(cat "$T/hup.err")"
+# SIGINT: 130, every record read written whole, and the summary.
+stopped_by INT 130 int
+grep -qvxE '(0\.000 ){5}t=[0-9]+\.[0-9]{3}' "$T/int.out" && fail "SIGINT: a cut record: $(tail -2 "$T/int.out")"
+
+# SIGHUP (a dropped session): 129, the records and the summary, as for SIGINT.
+stopped_by HUP 129 hup
 
 # Refusals (docs/cli.md): usage 2, a port that cannot be opened 3.
 expect_rc 2 R --port sim --servos XM430-W350:1@57600 -n 1

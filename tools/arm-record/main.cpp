@@ -93,6 +93,16 @@ int usage(const std::string& why) {
     return armcli::kExitUsage;
 }
 
+// The opened port into the set-up, or the reason it did not open (exit 3).
+void take_port(Setup& s, arm::OpenResult r) {
+    if (!r.transport) {
+        fmt::print(stderr, "{}: {}\n", kTool, r.error);
+        s.status = armcli::kExitIo;
+        return;
+    }
+    s.port = std::move(r.transport);
+}
+
 // The registry servos of --servos, and on --port sim their simulated bus.
 Setup servo_setup(const CLI::App& app, const Options& opt) {
     Setup s;
@@ -126,12 +136,7 @@ Setup servo_setup(const CLI::App& app, const Options& opt) {
     s.joints = arm::monitor::servo_joints(ids, baud);
     arm::OpenResult r = opt.port == "sim" ? arm::open_sim_servos(groups, baud)
                                           : arm::open_port(opt.port, baud, *arm::builtin_model("ai-arm"));
-    if (!r.transport) {
-        fmt::print(stderr, "{}: {}\n", kTool, r.error);
-        s.status = armcli::kExitIo;
-        return s;
-    }
-    s.port = std::move(r.transport);
+    take_port(s, std::move(r));
     return s;
 }
 
@@ -153,12 +158,7 @@ Setup model_setup(const Options& opt) {
     }
     s.joints = std::move(*joints);
     arm::OpenResult r = arm::open_port(opt.port, baud, *s.model);
-    if (!r.transport) {
-        fmt::print(stderr, "{}: {}\n", kTool, r.error);
-        s.status = armcli::kExitIo;
-        return s;
-    }
-    s.port = std::move(r.transport);
+    take_port(s, std::move(r));
     return s;
 }
 
