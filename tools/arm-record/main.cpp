@@ -16,6 +16,7 @@
 #include "arm/sim/servo_bus.hpp"
 #include "arm/transport/latency_timer.hpp"
 #include "cli.hpp"
+#include "joint_sample.hpp"
 
 namespace {
 
@@ -173,33 +174,6 @@ int outcome_status(const arm::setup::Outcome& o) {
     return armcli::kExitIo;
 }
 
-// One record: 'q1 .. qn t=MS', or {"t_ms":T,"q":[...]}; degrees (radians with --rad) for a
-// revolute joint, mm for a prismatic one, the values of registry servos in degrees (radians).
-void append_record(fmt::memory_buffer& b, const Options& opt, const std::optional<arm::Model>& model,
-                   const std::vector<double>& q, arm::Nanos t) {
-    // t= is ms from the first sample, or with --clock monotonic CLOCK_MONOTONIC's ms (since boot).
-    const auto value = [&](size_t j) {
-        return model ? armcli::joint_value_out(*model, static_cast<int>(j), q[j], opt.format.rad)
-                     : (opt.format.rad ? q[j] : arm::rad_to_deg(q[j]));
-    };
-    // Microsecond resolution [ms with three decimals]: finer than any sample period allowed.
-    const double t_ms = static_cast<double>(t / 1000) / 1e3;
-    if (opt.format.json) {
-        fmt::format_to(std::back_inserter(b), "{{\"t_ms\":{:.3f},\"q\":[", t_ms);
-        for (size_t j = 0; j < q.size(); ++j) {
-            if (j) b.push_back(',');
-            armcli::append_number(b, value(j), opt.format.precision);
-        }
-        fmt::format_to(std::back_inserter(b), "]}}\n");
-        return;
-    }
-    for (size_t j = 0; j < q.size(); ++j) {
-        armcli::append_number(b, value(j), opt.format.precision);
-        b.push_back(' ');
-    }
-    fmt::format_to(std::back_inserter(b), "t={:.3f}\n", t_ms);
-}
-
 bool stdout_is_file() {
     struct stat st {};
     return fstat(STDOUT_FILENO, &st) == 0 && S_ISREG(st.st_mode);
@@ -232,7 +206,7 @@ int record(const Options& opt, Setup& s, arm::monitor::Recorder& recorder) {
             }
             continue;
         }
-        append_record(out.buf(), opt, s.model, *r->q, opt.clock == "monotonic" ? r->monotonic : r->t);
+        armcli::append_joint_sample(out.buf(), opt.format, s.model, *r->q, opt.clock == "monotonic" ? r->monotonic : r->t);
         // glibc drops what a failed write held and lets later writes "succeed": ask each time.
         if (!out.end_record()) {
             fmt::print(stderr, "{}: cannot write to standard output\n", kTool);
