@@ -5,8 +5,7 @@
 #include <map>
 
 #include "arm/registry/registry.hpp"
-#include "arm/sim/dxl1_servo.hpp"
-#include "arm/sim/dxl2_servo.hpp"
+#include "arm/sim/servo_lookup.hpp"
 
 namespace arm::sim {
 
@@ -23,35 +22,13 @@ std::optional<double> hand_position(const HandPath& path, Nanos t) {
     return path.back().position;
 }
 
-namespace {
-
-// The servo a path can be given to, and its registry model.
-struct HandTarget {
-    Dxl1Servo* dxl1 = nullptr;
-    Dxl2Servo* dxl2 = nullptr;
-    const registry::ServoModel* model = nullptr;
-};
-
-HandTarget target(Bus& bus, int id) {
-    for (size_t i = 0; i < bus.device_count(); ++i) {
-        Device& d = bus.device(i);
-        const std::vector<int> ids = d.ids();
-        if (ids.size() != 1 || ids[0] != id) continue;
-        if (auto* s = dynamic_cast<Dxl1Servo*>(&d)) return {s, nullptr, &s->model()};
-        if (auto* s = dynamic_cast<Dxl2Servo*>(&d)) return {nullptr, s, &s->model()};
-    }
-    return {};
-}
-
-}  // namespace
-
 bool attach_hands(Bus& bus, const std::vector<HandMove>& moves, std::string& error) {
     std::map<int, HandPath> paths;
-    std::map<int, HandTarget> targets;
+    std::map<int, ServoOnBus> targets;
     for (const HandMove& m : moves) {
         auto [it, added] = targets.try_emplace(m.id);
-        if (added) it->second = target(bus, m.id);
-        const HandTarget& t = it->second;
+        if (added) it->second = servo_on_bus(bus, m.id);
+        const ServoOnBus& t = it->second;
         if (!t.model) {
             error = fmt::format("line {}: id {} is no simulated Dynamixel servo on this bus", m.line, m.id);
             return false;
@@ -77,7 +54,7 @@ bool attach_hands(Bus& bus, const std::vector<HandMove>& moves, std::string& err
         p.push_back({m.t, raw});
     }
     for (auto& [id, path] : paths) {
-        const HandTarget& t = targets[id];
+        const ServoOnBus& t = targets[id];
         if (t.dxl1) t.dxl1->set_hand(std::move(path));
         else t.dxl2->set_hand(std::move(path));
     }

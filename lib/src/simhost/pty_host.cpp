@@ -246,11 +246,13 @@ public:
           start_(detail::steady_now()),
           paced_(bus.byte_time() > 0),
           credit_(paced_ ? options.latency_credit : 0),
-          fd_(pty.master_fd()) {}
+          fd_(pty.master_fd()),
+          next_tick_(options.on_tick && options.tick_period > 0 ? 0 : kNever) {}
 
     //! One turn of the loop; false (and `error` set) when serving failed.
     bool serve_once() {
         bus_.run_until(clock());
+        tick();
         if (!deliver_due_bytes()) return false;
         if (paced_) simulate_ahead();
         choose();
@@ -268,6 +270,14 @@ private:
     };
 
     Nanos clock() const { return detail::steady_now() - start_; }
+
+    // options.on_tick once its time has come, at the bus's time (paced, the bus may have run a
+    // little ahead of the clock: the devices' state is that of bus_.now()).
+    void tick() {
+        if (next_tick_ == kNever || clock() < next_tick_) return;
+        options_.on_tick(bus_.now());
+        while (next_tick_ <= clock()) next_tick_ += options_.tick_period;
+    }
 
     // Picks the way (early or whole) for the transmission now pending, once.
     void choose() {
@@ -351,7 +361,9 @@ private:
 
     // Waits (ppoll, signals let through) until `wake` or the client's bytes, and passes those
     // to the bus; false (and `error` set) when polling or reading failed.
-    bool wait_and_read(const Wake& wake) {
+    bool wait_and_read(const Wake& planned) {
+        // A tick due before the planned wake-up wakes the loop instead (not for a delivery).
+        const Wake wake = next_tick_ < planned.at ? Wake{next_tick_, false} : planned;
         timespec ts{};
         timespec* tsp = nullptr;
         if (wake.at != kNever) {
@@ -418,6 +430,7 @@ private:
     bool turnaround_early_ = false;
     std::vector<std::uint8_t> out_;
     std::uint8_t buf_[4096];
+    Nanos next_tick_;  // clock() time of the next on_tick, kNever when there is none
 };
 
 }  // namespace

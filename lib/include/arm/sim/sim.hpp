@@ -6,7 +6,8 @@
 // (dxl2_servo.hpp) and a bus of registry servos (servo_bus.hpp), the DC joint controller running the firmware's
 // portable core (model_bus.hpp builds either arm's bus), and the joint encoder with its counters
 // (encoder.hpp) and its signals as a VCD (vcd.hpp, text only), a hand moving limp servos
-// (hand.hpp). The same bus runs inside arm-send
+// (hand.hpp), servos found by id (servo_lookup.hpp) and an arm's joint values read off them
+// (joint_probe.hpp). The same bus runs inside arm-send
 // (--port sim, on a simulated clock) and behind a pty in arm-bus-sim (part `simhost`, on the
 // wall clock).
 //
@@ -20,7 +21,9 @@
 #include "arm/sim/dxl2_servo.hpp"
 #include "arm/sim/encoder.hpp"
 #include "arm/sim/hand.hpp"
+#include "arm/sim/joint_probe.hpp"
 #include "arm/sim/model_bus.hpp"
 #include "arm/sim/rx64.hpp"
 #include "arm/sim/servo_bus.hpp"
+#include "arm/sim/servo_lookup.hpp"
 #include "arm/sim/vcd.hpp"

@@ -1,6 +1,7 @@
 // Serving the simulated bus on a pseudo terminal, on the wall clock (arm-bus-sim).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -40,6 +41,12 @@ struct ServeOptions {
     //! Paced: the pty's minimum one-way latency to credit [ns] (lib/src/simhost/pacing.hpp,
     //! LatencyCredit; capped at 50 µs; 0 = none).
     Nanos latency_credit = 0;
+    //! Called every `tick_period` [ns] of the wall clock (0: never) once the bus has run to that
+    //! moment, with the bus's time [ns from the start]: arm-bus-sim --trace samples the servos.
+    //! The loop wakes for it even when the line is quiet, so a tick comes late only by the wake-up
+    //! latency (the time passed says by how much); ticks missed by a late wake are skipped.
+    std::function<void(Nanos)> on_tick;
+    Nanos tick_period = 0;
 };
 
 //! Serves `bus` on the pty on the wall clock until *stop is set: host bytes are read as they
