@@ -10,6 +10,7 @@
 #include "arm/simhost/simhost.hpp"
 #include "cli.hpp"
 #include "hand_file.hpp"
+#include "trace_writer.hpp"
 
 namespace {
 
@@ -17,6 +18,8 @@ namespace {
 constexpr arm::NumberRange kLatencyCreditUs{0, 50, "us"};
 constexpr arm::NumberRange kProbability{0, 1, {}};
 constexpr arm::NumberRange kDelayMs{0, 10000, "ms"};
+// --trace's sampling: up to 1 kHz, ten times the fastest rate arm-record is expected to hold.
+constexpr arm::NumberRange kTraceRateHz{1, 1000, "Hz"};
 // --servos without --baud: 1 Mbps, the rate arms of X-series servos are commonly set to (their
 // factory rate, 57,600 bps, is too slow for a control loop) [bit/s].
 constexpr int kServosDefaultBaud = 1'000'000;
@@ -26,7 +29,8 @@ extern "C" void on_signal(int) { g_stop = 1; }
 
 struct Options {
     armcli::ModelOptions model;
-    std::string link, log, servos, hand;
+    std::string link, log, servos, hand, trace;
+    double trace_rate = 100;
     std::vector<std::string> faults;
     bool pace = false, echo = false, quiet = false;
     int baud = 0;
@@ -66,6 +70,14 @@ int main(int argc, char** argv) {
                    "in degrees (its registry unit) at t_s seconds after the start, linear in between and held after "
                    "the last; before its first point and while its torque is on a servo is not moved")
         ->type_name("FILE");
+    app.add_option("--trace", opt.trace,
+                   "With a model: write the simulated arm's joint history to FILE, read off the servos (not over "
+                   "the line) every 1/--trace-rate s: 'q1 .. qn t=MS' records as arm-record writes them, t from "
+                   "the start (the hand file's clock), so that a recording or a replay can be compared with "
+                   "what the arm did")
+        ->type_name("FILE");
+    app.add_option("--trace-rate", opt.trace_rate, "--trace's samples a second [Hz]")
+        ->check(armcli::in_range(kTraceRateHz))->type_name("HZ")->capture_default_str();
     app.add_option("--link", opt.link, "Also make PATH a symlink to the pty (removed on exit)")
         ->type_name("PATH");
     app.add_option("--log", opt.log, "Write the traffic to FILE in socat's -x format "
@@ -110,6 +122,11 @@ int main(int argc, char** argv) {
     bo.faults.dead = opt.dead;
     std::string error;
     std::unique_ptr<arm::sim::Bus> bus;
+    std::optional<arm::Model> model;
+    if (!opt.servos.empty() && !opt.trace.empty()) {
+        fmt::print(stderr, "arm-bus-sim: --trace needs a model (its joints), not --servos\n");
+        return armcli::kExitUsage;
+    }
     if (!opt.servos.empty()) {
         const auto groups = arm::sim::parse_servo_list(opt.servos, error);
         if (groups.empty()) {
@@ -129,7 +146,7 @@ int main(int argc, char** argv) {
         fmt::print(stderr, "arm-bus-sim: --fault needs --servos (the servos it names)\n");
         return armcli::kExitUsage;
     } else {
-        auto model = armcli::load_model("arm-bus-sim", opt.model);
+        model = armcli::load_model("arm-bus-sim", opt.model);
         if (!model || armcli::refuse_model("arm-bus-sim", *model, armcli::ModelNeed::bus)) return armcli::kExitUsage;
         bo.baud = opt.baud > 0 ? opt.baud : model->serial.baud;
         bus = arm::sim::make_model_bus(*model, bo, error);
@@ -143,6 +160,15 @@ int main(int argc, char** argv) {
         if (!armsim::read_hand_file(opt.hand, moves, error) || !arm::sim::attach_hands(*bus, moves, error)) {
             fmt::print(stderr, "arm-bus-sim: --hand {}: {}\n", arm::printable_quote(opt.hand), error);
             return armcli::kExitUsage;
+        }
+    }
+    std::unique_ptr<armsim::TraceWriter> trace;
+    if (!opt.trace.empty()) {
+        auto probe = arm::sim::JointProbe::make(*bus, *model, error);
+        if (probe) trace = armsim::TraceWriter::open(opt.trace, std::move(*probe), *model, error);
+        if (!trace) {
+            fmt::print(stderr, "arm-bus-sim: --trace {}: {}\n", arm::printable_quote(opt.trace), error);
+            return probe ? armcli::kExitIo : armcli::kExitUsage;
         }
     }
     std::FILE* log_file = nullptr;
@@ -197,8 +223,13 @@ int main(int argc, char** argv) {
     so.log = log_file ? &log : nullptr;
     so.stop = &g_stop;
     so.latency_credit = latency_credit;
+    if (trace) {
+        so.on_tick = [&](arm::Nanos t) { trace->sample(t); };
+        so.tick_period = static_cast<arm::Nanos>(std::llround(1e9 / opt.trace_rate));
+    }
     error = arm::sim::serve_pty(*bus, *pty, so);
     if (log_file) std::fclose(log_file);
+    if (trace && !trace->close() && error.empty()) error = fmt::format("--trace {}: cannot write it", opt.trace);
     if (!opt.quiet) {
         const auto& s = bus->stats();
         fmt::print(stderr, "arm-bus-sim: {}: {} bytes from the host, {} replies ({} dropped, {} corrupted, {} collisions)\n",
