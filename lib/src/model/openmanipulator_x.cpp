@@ -35,8 +35,14 @@ constexpr double kToolMm = 130;          // joint 4 to the gripper's tool point
 // [ctrl] joint limits [rad] as the controller prints them.
 constexpr double kLimitsRad[4][2] = {{-3.142, 3.142}, {-2.050, 1.571}, {-1.571, 1.530}, {-1.800, 2.000}};
 // [ctrl] the gripper: limit -0.010 .. 0.010 [m] of finger travel, coefficient -0.015 [m per rad
-// of the gripper servo]: the servo turns 0.010 / 0.015 rad = 38.2 deg each way. armkit takes the
-// fingers' +10 mm end as open (servo -38.2 deg) and the -10 mm end as closed.
+// of the gripper servo]: the servo turns 0.010 / 0.015 rad = 38.2 deg each way. The fingers'
+// +10 mm end is open (servo -38.2 deg) and the -10 mm end closed: the controller's users open
+// the gripper with a goal_tool_control position of 0.01 and close it with -0.01 (the scripts of
+// awslego/open_manipulator, a fork of ROBOTIS's package:
+// open_manipulator_controller/scripts/idol.old/idol6_pickitup.sh, "open gripper" 0.01, "close
+// gripper" -0.01). The e-manual's quick start (_includes/en/platform/openmanipulator_x/quickstart/
+// quickstart_dashing_basic_operation.md) asks for Current-based Position Control Mode on id 15,
+// so that the fingers squeeze an object with limited current instead of stalling at full force.
 constexpr double kGripperTravelM = 0.010;
 constexpr double kGripperMPerRad = 0.015;
 // [spec] Speed(Joint) 46 rpm = 276 deg/s.
