@@ -14,8 +14,8 @@ tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 
 "$FK" --list-models > "$tmp/list" || fail "arm-fk --list-models: exit $?"
 [ "$(wc -l < "$tmp/list")" -ge 5 ] || fail "--list-models lists $(wc -l < "$tmp/list") models, want the five built-ins"
-# arm-calib wants a subcommand even with --list-models (exit 2 without one), so it is asked with fit.
-for t in arm-ik arm-traj arm-plot arm-packet-encode arm-packet-decode arm-send arm-bus-sim "arm-calib fit" arm-grasp arm-encoder-sim; do
+# arm-calib lists them without a subcommand as with one.
+for t in arm-ik arm-traj arm-plot arm-packet-encode arm-packet-decode arm-send arm-bus-sim arm-calib "arm-calib fit" arm-grasp arm-encoder-sim; do
   set -- $t
   [ -x "$BIN/$1" ] || fail "$1 not built"
   "$BIN/$1" "${@:2}" --list-models > "$tmp/list.$1" || fail "$t --list-models: exit $?"

@@ -78,6 +78,12 @@ int main(int argc, char** argv) {
     app.fallthrough();  // common options may follow the subcommand: arm-calib fit --model dc-arm
     Options opt;
     armcli::add_model_options(app, opt.model);
+    // --list-models needs no subcommand: it lists while the options are parsed, before CLI11
+    // checks for the required subcommand, and ends the run as --help does.
+    app.get_option("--list-models")->each([](const std::string&) {
+        armcli::print_model_list(stdout);
+        throw CLI::Success();
+    });
     app.add_flag("--rad", opt.rad, "Joint angles in radians, in and out (default degrees)");
     app.add_option("--precision", opt.precision, "Decimals printed")->capture_default_str()->check(CLI::Range(0, 17));
     CLI::App* fit = app.add_subcommand("fit", "Fit the camera-to-base transform from point pairs");
