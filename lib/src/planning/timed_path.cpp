@@ -106,12 +106,12 @@ std::string timed_path_error(const std::vector<TimedWaypoint>& path, const Joint
     return {};
 }
 
-RetimeResult retime_path(const std::vector<TimedWaypoint>& path, const JointLimits& limits,
+RetimeResult retime_path(std::vector<TimedWaypoint> path, const JointLimits& limits,
                          const RetimeOptions& options) {
     RetimeResult r;
     r.error = timed_path_error(path, limits);
     if (!r.ok()) return r;
-    r.path = smooth_path(path, options.smooth_window);
+    r.path = options.smooth_window > 0 ? smooth_path(path, options.smooth_window) : std::move(path);
     if (r.path.size() < 2) return r;
     Durations s{r.path, {}};
     s.d.reserve(r.path.size() - 1);

@@ -19,8 +19,9 @@ struct TimedWaypoint {
 };
 
 //! The most waypoints a timed path may hold (arm-traj --keep-times holds a whole recording):
-//! 10^6, some 2.8 hours at 100 Hz; each is sizeof(TimedWaypoint) = 80 bytes, and retiming keeps
-//! a second copy while it smooths, so some 170 MB at the cap. A longer recording is refused.
+//! 10^6, some 2.8 hours at 100 Hz; each is sizeof(TimedWaypoint) = 80 bytes, and smoothing
+//! makes a second copy: arm-traj --keep-times peaks at 125 MB at the cap (220 MB with --smooth).
+//! A longer recording is refused.
 inline constexpr double kMaxTimedWaypoints = 1e6;
 
 //! The most samples one replay may write (streamed, not held): 10^7, over a day at 100 Hz.
@@ -64,7 +65,9 @@ std::vector<TimedWaypoint> smooth_path(const std::vector<TimedWaypoint>& path, d
 //! the two segments around a waypoint over its limit stretched by the square root of the
 //! excess (so that its acceleration is the limit) until none is over. Segments within the
 //! limits keep their recorded durations exactly.
-RetimeResult retime_path(const std::vector<TimedWaypoint>& path, const JointLimits& limits,
+//! `path` is taken by value: a caller done with it moves it in, and without smoothing no copy
+//! is made.
+RetimeResult retime_path(std::vector<TimedWaypoint> path, const JointLimits& limits,
                          const RetimeOptions& options = {});
 
 //! The path at time t [s]: q linear between the waypoints around t, v the velocity of that
