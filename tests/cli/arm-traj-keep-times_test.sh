@@ -147,6 +147,7 @@ printf '0 0 0 0 0 t=0\n0 0 0 0 150 t=10\n' | bad "outside the limits" '^arm-traj
 printf '0 0 0 0 0 t=0\ngripper open t=10\n' | bad "gripper" "^arm-traj: line 2: 'gripper' is not supported in keep-times mode"
 printf '0 0 0 0 0 t=0\njoint 2 5 t=10\n' | bad "joint J" "^arm-traj: line 2: 'joint' is not supported in keep-times mode"
 printf '# a comment\n0 0 0 0 0 t=0 arm=left\n' | bad "arm=" '^arm-traj: line 2: arm= is not supported in keep-times mode'
+printf '0 0 0 0 0 t=0 speed=10\n' | bad "speed=" '^arm-traj: line 1: speed= is not supported in keep-times mode'
 printf '0 0 0 0 0 t=0\n1 0 0 0 t=10\n' | bad "four angles" '^arm-traj: line 2: expected 5 joint angles'
 # The cap (arm::kMaxTimedWaypoints, 10^6 records, in the man page): record 1000001 is refused.
 awk 'BEGIN { for (k = 0; k <= 1000000; k++) printf "0 0 0 0 0 t=%d\n", 10 * k }' |

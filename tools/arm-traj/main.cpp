@@ -50,8 +50,9 @@ int main(int argc, char** argv) {
     app.add_option("--from", opt.from, "Start configuration q1..qn, one value per joint (default home, all 0)")->expected(1, arm::kMaxJoints)->type_name("Q")
         ->check(armcli::in_range(arm::records::kAngleOption));
     auto* keep = app.add_flag("--keep-times", opt.keep_times,
-                              "Replay timed joint records 'q1 .. qn t=MS' at their times, slowed only to keep the "
-                              "limits (a recording of arm-record; at most 1e+06 records)");
+                              fmt::format("Replay timed joint records 'q1 .. qn t=MS' at their times, slowed only to "
+                                          "keep the limits (a recording of arm-record; at most {:.0e} records)",
+                                          arm::kMaxTimedWaypoints));
     app.add_option("--smooth", opt.smooth_ms, "With --keep-times: centred moving average over this window, 0 = none [ms]")
         ->type_name("MS")->capture_default_str()->check(armcli::in_range(kSmoothMs))->needs(keep);
     app.add_flag("--csv", opt.csv, "Write CSV: t_ms,arm,q1..qn,v1..vn,a1..an (deg, deg/s, deg/s²)");
