@@ -131,30 +131,40 @@ for (t0, a), (t1, b) in zip(s, s[1:]):
 PY
 
 # Bad records, each named by its line, exit 1, and nothing written (the replay starts only once
-# the whole recording is read).
-bad() {  # bad NAME EXPECTED_MESSAGE_REGEX: the recording on stdin
-    "$T" --keep-times > "$tmp/bad-out" 2> "$tmp/bad-err"; local rc=$?
+# the whole recording is read). bad NAME REGEX: the recording in $tmp/bad-in (a file, not a
+# pipe: a function at the end of a pipeline runs in a subshell, where fail could not end the test).
+bad() {
+    "$T" --keep-times < "$tmp/bad-in" > "$tmp/bad-out" 2> "$tmp/bad-err"; local rc=$?
     [ $rc = 1 ] || fail "$1: exit $rc, want 1 ($(cat "$tmp/bad-err"))"
     grep -qE "$2" "$tmp/bad-err" || fail "$1: stderr '$(cat "$tmp/bad-err")', want /$2/"
     [ -s "$tmp/bad-out" ] && fail "$1: wrote output"
     return 0
 }
-printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0\n' | bad "no t=" '^arm-traj: line 3: no t=MS: --keep-times needs the time of every record'
-printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0 t=20\n3 0 0 0 0 t=20\n' |
-    bad "t not increasing" "^arm-traj: line 4: t=20 is not after the previous record's t=20"
-printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0 t=5\n' | bad "t going back" "^arm-traj: line 3: t=5 is not after"
-printf '0 0 0 0 0 t=0\n0 0 0 0 150 t=10\n' | bad "outside the limits" '^arm-traj: line 2: joint 5 \(wrist\) = 150.000 deg is outside its limits'
-printf '0 0 0 0 0 t=0\ngripper open t=10\n' | bad "gripper" "^arm-traj: line 2: 'gripper' is not supported in keep-times mode"
-printf '0 0 0 0 0 t=0\njoint 2 5 t=10\n' | bad "joint J" "^arm-traj: line 2: 'joint' is not supported in keep-times mode"
-printf '# a comment\n0 0 0 0 0 t=0 arm=left\n' | bad "arm=" '^arm-traj: line 2: arm= is not supported in keep-times mode'
-printf '0 0 0 0 0 t=0 speed=10\n' | bad "speed=" '^arm-traj: line 1: speed= is not supported in keep-times mode'
-printf '0 0 0 0 0 t=0\n1 0 0 0 t=10\n' | bad "four angles" '^arm-traj: line 2: expected 5 joint angles'
+printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0\n' > "$tmp/bad-in"
+bad "no t=" '^arm-traj: line 3: no t=MS: --keep-times needs the time of every record'
+printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0 t=20\n3 0 0 0 0 t=20\n' > "$tmp/bad-in"
+bad "t not increasing" "^arm-traj: line 4: t=20 is not after the previous record's t=20 \(expected strictly increasing times\)$"
+printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0 t=5\n' > "$tmp/bad-in"
+bad "t going back" "^arm-traj: line 3: t=5 is not after the previous record's t=10"
+printf '0 0 0 0 0 t=0\n0 0 0 0 150 t=10\n' > "$tmp/bad-in"
+bad "outside the limits" '^arm-traj: line 2: joint 5 \(wrist\) = 150.000 deg is outside its limits'
+printf '0 0 0 0 0 t=0\ngripper open t=10\n' > "$tmp/bad-in"
+bad "gripper" "^arm-traj: line 2: 'gripper' is not supported in keep-times mode"
+printf '0 0 0 0 0 t=0\njoint 2 5 t=10\n' > "$tmp/bad-in"
+bad "joint J" "^arm-traj: line 2: 'joint' is not supported in keep-times mode"
+printf '# a comment\n0 0 0 0 0 t=0 arm=left\n' > "$tmp/bad-in"
+bad "arm=" '^arm-traj: line 2: arm= is not supported in keep-times mode'
+printf '0 0 0 0 0 t=0 speed=10\n' > "$tmp/bad-in"
+bad "speed=" '^arm-traj: line 1: speed= is not supported in keep-times mode'
+printf '0 0 0 0 0 t=0\n1 0 0 0 t=10\n' > "$tmp/bad-in"
+bad "four angles" '^arm-traj: line 2: expected 5 joint angles'
 # The cap (arm::kMaxTimedWaypoints, 10^6 records, in the man page): record 1000001 is refused.
-awk 'BEGIN { for (k = 0; k <= 1000000; k++) printf "0 0 0 0 0 t=%d\n", 10 * k }' |
-    bad "the cap" '^arm-traj: line 1000001: more than 1e\+06 timed records'
+awk 'BEGIN { for (k = 0; k <= 1000000; k++) printf "0 0 0 0 0 t=%d\n", 10 * k }' > "$tmp/bad-in"
+bad "the cap" '^arm-traj: line 1000001: more than 1e\+06 timed records'
 # A recording that would take more samples than one replay may write (10^7): two records 10^9 ms
-# apart at 100 Hz (10^8 samples) are refused at the last record.
-printf '0 0 0 0 0 t=0\n0 0 0 0 0 t=1000000000\n' | bad "too many samples" '^arm-traj: line 2: the recording takes 1e\+06 s'
+# apart at 50 Hz (5 10^7 samples) are refused at the last record.
+printf '0 0 0 0 0 t=0\n0 0 0 0 0 t=1000000000\n' > "$tmp/bad-in"
+bad "too many samples" '^arm-traj: line 2: the recording takes 1e\+06 s, 5e\+07 samples at 50 Hz'
 
 # Without --keep-times the t= are ignored, and said so once; the exit status is the same.
 "$T" --rate 100 < "$tmp/rec" > /dev/null 2> "$tmp/err" || fail "without --keep-times: exit $?"
