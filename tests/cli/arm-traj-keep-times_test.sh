@@ -61,14 +61,15 @@ ts = [t for t, _ in outp]
 assert all(b > a for a, b in zip(ts, ts[1:])), "times not increasing"
 PY
 
-# At 100 Hz from home, where the recording starts: one sample per record, at t - 5000 ms.
-"$T" --keep-times --rate 100 < "$tmp/rec" > "$tmp/out" 2> "$tmp/err" || fail "--keep-times: exit $?, $(cat "$tmp/err")"
+# Without smoothing (--smooth 0; the default smooths over 60 ms, below), at 100 Hz from home,
+# where the recording starts: one sample per record, at t - 5000 ms.
+"$T" --keep-times --smooth 0 --rate 100 < "$tmp/rec" > "$tmp/out" 2> "$tmp/err" || fail "--keep-times: exit $?, $(cat "$tmp/err")"
 [ -s "$tmp/err" ] && fail "--keep-times within the limits said: $(cat "$tmp/err")"
 [ "$(wc -l < "$tmp/out")" = 101 ] || fail "--keep-times at 100 Hz wrote $(wc -l < "$tmp/out") samples, want 101"
 [ "$(head -1 "$tmp/out")" = "0.000 0.000 0.000 0.000 0.000 t=0" ] || fail "first sample '$(head -1 "$tmp/out")'"
 python3 "$tmp/check.py" "$tmp/rec" "$tmp/out" 0 || fail "100 Hz: the recording is not reproduced at its times"
 # At 50 Hz every second waypoint; at 300 Hz (3.333 ms) between them, on the straight line.
-"$T" --keep-times --rate 50 < "$tmp/rec" > "$tmp/out50" || fail "--rate 50: exit $?"
+"$T" --keep-times --smooth 0 --rate 50 < "$tmp/rec" > "$tmp/out50" || fail "--rate 50: exit $?"
 [ "$(wc -l < "$tmp/out50")" = 51 ] || fail "--rate 50 wrote $(wc -l < "$tmp/out50") samples, want 51"
 python3 - "$tmp/rec" "$tmp/out50" <<'PY' || fail "--rate 50: not every second waypoint"
 import sys
@@ -79,7 +80,7 @@ for m, o in enumerate(out):
     assert o[-1] == f"t={20 * m}", o
     assert max(abs(float(a) - float(b)) for a, b in zip(o[:5], r[:5])) <= 1e-3, (o, r)
 PY
-"$T" --keep-times --rate 300 --precision 6 < "$tmp/rec" > "$tmp/out300" || fail "--rate 300: exit $?"
+"$T" --keep-times --smooth 0 --rate 300 --precision 6 < "$tmp/rec" > "$tmp/out300" || fail "--rate 300: exit $?"
 [ "$(wc -l < "$tmp/out300")" = 301 ] || fail "--rate 300 wrote $(wc -l < "$tmp/out300") samples, want 301"
 python3 "$tmp/check.py" "$tmp/rec" "$tmp/out300" 0 || fail "300 Hz: not the linear interpolation"
 
@@ -89,15 +90,36 @@ first=$(head -1 "$tmp/rec" | sed 's/ t=.*//')
 echo "$first" | "$T" --rate 100 --from 20 0 0 0 0 > "$tmp/move" || fail "the move to the start: exit $?"
 shift_ms=$(tail -1 "$tmp/move" | sed 's/.* t=//')
 [ "$shift_ms" -gt 0 ] 2>/dev/null || fail "the move to the start ends at t='$shift_ms'"
-"$T" --keep-times --rate 100 --from 20 0 0 0 0 < "$tmp/rec" > "$tmp/outfrom" || fail "--from: exit $?"
+"$T" --keep-times --smooth 0 --rate 100 --from 20 0 0 0 0 < "$tmp/rec" > "$tmp/outfrom" || fail "--from: exit $?"
 n=$(wc -l < "$tmp/move")
 head -"$n" "$tmp/outfrom" | cmp -s - "$tmp/move" || fail "--from: the output does not begin with the planned move"
 [ "$(wc -l < "$tmp/outfrom")" = $((n + 100)) ] || fail "--from: $(wc -l < "$tmp/outfrom") samples, want $n + 100"
 python3 "$tmp/check.py" "$tmp/rec" "$tmp/outfrom" "$shift_ms" || fail "--from: the recording is not shifted by ${shift_ms} ms"
 
-# --smooth: 0 changes nothing; a ramp (5 deg/s, from rest: 500 deg/s² at its ends) keeps its
-# interior under a 40 ms window, and the output is the same ramp.
-"$T" --keep-times --rate 100 --smooth 0 < "$tmp/rec" | cmp -s - "$tmp/out" || fail "--smooth 0 changed the output"
+# --smooth: the default is 60 ms, which a curved recording shows; a ramp (5 deg/s, from rest:
+# 500 deg/s² at its ends) keeps its interior under a 40 ms window, and the output is the same ramp.
+"$T" --keep-times --rate 100 < "$tmp/rec" > "$tmp/out-default"
+"$T" --keep-times --rate 100 --smooth 60 < "$tmp/rec" | cmp -s - "$tmp/out-default" || fail "the default is not --smooth 60"
+cmp -s "$tmp/out" "$tmp/out-default" && fail "the default does not smooth"
+# Why the default smooths: a recording's angles are whole servo units. OpenManipulator-X's
+# XM430-W350 at 100 Hz resolves 1 / 11.378 = 0.088 deg: a joint at 20 deg/s moves 2 or 3 units a
+# record, so the velocity between records jumps by 8.8 deg/s in 10 ms, 880 deg/s² against the
+# model's 600: unsmoothed, many segments of a smooth move are slowed; over 60 ms the unit steps
+# average out and the recorded timing is kept.
+python3 - > "$tmp/quantized" <<'PY'
+import math
+units = 4096 / 360  # XM430-W350 units a joint degree (openmanipulator-x: 11.378)
+for k in range(201):  # 2 s at 100 Hz: joint 1 from 0 to 30 deg along a half cosine (peak 23.6 deg/s)
+    q = 15 * (1 - math.cos(math.pi * k / 200))
+    print(f"{round(q * units) / units:.3f} 0 0 0 t={10 * k}")
+PY
+OMX=(--model openmanipulator-x --keep-times --rate 100)
+"$T" "${OMX[@]}" --smooth 0 < "$tmp/quantized" > /dev/null 2> "$tmp/err"
+grep -qE '^arm-traj: --keep-times: [0-9]+ of 200 segments slowed' "$tmp/err" || fail "quantized, --smooth 0: '$(cat "$tmp/err")'"
+"$T" "${OMX[@]}" < "$tmp/quantized" > "$tmp/q-out" 2> "$tmp/err"
+[ -s "$tmp/err" ] && fail "quantized, default smoothing: '$(cat "$tmp/err")'"
+# The last record is kept as recorded, at its time: 341 units = 29.971 deg at 2000 ms.
+[ "$(tail -1 "$tmp/q-out")" = "29.971 0.000 0.000 0.000 t=2000" ] || fail "quantized: last sample '$(tail -1 "$tmp/q-out")'"
 awk 'BEGIN { for (k = 0; k <= 50; k++) printf "%.3f 0 0 0 0 t=%d\n", 0.05 * k, 10 * k }' > "$tmp/ramp"
 "$T" --keep-times --rate 100 --smooth 40 < "$tmp/ramp" > "$tmp/ramp-out" 2> "$tmp/err" || fail "--smooth 40: exit $?"
 python3 "$tmp/check.py" "$tmp/ramp" "$tmp/ramp-out" 0 || fail "--smooth 40 bent a ramp"
@@ -112,7 +134,7 @@ for k in range(61):
     q2 = 0.0 if k <= 30 else 20.0
     print(f"0 {q2:.3f} 0 0 0 t={10 * k}")
 PY
-"$T" --keep-times --rate 100 < "$tmp/jump" > "$tmp/jout" 2> "$tmp/err" || fail "jump: exit $?"
+"$T" --keep-times --smooth 0 --rate 100 < "$tmp/jump" > "$tmp/jout" 2> "$tmp/err" || fail "jump: exit $?"
 grep -qE '^arm-traj: --keep-times: [0-9]+ of 60 segments slowed to the joint limits, \+[0-9]+ ms$' "$tmp/err" ||
     fail "jump: stderr '$(cat "$tmp/err")'"
 added=$(sed -E 's/.*\+([0-9]+) ms$/\1/' "$tmp/err")

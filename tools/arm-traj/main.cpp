@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
                               fmt::format("Replay timed joint records 'q1 .. qn t=MS' at their times, slowed only to "
                                           "keep the limits (a recording of arm-record; at most {:.0e} records)",
                                           arm::kMaxTimedWaypoints));
-    app.add_option("--smooth", opt.smooth_ms, "With --keep-times: centred moving average over this window, 0 = none [ms]")
+    app.add_option("--smooth", opt.smooth_ms, "With --keep-times: centred moving average over this window, against the whole servo units a recording's angles step by; 0 = none [ms]")
         ->type_name("MS")->capture_default_str()->check(armcli::in_range(kSmoothMs))->needs(keep);
     app.add_flag("--csv", opt.csv, "Write CSV: t_ms,arm,q1..qn,v1..vn,a1..an (deg, deg/s, deg/s²)");
     app.add_flag("--rad", opt.rad, "Angles in radians, in and out (default degrees)");

@@ -31,7 +31,10 @@ struct Options {
     std::optional<double> max_speed, max_accel;
     std::vector<double> from;
     bool keep_times = false;
-    double smooth_ms = 0;
+    // --smooth [ms]: a recording's angles are whole servo units, and at 100 Hz one unit more or
+    // less in 10 ms reads as an acceleration beyond the model's (XM430-W350: 0.088 deg, 880 deg/s^2
+    // against openmanipulator-x's 600); averaged over 60 ms (6 records at 100 Hz) the steps vanish.
+    double smooth_ms = 60;
     bool csv = false, rad = false;
     int precision = 3;
 };
