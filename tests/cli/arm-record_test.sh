@@ -152,4 +152,30 @@ grep -q "line 2: " "$T/err" || fail "bad hand file: $(cat "$T/err")"
 printf '0 9 10\n' > "$T/bad-hand.txt"
 expect_rc 2 "$B/arm-bus-sim" --model ai-arm --hand "$T/bad-hand.txt"
 grep -q "line 1: id 9 is no simulated Dynamixel servo" "$T/err" || fail "hand id: $(cat "$T/err")"
+
+# --teach past a position limit: an XM430-W350 with max_position_limit 3000 (264 deg), which the
+# hand holds at 300 deg (300 / 0.088 = 3409.09: raw 3409) from the start. Back on, the goal is
+# clamped to 3000 (a goal of 3409 would get the data limit error and leave the torque off), said
+# on stderr, and the torque is on.
+printf '0 1 300\n' > "$T/far-hand.txt"
+start_sim far --servos XM430-W350:1 --hand "$T/far-hand.txt"
+expect_rc 0 S -i 1 set max_position_limit 3000
+expect_rc 0 R --port "$PTY" --latency-ms 100 --servos XM430-W350:1 --teach -n 3
+grep -q '^299.992 t=' "$T/out" || fail "past the limit: the hand's 3409 x 0.088 = 299.992 deg: $(cat "$T/out")"
+grep -q -- '--teach: id 1: present_position 3409 is outside min_position_limit ~ max_position_limit (0 ~ 3000): goal_position clamped from 3409 to 3000' "$T/err" \
+    || fail "clamp not said: $(cat "$T/err")"
+expect_rc 0 S -i 1 get torque_enable
+grep -q '^torque_enable = 1' "$T/out" || fail "torque after a clamped --teach: $(cat "$T/out")"
+# Velocity mode: goal_position would hold nothing; --teach is refused before any torque is
+# switched off (the servo's torque, on at goal_velocity 0, stays on) with the mode named.
+expect_rc 0 S -i 1 set torque_enable 0
+expect_rc 0 S -i 1 set operating_mode 1
+expect_rc 0 S -i 1 set torque_enable 1
+expect_rc 2 R --port "$PTY" --latency-ms 100 --servos XM430-W350:1 --teach -n 3
+grep -q -- '--teach: id 1 is in velocity mode (operating_mode 1), where goal_position does not hold it' "$T/err" \
+    || fail "velocity mode: $(cat "$T/err")"
+[ ! -s "$T/out" ] || fail "records after a refused --teach: $(cat "$T/out")"
+expect_rc 0 S -i 1 get torque_enable
+grep -q '^torque_enable = 1' "$T/out" || fail "a refused --teach switched the torque off: $(cat "$T/out")"
+kill "$SIM_PID"
 echo "arm-record: ok"

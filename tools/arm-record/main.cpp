@@ -222,6 +222,17 @@ int record(const Options& opt, Setup& s, arm::monitor::Recorder& recorder) {
 
 int worst(int a, int b) { return a != armcli::kExitOk ? a : b; }
 
+// --teach's end: every servo held where it is, a goal clamped into the servo's limits said (the
+// hand took the joint past them), a failure said; its exit status.
+int torque_back_on(const Setup& s, const arm::setup::LinkOptions& link) {
+    const arm::monitor::Held held = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
+    for (const arm::monitor::Clamp& c : held.clamped)
+        say(fmt::format("--teach: id {}: present_position {} is outside {} ({} ~ {}): goal_position clamped from {} to {}",
+                        c.id, c.from, c.bounds, c.lo, c.hi, c.from, c.to));
+    if (!held.outcome.ok()) say("--teach: torque on: " + held.outcome.message);
+    return outcome_status(held.outcome);
+}
+
 }  // namespace
 
 static int run(int argc, char** argv) {
@@ -261,12 +272,17 @@ static int run(int argc, char** argv) {
 
     const arm::setup::LinkOptions link{opt.retries, opt.latency_ms, opt.echo};
     if (opt.teach) {
+        // A servo that goal_position cannot hold (velocity, current, PWM, wheel mode) would not
+        // stay where the hand leaves it: refused before any torque is switched off.
+        if (const arm::setup::Outcome can = arm::monitor::check_holdable(*s.port, s.joints.all, link); !can.ok()) {
+            say("--teach: " + can.message);
+            return outcome_status(can);
+        }
         const arm::setup::Outcome off = arm::monitor::torque_off(*s.port, s.joints.all, link);
         if (!off.ok()) {
             say("--teach: torque off: " + off.message);
             // Whatever did switch off is switched back on: a failed start leaves no servo limp.
-            const arm::setup::Outcome on = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
-            if (!on.ok()) say("--teach: torque on: " + on.message);
+            torque_back_on(s, link);
             return outcome_status(off);
         }
     }
@@ -283,13 +299,7 @@ static int run(int argc, char** argv) {
     } catch (const std::exception& e) {
         say(e.what());
     }
-    if (opt.teach && !opt.keep_limp) {
-        const arm::setup::Outcome on = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
-        if (!on.ok()) {
-            say("--teach: torque on: " + on.message);
-            status = worst(status, outcome_status(on));
-        }
-    }
+    if (opt.teach && !opt.keep_limp) status = worst(status, torque_back_on(s, link));
     if (!opt.quiet) fmt::print(stderr, "{}: {}\n", kTool, recorder.summary());
     if (status != armcli::kExitOk) return status;
     switch (g_stop) {

@@ -1,6 +1,10 @@
 #include "arm/monitor/torque.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
+
+#include "arm/monitor/goal_range.hpp"
 
 namespace arm::monitor {
 
@@ -22,16 +26,26 @@ setup::Outcome switch_off(Transport& transport, const setup::Servo& s, const set
     return session.write(*torque, 0, false);
 }
 
-setup::Outcome hold(Transport& transport, const setup::Servo& s, const setup::LinkOptions& link) {
+setup::Outcome holdable(Transport& transport, const setup::Servo& s, const setup::LinkOptions& link) {
+    setup::Session session(transport, s, link);
+    return goal_range(session).outcome;
+}
+
+setup::Outcome hold(Transport& transport, const setup::Servo& s, const setup::LinkOptions& link,
+                    std::vector<Clamp>& clamped) {
     setup::Outcome o;
     const registry::Register* present = reg(s, "present_position", o);
     const registry::Register* goal = present ? reg(s, "goal_position", o) : nullptr;
     const registry::Register* torque = goal ? reg(s, "torque_enable", o) : nullptr;
     if (!torque) return o;
     setup::Session session(transport, s, link);
+    const GoalRange range = goal_range(session);
+    if (!range.outcome.ok()) return range.outcome;
     int64_t here = 0;
     if (o = session.read(*present, here); !o.ok()) return o;
-    if (o = session.write(*goal, here, false); !o.ok()) return o;
+    const int64_t target = std::clamp(here, range.lo, range.hi);
+    if (target != here) clamped.push_back({s.id, here, target, range.lo, range.hi, range.bounds});
+    if (o = session.write(*goal, target, false); !o.ok()) return o;
     return session.write(*torque, 1, false);
 }
 
@@ -49,13 +63,19 @@ setup::Outcome each(const std::vector<setup::Servo>& servos, F&& f) {
 
 }  // namespace
 
+setup::Outcome check_holdable(Transport& transport, const std::vector<setup::Servo>& servos,
+                              const setup::LinkOptions& link) {
+    return each(servos, [&](const setup::Servo& s) { return holdable(transport, s, link); });
+}
+
 setup::Outcome torque_off(Transport& transport, const std::vector<setup::Servo>& servos, const setup::LinkOptions& link) {
     return each(servos, [&](const setup::Servo& s) { return switch_off(transport, s, link); });
 }
 
-setup::Outcome hold_where_they_are(Transport& transport, const std::vector<setup::Servo>& servos,
-                                   const setup::LinkOptions& link) {
-    return each(servos, [&](const setup::Servo& s) { return hold(transport, s, link); });
+Held hold_where_they_are(Transport& transport, const std::vector<setup::Servo>& servos, const setup::LinkOptions& link) {
+    Held held;
+    held.outcome = each(servos, [&](const setup::Servo& s) { return hold(transport, s, link, held.clamped); });
+    return held;
 }
 
 }  // namespace arm::monitor

@@ -142,7 +142,7 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     const setup::LinkOptions link{0, 1, false};
     auto* two = dynamic_cast<sim::Dxl2Servo*>(&bus->device(1));
     ASSERT_NE(two, nullptr);
-    ASSERT_TRUE(hold_where_they_are(*port, src.all, link).ok());
+    ASSERT_TRUE(hold_where_they_are(*port, src.all, link).outcome.ok());
     EXPECT_EQ(two->value("torque_enable"), 1);
     EXPECT_EQ(two->value("goal_position"), 2048);
     const setup::Outcome off = torque_off(*port, src.all, link);
@@ -151,7 +151,7 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     EXPECT_EQ(dynamic_cast<sim::Dxl2Servo*>(&bus->device(0))->value("torque_enable"), 0);
     two->set_hand({{bus->now(), 200}});
     port->pause(10 * kMs);
-    const setup::Outcome on = hold_where_they_are(*port, src.all, link);
+    const setup::Outcome on = hold_where_they_are(*port, src.all, link).outcome;
     ASSERT_TRUE(on.ok()) << on.message;
     EXPECT_EQ(two->value("torque_enable"), 1);
     EXPECT_EQ(two->value("goal_position"), 200);
@@ -165,11 +165,11 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     const JointSource rx = servo_joints({{&servo_model("RX-64"), 7}}, 1'000'000);
     auto* seven = dynamic_cast<sim::Dxl1Servo*>(&bus1->device(0));
     ASSERT_NE(seven, nullptr);
-    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).ok());
+    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).outcome.ok());
     ASSERT_TRUE(torque_off(*port1, rx.all, link).ok());
     seven->set_hand({{bus1->now(), 600}});
     port1->pause(10 * kMs);
-    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).ok());
+    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).outcome.ok());
     // At the RX-64's 1309 units/s the 88 units back to 512 would take 67 ms: 500 ms is plenty.
     port1->pause(500 * kMs);
     EXPECT_DOUBLE_EQ(seven->position(), 600);
@@ -177,7 +177,7 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     bo.faults.dead = {1};
     auto bus2 = sim::make_servo_bus({{&servo_model("XM430-W350"), {1, 2}, 0}}, bo);
     auto port2 = sim_transport(*bus2, "sim");
-    const setup::Outcome o = hold_where_they_are(*port2, src.all, link);
+    const setup::Outcome o = hold_where_they_are(*port2, src.all, link).outcome;
     EXPECT_EQ(o.status, setup::Status::no_reply) << o.message;
     EXPECT_EQ(dynamic_cast<sim::Dxl2Servo*>(&bus2->device(1))->value("torque_enable"), 1);
 }

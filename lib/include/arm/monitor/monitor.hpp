@@ -6,13 +6,15 @@
 // (view.hpp). What arm-record takes: every joint's present position in the fewest
 // transactions (position_reader.hpp), the joints of an arm or of registry servos
 // (joint_source.hpp), samples at a rate with the missed ones kept (recorder.hpp, time_runs.hpp),
-// and --teach's torque off and back on where the arm is (torque.hpp). The pace of the samples,
+// and --teach's torque off and back on where the arm is, its goal clamped into the servo's
+// limits (torque.hpp, goal_range.hpp). The pace of the samples,
 // missed ones counted, is arm/base/rate_schedule.hpp.
 //
 // What it may include: base, model, protocol, registry, transport (the bus master over a
 // Transport); no port or terminal header: the tool owns the terminal.
 #pragma once
 
+#include "arm/monitor/goal_range.hpp"
 #include "arm/monitor/joint_source.hpp"
 #include "arm/monitor/position_reader.hpp"
 #include "arm/monitor/recorder.hpp"
