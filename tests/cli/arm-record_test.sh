@@ -178,4 +178,15 @@ grep -q -- '--teach: id 1 is in velocity mode (operating_mode 1), where goal_pos
 expect_rc 0 S -i 1 get torque_enable
 grep -q '^torque_enable = 1' "$T/out" || fail "a refused --teach switched the torque off: $(cat "$T/out")"
 kill "$SIM_PID"
+# A failed start (arm-bus-sim --dead 2): --teach exits 4 naming id 2, and id 1, its torque on
+# before, has it on after (a start that fails leaves no servo limp; torque.hpp's start_teaching,
+# whose part-way failure the unit test Torque.AFailedStartPutsTheTorqueBackOn shows).
+start_sim deadteach --servos XM430-W350:1-2 --dead 2
+expect_rc 0 S -i 1 set torque_enable 1
+expect_rc 4 R --port "$PTY" --latency-ms 100 --retries 0 --servos XM430-W350:1-2 --teach -n 3
+grep -q -- '--teach: .*id 2' "$T/err" || fail "dead servo at --teach: $(cat "$T/err")"
+[ ! -s "$T/out" ] || fail "records after a failed --teach start: $(cat "$T/out")"
+expect_rc 0 S -i 1 get torque_enable
+grep -q '^torque_enable = 1' "$T/out" || fail "a failed --teach start left id 1 limp: $(cat "$T/out")"
+kill "$SIM_PID"
 echo "arm-record: ok"

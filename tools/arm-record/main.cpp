@@ -222,14 +222,19 @@ int record(const Options& opt, Setup& s, arm::monitor::Recorder& recorder) {
 
 int worst(int a, int b) { return a != armcli::kExitOk ? a : b; }
 
-// --teach's end: every servo held where it is, a goal clamped into the servo's limits said (the
-// hand took the joint past them), a failure said; its exit status.
-int torque_back_on(const Setup& s, const arm::setup::LinkOptions& link) {
-    const arm::monitor::Held held = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
+// What putting the torque back on did: each goal clamped into its servo's limits (the hand took
+// the joint past them), and a failure.
+void say_held(const arm::monitor::Held& held) {
     for (const arm::monitor::Clamp& c : held.clamped)
         say(fmt::format("--teach: id {}: present_position {} is outside {} ({} ~ {}): goal_position clamped from {} to {}",
                         c.id, c.from, c.bounds, c.lo, c.hi, c.from, c.to));
     if (!held.outcome.ok()) say("--teach: torque on: " + held.outcome.message);
+}
+
+// --teach's end: every servo held where it is; its exit status.
+int torque_back_on(const Setup& s, const arm::setup::LinkOptions& link) {
+    const arm::monitor::Held held = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
+    say_held(held);
     return outcome_status(held.outcome);
 }
 
@@ -272,18 +277,14 @@ static int run(int argc, char** argv) {
 
     const arm::setup::LinkOptions link{opt.retries, opt.latency_ms, opt.echo};
     if (opt.teach) {
-        // A servo that goal_position cannot hold (velocity, current, PWM, wheel mode) would not
-        // stay where the hand leaves it: refused before any torque is switched off.
-        if (const arm::setup::Outcome can = arm::monitor::check_holdable(*s.port, s.joints.all, link); !can.ok()) {
-            say("--teach: " + can.message);
-            return outcome_status(can);
-        }
-        const arm::setup::Outcome off = arm::monitor::torque_off(*s.port, s.joints.all, link);
-        if (!off.ok()) {
-            say("--teach: torque off: " + off.message);
-            // Whatever did switch off is switched back on: a failed start leaves no servo limp.
-            torque_back_on(s, link);
-            return outcome_status(off);
+        // A servo that goal_position cannot hold is refused before any torque goes off; a start
+        // that fails part-way switches back on whatever it switched off.
+        arm::monitor::Held restored;
+        if (const arm::setup::Outcome start = arm::monitor::start_teaching(*s.port, s.joints.all, link, restored);
+            !start.ok()) {
+            say("--teach: " + start.message);
+            say_held(restored);
+            return outcome_status(start);
         }
     }
     const auto period = static_cast<arm::Nanos>(1e9 / opt.rate_hz);

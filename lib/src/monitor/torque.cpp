@@ -78,4 +78,14 @@ Held hold_where_they_are(Transport& transport, const std::vector<setup::Servo>& 
     return held;
 }
 
+setup::Outcome start_teaching(Transport& transport, const std::vector<setup::Servo>& servos,
+                              const setup::LinkOptions& link, Held& restored) {
+    if (setup::Outcome can = check_holdable(transport, servos, link); !can.ok()) return can;
+    setup::Outcome off = torque_off(transport, servos, link);
+    if (off.ok()) return off;
+    off.message = "torque off: " + off.message;
+    restored = hold_where_they_are(transport, servos, link);
+    return off;
+}
+
 }  // namespace arm::monitor

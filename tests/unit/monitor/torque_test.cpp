@@ -1,6 +1,7 @@
 // --teach's end (monitor/torque.hpp, goal_range.hpp) on simulated servos: a goal the hand took
 // past the servo's limits is clamped into them (and said), so that the torque goes back on; a
-// servo in a mode where goal_position means nothing is refused before anything is switched.
+// servo in a mode where goal_position means nothing is refused before anything is switched; a
+// start that fails part-way switches back on what it switched off.
 #include <gtest/gtest.h>
 
 #include "arm/monitor/monitor.hpp"
@@ -148,6 +149,59 @@ TEST(Torque, MultiTurnModeTakesTheMultiTurnGoalRange) {
     ASSERT_TRUE(r.outcome.ok()) << r.outcome.message;
     EXPECT_EQ(r.lo, -28672);
     EXPECT_EQ(r.hi, 28672);
+}
+
+
+// A port onto the simulated bus on which servo `deaf` answers no WRITE (Protocol 2.0: FF FF FD
+// 00, ID, LEN_L, LEN_H, INSTRUCTION 0x03; e-manual, protocol2.md): it passes check_holdable's
+// reads and then fails torque_off part-way, as a servo that drops out after the first reads.
+class DeafToWrites : public Transport {
+public:
+    DeafToWrites(std::unique_ptr<Transport> inner, int deaf) : inner_(std::move(inner)), deaf_(deaf) {}
+    IoResult write(std::span<const std::uint8_t> bytes) override {
+        const bool swallowed = bytes.size() > 7 && bytes[4] == deaf_ && bytes[7] == 0x03;
+        if (swallowed) return {IoStatus::ok, bytes.size(), ""};
+        return inner_->write(bytes);
+    }
+    IoResult read(std::span<std::uint8_t> buf, Nanos timeout_ns) override { return inner_->read(buf, timeout_ns); }
+    IoResult discard_input() override { return inner_->discard_input(); }
+    Nanos now() const override { return inner_->now(); }
+    void pause(Nanos ns) override { inner_->pause(ns); }
+    const std::string& name() const override { return inner_->name(); }
+    int baud() const override { return inner_->baud(); }
+
+private:
+    std::unique_ptr<Transport> inner_;
+    int deaf_;
+};
+
+// --teach's start on two XM430-W350, torque on, id 2 deaf to writes: torque_off switches id 1
+// off and fails at id 2 (no reply); start_teaching then switches id 1 back on and says no_reply.
+// A start that left id 1 limp would read torque_enable 0.
+TEST(Torque, AFailedStartPutsTheTorqueBackOn) {
+    sim::BusOptions bo;
+    bo.baud = 1'000'000;
+    auto bus = sim::make_servo_bus({{&servo_model("XM430-W350"), {1, 2}, 0}}, bo);
+    const JointSource src = servo_joints({{&servo_model("XM430-W350"), 1}, {&servo_model("XM430-W350"), 2}}, 1'000'000);
+    auto plain = sim_transport(*bus, "sim");
+    ASSERT_TRUE(hold_where_they_are(*plain, src.all, kLink).outcome.ok());
+    auto* one = dynamic_cast<sim::Dxl2Servo*>(&bus->device(0));
+    ASSERT_EQ(one->value("torque_enable"), 1);
+    DeafToWrites port(std::move(plain), 2);
+    Held restored;
+    const setup::Outcome o = start_teaching(port, src.all, kLink, restored);
+    EXPECT_EQ(o.status, setup::Status::no_reply) << o.message;
+    EXPECT_EQ(o.message.rfind("torque off: ", 0), 0u) << o.message;
+    EXPECT_EQ(one->value("torque_enable"), 1);
+    EXPECT_EQ(restored.outcome.status, setup::Status::no_reply) << "id 2 still answers no write";
+    // A start that works leaves both limp.
+    auto bus2 = sim::make_servo_bus({{&servo_model("XM430-W350"), {1, 2}, 0}}, bo);
+    auto port2 = sim_transport(*bus2, "sim");
+    ASSERT_TRUE(hold_where_they_are(*port2, src.all, kLink).outcome.ok());
+    Held none;
+    ASSERT_TRUE(start_teaching(*port2, src.all, kLink, none).ok());
+    EXPECT_EQ(dynamic_cast<sim::Dxl2Servo*>(&bus2->device(0))->value("torque_enable"), 0);
+    EXPECT_EQ(dynamic_cast<sim::Dxl2Servo*>(&bus2->device(1))->value("torque_enable"), 0);
 }
 
 }  // namespace

@@ -49,4 +49,11 @@ struct Held {
 //! on every servo, each tried even when one before it failed.
 Held hold_where_they_are(Transport& transport, const std::vector<setup::Servo>& servos, const setup::LinkOptions& link);
 
+//! --teach's start: check_holdable (nothing is switched off when a servo cannot be held), then
+//! torque_off; when that fails part-way, every servo is held again (hold_where_they_are, into
+//! `restored`), so that a failed start leaves no servo limp. The first failure ("torque off: "
+//! before torque_off's message), else ok.
+setup::Outcome start_teaching(Transport& transport, const std::vector<setup::Servo>& servos,
+                              const setup::LinkOptions& link, Held& restored);
+
 }  // namespace arm::monitor
