@@ -13,8 +13,7 @@ Recorder::Recorder(Transport& transport, JointSource source, const setup::LinkOp
       reader_(transport, source_.read, link, preference),
       schedule_(period),
       pacer_(transport),
-      missed_(schedule_.period()),
-      silent_(source_.read.size(), TimeRuns(schedule_.period())) {}
+      silent_(source_.read.size()) {}
 
 std::optional<RecordedSample> Recorder::next(const std::function<bool()>& stopped) {
     if (!pacer_.wait_until(schedule_.due(), stopped)) return std::nullopt;
@@ -25,13 +24,15 @@ std::optional<RecordedSample> Recorder::next(const std::function<bool()>& stoppe
     out.sample = reader_.read();
     last_end_ = transport_.now() - start_;
     const std::int64_t slot = schedule_.next();
+    // The samples taken are numbered 0, 1, ...: a servo silent at consecutive ones is one run.
+    const std::int64_t index = schedule_.taken_count();
     schedule_.taken(out.t, last_end_);
     // The slots between this one and the next due are the ones this sample overran.
-    for (std::int64_t s = slot + 1; s < schedule_.next(); ++s) missed_.add(s * schedule_.period());
+    for (std::int64_t s = slot + 1; s < schedule_.next(); ++s) missed_.add(s, s * schedule_.period());
     out.q = joint_values(source_, out.sample);
     complete_ += out.q.has_value();
     for (size_t i = 0; i < silent_.size(); ++i)
-        if (!out.sample.raw[i]) silent_[i].add(out.t);
+        if (!out.sample.raw[i]) silent_[i].add(index, out.t);
     return out;
 }
 

@@ -16,20 +16,21 @@ std::string ms(Nanos t) {
 
 }  // namespace
 
-void TimeRuns::add(Nanos t) {
+void TimeRuns::add(std::int64_t index, Nanos t) {
+    const bool continues = count_ > 0 && index == last_index_ + 1;
     ++count_;
-    // Within half a period of the slot after the run's end: the schedule's slots and a sample's
-    // own start both count as that slot.
-    if (!runs_.empty()) {
-        Run& r = runs_.back();
-        const Nanos gap = t - r.last;
-        if (gap > period_ / 2 && gap <= period_ + period_ / 2) {
-            r.last = t;
-            ++r.count;
-            return;
-        }
+    last_index_ = index;
+    if (continues && more_runs_ == 0) {
+        runs_.back().last = t;
+        ++runs_.back().count;
+    } else if (continues) {
+        ++more_times_;  // the last run is one of those not listed
+    } else if (runs_.size() < kMaxListedRuns) {
+        runs_.push_back({t, t, 1});
+    } else {
+        ++more_runs_;
+        ++more_times_;
     }
-    runs_.push_back({t, t, 1});
 }
 
 std::string TimeRuns::text() const {
@@ -39,6 +40,9 @@ std::string TimeRuns::text() const {
         if (!out.empty()) out += ", ";
         out += r.count == 1 ? fmt::format("{} ms", ms(r.first)) : fmt::format("{}..{} ms ({})", ms(r.first), ms(r.last), r.count);
     }
+    if (more_runs_ > 0)
+        out += fmt::format(", and {} more run{} ({} time{}) not listed", more_runs_, more_runs_ == 1 ? "" : "s", more_times_,
+                           more_times_ == 1 ? "" : "s");
     return out;
 }
 

@@ -22,16 +22,49 @@ constexpr Nanos kMs = 1'000'000;
 
 const registry::ServoModel& servo_model(std::string_view name) { return *registry::find_servo(name); }
 
-// Ten ms slots: 20 alone, then 50, 60, 70, 80 in a row, then 200 (a gap of more than a period).
+// Ten ms slots: 20 alone, then 50, 60, 70, 80 in a row, then 200 (a gap of more than a period):
+// slot indexes 2, 5..8, 20.
 TEST(TimeRuns, ConsecutiveSlotsAreOneRun) {
-    TimeRuns r(10 * kMs);
+    TimeRuns r;
     EXPECT_EQ(r.text(), "none");
-    for (Nanos t : {20, 50, 60, 70, 80, 200}) r.add(t * kMs);
+    for (Nanos t : {20, 50, 60, 70, 80, 200}) r.add(t / 10, t * kMs);
     EXPECT_EQ(r.count(), 6);
     EXPECT_EQ(r.text(), "20 ms, 50..80 ms (4), 200 ms");
-    TimeRuns fine(10 * kMs);
-    fine.add(12'345'678);  // 12.345678 ms: three decimals
+    TimeRuns fine;
+    fine.add(0, 12'345'678);  // 12.345678 ms: three decimals
     EXPECT_EQ(fine.text(), "12.346 ms");
+}
+
+// A dead servo at 10 Hz: each sample waits out its timeout, so samples 0, 1, 2, 3 come at 0,
+// 200.1, 400.2 and 600.3 ms, two periods apart; consecutive samples, they are one run
+// "0..600.3 ms (4)". Sample 6 (after 4 and 5 answered) starts the next.
+TEST(TimeRuns, ConsecutiveSamplesAreOneRunWhateverTheirTimes) {
+    TimeRuns r;
+    r.add(0, 0);
+    r.add(1, 200'100'000);
+    r.add(2, 400'200'000);
+    r.add(3, 600'300'000);
+    r.add(6, 1'200'000'000);
+    EXPECT_EQ(r.count(), 5);
+    EXPECT_EQ(r.text(), "0..600.3 ms (4), 1200 ms");
+}
+
+// Past kMaxListedRuns (20) runs the rest are counted: runs at even indexes 0, 2, ..., 48 (25 of
+// them, at 10 ms a slot: 0, 20, ..., 480 ms), the last one two long (indexes 48, 49): 20 listed,
+// 0 to 380 ms; 5 more runs, of 4 + 2 = 6 times, counted.
+TEST(TimeRuns, RunsPastTheCapAreCounted) {
+    TimeRuns r;
+    for (std::int64_t i = 0; i <= 48; i += 2) r.add(i, i * 10 * kMs);
+    r.add(49, 490 * kMs);
+    EXPECT_EQ(r.count(), 26);
+    const std::string text = r.text();
+    EXPECT_EQ(text.rfind("0 ms, 20 ms, 40 ms", 0), 0u) << text;
+    EXPECT_NE(text.find(", 380 ms, and 5 more runs (6 times) not listed"), std::string::npos) << text;
+    EXPECT_EQ(text.find("400 ms"), std::string::npos) << text;
+    // Its last listed run, extended while it is the last, stays listed.
+    TimeRuns one;
+    for (std::int64_t i = 0; i < 1000; ++i) one.add(i, i * kMs);
+    EXPECT_EQ(one.text(), "0..999 ms (1000)");
 }
 
 // The thesis arm (model.cpp): joints on servos 1, 2 (3 its mirrored partner), 4, 5, 6, the
@@ -109,6 +142,11 @@ TEST(Recorder, RecordsTheSimulatedArmAndNamesASilentServo) {
         const std::string summary = rec.summary();
         EXPECT_NE(summary.find("4 samples of 5 joints"), std::string::npos) << summary;
         EXPECT_EQ(summary.find("id 4 gave no position at 4 of them") != std::string::npos, dead) << summary;
+        // Four samples in a row: one run "0..T ms (4)", whatever the timeouts did to their times.
+        if (dead) {
+            const std::string runs = rec.silent()[2].text();
+            EXPECT_TRUE(runs.starts_with("0..") && runs.ends_with(" ms (4)")) << runs;
+        }
     }
 }
 
