@@ -94,7 +94,11 @@ expect_rc 4 R --port "$PTY" --latency-ms 100 --retries 0 -n 3 -r 10
 [ ! -s "$T/out" ] || fail "records without joint 3: $(cat "$T/out")"
 grep -q '3 samples of 5 joints.*; id 4 gave no position at 3 of them: ' "$T/err" || fail "dead servo: $(cat "$T/err")"
 # Three samples in a row: one run, though each waited out its timeout (monitor/time_runs.hpp).
-grep -qE 'id 4 gave no position at 3 of them: 0\.\.[0-9.]+ ms \(3\)$' "$T/err" || fail "dead servo's runs: $(cat "$T/err")"
+grep -qE 'id 4 gave no position at 3 of them: 0\.\.[0-9.]+ ms \(3\);' "$T/err" || fail "dead servo's runs: $(cat "$T/err")"
+# What went wrong, said once at the first sample (not once a sample) and counted in the summary.
+[ "$(grep -c '^arm-record: sample at .*no reply from id 4' "$T/err")" = 1 ] || fail "the problem said once: $(cat "$T/err")"
+grep -q '^arm-record: sample at 0.000 ms: ' "$T/err" || fail "the first problem's time: $(cat "$T/err")"
+grep -qE '; problems: .*no reply from id 4.* \(3 samples\)$' "$T/err" || fail "problems in the summary: $(cat "$T/err")"
 kill "$SIM_PID"
 
 # --teach against a hand. Joint 1 is servo 1: raw = 512 + 1023/300 x angle (model.cpp), and the

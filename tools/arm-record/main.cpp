@@ -191,6 +191,10 @@ int record(const Options& opt, Setup& s, arm::monitor::Recorder& recorder) {
         if (end && recorder.due() >= end) break;
         const std::optional<arm::monitor::RecordedSample> r = recorder.next(stopped);
         if (!r) break;
+        // The first problem of each kind at once (a dead servo's every sample fails alike: one
+        // line, not one per sample); the summary counts them all.
+        if (r->new_problem && !r->sample.port_failed)
+            say(fmt::format("sample at {:.3f} ms: {}", static_cast<double>(r->t) / 1e6, r->sample.problem));
         if (r->sample.port_failed) {
             fmt::print(stderr, "{}: {}\n", kTool, arm::printable_text(r->sample.problem));
             status = armcli::kExitIo;

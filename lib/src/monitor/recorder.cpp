@@ -29,6 +29,7 @@ std::optional<RecordedSample> Recorder::next(const std::function<bool()>& stoppe
     schedule_.taken(out.t, last_end_);
     // The slots between this one and the next due are the ones this sample overran.
     for (std::int64_t s = slot + 1; s < schedule_.next(); ++s) missed_.add(s, s * schedule_.period());
+    out.new_problem = problems_.add(out.sample.problem);
     out.q = joint_values(source_, out.sample);
     complete_ += out.q.has_value();
     for (size_t i = 0; i < silent_.size(); ++i)
@@ -46,6 +47,7 @@ std::string Recorder::summary() const {
         if (silent_[i].count() > 0)
             s += fmt::format("; id {} gave no position at {} of them: {}", source_.read[i].id, silent_[i].count(),
                              silent_[i].text());
+    if (problems_.count() > 0) s += "; problems: " + problems_.text();
     return s;
 }
 

@@ -67,6 +67,29 @@ TEST(TimeRuns, RunsPastTheCapAreCounted) {
     EXPECT_EQ(one.text(), "0..999 ms (1000)");
 }
 
+// Problems by kind: "" is none; "a" twice and "b" once are two kinds, each new one said once.
+// Past kMaxProblemKinds (8) kinds, the samples of later kinds are counted together: kinds k0..k7
+// kept, k8 and k9 (one sample each) are "other problems (2 samples)".
+TEST(ProblemLog, EachKindOnceWithItsSamples) {
+    ProblemLog log;
+    EXPECT_FALSE(log.add(""));
+    EXPECT_EQ(log.count(), 0);
+    EXPECT_EQ(log.text(), "none");
+    EXPECT_TRUE(log.add("a"));
+    EXPECT_FALSE(log.add("a"));
+    EXPECT_TRUE(log.add("b"));
+    EXPECT_EQ(log.count(), 3);
+    EXPECT_EQ(log.text(), "a (2 samples); b (1 sample)");
+    ProblemLog many;
+    for (int k = 0; k < 8; ++k) EXPECT_TRUE(many.add("k" + std::to_string(k))) << k;
+    EXPECT_FALSE(many.add("k8"));
+    EXPECT_FALSE(many.add("k9"));
+    EXPECT_FALSE(many.add("k0"));
+    EXPECT_EQ(many.count(), 11);
+    EXPECT_EQ(many.text(), "k0 (2 samples); k1 (1 sample); k2 (1 sample); k3 (1 sample); k4 (1 sample); k5 (1 sample); "
+                           "k6 (1 sample); k7 (1 sample); other problems (2 samples)");
+}
+
 // The thesis arm (model.cpp): joints on servos 1, 2 (3 its mirrored partner), 4, 5, 6, the
 // gripper on 7; a sample reads the five first servos, --teach switches all seven.
 TEST(JointSource, ThesisArmReadsEachJointsFirstServo) {
@@ -133,6 +156,8 @@ TEST(Recorder, RecordsTheSimulatedArmAndNamesASilentServo) {
             EXPECT_GE(s->t - last, 20 * kMs) << k;
             last = s->t;
             EXPECT_EQ(s->q.has_value(), !dead);
+            // Servo 4's silence is the sample's problem, new at the first sample only.
+            EXPECT_EQ(s->new_problem, dead && k == 0) << k << ": " << s->sample.problem;
             if (!dead) {
                 for (double q : *s->q) EXPECT_NEAR(q, 0, 1e-12);
             }
@@ -142,6 +167,12 @@ TEST(Recorder, RecordsTheSimulatedArmAndNamesASilentServo) {
         const std::string summary = rec.summary();
         EXPECT_NE(summary.find("4 samples of 5 joints"), std::string::npos) << summary;
         EXPECT_EQ(summary.find("id 4 gave no position at 4 of them") != std::string::npos, dead) << summary;
+        EXPECT_EQ(rec.problems().count(), dead ? 4 : 0);
+        EXPECT_EQ(summary.find("; problems: ") != std::string::npos, dead) << summary;
+        if (dead) {
+            EXPECT_NE(summary.find("problems: "), std::string::npos) << summary;
+            EXPECT_NE(summary.find("no reply from id 4", summary.find("problems: ")), std::string::npos) << summary;
+        }
         // Four samples in a row: one run "0..T ms (4)", whatever the timeouts did to their times.
         if (dead) {
             const std::string runs = rec.silent()[2].text();

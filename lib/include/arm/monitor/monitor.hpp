@@ -5,7 +5,8 @@
 // the samples: a table of 80 columns for a terminal, plain key=value lines, CSV and JSON Lines
 // (view.hpp). What arm-record takes: every joint's present position in the fewest
 // transactions (position_reader.hpp), the joints of an arm or of registry servos
-// (joint_source.hpp), samples at a rate with the missed ones kept (recorder.hpp, time_runs.hpp),
+// (joint_source.hpp), samples at a rate with the missed ones kept (recorder.hpp, time_runs.hpp) and what went wrong
+// by kind (problem_log.hpp),
 // and --teach's torque off and back on where the arm is, its goal clamped into the servo's
 // limits (torque.hpp, goal_range.hpp). The pace of the samples,
 // missed ones counted, is arm/base/rate_schedule.hpp.
@@ -17,6 +18,7 @@
 #include "arm/monitor/goal_range.hpp"
 #include "arm/monitor/joint_source.hpp"
 #include "arm/monitor/position_reader.hpp"
+#include "arm/monitor/problem_log.hpp"
 #include "arm/monitor/recorder.hpp"
 #include "arm/monitor/sample.hpp"
 #include "arm/monitor/time_runs.hpp"

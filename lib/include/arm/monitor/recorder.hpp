@@ -4,7 +4,7 @@
 // one after the other: the bus is never held longer than one transaction, and between samples
 // not at all), and turns the raw positions into joint values. It keeps what the end-of-run
 // summary says: the rate achieved, the slots missed (a sample that overran its period skips
-// them) and, per servo, the sample times it did not answer.
+// them), per servo the sample times it did not answer, and what went wrong (problem_log.hpp).
 #pragma once
 
 #include <functional>
@@ -15,6 +15,7 @@
 #include "arm/base/rate_schedule.hpp"
 #include "arm/monitor/joint_source.hpp"
 #include "arm/monitor/position_reader.hpp"
+#include "arm/monitor/problem_log.hpp"
 #include "arm/monitor/time_runs.hpp"
 #include "arm/transport/timed_pacer.hpp"
 
@@ -28,6 +29,8 @@ struct RecordedSample {
     //! The joint values [rad, mm for a prismatic joint]; nullopt when a servo gave no value.
     std::optional<std::vector<double>> q;
     PositionSample sample;
+    //! sample.problem is the first of its kind (ProblemLog): the tool says it at once.
+    bool new_problem = false;
 };
 
 class Recorder {
@@ -47,13 +50,16 @@ public:
     const TimeRuns& missed() const { return missed_; }
     //! Per servo of source().read: the sample times it gave no value at.
     const std::vector<TimeRuns>& silent() const { return silent_; }
+    //! What went wrong with the samples that had a problem, by kind.
+    const ProblemLog& problems() const { return problems_; }
     //! Samples with every joint's value.
     std::int64_t complete() const { return complete_; }
     //! From the first sample's start to the last one's end [ns].
     Nanos elapsed() const { return last_end_; }
 
     //! "N samples of J joints in S s: R Hz achieved of H Hz; missed sample times: ...;" and a
-    //! "id I gave no position at: ..." for each servo that did not always answer.
+    //! "id I gave no position at: ..." for each servo that did not always answer, and
+    //! "problems: ..." (ProblemLog::text) when a sample had one.
     std::string summary() const;
 
 private:
@@ -64,6 +70,7 @@ private:
     TimedPacer pacer_;
     TimeRuns missed_;
     std::vector<TimeRuns> silent_;
+    ProblemLog problems_;
     std::int64_t complete_ = 0;
     Nanos start_ = 0, last_end_ = 0;
 };
