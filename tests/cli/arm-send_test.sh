@@ -118,4 +118,19 @@ grep -q '"present_position":512' "$T/out" || fail "--echo: no reply with the pos
 expect_rc 0 timeout 10 "$B/arm-send" --port "$PTY" --input hex < <(hex "1 2 36 2")
 grep -q "present_position=512" "$T/out" || fail "echo taken for the reply without --echo"
 kill "$SIM_PID"
+# --clock monotonic on --port sim: the wait for a packet's CLOCK_MONOTONIC time is the simulated
+# bus's time too, so its servos move meanwhile. Joint 1 to 40 deg (raw 512 + 1023 / 300 x 40 =
+# 648.4: 648, model.cpp) at now + 300 ms; the RX-64 covers the 136 units at its 1309 units/s in
+# 104 ms, so a READ of present_position (address 36) at now + 1100 ms finds it at 648. A wait on
+# the steady clock alone leaves the simulated time where it was: 512.
+goal=$(echo "40 0 0 0 0 t=0" | "$B/arm-packet-encode" --model ai-arm --format hex | sed 's/ t=0$//')
+python3 - "$goal" "$(hex "1 2 36 2")" > "$T/mono.hex" <<'PY'
+import sys, time
+now = time.monotonic() * 1000  # CLOCK_MONOTONIC [ms], the clock arm-send --clock monotonic reads
+print(f"{sys.argv[1]} t={now + 300:.3f}")
+print(f"{sys.argv[2]} t={now + 1100:.3f}")
+PY
+expect_rc 0 timeout 30 "$B/arm-send" --input hex --port sim --clock monotonic < "$T/mono.hex"
+grep -q "goal_position=648" "$T/out" || fail "--clock monotonic goal: $(cat "$T/out")"
+grep -q "status id=1 .*present_position=648 " "$T/out" || fail "--clock monotonic on sim: the servo did not move while waiting: $(cat "$T/out")"
 echo "arm-send: ok"

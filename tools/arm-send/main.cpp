@@ -433,14 +433,10 @@ private:
 
     // --clock monotonic: t= is a time of CLOCK_MONOTONIC [ms] (arm-record --clock monotonic, the
     // leader's read): a packet whose time has come goes at once, one ahead of it waits for it.
+    // The wait is the transport's too (TimedPacer): on --port sim the simulated servos move for
+    // the time waited, as they do between packets timed from the first.
     bool wait_for_monotonic(double t_ms) {
-        const auto due = static_cast<arm::Nanos>(t_ms * 1e6);
-        // In steps of at most 50 ms, so that a signal stops the wait.
-        for (arm::Nanos left; (left = due - arm::detail::steady_now()) > 0;) {
-            if (g_stop) return false;
-            arm::detail::steady_pause(std::min<arm::Nanos>(left, 50'000'000));
-        }
-        return g_stop == 0;
+        return pacer_->wait_until_steady(static_cast<arm::Nanos>(t_ms * 1e6), [] { return g_stop != 0; });
     }
 
     int transact(std::span<const std::uint8_t> bytes, std::optional<double> t_ms,

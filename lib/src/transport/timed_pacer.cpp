@@ -20,7 +20,16 @@ bool TimedPacer::wait_until(Nanos due_ns, const std::function<bool()>& stopped) 
         transport_start_ = transport_.now();
         steady_start_ = detail::steady_now();
     }
-    const Nanos transport_due = transport_start_ + due_ns, steady_due = steady_start_ + due_ns;
+    return wait_both(transport_start_ + due_ns, steady_start_ + due_ns, stopped);
+}
+
+bool TimedPacer::wait_until_steady(Nanos steady_due, const std::function<bool()>& stopped) {
+    const Nanos span = steady_due - detail::steady_now();
+    if (span <= 0) return !(stopped && stopped());
+    return wait_both(transport_.now() + span, steady_due, stopped);
+}
+
+bool TimedPacer::wait_both(Nanos transport_due, Nanos steady_due, const std::function<bool()>& stopped) {
     for (;;) {
         if (stopped && stopped()) return false;
         const Nanos transport_left = transport_due - transport_.now();

@@ -17,8 +17,13 @@ public:
     //! Waits until `due_ns` after the first call (which starts both clocks and returns at once)
     //! on both clocks; returns early, false, once `stopped` says so (checked every 50 ms).
     bool wait_until(Nanos due_ns, const std::function<bool()>& stopped = {});
+    //! Waits until the steady clock (CLOCK_MONOTONIC) reads `steady_due` [ns], the transport's
+    //! clock advanced by the same span (the simulator's servos move for the time waited, as
+    //! they do in wait_until); at once when it is past. false once `stopped` says so.
+    bool wait_until_steady(Nanos steady_due, const std::function<bool()>& stopped = {});
 
 private:
+    bool wait_both(Nanos transport_due, Nanos steady_due, const std::function<bool()>& stopped);
     Transport& transport_;
     bool started_ = false;
     Nanos transport_start_ = 0, steady_start_ = 0;
