@@ -103,38 +103,46 @@ kill "$SIM_PID"
 
 # --teach against a hand. Joint 1 is servo 1: raw = 512 + 1023/300 x angle (model.cpp), and the
 # registry's 0.29 deg per unit (data/servos/RX-64.toml) puts 512 at 148.48 deg and 612 at 177.48
-# deg, joint angles 0 and (612 - 512) x 300 / 1023 = 29.326 deg. The hand takes servo 1 from 512
-# to 612 in the first 4 s after the simulator starts, holds it there and brings it back to 562
-# (162.98 deg; joint 1 at 50 x 300 / 1023 = 14.663 deg) from 8 to 10 s.
-printf '0 1 148.48\n4 1 177.48\n8 1 177.48\n10 1 162.98\n' > "$T/hand.txt"
-start_sim teach --model ai-arm --hand "$T/hand.txt"
-started=$(date +%s.%N)
-since() { python3 -c "import sys, time; print(time.time() - float(sys.argv[1]))" "$started"; }
+# deg, joint angles 0 and (612 - 512) x 300 / 1023 = 29.326 deg; 562 is 162.98 deg, joint 1 at
+# 50 x 300 / 1023 = 14.663 deg. Each check has its own simulator, started when the check needs
+# it, so that no check depends on how long the ones before it took on a loaded machine.
 S() { timeout 60 "$B/arm-servo" --port "$PTY" --latency-ms 100 -b 1000000 "$@"; }
-# Torque on early: the servo drives back to its goal (512, where it rested) and holds there
-# while the hand goes on to 612.
+# seconds_since T: the time since T (date +%s.%N) [s].
+seconds_since() { python3 -c "import sys, time; print(time.time() - float(sys.argv[1]))" "$1"; }
+# wait_past T S: until S seconds have passed since T.
+wait_past() { until python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) > float(sys.argv[2]) else 1)" "$(seconds_since "$1")" "$2"; do sleep 0.1; done; }
+
+# Torque on holds against the hand: the hand takes servo 1 from 512 to 612 in the first 2 s and
+# holds it there. Switched on (before the hand moves or while it does: a 1.0 servo then drives
+# back to its goal, 512, in 100 / 1309 units/s = 76 ms), the servo reads 512 once the hand is
+# at 612 (after 2.5 s) and the drive is over (0.5 s after the switch), whenever that was.
+printf '0 1 148.48\n2 1 177.48\n' > "$T/hold-hand.txt"
+start_sim hold --model ai-arm --hand "$T/hold-hand.txt"
+started=$(date +%s.%N)
 expect_rc 0 S -i 1 set torque_enable 1
-on_at=$(since)
-until python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) > 4.5 else 1)" "$(since)"; do sleep 0.2; done
+on=$(date +%s.%N)
+wait_past "$started" 2.5
+wait_past "$on" 0.5
 expect_rc 0 R --port "$PTY" --latency-ms 100 -n 1
-# Only when the torque went on well before the hand's 4 s (a loaded machine may be later).
-if python3 -c "import sys; sys.exit(0 if float(sys.argv[1]) < 3 else 1)" "$on_at"; then
-    awk '{ exit !($1 > -0.3 && $1 < 0.3) }' "$T/out" || fail "torque on does not hold against the hand: $(cat "$T/out")"
-fi
-# --teach from about 5 s to 12 s: the torque off, the hand has it at 612 at once (29.326 deg),
-# then the ramp back to 14.663 deg from 8 to 10 s.
-expect_rc 0 R --port "$PTY" --latency-ms 100 --teach -r 20 --duration 7
+awk '{ exit !($1 > -0.3 && $1 < 0.3) }' "$T/out" || fail "torque on does not hold against the hand: $(cat "$T/out")"
+kill "$SIM_PID"
+
+# --teach records the hand's motion: a simulator whose hand has servo 1 at 612 (29.326 deg) from
+# its start, holds it there until 8 s and brings it to 562 (14.663 deg) from 8 to 10 s. The
+# recording starts as soon as the simulator is up (well before 8 s) and lasts 12 s (past 10 s):
+# the torque off, the hand has it at 612 at once, then the whole ramp, then 562.
+printf '0 1 177.48\n8 1 177.48\n10 1 162.98\n' > "$T/hand.txt"
+start_sim teach --model ai-arm --hand "$T/hand.txt"
+expect_rc 0 R --port "$PTY" --latency-ms 100 --teach -r 20 --duration 12
 cp "$T/out" "$T/teach.out"
-late=$(since)
-python3 - "$T/teach.out" "$late" <<'PY' || fail "teach: $(cat "$T/teach.out")"
+python3 - "$T/teach.out" <<'PY' || fail "teach: $(cat "$T/teach.out")"
 import sys
 q1 = [float(l.split()[0]) for l in open(sys.argv[1])]
 assert len(q1) >= 70, len(q1)
 # One RX-64 unit is 300 / 1023 = 0.293 deg of the joint: the simulator's resolution.
-if float(sys.argv[2]) < 15:  # it started before 8 s: the whole ramp is in it
-    assert abs(q1[0] - 29.326) <= 0.3, q1[:3]
-    # A ramp over 2 s at 20 Hz, not a jump: many samples on the way.
-    assert sum(1 for q in q1 if 16 < q < 28) >= 20, q1
+assert abs(q1[0] - 29.326) <= 0.3, q1[:3]
+# A ramp over 2 s at 20 Hz, not a jump: many samples on the way.
+assert sum(1 for q in q1 if 16 < q < 28) >= 20, q1
 assert abs(q1[-1] - 14.663) <= 0.3, q1[-3:]
 assert all(b <= a + 0.3 for a, b in zip(q1, q1[1:])), "not monotone"
 PY
