@@ -147,11 +147,14 @@ bool Dxl1Servo::multi_turn_mode(const std::vector<std::uint8_t>& image) const {
 
 // Multi-turn mode: Present Position = Real Position / Resolution Divider + Multi-turn Offset
 // (e-manual, control_table_resolution_divider.md); the goal is read the same way back.
-double Dxl1Servo::goal_real() const {
-    const int goal = static_cast<std::int16_t>(reg(a_.goal_position));
-    if (!multi_turn_mode(memory_)) return goal;
+double Dxl1Servo::goal_real() const { return real_of(static_cast<std::int16_t>(reg(a_.goal_position))); }
+
+// Real Position = (Present Position - Multi-turn Offset) x Resolution Divider in multi-turn mode;
+// joint and wheel mode read the real position as it is.
+double Dxl1Servo::real_of(double present) const {
+    if (!multi_turn_mode(memory_)) return present;
     const int offset = static_cast<std::int16_t>(reg(*a_.multi_turn_offset));
-    return static_cast<double>(goal - offset) * memory_[*a_.resolution_divider];
+    return (present - offset) * memory_[*a_.resolution_divider];
 }
 
 int Dxl1Servo::present_of(double real) const {
@@ -216,7 +219,9 @@ void Dxl1Servo::advance_to(Nanos t) {
             position_ = std::abs(diff) <= step ? goal : position_ + std::copysign(step, diff);
         }
     } else if (const std::optional<double> held = hand_position(hand_, t)) {
-        position_ = *held;  // a limp servo goes where the hand takes it
+        // A limp servo goes where the hand takes it: the hand gives a Present Position, which
+        // multi-turn mode reads through its offset and divider.
+        position_ = real_of(*held);
     }
     update_motion_registers();
 }

@@ -186,6 +186,29 @@ TEST(Dxl1Servo, MultiTurnOffsetAndResolutionDivider) {
     EXPECT_EQ(reg16(s, 36), 2048);
 }
 
+// The hand in multi-turn mode (hand.hpp: its points are Present Position values): MX-64 with
+// Multi-turn Offset 1,024 and Resolution Divider 4 (the values of the e-manual's example on
+// docs/en/dxl/mx/mx-64.md's include control_table_resolution_divider.md: Present Position =
+// Real Position / Resolution Divider + Multi-turn Offset). A hand point of 2,560 is the real position (2,560 - 1,024) x 4 = 6,144, which reads
+// back as 6,144 / 4 + 1,024 = 2,560; taken as a real position it would read 2,560 / 4 + 1,024 =
+// 1,664. In joint mode the point is the real position itself: 1,000 reads 1,000.
+TEST(Dxl1Servo, TheHandInMultiTurnModeGivesThePresentPosition) {
+    Dxl1Servo s = servo("MX-64", 2048);
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {20, 0x00, 0x04}))[4], 0) << "offset 1,024";
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {22, 4}))[4], 0) << "divider 4";
+    EXPECT_EQ(ask(s, hand_packet(1, 0x03, {6, 0xFF, 0x0F, 0xFF, 0x0F}))[4], 0) << "multi-turn mode";
+    ASSERT_EQ(s.memory()[24], 0) << "torque off: the hand moves it";
+    s.set_hand({{0, 2560}});
+    s.advance_to(1'000'000);
+    EXPECT_DOUBLE_EQ(s.position(), 6144.0);
+    EXPECT_EQ(reg16(s, 36), 2560);
+    Dxl1Servo joint = servo("MX-64", 2048);
+    joint.set_hand({{0, 1000}});
+    joint.advance_to(1'000'000);
+    EXPECT_DOUBLE_EQ(joint.position(), 1000.0);
+    EXPECT_EQ(reg16(joint, 36), 1000);
+}
+
 // BULK_READ, the e-manual's example request (docs/en/dxl/protocol1.md, Bulk Read): ID 1's Goal
 // Position (30, 2 bytes), ID 2's Present Position (36, 2 bytes):
 //   FF FF FE 09 92 00 02 01 1E 02 02 24 CKS, CKS = ~(FE+09+92+00+02+01+1E+02+02+24) = ~0x1E2 -> 0x1D.
