@@ -180,12 +180,13 @@ grep -q -- '--teach: id 1: present_position 3409 is outside min_position_limit ~
     || fail "clamp not said: $(cat "$T/err")"
 expect_rc 0 S -i 1 get torque_enable
 grep -q '^torque_enable = 1' "$T/out" || fail "torque after a clamped --teach: $(cat "$T/out")"
-# Velocity mode: goal_position would hold nothing; --teach is refused before any torque is
+# Velocity mode: goal_position would hold nothing; --teach is refused (1) before any torque is
 # switched off (the servo's torque, on at goal_velocity 0, stays on) with the mode named.
 expect_rc 0 S -i 1 set torque_enable 0
 expect_rc 0 S -i 1 set operating_mode 1
 expect_rc 0 S -i 1 set torque_enable 1
-expect_rc 2 R --port "$PTY" --latency-ms 100 --servos XM430-W350:1 --teach -n 3
+# Refused before anything was sent: 1, as arm-servo's refusals (docs/cli.md, Exit statuses).
+expect_rc 1 R --port "$PTY" --latency-ms 100 --servos XM430-W350:1 --teach -n 3
 grep -q -- '--teach: id 1 is in velocity mode (operating_mode 1), where goal_position does not hold it' "$T/err" \
     || fail "velocity mode: $(cat "$T/err")"
 [ ! -s "$T/out" ] || fail "records after a refused --teach: $(cat "$T/out")"

@@ -17,6 +17,7 @@
 #include "arm/transport/latency_timer.hpp"
 #include "cli.hpp"
 #include "joint_sample.hpp"
+#include "servo_cli.hpp"
 
 namespace {
 
@@ -163,17 +164,6 @@ Setup model_setup(const Options& opt) {
     return s;
 }
 
-int outcome_status(const arm::setup::Outcome& o) {
-    switch (o.status) {
-        case arm::setup::Status::ok: return armcli::kExitOk;
-        case arm::setup::Status::refused: return armcli::kExitUsage;
-        case arm::setup::Status::no_reply: return armcli::kExitNoReply;
-        case arm::setup::Status::io_error: return armcli::kExitIo;
-        case arm::setup::Status::device_error: return armcli::kExitDeviceError;
-    }
-    return armcli::kExitIo;
-}
-
 bool stdout_is_file() {
     struct stat st {};
     return fstat(STDOUT_FILENO, &st) == 0 && S_ISREG(st.st_mode);
@@ -239,7 +229,7 @@ void say_held(const arm::monitor::Held& held) {
 int torque_back_on(const Setup& s, const arm::setup::LinkOptions& link) {
     const arm::monitor::Held held = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
     say_held(held);
-    return outcome_status(held.outcome);
+    return armcli::exit_of(held.outcome.status);
 }
 
 }  // namespace
@@ -288,7 +278,7 @@ static int run(int argc, char** argv) {
             !start.ok()) {
             say("--teach: " + start.message);
             say_held(restored);
-            return outcome_status(start);
+            return armcli::exit_of(start.status);
         }
     }
     const auto period = static_cast<arm::Nanos>(1e9 / opt.rate_hz);

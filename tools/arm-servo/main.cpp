@@ -10,6 +10,7 @@
 #include "arm/transport/latency_timer.hpp"
 #include "arm/transport/servo_setup.hpp"
 #include "cli.hpp"
+#include "servo_cli.hpp"
 
 namespace {
 
@@ -25,22 +26,10 @@ struct Options {
     int new_id = 0, new_baud = 0;
 };
 
-int exit_of(arm::setup::Status s) {
-    using arm::setup::Status;
-    switch (s) {
-        case Status::ok: return armcli::kExitOk;
-        case Status::refused: return armcli::kExitBadRecord;
-        case Status::no_reply: return armcli::kExitNoReply;
-        case Status::io_error: return armcli::kExitIo;
-        case Status::device_error: return armcli::kExitDeviceError;
-    }
-    return armcli::kExitIo;
-}
-
 // Prints a failure (or an ok's note) and returns its exit status.
 int report(const arm::setup::Outcome& o) {
     if (!o.message.empty()) fmt::print(stderr, "{}: {}\n", kTool, arm::printable_text(o.message));
-    return exit_of(o.status);
+    return armcli::exit_of(o.status);
 }
 
 const arm::registry::Register* find_register(const arm::registry::ServoModel& m, const std::string& name) {

@@ -40,11 +40,12 @@ constexpr Exit kSettingUp[] = {kExitOk, kExitBadRecord, kExitUsage, kExitIo, kEx
 // arm-monitor: runs until q, --count, --duration or a signal; no servo found; the port failed.
 constexpr Exit kWatching[] = {kExitOk, kExitUsage, kExitIo, kExitNoReply, kExitInterrupted, kExitTerminated};
 
-// arm-record: runs until --samples, --duration or a signal; a servo that did not answer (a
-// sample without its value, or --teach's torque writes), a servo's error status (--teach); it
+// arm-record: runs until --samples, --duration or a signal; --teach refused before anything is
+// sent (a servo goal_position cannot hold), as arm-servo's refusals; a servo that did not answer
+// (a sample without its value, or --teach's torque writes), a servo's error status (--teach); it
 // also ends on SIGHUP and SIGQUIT, with the torque back on (a taught arm left by a dropped session).
-constexpr Exit kRecording[] = {kExitOk,          kExitUsage,  kExitIo,          kExitNoReply,     kExitDeviceError,
-                               kExitHangup,      kExitInterrupted, kExitQuit,   kExitTerminated};
+constexpr Exit kRecording[] = {kExitOk,          kExitBadRecord,   kExitUsage, kExitIo,         kExitNoReply,
+                               kExitDeviceError, kExitHangup,      kExitInterrupted, kExitQuit, kExitTerminated};
 
 struct ToolExits {
     std::string_view tool;

@@ -4,6 +4,7 @@
 
 #include "arm/base/number_range.hpp"
 #include "arm/registry/registry.hpp"
+#include "exit_codes.hpp"
 
 namespace armcli {
 
@@ -32,6 +33,18 @@ const arm::registry::ServoModel* servo_of(std::string_view tool, const ServoOpti
                    arm::printable_quote(opts.servo), arm::registry::servo_names());
     }
     return s;
+}
+
+int exit_of(arm::setup::Status status) {
+    using arm::setup::Status;
+    switch (status) {
+        case Status::ok: return kExitOk;
+        case Status::refused: return kExitBadRecord;
+        case Status::no_reply: return kExitNoReply;
+        case Status::io_error: return kExitIo;
+        case Status::device_error: return kExitDeviceError;
+    }
+    return kExitIo;
 }
 
 }  // namespace armcli
