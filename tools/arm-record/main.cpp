@@ -17,6 +17,7 @@
 #include "arm/transport/latency_timer.hpp"
 #include "cli.hpp"
 #include "joint_sample.hpp"
+#include "servo_cli.hpp"
 
 namespace {
 
@@ -163,17 +164,6 @@ Setup model_setup(const Options& opt) {
     return s;
 }
 
-int outcome_status(const arm::setup::Outcome& o) {
-    switch (o.status) {
-        case arm::setup::Status::ok: return armcli::kExitOk;
-        case arm::setup::Status::refused: return armcli::kExitUsage;
-        case arm::setup::Status::no_reply: return armcli::kExitNoReply;
-        case arm::setup::Status::io_error: return armcli::kExitIo;
-        case arm::setup::Status::device_error: return armcli::kExitDeviceError;
-    }
-    return armcli::kExitIo;
-}
-
 bool stdout_is_file() {
     struct stat st {};
     return fstat(STDOUT_FILENO, &st) == 0 && S_ISREG(st.st_mode);
@@ -191,6 +181,10 @@ int record(const Options& opt, Setup& s, arm::monitor::Recorder& recorder) {
         if (end && recorder.due() >= end) break;
         const std::optional<arm::monitor::RecordedSample> r = recorder.next(stopped);
         if (!r) break;
+        // The first problem of each kind at once (a dead servo's every sample fails alike: one
+        // line, not one per sample); the summary counts them all.
+        if (r->new_problem && !r->sample.port_failed)
+            say(fmt::format("sample at {:.3f} ms: {}", static_cast<double>(r->t) / 1e6, r->sample.problem));
         if (r->sample.port_failed) {
             fmt::print(stderr, "{}: {}\n", kTool, arm::printable_text(r->sample.problem));
             status = armcli::kExitIo;
@@ -221,6 +215,22 @@ int record(const Options& opt, Setup& s, arm::monitor::Recorder& recorder) {
 }
 
 int worst(int a, int b) { return a != armcli::kExitOk ? a : b; }
+
+// What putting the torque back on did: each goal clamped into its servo's limits (the hand took
+// the joint past them), and a failure.
+void say_held(const arm::monitor::Held& held) {
+    for (const arm::monitor::Clamp& c : held.clamped)
+        say(fmt::format("--teach: id {}: present_position {} is outside {} ({} ~ {}): goal_position clamped from {} to {}",
+                        c.id, c.from, c.bounds, c.lo, c.hi, c.from, c.to));
+    if (!held.outcome.ok()) say("--teach: torque on: " + held.outcome.message);
+}
+
+// --teach's end: every servo held where it is; its exit status.
+int torque_back_on(const Setup& s, const arm::setup::LinkOptions& link) {
+    const arm::monitor::Held held = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
+    say_held(held);
+    return armcli::exit_of(held.outcome.status);
+}
 
 }  // namespace
 
@@ -261,13 +271,14 @@ static int run(int argc, char** argv) {
 
     const arm::setup::LinkOptions link{opt.retries, opt.latency_ms, opt.echo};
     if (opt.teach) {
-        const arm::setup::Outcome off = arm::monitor::torque_off(*s.port, s.joints.all, link);
-        if (!off.ok()) {
-            say("--teach: torque off: " + off.message);
-            // Whatever did switch off is switched back on: a failed start leaves no servo limp.
-            const arm::setup::Outcome on = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
-            if (!on.ok()) say("--teach: torque on: " + on.message);
-            return outcome_status(off);
+        // A servo that goal_position cannot hold is refused before any torque goes off; a start
+        // that fails part-way switches back on whatever it switched off.
+        arm::monitor::Held restored;
+        if (const arm::setup::Outcome start = arm::monitor::start_teaching(*s.port, s.joints.all, link, restored);
+            !start.ok()) {
+            say("--teach: " + start.message);
+            say_held(restored);
+            return armcli::exit_of(start.status);
         }
     }
     const auto period = static_cast<arm::Nanos>(1e9 / opt.rate_hz);
@@ -283,13 +294,7 @@ static int run(int argc, char** argv) {
     } catch (const std::exception& e) {
         say(e.what());
     }
-    if (opt.teach && !opt.keep_limp) {
-        const arm::setup::Outcome on = arm::monitor::hold_where_they_are(*s.port, s.joints.all, link);
-        if (!on.ok()) {
-            say("--teach: torque on: " + on.message);
-            status = worst(status, outcome_status(on));
-        }
-    }
+    if (opt.teach && !opt.keep_limp) status = worst(status, torque_back_on(s, link));
     if (!opt.quiet) fmt::print(stderr, "{}: {}\n", kTool, recorder.summary());
     if (status != armcli::kExitOk) return status;
     switch (g_stop) {

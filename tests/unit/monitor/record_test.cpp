@@ -22,16 +22,72 @@ constexpr Nanos kMs = 1'000'000;
 
 const registry::ServoModel& servo_model(std::string_view name) { return *registry::find_servo(name); }
 
-// Ten ms slots: 20 alone, then 50, 60, 70, 80 in a row, then 200 (a gap of more than a period).
+// Ten ms slots: 20 alone, then 50, 60, 70, 80 in a row, then 200 (a gap of more than a period):
+// slot indexes 2, 5..8, 20.
 TEST(TimeRuns, ConsecutiveSlotsAreOneRun) {
-    TimeRuns r(10 * kMs);
+    TimeRuns r;
     EXPECT_EQ(r.text(), "none");
-    for (Nanos t : {20, 50, 60, 70, 80, 200}) r.add(t * kMs);
+    for (Nanos t : {20, 50, 60, 70, 80, 200}) r.add(t / 10, t * kMs);
     EXPECT_EQ(r.count(), 6);
     EXPECT_EQ(r.text(), "20 ms, 50..80 ms (4), 200 ms");
-    TimeRuns fine(10 * kMs);
-    fine.add(12'345'678);  // 12.345678 ms: three decimals
+    TimeRuns fine;
+    fine.add(0, 12'345'678);  // 12.345678 ms: three decimals
     EXPECT_EQ(fine.text(), "12.346 ms");
+}
+
+// A dead servo at 10 Hz: each sample waits out its timeout, so samples 0, 1, 2, 3 come at 0,
+// 200.1, 400.2 and 600.3 ms, two periods apart; consecutive samples, they are one run
+// "0..600.3 ms (4)". Sample 6 (after 4 and 5 answered) starts the next.
+TEST(TimeRuns, ConsecutiveSamplesAreOneRunWhateverTheirTimes) {
+    TimeRuns r;
+    r.add(0, 0);
+    r.add(1, 200'100'000);
+    r.add(2, 400'200'000);
+    r.add(3, 600'300'000);
+    r.add(6, 1'200'000'000);
+    EXPECT_EQ(r.count(), 5);
+    EXPECT_EQ(r.text(), "0..600.3 ms (4), 1200 ms");
+}
+
+// Past kMaxListedRuns (20) runs the rest are counted: runs at even indexes 0, 2, ..., 48 (25 of
+// them, at 10 ms a slot: 0, 20, ..., 480 ms), the last one two long (indexes 48, 49): 20 listed,
+// 0 to 380 ms; 5 more runs, of 4 + 2 = 6 times, counted.
+TEST(TimeRuns, RunsPastTheCapAreCounted) {
+    TimeRuns r;
+    for (std::int64_t i = 0; i <= 48; i += 2) r.add(i, i * 10 * kMs);
+    r.add(49, 490 * kMs);
+    EXPECT_EQ(r.count(), 26);
+    const std::string text = r.text();
+    EXPECT_EQ(text.rfind("0 ms, 20 ms, 40 ms", 0), 0u) << text;
+    EXPECT_NE(text.find(", 380 ms, and 5 more runs (6 times) not listed"), std::string::npos) << text;
+    EXPECT_EQ(text.find("400 ms"), std::string::npos) << text;
+    // Its last listed run, extended while it is the last, stays listed.
+    TimeRuns one;
+    for (std::int64_t i = 0; i < 1000; ++i) one.add(i, i * kMs);
+    EXPECT_EQ(one.text(), "0..999 ms (1000)");
+}
+
+// Problems by kind: "" is none; "a" twice and "b" once are two kinds, each new one said once.
+// Past kMaxProblemKinds (8) kinds, the samples of later kinds are counted together: kinds k0..k7
+// kept, k8 and k9 (one sample each) are "other problems (2 samples)".
+TEST(ProblemLog, EachKindOnceWithItsSamples) {
+    ProblemLog log;
+    EXPECT_FALSE(log.add(""));
+    EXPECT_EQ(log.count(), 0);
+    EXPECT_EQ(log.text(), "none");
+    EXPECT_TRUE(log.add("a"));
+    EXPECT_FALSE(log.add("a"));
+    EXPECT_TRUE(log.add("b"));
+    EXPECT_EQ(log.count(), 3);
+    EXPECT_EQ(log.text(), "a (2 samples); b (1 sample)");
+    ProblemLog many;
+    for (int k = 0; k < 8; ++k) EXPECT_TRUE(many.add("k" + std::to_string(k))) << k;
+    EXPECT_FALSE(many.add("k8"));
+    EXPECT_FALSE(many.add("k9"));
+    EXPECT_FALSE(many.add("k0"));
+    EXPECT_EQ(many.count(), 11);
+    EXPECT_EQ(many.text(), "k0 (2 samples); k1 (1 sample); k2 (1 sample); k3 (1 sample); k4 (1 sample); k5 (1 sample); "
+                           "k6 (1 sample); k7 (1 sample); other problems (2 samples)");
 }
 
 // The thesis arm (model.cpp): joints on servos 1, 2 (3 its mirrored partner), 4, 5, 6, the
@@ -100,6 +156,8 @@ TEST(Recorder, RecordsTheSimulatedArmAndNamesASilentServo) {
             EXPECT_GE(s->t - last, 20 * kMs) << k;
             last = s->t;
             EXPECT_EQ(s->q.has_value(), !dead);
+            // Servo 4's silence is the sample's problem, new at the first sample only.
+            EXPECT_EQ(s->new_problem, dead && k == 0) << k << ": " << s->sample.problem;
             if (!dead) {
                 for (double q : *s->q) EXPECT_NEAR(q, 0, 1e-12);
             }
@@ -109,6 +167,17 @@ TEST(Recorder, RecordsTheSimulatedArmAndNamesASilentServo) {
         const std::string summary = rec.summary();
         EXPECT_NE(summary.find("4 samples of 5 joints"), std::string::npos) << summary;
         EXPECT_EQ(summary.find("id 4 gave no position at 4 of them") != std::string::npos, dead) << summary;
+        EXPECT_EQ(rec.problems().count(), dead ? 4 : 0);
+        EXPECT_EQ(summary.find("; problems: ") != std::string::npos, dead) << summary;
+        if (dead) {
+            EXPECT_NE(summary.find("problems: "), std::string::npos) << summary;
+            EXPECT_NE(summary.find("no reply from id 4", summary.find("problems: ")), std::string::npos) << summary;
+        }
+        // Four samples in a row: one run "0..T ms (4)", whatever the timeouts did to their times.
+        if (dead) {
+            const std::string runs = rec.silent()[2].text();
+            EXPECT_TRUE(runs.starts_with("0..") && runs.ends_with(" ms (4)")) << runs;
+        }
     }
 }
 
@@ -142,7 +211,7 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     const setup::LinkOptions link{0, 1, false};
     auto* two = dynamic_cast<sim::Dxl2Servo*>(&bus->device(1));
     ASSERT_NE(two, nullptr);
-    ASSERT_TRUE(hold_where_they_are(*port, src.all, link).ok());
+    ASSERT_TRUE(hold_where_they_are(*port, src.all, link).outcome.ok());
     EXPECT_EQ(two->value("torque_enable"), 1);
     EXPECT_EQ(two->value("goal_position"), 2048);
     const setup::Outcome off = torque_off(*port, src.all, link);
@@ -151,7 +220,7 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     EXPECT_EQ(dynamic_cast<sim::Dxl2Servo*>(&bus->device(0))->value("torque_enable"), 0);
     two->set_hand({{bus->now(), 200}});
     port->pause(10 * kMs);
-    const setup::Outcome on = hold_where_they_are(*port, src.all, link);
+    const setup::Outcome on = hold_where_they_are(*port, src.all, link).outcome;
     ASSERT_TRUE(on.ok()) << on.message;
     EXPECT_EQ(two->value("torque_enable"), 1);
     EXPECT_EQ(two->value("goal_position"), 200);
@@ -165,11 +234,11 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     const JointSource rx = servo_joints({{&servo_model("RX-64"), 7}}, 1'000'000);
     auto* seven = dynamic_cast<sim::Dxl1Servo*>(&bus1->device(0));
     ASSERT_NE(seven, nullptr);
-    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).ok());
+    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).outcome.ok());
     ASSERT_TRUE(torque_off(*port1, rx.all, link).ok());
     seven->set_hand({{bus1->now(), 600}});
     port1->pause(10 * kMs);
-    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).ok());
+    ASSERT_TRUE(hold_where_they_are(*port1, rx.all, link).outcome.ok());
     // At the RX-64's 1309 units/s the 88 units back to 512 would take 67 ms: 500 ms is plenty.
     port1->pause(500 * kMs);
     EXPECT_DOUBLE_EQ(seven->position(), 600);
@@ -177,7 +246,7 @@ TEST(Torque, OffThenBackOnWhereTheHandLeftIt) {
     bo.faults.dead = {1};
     auto bus2 = sim::make_servo_bus({{&servo_model("XM430-W350"), {1, 2}, 0}}, bo);
     auto port2 = sim_transport(*bus2, "sim");
-    const setup::Outcome o = hold_where_they_are(*port2, src.all, link);
+    const setup::Outcome o = hold_where_they_are(*port2, src.all, link).outcome;
     EXPECT_EQ(o.status, setup::Status::no_reply) << o.message;
     EXPECT_EQ(dynamic_cast<sim::Dxl2Servo*>(&bus2->device(1))->value("torque_enable"), 1);
 }
