@@ -228,5 +228,5 @@ head -10 "$tmp/poses6" > "$tmp/u6want"
 close_poses "$tmp/u6want" "$tmp/u6back" 0.011 || fail "arm-ik on a URDF: FK of the answers misses"
 # A tool that reads no URDF says so.
 "$BIN/arm-grasp" --model "$tmp/six.urdf" < /dev/null > /dev/null 2> "$tmp/err"; rc=$?
-[ $rc -eq 2 ] && grep -q "reads no URDF model here" "$tmp/err" || fail "arm-grasp on a URDF: exit $rc: $(cat "$tmp/err")"
+[ $rc -eq 2 ] && grep -q "reads no URDF model here: arm-grasp needs the thesis's joint structure" "$tmp/err" || fail "arm-grasp on a URDF: exit $rc: $(cat "$tmp/err")"
 echo "arm-ik numeric: all checks passed"

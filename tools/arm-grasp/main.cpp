@@ -164,7 +164,7 @@ int main(int argc, char** argv) {
                            tool, model->name);
                 return armcli::kExitUsage;
             }
-            left_model = armcli::load_model(tool, opt.left_model);
+            left_model = armcli::load_model(tool, opt.left_model, armcli::ModelNeed::thesis);
             if (!left_model || armcli::refuse_model(tool, *left_model, armcli::ModelNeed::thesis))
                 return armcli::kExitUsage;
             left_calib = armcli::load_calibration(tool, opt.left_calib, *left_model);

@@ -75,7 +75,7 @@ std::optional<arm::PoseScene> pose_scene(const Options& opt, const Records& r, c
     if (!r.right.poses.empty()) sc.arms.push_back({&model, two ? "right" : "", Eigen::Isometry3d::Identity(), arm::evenly_chosen(r.right.poses, keep)});
     if (two) {
         // Where the left arm's base is follows from the two arms' camera-to-base transforms.
-        left_model = armcli::load_model(kTool, opt.left_model);
+        left_model = armcli::load_model(kTool, opt.left_model, armcli::ModelNeed::records);
         if (!left_model || armcli::refuse_model(kTool, *left_model, armcli::ModelNeed::records)) return std::nullopt;
         if (arm::joint_count(*left_model) != arm::joint_count(model)) {
             // Both arms' records are read as records of --model's joints.
@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
         kTool};
     armcli::configure_app(app, kTool);
     Options opt;
-    armcli::add_model_options(app, opt.model);
+    armcli::add_urdf_model_options(app, opt.model);
     app.add_option("--calib", opt.calib, "Calibration file: obstacles and the up direction (default: the model's built-in)")
         ->type_name("FILE");
     app.add_option("--left-model", opt.left_model, "The arm of arm=left records, drawn from its own base")

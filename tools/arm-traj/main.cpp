@@ -12,6 +12,7 @@
 #include "cli.hpp"
 #include "record_loop.hpp"
 #include "records.hpp"
+#include "trajectory_limits.hpp"
 
 namespace {
 
@@ -200,13 +201,14 @@ int main(int argc, char** argv) {
         "arm-traj"};
     armcli::configure_app(app, "arm-traj");
     Options opt;
-    armcli::add_model_options(app, opt.model);
+    armcli::add_urdf_model_options(app, opt.model);
     app.add_option("--profile", opt.profile, "trapezoid or quintic")
         ->capture_default_str()->check(CLI::IsMember({"trapezoid", "quintic"}));
     app.add_option("--rate", opt.rate, "Samples per second [Hz]")->capture_default_str()->check(armcli::in_range(kRateHz));
     app.add_option("--max-speed", opt.max_speed, "Speed limit of every joint, at most the model's [deg/s]")
         ->type_name("DEG_PER_S")->check(armcli::in_range(kMaxSpeedDegS));
-    app.add_option("--max-accel", opt.max_accel, "Acceleration limit of every joint, at most the model's [deg/s²]")
+    app.add_option("--max-accel", opt.max_accel,
+                   "Acceleration limit of every joint, at most the model's [deg/s²]; needed for a URDF model, which has none")
         ->type_name("DEG_PER_S2")->check(armcli::in_range(kMaxAccelDegS2));
     app.add_option("--from", opt.from, "Start configuration q1..qn, one value per joint (default home, all 0)")->expected(1, arm::kMaxJoints)->type_name("Q")
         ->check(armcli::in_range(arm::records::kAngleOption));
@@ -217,16 +219,17 @@ int main(int argc, char** argv) {
     int status = 0;
     auto model = armcli::model_prelude("arm-traj", opt.model, status, armcli::ModelNeed::records);
     if (!model) return status;
-    arm::JointLimits base_limits = arm::model_limits(*model);
     const int joints = arm::joint_count(*model);
     if (!opt.from.empty() && static_cast<int>(opt.from.size()) != joints) {
         fmt::print(stderr, "arm-traj: --from: model {} has {} joints, --from gives {} values (run 'arm-traj --help')\n",
                    model->name, joints, opt.from.size());
         return armcli::kExitUsage;
     }
-    for (int j = 0; j < joints; ++j) {
-        if (opt.max_speed) base_limits.max_speed[j] = std::min(base_limits.max_speed[j], arm::deg_to_rad(*opt.max_speed));
-        if (opt.max_accel) base_limits.max_accel[j] = std::min(base_limits.max_accel[j], arm::deg_to_rad(*opt.max_accel));
+    std::string no_limit;
+    const auto base_limits = armcli::trajectory_limits(*model, opt.max_speed, opt.max_accel, no_limit);
+    if (!base_limits) {
+        fmt::print(stderr, "arm-traj: {} (run 'arm-traj --help')\n", no_limit);
+        return armcli::kExitUsage;
     }
     const arm::Profile profile = opt.profile == "quintic" ? arm::Profile::quintic : arm::Profile::trapezoid;
     const double quantum = 1.0 / opt.rate;
@@ -239,7 +242,7 @@ int main(int argc, char** argv) {
     armcli::Output out;
     out.set_line_buffered(isatty(STDIN_FILENO));
     Writer writer(opt, out, joints);
-    Timer timer{*model, opt, report, writer, base_limits, profile, quantum, start, {}, 0.0};
+    Timer timer{*model, opt, report, writer, *base_limits, profile, quantum, start, {}, 0.0};
     bool written = true;
     // A bad record stops the run: later records would start from a state it did not reach.
     const bool read = armcli::read_records(report, {}, [&](std::string_view rec, long line) {

@@ -141,12 +141,30 @@ void print_model_list(std::FILE* out) {
     }
 }
 
-std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path) {
+std::string urdf_refusal(std::string_view tool, const std::string& path, ModelNeed need) {
+    std::string why;
+    switch (need) {
+        case ModelNeed::thesis:
+            why = fmt::format("{} needs the thesis's joint structure with its gripper and calibration, which a URDF "
+                              "(links and joints only) does not give: use a built-in model or a TOML model file",
+                              tool);
+            break;
+        case ModelNeed::records: why = fmt::format("{} reads a URDF only as --model, with --tip", tool); break;
+        case ModelNeed::any:
+        case ModelNeed::bus:
+            why = fmt::format("a URDF names no servos (no ids, protocol or baud rate), which {} needs for the "
+                              "arm's bus: use a built-in model or a TOML model file with the joints' actuators",
+                              tool);
+            break;
+    }
+    return fmt::format("{}: {} reads no URDF model here: {} (arm-fk, arm-ik, arm-traj and arm-plot read a URDF "
+                       "with --model and --tip)",
+                       path, tool, why);
+}
+
+std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path, ModelNeed need) {
     try {
-        if (is_urdf_path(name_or_path))
-            throw arm::ModelError(name_or_path, 0, "", fmt::format("{}: {} reads no URDF model here (arm-fk and "
-                                                                   "arm-ik read one with --model and --tip)",
-                                                                   name_or_path, tool));
+        if (is_urdf_path(name_or_path)) throw arm::ModelError(name_or_path, 0, "", urdf_refusal(tool, name_or_path, need));
         return arm::resolve_model(name_or_path);
     } catch (const arm::ModelError& e) {
         fmt::print(stderr, "{}: {}\n", tool, e.what());
@@ -154,7 +172,7 @@ std::optional<arm::Model> load_model(std::string_view tool, const std::string& n
     }
 }
 
-std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts) {
+std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts, ModelNeed need) {
     const ModelChoice choice = model_choice(opts);
     if (opts.urdf && is_urdf_path(choice.name)) {
         try {
@@ -164,9 +182,9 @@ std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& 
             return std::nullopt;
         }
     }
-    if (!choice.from_variable) return load_model(tool, choice.name);
+    if (!choice.from_variable) return load_model(tool, choice.name, need);
     try {
-        if (is_urdf_path(choice.name)) return load_model(tool, choice.name);
+        if (is_urdf_path(choice.name)) return load_model(tool, choice.name, need);
         return arm::resolve_model(choice.name);
     } catch (const arm::ModelError& e) {
         fmt::print(stderr, "{}: {}: {}\n", tool, kModelVariable, e.what());
@@ -208,7 +226,7 @@ std::optional<arm::Model> model_prelude(std::string_view tool, const ModelOption
         exit_status = kExitOk;
         return std::nullopt;
     }
-    auto model = load_model(tool, opts);
+    auto model = load_model(tool, opts, need);
     if (!model) {
         exit_status = kExitUsage;
         return model;

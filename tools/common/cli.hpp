@@ -55,7 +55,7 @@ struct ModelOptions {
 void add_model_options(CLI::App& app, ModelOptions& opts);
 //! --model as add_model_options, and a model file ending in .urdf read as the chain from --base
 //! LINK (default the URDF's root link) to --tip LINK: a kinematics-only model (urdf_model). For the
-//! tools that compute with any chain (arm-fk, arm-ik).
+//! tools that compute with any chain (arm-fk, arm-ik, arm-traj, arm-plot).
 void add_urdf_model_options(CLI::App& app, ModelOptions& opts);
 
 //! Whether a --model value names a URDF file (it ends in .urdf).
@@ -86,16 +86,25 @@ std::string_view model_ik_text(const arm::Model& model);
 //! protocol, model_ik_text, description, in columns of 18, 18, 11 and 12 characters.
 void print_model_list(std::FILE* out);
 
-//! Resolves a model name or file; on failure prints "TOOL: message" and returns nullopt (the tool
-//! exits 2). A URDF file is refused: only load_model(tool, ModelOptions) with `urdf` reads one.
-std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path);
-//! Resolves model_choice(opts); a bad $ARMKIT_MODEL is reported as "TOOL: ARMKIT_MODEL: message".
-std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts);
-
 //! What a tool can do with a model: any (kinematics), one of the thesis's joint structure (the
 //! grasp planner, the calibration fits), one of revolute joints (the motion-command records of
 //! its n joints: arm-traj, arm-plot), or one the bus code drives (arm::bus_motion_problem: a bus).
 enum class ModelNeed { any, thesis, records, bus };
+
+//! Why a tool that needs `need` refuses the URDF file `path` where it reads no URDF: a URDF is
+//! only links and joints, so it names no servos (ids, protocol, baud rate) for a tool on a bus
+//! (`bus`, and `any`: the tools that read models that way talk to a bus), and gives no thesis
+//! structure's gripper and calibration (`thesis`); the message names the tools that read one.
+std::string urdf_refusal(std::string_view tool, const std::string& path, ModelNeed need);
+
+//! Resolves a model name or file; on failure prints "TOOL: message" and returns nullopt (the tool
+//! exits 2). A URDF file is refused (urdf_refusal for `need`): only load_model(tool, ModelOptions)
+//! with `urdf` reads one.
+std::optional<arm::Model> load_model(std::string_view tool, const std::string& name_or_path,
+                                     ModelNeed need = ModelNeed::bus);
+//! Resolves model_choice(opts); a bad $ARMKIT_MODEL is reported as "TOOL: ARMKIT_MODEL: message".
+std::optional<arm::Model> load_model(std::string_view tool, const ModelOptions& opts,
+                                     ModelNeed need = ModelNeed::bus);
 
 //! What a model-aware tool does first, after parsing its options: with --list-models, prints
 //! the list and returns nullopt with `exit_status` 0; else the model of model_choice, or nullopt
