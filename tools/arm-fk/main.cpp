@@ -2,6 +2,7 @@
 
 #include "arm/kinematics/chain.hpp"
 #include "arm/kinematics/fk.hpp"
+#include "arm/urdf/ros2_control.hpp"
 #include "arm/urdf/urdf_write.hpp"
 #include "cli.hpp"
 #include "record_loop.hpp"
@@ -18,6 +19,7 @@ struct Options {
     bool check_limits = false;
     std::string print_model;
     std::string model_format = "toml";
+    std::optional<std::string> ros2_port;  //!< --ros2-control DEVICE
     std::vector<std::string> record;
 };
 
@@ -166,8 +168,20 @@ int print_model(const Options& opt) {
         m = armcli::load_model("arm-fk", opt.print_model);
     }
     if (!m) return armcli::kExitUsage;
-    if (opt.model_format == "urdf") fmt::print("{}", arm::urdf_of_chain(arm::chain_of_model(*m), m->name));
-    else fmt::print("{}", arm::model_to_toml(*m));
+    if (opt.model_format == "toml") {
+        fmt::print("{}", arm::model_to_toml(*m));
+        return armcli::kExitOk;
+    }
+    const arm::SerialChain chain = arm::chain_of_model(*m);
+    std::string elements;
+    if (opt.ros2_port) {
+        if (const std::string why = arm::ros2_control_problem(*m); !why.empty()) {
+            fmt::print(stderr, "arm-fk: --ros2-control: {}\n", arm::printable_text(why));
+            return armcli::kExitUsage;
+        }
+        elements = arm::ros2_control_xml(*m, arm::urdf_joint_names(chain), *opt.ros2_port);
+    }
+    fmt::print("{}", arm::urdf_of_chain(chain, m->name, elements));
     return armcli::kExitOk;
 }
 
@@ -199,7 +213,7 @@ int main(int argc, char** argv) {
         ->excludes(frames);
     app.add_flag("--check-limits", opt.check_limits,
                  "Reject records with a joint outside the model's limits");
-    app.add_option("--print-model", opt.print_model,
+    auto* print = app.add_option("--print-model", opt.print_model,
                    "Print a built-in model (or a model file, a URDF with --tip) as a model file of --format and exit")
         ->type_name("NAME|FILE");
     app.add_option("--format", opt.model_format,
@@ -207,9 +221,20 @@ int main(int argc, char** argv) {
                    "frame the link 'tool', for ROS tools)")
         ->check(CLI::IsMember({"toml", "urdf"}))
         ->capture_default_str();
+    app.add_option("--ros2-control", opt.ros2_port,
+                   "With --print-model NAME --format urdf: add the <ros2_control> block of the model's Dynamixel "
+                   "servos (plugin dynamixel_hardware/DynamixelHardware on serial DEVICE at the model's baud rate, "
+                   "each joint's servo id, command position, state position and velocity)")
+        ->type_name("DEVICE")
+        ->needs(print);
     app.add_option("joints", opt.record, "One joint record as arguments: q1 .. qn");
     if (int rc = armcli::parse(app, argc, argv); rc >= 0) return rc;
 
+    if (opt.ros2_port && (opt.model_format != "urdf" || opt.ros2_port->empty())) {
+        fmt::print(stderr, "arm-fk: --ros2-control: {} (run 'arm-fk --help')\n",
+                   opt.ros2_port->empty() ? "the serial device is empty" : "the block goes into a URDF: give --format urdf");
+        return armcli::kExitUsage;
+    }
     if (!opt.print_model.empty() && !opt.model.list_models) return print_model(opt);
     int status = 0;
     auto model = armcli::model_prelude("arm-fk", opt.model, status);

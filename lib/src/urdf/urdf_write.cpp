@@ -5,6 +5,8 @@
 #include <set>
 #include <vector>
 
+#include "urdf/xml_text.hpp"
+
 namespace arm {
 
 namespace {
@@ -35,20 +37,6 @@ Split split(DhConvention convention, const ChainJoint& j) {
         s.after.rotate(Eigen::AngleAxisd(j.dh.alpha, Eigen::Vector3d::UnitX()));
     }
     return s;
-}
-
-std::string escaped(std::string_view text) {
-    std::string out;
-    for (char c : text) {
-        switch (c) {
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '&': out += "&amp;"; break;
-            case '"': out += "&quot;"; break;
-            default: out += c;
-        }
-    }
-    return out;
 }
 
 // xyz [m] and rpy [rad] of a transform in mm (URDF's R = Rz(yaw) Ry(pitch) Rx(roll)).
@@ -90,12 +78,13 @@ std::string joint_element(const std::string& name, const ChainJoint& j, const st
     return fmt::format("  <joint name=\"{}\" type=\"{}\">\n    <parent link=\"{}\"/><child link=\"{}\"/>\n    {}\n"
                        "    <axis xyz=\"0 0 1\"/>\n    <limit lower=\"{}\" upper=\"{}\" velocity=\"{}\" effort=\"0\"/>\n"
                        "  </joint>\n",
-                       escaped(name), prismatic ? "prismatic" : "revolute", parent, child, origin(at),
+                       xml_escaped(name), prismatic ? "prismatic" : "revolute", parent, child, origin(at),
                        scale * j.min, scale * j.max, scale * j.max_velocity);
 }
 
-// The chain's joint names when they are all given and distinct (URDF needs both), else joint_N.
-std::vector<std::string> joint_names(const SerialChain& chain) {
+}  // namespace
+
+std::vector<std::string> urdf_joint_names(const SerialChain& chain) {
     std::vector<std::string> names;
     std::set<std::string> seen{"tool_joint"};  // the fixed joint to the tool
     for (const ChainJoint& j : chain.joints)
@@ -106,9 +95,7 @@ std::vector<std::string> joint_names(const SerialChain& chain) {
     return names;
 }
 
-}  // namespace
-
-std::string urdf_of_chain(const SerialChain& chain, std::string_view robot_name) {
+std::string urdf_of_chain(const SerialChain& chain, std::string_view robot_name, std::string_view elements) {
     const size_t n = chain.joints.size();
     // origins[i]: joint i's frame in its parent link's frame; origins[n]: the tool's.
     std::vector<Eigen::Isometry3d> origins;
@@ -119,10 +106,10 @@ std::string urdf_of_chain(const SerialChain& chain, std::string_view robot_name)
         carried = s.after;
     }
     origins.push_back(carried * chain.tool);
-    const std::vector<std::string> names = joint_names(chain);
+    const std::vector<std::string> names = urdf_joint_names(chain);
     std::string out = fmt::format("<?xml version=\"1.0\"?>\n<!-- written by armkit (urdf_of_chain): lengths in m, "
                                   "angles in rad -->\n<robot name=\"{}\">\n",
-                                  escaped(robot_name));
+                                  xml_escaped(robot_name));
     out += cylinder_link("base_link", origins[0].translation(), false);  // KDL takes no root inertia
     for (size_t i = 0; i < n; ++i) {
         const std::string parent = i == 0 ? "base_link" : fmt::format("link_{}", i), child = fmt::format("link_{}", i + 1);
@@ -130,9 +117,9 @@ std::string urdf_of_chain(const SerialChain& chain, std::string_view robot_name)
         out += cylinder_link(child, origins[i + 1].translation(), true);
     }
     out += fmt::format("  <joint name=\"tool_joint\" type=\"fixed\">\n    <parent link=\"link_{}\"/><child link=\"tool\"/>\n"
-                       "    {}\n  </joint>\n  <link name=\"tool\"/>\n</robot>\n",
+                       "    {}\n  </joint>\n  <link name=\"tool\"/>\n",
                        n, origin(origins[n]));
-    return out;
+    return out.append(elements).append("</robot>\n");
 }
 
 }  // namespace arm

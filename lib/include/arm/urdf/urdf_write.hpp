@@ -6,12 +6,19 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "arm/kinematics/chain.hpp"
 
 namespace arm {
 
 //! The URDF text of `chain`, the robot named `robot_name`. Lengths in metres, angles in radians.
-std::string urdf_of_chain(const SerialChain& chain, std::string_view robot_name);
+//! `elements` (XML, each line indented by two) go into <robot> after the links and joints: a
+//! <ros2_control> block (ros2_control.hpp).
+std::string urdf_of_chain(const SerialChain& chain, std::string_view robot_name, std::string_view elements = {});
+
+//! The names urdf_of_chain gives the chain's joints: the chain's own when they are all given and
+//! distinct (URDF needs both), else joint_1 .. joint_n.
+std::vector<std::string> urdf_joint_names(const SerialChain& chain);
 
 }  // namespace arm
