@@ -51,4 +51,44 @@ assert abs(a[0] - 29.326) <= 0.3 and abs(a[2] + 29.326) <= 0.3, a
 assert all(abs(x - y) <= 0.3 for x, y in zip(a, last)), (a, last)
 assert all(abs(x - y) <= 0.3 for x, y in zip(a, b)), (a, b)
 PY
-echo "arm-record leader and follower: ok"
+echo "arm-record leader and follower, ai-arm: ok"
+
+# The same for OpenManipulator-X (Protocol 2.0: one FAST_SYNC_READ a sample, one SYNC_WRITE a
+# goal): a hand turns joint 1 to 30 deg and joint 3 to -25 deg between 1 and 3 s (the servos'
+# degrees from the model's actuators, tests/cli/joint_history.py); the follower's torque goes on
+# first, as 2.0 servos rest with it off and a goal does not switch it on.
+M=openmanipulator-x
+PLAN='{1: [(1.0, 0.0), (3.0, 30.0)], 3: [(1.0, 0.0), (3.0, -25.0)]}'
+python3 - "$B" "${ARM_SRC:?}" "$M" "$PLAN" > "$T/hand2.txt" <<'PY'
+import ast, sys, joint_history as jh
+print(jh.hand_lines(jh.model_toml(sys.argv[1], sys.argv[3]), sys.argv[2], ast.literal_eval(sys.argv[4])), end="")
+PY
+start_sim leader2 --model $M --hand "$T/hand2.txt"
+PA=$PTY
+start_sim follower2 --model $M
+PB=$PTY
+set +e
+{ echo 'torque all on'
+  timeout 60 "$B/arm-record" --model $M --port "$PA" "${L[@]}" --teach --rate 50 --duration 4 --clock monotonic 2> "$T/rec2.err" |
+      tee "$T/leader2.txt"; } |
+    timeout 60 "$B/arm-packet-encode" --model $M --format hex 2> "$T/enc2.err" |
+    timeout 60 "$B/arm-send" --model $M --input hex --port "$PB" "${L[@]}" --clock monotonic > "$T/send2.out" 2> "$T/send2.err"
+rc=("${PIPESTATUS[@]}")
+set -e
+[ "${rc[*]}" = "0 0 0" ] || fail "$M: pipeline exits ${rc[*]}: $(cat "$T/rec2.err" "$T/enc2.err" "$T/send2.err")"
+n=$(wc -l < "$T/leader2.txt")
+[ "$n" -ge 150 ] || fail "$M: leader records: $n"
+grep -q "^arm-send: latency from t= (CLOCK_MONOTONIC) to the write: $n packets, min [0-9.]* ms, median [0-9.]* ms, p99 [0-9.]* ms, max [0-9.]* ms$" \
+    "$T/send2.err" || fail "$M: latency line for $n packets: $(cat "$T/send2.err")"
+grep -q 'min -' "$T/send2.err" && fail "$M: a negative latency: $(cat "$T/send2.err")"
+sleep 1
+timeout 60 "$B/arm-record" --model $M --port "$PA" "${L[@]}" -q -n 1 > "$T/a2.txt"
+timeout 60 "$B/arm-record" --model $M --port "$PB" "${L[@]}" -q -n 1 > "$T/b2.txt"
+python3 - "$T/a2.txt" "$T/b2.txt" <<'PY' || fail "$M follower: $(cat "$T/a2.txt" "$T/b2.txt")"
+import sys
+a, b = ([float(x) for x in open(f).read().split()[:4]] for f in sys.argv[1:3])
+# One XM430-W350 unit is 360 / 4096 = 0.088 deg of these joints.
+assert abs(a[0] - 30) <= 0.1 and abs(a[2] + 25) <= 0.1, a
+assert all(abs(x - y) <= 0.1 for x, y in zip(a, b)), (a, b)
+PY
+echo "arm-record leader and follower, $M: ok"

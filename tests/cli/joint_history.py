@@ -62,7 +62,8 @@ def hand_lines(model, src_dir, plan):
     for joint, points in plan.items():
         act = model["joint"][joint - 1]["actuator"]
         dev = act["devices"][0]
-        # A Protocol 1.0 model that names no servo has RX-64s (the thesis arm: docs/models.md).
+        # A Protocol 1.0 model that names no servo has RX-64s (the thesis arm; lib/src/monitor/
+        # joint_source.cpp, kUnnamedProtocol1Servo).
         tick = deg_per_tick(src_dir, act.get("servo", "RX-64"))
         for t, q in points:
             raw = act["zero_units"] + dev["direction"] * act["units_per_degree"] * q

@@ -7,6 +7,7 @@
 #include "arm/protocol/request_checks.hpp"
 #include "arm/protocol/reply_errors.hpp"
 #include "arm/registry/registry.hpp"
+#include "arm/transport/fd_io.hpp"
 #include "arm/transport/present_position.hpp"
 #include "packet_lines.hpp"
 
@@ -130,11 +131,13 @@ int Dxl2Session::packet(std::span<const std::uint8_t> bytes, std::optional<doubl
             return bad(fmt::format("{} ({}): {} (refused; --unsafe sends it)", desc, hex_of(bytes), why));
     if (auto e = timed_.admit(t_ms, joint_packet)) return bad(fmt::format("{}: {}", desc, *e));
     if (!master_) return dry_run(bytes);
-    if (t_ms && !pacer_->wait_until(timed_.due_ns(*t_ms), opt_.stopped)) {
+    if (t_ms && !wait_for_time(*t_ms)) {
         --count_;  // stopped by a signal before this packet went out
         return 0;
     }
     arm::dxl2check::collect_addressed_ids(bytes, servos_, addressed_);
+    // The latency from the leader's read (t=) to this write's start, on the clock both share.
+    if (t_ms && opt_.monotonic_clock) latency_.add(arm::detail::steady_now() - static_cast<arm::Nanos>(*t_ms * 1e6));
     const arm::TransactionResult r = master_->send(bytes);
     ++sent_;
     for (const arm::Reply& rep : r.replies)
@@ -262,8 +265,16 @@ void Dxl2Session::torque_off() {
     flush();
 }
 
+bool Dxl2Session::wait_for_time(double t_ms) {
+    // --clock monotonic: a packet whose time has come goes at once, one ahead of it waits for it
+    // (through the transport, so that on --port sim the servos move for the time waited).
+    if (opt_.monotonic_clock) return pacer_->wait_until_steady(static_cast<arm::Nanos>(t_ms * 1e6), opt_.stopped);
+    return pacer_->wait_until(timed_.due_ns(t_ms), opt_.stopped);
+}
+
 void Dxl2Session::summary() {
     if (!master_ || opt_.quiet) return;
+    armsend::print_latency_line(kTool, latency_);
     armsend::append_bus_summary(out_.buf(), master_->totals(), opt_.json);
     flush();
 }

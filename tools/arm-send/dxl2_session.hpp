@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 
+#include "arm/base/latency_stats.hpp"
 #include "arm/protocol/framer.hpp"
 #include "arm/protocol/packet_text.hpp"
 #include "arm/protocol/request_checks_dxl2.hpp"
@@ -32,6 +33,9 @@ struct Dxl2Options {
     //! (targets_of_packet), printed with their joint targets, and may be timed (t=MS).
     const arm::Model* model = nullptr;
     std::function<bool()> stopped;  //!< ends a wait for a timed packet's time early (a signal)
+    //! --clock monotonic: a timed packet's t= is a CLOCK_MONOTONIC time [ms] (the leader's read),
+    //! not a time from the first timed packet; the latency to each write is measured.
+    bool monotonic_clock = false;
 };
 
 class Dxl2Session {
@@ -68,6 +72,9 @@ private:
     void print_transaction(std::span<const std::uint8_t> bytes, const arm::TransactionResult& r);
     std::string status_text(const arm::TransactionResult& r) const;
     int dry_run(std::span<const std::uint8_t> bytes);
+    //! Waits for a timed packet's time (from the first timed packet, or --clock monotonic's);
+    //! false when a signal stopped the wait.
+    bool wait_for_time(double t_ms);
     std::string arm_refusal(std::span<const std::uint8_t> bytes, bool& joint_packet) const;
     int failed(int status);
     int bad(const std::string& message);
@@ -84,6 +91,7 @@ private:
     std::set<int> addressed_;
     arm::motion::TimedStream timed_;
     std::optional<arm::TimedPacer> pacer_;
+    arm::LatencyStats latency_;  //!< --clock monotonic: from each timed packet's t= to its write
     long count_ = 0, rejected_ = 0, sent_ = 0, no_reply_ = 0, error_replies_ = 0;
     int first_failure_ = 0;
 };

@@ -289,11 +289,7 @@ public:
     // bus met, summed over every transaction (the packets', the settle polls', the read-back's).
     void summary() {
         if (!master_ || opt_.quiet) return;
-        const auto ms = [&](double p) { return static_cast<double>(latency_.percentile(p)) / 1e6; };
-        if (latency_.count() > 0)
-            fmt::print(stderr, "{}: latency from t= (CLOCK_MONOTONIC) to the write: {} packets, min {:.3f} ms, median "
-                               "{:.3f} ms, p99 {:.3f} ms, max {:.3f} ms\n",
-                       kTool, latency_.count(), ms(0), ms(0.5), ms(0.99), ms(1));
+        armsend::print_latency_line(kTool, latency_);
         armsend::append_bus_summary(out_.buf(), master_->totals(), opt_.json);
         flush();
     }
@@ -693,6 +689,7 @@ armsend::Dxl2Options dxl2_options(const Options& opt) {
     o.echo = opt.echo;
     o.settle_timeout_s = opt.settle_timeout_s;
     o.stopped = [] { return g_stop != 0; };
+    o.monotonic_clock = opt.clock == "monotonic";
     return o;
 }
 

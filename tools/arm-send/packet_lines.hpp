@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "arm/base/latency_stats.hpp"
 #include "arm/records/hex_line.hpp"
 #include "arm/transport/bus_master.hpp"
 
@@ -44,6 +45,16 @@ inline void append_bus_summary(fmt::memory_buffer& out, const arm::BusTotals& t,
     else
         fmt::format_to(it, "summary transactions={} attempts={} failed={} corrupt={} wrong_shape={} request_corrupt={}\n",
                        t.transactions, t.attempts, t.failed, t.corrupt, t.wrong_shape, t.request_corrupt);
+}
+
+// --clock monotonic's last line on standard error: the latency from each timed packet's t= (the
+// leader's read, CLOCK_MONOTONIC) to its write, when there were any.
+inline void print_latency_line(std::string_view tool, const arm::LatencyStats& latency) {
+    if (latency.count() == 0) return;
+    const auto ms = [&](double p) { return static_cast<double>(latency.percentile(p)) / 1e6; };
+    fmt::print(stderr, "{}: latency from t= (CLOCK_MONOTONIC) to the write: {} packets, min {:.3f} ms, median "
+                       "{:.3f} ms, p99 {:.3f} ms, max {:.3f} ms\n",
+               tool, latency.count(), ms(0), ms(0.5), ms(0.99), ms(1));
 }
 
 // --keep-going's last line on standard error.
