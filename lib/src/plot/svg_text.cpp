@@ -2,21 +2,11 @@
 
 #include <iterator>
 
+#include "arm/base/xml_text.hpp"
+
 namespace arm::plot_detail {
 
-std::string esc(const std::string& s) {
-    std::string o;
-    for (char c : s) {
-        switch (c) {
-            case '&': o += "&amp;"; break;
-            case '<': o += "&lt;"; break;
-            case '>': o += "&gt;"; break;
-            case '"': o += "&quot;"; break;
-            default: o += c;
-        }
-    }
-    return o;
-}
+std::string esc(const std::string& s) { return xml_escaped(s); }
 
 void write_svg_start(fmt::memory_buffer& o, double width, double height, double title_x,
                      const std::string& title) {

@@ -2,7 +2,7 @@
 
 #include <fmt/format.h>
 
-#include "urdf/xml_text.hpp"
+#include "arm/base/xml_text.hpp"
 
 namespace arm {
 

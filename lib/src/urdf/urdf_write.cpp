@@ -5,7 +5,7 @@
 #include <set>
 #include <vector>
 
-#include "urdf/xml_text.hpp"
+#include "arm/base/xml_text.hpp"
 
 namespace arm {
 

@@ -1,5 +1,5 @@
-// Text inside XML attributes and elements: the five characters XML reserves, escaped. Private to
-// the urdf part (urdf_write.cpp, ros2_control.cpp).
+// Text inside XML attributes and elements: the five characters XML reserves, escaped. For every
+// XML the library writes: URDF (urdf_write.cpp, ros2_control.cpp) and SVG (plot).
 #pragma once
 
 #include <string>
