@@ -165,9 +165,12 @@ bad() {
 printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0\n' > "$tmp/bad-in"
 bad "no t=" '^arm-traj: line 3: no t=MS: --keep-times needs the time of every record'
 printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0 t=20\n3 0 0 0 0 t=20\n' > "$tmp/bad-in"
-bad "t not increasing" "^arm-traj: line 4: t=20 is not after the previous record's t=20 \(expected strictly increasing times\)$"
+bad "t not increasing" "^arm-traj: line 4: t=20 is not after the previous record's t=20 \(expected strictly increasing times, at least 0.001 ms apart\)$"
 printf '0 0 0 0 0 t=0\n1 0 0 0 0 t=10\n2 0 0 0 0 t=5\n' > "$tmp/bad-in"
 bad "t going back" "^arm-traj: line 3: t=5 is not after the previous record's t=10"
+# Closer than the output's resolution (t= in whole us): a velocity over 1e-318 ms would overflow.
+printf '0 0 0 0 0 t=0\n1e-318 0 0 0 0 t=1e-318\n' > "$tmp/bad-in"
+bad "t too close" "^arm-traj: line 2: t=1e-318 is not after the previous record's t=0 .*at least 0.001 ms apart"
 printf '0 0 0 0 0 t=0\n0 0 0 0 150 t=10\n' > "$tmp/bad-in"
 bad "outside the limits" '^arm-traj: line 2: joint 5 \(wrist\) = 150.000 deg is outside its limits'
 printf '0 0 0 0 0 t=0\ngripper open t=10\n' > "$tmp/bad-in"
@@ -187,6 +190,13 @@ bad "the cap" '^arm-traj: line 1000001: more than 1e\+06 timed records'
 # apart at 50 Hz (5 10^7 samples) are refused at the last record.
 printf '0 0 0 0 0 t=0\n0 0 0 0 0 t=1000000000\n' > "$tmp/bad-in"
 bad "too many samples" '^arm-traj: line 2: the recording takes 1e\+06 s, 5e\+07 samples at 50 Hz'
+
+# A recording ending 0.4 us past a sample of the grid: that sample would print with the end's
+# t=20 (t= in whole us), so the end alone is written, and the output reads back as a recording.
+printf '0 0 0 0 0 t=0\n0.01 0 0 0 0 t=20.0004\n' > "$tmp/near-end"
+"$T" --keep-times --smooth 0 --rate 100 < "$tmp/near-end" > "$tmp/near-out" || fail "near end: exit $?"
+[ "$(awk '{ print $NF }' "$tmp/near-out" | tr '\n' ' ')" = "t=0 t=10 t=20 " ] || fail "near end: $(cat "$tmp/near-out")"
+"$T" --keep-times --smooth 0 --rate 100 < "$tmp/near-out" > /dev/null || fail "near end: its output does not read back"
 
 # Without --keep-times the t= are ignored, and said so once; the exit status is the same.
 "$T" --rate 100 < "$tmp/rec" > /dev/null 2> "$tmp/err" || fail "without --keep-times: exit $?"

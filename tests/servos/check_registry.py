@@ -29,7 +29,7 @@ SIZES = (1, 2, 4, 6)
 TOP_KEYS = {"name": str, "model_number": int, "protocol": int, "source": str, "source_commit": str,
             "eeprom_lock": str, "conversion": dict, "registers": list, "baud_rates": dict}
 OPTIONAL_TOP_KEYS = {"baud_clock": int, "operating_modes": list, "no_load_speed": dict, "bulk_read": bool,
-                     "multi_turn": dict}
+                     "multi_turn": dict, "joint_control_mode": int}
 # The MX series answers Protocol 1.0's BULK_READ and has the multi-turn mode (data/servos/MX-28.toml
 # cites the pages); the AX and RX do neither.
 MX_1_0_NAME = re.compile(r"MX-[0-9]+")
@@ -241,6 +241,7 @@ class Checker:
         self.check_modes(fname, doc, regs)
         self.check_no_load_speed(fname, doc)
         self.check_mx_1_0(fname, doc, regs)
+        self.check_control_mode(fname, doc, regs)
         mn = regs.get("model_number")
         if mn is not None and mn.get("default") != doc["model_number"]:
             self.err(fname, f"default {mn.get('default')} differs from model_number {doc['model_number']}",
@@ -360,6 +361,17 @@ class Checker:
         goal = regs["goal_position"]
         if not goal["min"] <= turn["goal_min"] <= turn["goal_max"] <= goal["max"]:
             self.err(fname, f"goal range {turn['goal_min']}..{turn['goal_max']} is not within goal_position's", "multi_turn")
+
+    def check_control_mode(self, fname, doc, regs):
+        """joint_control_mode: on every file with a control_mode register (the XL-320's wheel or
+        joint mode) and no other, a value within that register's range."""
+        value, reg = doc.get("joint_control_mode"), regs.get("control_mode")
+        if (value is None) != (reg is None):
+            self.err(fname, "joint_control_mode belongs on every file with a control_mode register and no other",
+                     "joint_control_mode")
+            return
+        if value is not None and not reg["min"] <= value <= reg["max"]:
+            self.err(fname, f"joint_control_mode {value} is outside control_mode's range", "joint_control_mode")
 
     def check_modes(self, fname, doc, regs):
         reg = regs.get("operating_mode")

@@ -20,9 +20,11 @@ std::optional<std::string> Replay::check(const arm::motion::Command& c, double t
         return fmt::format("arm= is not supported in keep-times mode ({})", expected_record(n));
     if (c.speed) return fmt::format("speed= is not supported in keep-times mode (the records' t= set the speed)");
     if (!c.t_ms) return fmt::format("no t=MS: --keep-times needs the time of every record ({})", expected_record(n));
-    if (!path_.empty() && !(t_s > path_.back().t))
-        return fmt::format("t={} is not after the previous record's t={} (expected strictly increasing times)",
-                           arm::shortest_text(*c.t_ms), arm::shortest_text(path_.back().t * 1e3));
+    if (!path_.empty() && !(t_s - path_.back().t >= arm::kMinWaypointSpacing))
+        return fmt::format("t={} is not after the previous record's t={} (expected strictly increasing times, "
+                           "at least {:g} ms apart)",
+                           arm::shortest_text(*c.t_ms), arm::shortest_text(path_.back().t * 1e3),
+                           arm::kMinWaypointSpacing * 1e3);
     if (static_cast<double>(path_.size()) >= arm::kMaxTimedWaypoints)
         return fmt::format("more than {:.0e} timed records, the most --keep-times holds (arm::kMaxTimedWaypoints): "
                            "split the recording",
@@ -82,7 +84,10 @@ bool Replay::finish() {
 void Replay::write_recording(const arm::RetimeResult& r, double start) {
     const double origin = r.path.front().t, span = r.path.back().t - origin, dt = timer_.quantum;  // [s]
     // Samples on the rate's grid after the first waypoint, then the last waypoint at its own time.
-    const long n = arm::checked_round<long>(std::ceil(span / dt - 1e-9)).value_or(0);
+    // A grid sample closer to the end than half the output's resolution (t= in whole us) would
+    // print with the end's t=: the end alone is written.
+    const long n =
+        arm::checked_round<long>(std::ceil((span - arm::kMinWaypointSpacing / 2) / dt - 1e-9)).value_or(0);
     for (long k = 1; k < n; ++k) writer_.sample(start + k * dt, arm::sample_path(r.path, origin + k * dt), "");
     if (span > 0) writer_.sample(start + span, arm::sample_path(r.path, r.path.back().t), "");
     timer_.now = start + span;

@@ -59,6 +59,18 @@ GoalRange by_operating_mode(setup::Session& session, const Register& goal) {
 GoalRange by_angle_limits(setup::Session& session) {
     GoalRange out;
     const setup::Servo& s = session.servo();
+    if (const auto joint = s.model->joint_control_mode) {
+        // XL-320: wheel mode is control_mode's, whatever the angle limits hold.
+        int64_t mode = 0;
+        if (!read_named(session, "control_mode", mode, out)) return out;
+        if (mode != *joint) {
+            out.outcome = {setup::Status::refused,
+                           fmt::format("id {} is in wheel mode (control_mode {}), where goal_position does not hold "
+                                       "it: --teach needs joint mode (control_mode {}; arm-servo sets it)",
+                                       s.id, mode, *joint)};
+            return out;
+        }
+    }
     int64_t cw = 0, ccw = 0;
     if (!read_named(session, "cw_angle_limit", cw, out) || !read_named(session, "ccw_angle_limit", ccw, out)) return out;
     if (cw == 0 && ccw == 0) {
@@ -80,9 +92,7 @@ GoalRange by_angle_limits(setup::Session& session) {
     return out;
 }
 
-}  // namespace
-
-GoalRange goal_range(setup::Session& session) {
+GoalRange goal_range_read(setup::Session& session) {
     const setup::Servo& s = session.servo();
     const Register* goal = s.model ? s.model->find("goal_position") : nullptr;
     GoalRange out;
@@ -96,6 +106,20 @@ GoalRange goal_range(setup::Session& session) {
     out.hi = goal->max;
     out.bounds = "goal_position's range";
     return out;
+}
+
+}  // namespace
+
+GoalRange goal_range(setup::Session& session) {
+    GoalRange r = goal_range_read(session);
+    // Limits the wrong way round hold no goal (std::clamp would be undefined): refused before
+    // any torque goes off.
+    if (r.outcome.ok() && r.lo > r.hi)
+        r.outcome = {setup::Status::refused,
+                     fmt::format("id {}: {} is {} ~ {}, an empty range: --teach cannot hold it within them "
+                                 "(arm-servo sets the limits)",
+                                 session.servo().id, r.bounds, r.lo, r.hi)};
+    return r;
 }
 
 }  // namespace arm::monitor

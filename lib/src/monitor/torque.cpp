@@ -40,13 +40,17 @@ setup::Outcome hold(Transport& transport, const setup::Servo& s, const setup::Li
     if (!torque) return o;
     setup::Session session(transport, s, link);
     const GoalRange range = goal_range(session);
-    if (!range.outcome.ok()) return range.outcome;
+    // A mode that goal_position does not hold (changed since the start) stays limp; a range that
+    // could not be read (a lost reply) still leaves the servo held where it is, unclamped, and the
+    // failure reported: limp is worse.
+    if (range.outcome.status == setup::Status::refused) return range.outcome;
     int64_t here = 0;
     if (o = session.read(*present, here); !o.ok()) return o;
-    const int64_t target = std::clamp(here, range.lo, range.hi);
+    const int64_t target = range.outcome.ok() ? std::clamp(here, range.lo, range.hi) : here;
     if (target != here) clamped.push_back({s.id, here, target, range.lo, range.hi, range.bounds});
     if (o = session.write(*goal, target, false); !o.ok()) return o;
-    return session.write(*torque, 1, false);
+    if (o = session.write(*torque, 1, false); !o.ok()) return o;
+    return range.outcome;
 }
 
 template <class F>

@@ -100,8 +100,9 @@ std::string timed_path_error(const std::vector<TimedWaypoint>& path, const Joint
         const TimedWaypoint& w = path[k];
         if (w.q.size() != n) return fmt::format("waypoint {} has {} joints, not {}", k + 1, w.q.size(), n);
         if (!std::isfinite(w.t) || !w.q.allFinite()) return fmt::format("waypoint {} is not finite", k + 1);
-        if (k > 0 && !(w.t > path[k - 1].t))
-            return fmt::format("waypoint {}'s time is not after the one before", k + 1);
+        if (k > 0 && !(w.t - path[k - 1].t >= kMinWaypointSpacing))
+            return fmt::format("waypoint {}'s time is not at least {:g} s after the one before", k + 1,
+                               kMinWaypointSpacing);
     }
     return {};
 }

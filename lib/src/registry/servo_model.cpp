@@ -384,6 +384,20 @@ void parse_multi_turn(const toml::table& doc, ServoModel& m, const std::string& 
     m.multi_turn = MultiTurn{*limits, *lo, *hi};
 }
 
+// joint_control_mode = V: the value of register control_mode that selects joint mode (XL-320).
+void parse_joint_control_mode(const toml::table& doc, ServoModel& m, const std::string& origin) {
+    const auto* node = doc.get("joint_control_mode");
+    if (!node) return;
+    const std::string at = where(origin, *node);
+    const auto v = node->value<int64_t>();
+    const Register* r = m.find("control_mode");
+    if (!v) throw RegistryError(fmt::format("{}: 'joint_control_mode' must be an integer", at));
+    if (!r) throw RegistryError(fmt::format("{}: 'joint_control_mode' but no register control_mode", at));
+    if (*v < r->min || *v > r->max)
+        throw RegistryError(fmt::format("{}: joint_control_mode {} is outside control_mode's range {}..{}", at, *v, r->min, r->max));
+    m.joint_control_mode = *v;
+}
+
 }  // namespace
 
 ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
@@ -417,6 +431,7 @@ ServoModel parse_servo_toml(std::string_view text, const std::string& origin,
     parse_no_load_speed(doc, m, origin);
     parse_bulk_read(doc, m, origin);
     parse_multi_turn(doc, m, origin);
+    parse_joint_control_mode(doc, m, origin);
     for (const auto& r : m.registers) {
         const auto unit = std::find_if(units.begin(), units.end(), [&](const Unit& u) { return u.name == r.unit; });
         if (!unit->conversion_key.empty() && !m.conversion.count(unit->conversion_key))

@@ -166,6 +166,12 @@ int Dxl1Servo::present_of(double real) const {
     return static_cast<int>(std::clamp<std::int64_t>(present, r->min, r->max));
 }
 
+double Dxl1Servo::present_exact() const {
+    if (!multi_turn_mode(memory_)) return position_;
+    const int offset = static_cast<std::int16_t>(reg(*a_.multi_turn_offset));
+    return position_ / memory_[*a_.resolution_divider] + offset;
+}
+
 // A whole turn is position_span_ticks over position_span_deg in multi-turn mode (4,096 over 360
 // deg on an MX); joint and wheel mode keep the joint range over its span.
 double Dxl1Servo::units_per_deg() const {

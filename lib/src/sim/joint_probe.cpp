@@ -23,7 +23,7 @@ std::vector<double> JointProbe::values() const {
     std::vector<double> q;
     q.reserve(probes_.size());
     for (const Probe& p : probes_) {
-        const double raw = p.servo.dxl1 ? p.servo.dxl1->position()
+        const double raw = p.servo.dxl1 ? p.servo.dxl1->present_exact()
                                         : static_cast<double>(p.servo.dxl2->value("present_position"));
         q.push_back(raw_to_angle(p.actuator, p.device, raw));
     }

@@ -138,6 +138,30 @@ TEST(Torque, ANonPositionModeIsRefused) {
     EXPECT_NE(w.message.find("wheel mode"), std::string::npos) << w.message;
 }
 
+// XL-320: wheel mode is control_mode 1 (docs/en/dxl/x/xl320.md, Control Mode (11); the
+// registry's joint_control_mode 2), whatever its angle limits hold (here the factory 0 ~ 1023,
+// which on a 1.0 servo would be joint mode): refused, and in joint mode held.
+TEST(Torque, AnXl320InWheelModeIsRefused) {
+    OneServo xl("XL-320", 1);
+    xl.set("control_mode", 1);
+    const setup::Outcome o = check_holdable(*xl.port, xl.src.all, kLink);
+    EXPECT_EQ(o.status, setup::Status::refused);
+    EXPECT_NE(o.message.find("id 1 is in wheel mode (control_mode 1)"), std::string::npos) << o.message;
+    xl.set("control_mode", 2);
+    EXPECT_TRUE(check_holdable(*xl.port, xl.src.all, kLink).ok());
+}
+
+// Limits the wrong way round (min_position_limit 3000 above max_position_limit 1000) hold no
+// goal: refused before anything is switched, not clamped into an empty range.
+TEST(Torque, LimitsTheWrongWayRoundAreRefused) {
+    OneServo x("XM430-W350", 1);
+    x.set("max_position_limit", 1000);
+    x.set("min_position_limit", 3000);
+    const setup::Outcome o = check_holdable(*x.port, x.src.all, kLink);
+    EXPECT_EQ(o.status, setup::Status::refused);
+    EXPECT_NE(o.message.find("3000 ~ 1000, an empty range"), std::string::npos) << o.message;
+}
+
 // MX-64 in multi-turn mode (both angle limits 4095): the goal's range is -28,672 ~ 28,672
 // (data/servos/MX-64.toml's multi_turn), not the angle limits.
 TEST(Torque, MultiTurnModeTakesTheMultiTurnGoalRange) {

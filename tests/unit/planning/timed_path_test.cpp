@@ -237,7 +237,7 @@ TEST(TimedPath, SamplingIsLinearBetweenWaypoints) {
 
 TEST(TimedPath, NotAPathIsAnError) {
     const JointLimits l = limits_deg(100, 1000);
-    EXPECT_NE(timed_path_error({at(0, {}), at(0, {})}, l).find("waypoint 2's time is not after"), std::string::npos);
+    EXPECT_NE(timed_path_error({at(0, {}), at(0, {})}, l).find("waypoint 2's time is not at least"), std::string::npos);
     EXPECT_NE(timed_path_error({at(1, {}), at(0.5, {})}, l), "");
     TimedWaypoint short_one{1, JointVector::Zero(3)};
     EXPECT_NE(timed_path_error({at(0, {}), short_one}, l).find("waypoint 2 has 3 joints, not 5"), std::string::npos);

@@ -24,6 +24,11 @@ struct TimedWaypoint {
 //! A longer recording is refused.
 inline constexpr double kMaxTimedWaypoints = 1e6;
 
+//! The least time between two waypoints [s]: 1 us, the resolution t= is written with (ms with
+//! three decimals). Closer waypoints could not be told apart in the output, and a velocity over
+//! a span near 0 overflows.
+inline constexpr double kMinWaypointSpacing = 1e-6;
+
 //! The most samples one replay may write (streamed, not held): 10^7, over a day at 100 Hz.
 inline constexpr double kMaxReplaySamples = 1e7;
 
@@ -48,7 +53,8 @@ struct RetimeResult {
 };
 
 //! Why `path` is not a timed path for `limits`: a waypoint of another joint count, a
-//! non-finite value, times not strictly increasing, a limit not > 0. Empty when it is.
+//! non-finite value, times not increasing by at least kMinWaypointSpacing, a limit not > 0.
+//! Empty when it is.
 std::string timed_path_error(const std::vector<TimedWaypoint>& path, const JointLimits& limits);
 
 //! Each waypoint's position replaced by the mean of the path (linear between waypoints) over

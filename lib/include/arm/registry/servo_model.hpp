@@ -94,6 +94,9 @@ struct ServoModel {
     //! instruction error, and for 2.0 models (whose BULK_READ is part of every 2.0 firmware).
     bool bulk_read = false;
     std::optional<MultiTurn> multi_turn;  //!< Protocol 1.0 MX: the multi-turn mode; nullopt elsewhere
+    //! XL-320: the control_mode value of joint mode, where goal_position holds the servo (any
+    //! other value is wheel mode); nullopt for models whose mode is set otherwise.
+    std::optional<int64_t> joint_control_mode;
 
     //! By name (goal_position; also "Goal Position", "goal-position"), or nullptr.
     const Register* find(std::string_view name) const;

@@ -55,6 +55,9 @@ public:
     const std::vector<std::uint8_t>& memory() const { return memory_; }
     //! Exact (sub-unit) present position [raw units].
     double position() const { return position_; }
+    //! The exact position as Present Position counts it in the mode now (in multi-turn mode
+    //! through the offset and the resolution divider) [raw units, sub-unit].
+    double present_exact() const;
     //! Executes one complete instruction packet (already framed) at time t; returns the status
     //! packet to send, empty when none is due. Public for unit tests.
     std::vector<std::uint8_t> execute(std::span<const std::uint8_t> packet, Nanos t);

@@ -20,7 +20,8 @@ public:
     //! simulated Dynamixel servo on the bus (a DC arm, a kinematics-only model).
     static std::optional<JointProbe> make(Bus& bus, const Model& model, std::string& error);
     //! Every joint's value now [rad, or mm for a prismatic joint], by the model's actuator
-    //! (raw_to_angle): a Protocol 1.0 servo's exact shaft position, a 2.0 servo's Present Position.
+    //! (raw_to_angle): a Protocol 1.0 servo's exact shaft position as Present Position counts it (sub-unit; in
+    //! multi-turn mode through its offset and divider), a 2.0 servo's Present Position.
     //! Call after the bus has run to the time wanted.
     std::vector<double> values() const;
 
