@@ -157,20 +157,22 @@ double Dxl1Servo::real_of(double present) const {
     return (present - offset) * memory_[*a_.resolution_divider];
 }
 
+double Dxl1Servo::present_real(double real) const {
+    if (!multi_turn_mode(memory_)) return real;
+    const int offset = static_cast<std::int16_t>(reg(*a_.multi_turn_offset));
+    return real / memory_[*a_.resolution_divider] + offset;
+}
+
 int Dxl1Servo::present_of(double real) const {
     if (!multi_turn_mode(memory_)) return std::clamp(static_cast<int>(std::lround(real)), 0, position_max_);
-    const int offset = static_cast<std::int16_t>(reg(*a_.multi_turn_offset));
-    // The divider divides whole units (the e-manual's 2048 / 4 = 512): the integer quotient.
-    const int present = static_cast<int>(std::floor(real / memory_[*a_.resolution_divider])) + offset;
+    // The divider divides whole units (the e-manual's 2048 / 4 = 512): the integer quotient (the
+    // offset is whole, so flooring after adding it is the same).
+    const int present = static_cast<int>(std::floor(present_real(real)));
     const Register* r = model_->at(a_.present_position);
     return static_cast<int>(std::clamp<std::int64_t>(present, r->min, r->max));
 }
 
-double Dxl1Servo::present_exact() const {
-    if (!multi_turn_mode(memory_)) return position_;
-    const int offset = static_cast<std::int16_t>(reg(*a_.multi_turn_offset));
-    return position_ / memory_[*a_.resolution_divider] + offset;
-}
+double Dxl1Servo::present_exact() const { return present_real(position_); }
 
 // A whole turn is position_span_ticks over position_span_deg in multi-turn mode (4,096 over 360
 // deg on an MX); joint and wheel mode keep the joint range over its span.

@@ -89,6 +89,8 @@ private:
     //! The real position a Present Position (or goal) value stands for, in the mode now: the
     //! inverse of present_of, so that a goal or the hand's point reads back as given.
     double real_of(double present) const;
+    //! A real position as Present Position counts it in the mode now, unrounded [raw units].
+    double present_real(double real) const;
     int present_of(double real) const;  //!< Present Position for a real position, in the mode now
     double units_per_deg() const;       //!< raw position units per degree of the shaft, in the mode now
     std::uint8_t check_goal_in_mode(const std::vector<std::uint8_t>& next) const;
