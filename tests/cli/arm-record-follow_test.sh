@@ -59,10 +59,7 @@ echo "arm-record leader and follower, ai-arm: ok"
 # first, as 2.0 servos rest with it off and a goal does not switch it on.
 M=openmanipulator-x
 PLAN='{1: [(1.0, 0.0), (3.0, 30.0)], 3: [(1.0, 0.0), (3.0, -25.0)]}'
-python3 - "$B" "${ARM_SRC:?}" "$M" "$PLAN" > "$T/hand2.txt" <<'PY'
-import ast, sys, joint_history as jh
-print(jh.hand_lines(jh.model_toml(sys.argv[1], sys.argv[3]), sys.argv[2], ast.literal_eval(sys.argv[4])), end="")
-PY
+python3 "$(dirname "$0")/joint_history.py" hand "$B" "${ARM_SRC:?}" "$M" "$PLAN" > "$T/hand2.txt"
 start_sim leader2 --model $M --hand "$T/hand2.txt"
 PA=$PTY
 start_sim follower2 --model $M

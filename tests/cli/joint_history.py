@@ -110,3 +110,12 @@ def best_offset(history, plan, joints, lo_ms, hi_ms):
 
     coarse = search(lo_ms, hi_ms, 20.0)
     return search(max(lo_ms, coarse[0] - 20), min(hi_ms, coarse[0] + 20), 0.5)
+
+
+if __name__ == "__main__":
+    # python3 joint_history.py hand BIN_DIR SRC_DIR MODEL PLAN: the plan's arm-bus-sim --hand lines.
+    import ast
+    import sys
+    _, verb, bin_dir, src_dir, model_name, plan_text = sys.argv
+    assert verb == "hand", f"unknown verb {verb!r}"
+    print(hand_lines(model_toml(bin_dir, model_name), src_dir, ast.literal_eval(plan_text)), end="")

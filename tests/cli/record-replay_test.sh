@@ -24,10 +24,7 @@ PLAN=$(python3 -c "import ast, sys, joint_history as jh; print(jh.smooth_plan(as
 
 replay() {
     local M=$1
-    python3 - "$B" "$SRC" "$M" "$PLAN" > "$T/$M.hand" <<'PY'
-import ast, sys, joint_history as jh
-print(jh.hand_lines(jh.model_toml(sys.argv[1], sys.argv[3]), sys.argv[2], ast.literal_eval(sys.argv[4])), end="")
-PY
+    python3 "$(dirname "$0")/joint_history.py" hand "$B" "$SRC" "$M" "$PLAN" > "$T/$M.hand"
     start_sim "A-$M" --model "$M" --hand "$T/$M.hand" --trace "$T/$M.A.trace"
     local sim_a=$SIM_PID pa=$PTY
     # 4.5 s: the plan's 3.5 s and the start's lag.
